@@ -1,0 +1,22 @@
+# One library per layer; the arrows only point down (docs/architecture.md).
+add_library(tsg_core
+  core/environment.cpp
+  core/simulation.cpp
+  core/system.cpp)
+target_include_directories(tsg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_library(tsg_backends
+  backends/cpu.cpp
+  backends/reference.cpp
+  backends/registry.cpp)
+target_link_libraries(tsg_backends PUBLIC tsg_core PRIVATE OpenMP::OpenMP_CXX)
+
+add_library(tsg_model
+  model/chain_swarm.cpp)
+target_link_libraries(tsg_model PUBLIC tsg_core)
+
+add_library(tsg_io
+  io/atomic_file.cpp)
+target_include_directories(tsg_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(app)

@@ -1,0 +1,11 @@
+// The tsg subcommands: each registers its options on the command line and runs one user job.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace tsg {
+
+void add_demo_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+
+}  // namespace tsg

@@ -1,0 +1,19 @@
+// The cpu backend: OpenMP over nodes, springs gathered per node from the CSR adjacency, contacts
+// from the sorted cell list, physics from core/physics.h (the functions the cuda backend reuses).
+// Every parallel loop writes only its own node's entries and reductions are exact (integer
+// counts, min/max), so results are bitwise identical for any thread count.
+#pragma once
+
+#include <memory>
+
+#include "core/backend.h"
+
+namespace tsg {
+
+// R = float is the "cpu" backend; R = double is the same code in double precision, which the
+// tests compare with the reference backend to separate algorithm errors from float rounding.
+// threads = 0 uses all available cores.
+template <class R>
+std::unique_ptr<Backend> make_cpu_backend(int threads = 0);
+
+}  // namespace tsg

@@ -1,0 +1,106 @@
+#include "backends/reference.h"
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include "core/physics.h"
+
+namespace tsg {
+namespace {
+
+using NodePair = std::pair<std::uint32_t, std::uint32_t>;
+NodePair ordered(std::uint32_t i, std::uint32_t j) { return i < j ? NodePair{i, j} : NodePair{j, i}; }
+
+class ReferenceBackend final : public Backend {
+ public:
+  std::string name() const override { return "reference"; }
+  double epsilon() const override { return std::numeric_limits<double>::epsilon(); }
+
+  void load(const System& system) override {
+    system_ = system;
+    force_.assign(system.nodes.size(), {});
+    external_ = {};
+    bonded_.clear();
+    for (const Spring& s : system.springs) bonded_.push_back(ordered(s.a, s.b));
+    std::sort(bonded_.begin(), bonded_.end());
+  }
+
+  void set_external(const ExternalForces& external) override { external_ = external; }
+
+  NodeState state() const override { return {system_.nodes.position, system_.nodes.velocity}; }
+
+  RunStatus run(const Environment& env, std::uint64_t first_cycle,
+                std::uint64_t cycles) override {
+    RunStatus status;
+    for (std::uint64_t c = 0; c < cycles; ++c) {
+      cycle(env, first_cycle + c, status);
+      ++status.cycles_done;
+      if (status.bad_node != RunStatus::no_node) break;
+    }
+    return status;
+  }
+
+ private:
+  bool bonded(std::uint32_t i, std::uint32_t j) const {
+    return std::binary_search(bonded_.begin(), bonded_.end(), ordered(i, j));
+  }
+
+  void cycle(const Environment& env, std::uint64_t cycle, RunStatus& status) {
+    Nodes& n = system_.nodes;
+    const std::size_t count = n.size();
+    std::fill(force_.begin(), force_.end(), Vec3d{});
+
+    for (const Spring& s : system_.springs) {
+      force_[s.a] += spring_force(n.position[s.a], n.position[s.b], s.rest, s.k_a);
+      force_[s.b] += spring_force(n.position[s.b], n.position[s.a], s.rest, s.k_b);
+    }
+
+    for (std::uint32_t i = 0; i < count; ++i) {
+      if (n.kind[i] != NodeKind::particle) continue;
+      for (std::uint32_t j = i + 1; j < count; ++j) {
+        if (n.kind[j] != NodeKind::particle) continue;
+        if (env.exclude_bonded_contacts && bonded(i, j)) continue;
+        bool touching = false, capped = false;
+        const Vec3d f = contact_force(n.position[i], n.position[j], i, j,
+                                      n.radius[i] + n.radius[j], env.collision_strength,
+                                      env.contact_force_cap, touching, capped);
+        if (!touching) continue;
+        force_[i] += f;
+        force_[j] -= f;
+        ++status.contacts;
+        status.capped_contacts += capped;
+      }
+    }
+
+    for (const Trap& t : external_.traps)
+      force_[t.node] += trap_force(n.position[t.node], t.target, t.stiffness);
+
+    const double keep = 1.0 - env.drag;
+    const double kick = brownian_half_width(env.temperature, env.drag);
+    for (std::uint32_t i = 0; i < count; ++i) {
+      if (n.fixed[i]) {
+        n.velocity[i] = {};
+        continue;
+      }
+      Vec3d f = force_[i] + env.gravity;
+      if (!external_.force.empty()) f += external_.force[i];
+      if (kick > 0) f += brownian_kick(env.seed, i, cycle, kick);
+      integrate(n.position[i], n.velocity[i], f, keep);
+      if (status.bad_node == RunStatus::no_node &&
+          !(is_finite(n.position[i]) && is_finite(n.velocity[i])))
+        status.bad_node = i;
+    }
+  }
+
+  System system_;
+  ExternalForces external_;
+  std::vector<Vec3d> force_;
+  std::vector<NodePair> bonded_;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_reference_backend() { return std::make_unique<ReferenceBackend>(); }
+
+}  // namespace tsg

@@ -1,0 +1,23 @@
+// The backends present in this build, by name.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/backend.h"
+
+namespace tsg {
+
+struct BackendOptions {
+  int threads = 0;  // cpu: OpenMP threads, 0 = all cores
+};
+
+// Names of the backends built into this program, the reference first.
+std::vector<std::string> backend_names();
+
+// Throws ParameterError naming the unknown backend and the ones available.
+std::unique_ptr<Backend> make_backend(std::string_view name, const BackendOptions& options = {});
+
+}  // namespace tsg

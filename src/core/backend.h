@@ -1,0 +1,41 @@
+// The one interface every backend implements (reference, cpu, cuda). A backend owns its own copy
+// of the state in its own precision and memory; Simulation drives it.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "core/environment.h"
+#include "core/external.h"
+#include "core/system.h"
+
+namespace tsg {
+
+struct RunStatus {
+  static constexpr std::uint32_t no_node = std::numeric_limits<std::uint32_t>::max();
+  std::uint64_t cycles_done = 0;
+  std::uint64_t contacts = 0;         // touching particle pairs, summed over the cycles
+  std::uint64_t capped_contacts = 0;  // of those, the ones whose force hit the cap
+  std::uint32_t bad_node = no_node;   // first node whose state became NaN/Inf (run stopped)
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+  // Machine epsilon of the precision it computes in (for test tolerances and reports).
+  virtual double epsilon() const = 0;
+
+  // Takes a validated system: nodes, their state and the springs.
+  virtual void load(const System& system) = 0;
+  virtual void set_external(const ExternalForces& external) = 0;
+  virtual NodeState state() const = 0;
+
+  // Runs cycles first_cycle, first_cycle + 1, ... (the cycle number keys the Brownian forces),
+  // stopping early after a cycle that leaves a node non-finite.
+  virtual RunStatus run(const Environment& env, std::uint64_t first_cycle,
+                        std::uint64_t cycles) = 0;
+};
+
+}  // namespace tsg

@@ -1,0 +1,111 @@
+// Uniform grid for contact search, as a sorted cell list: every particle gets a cell, particles
+// are sorted by cell (stable counting sort), and cell c holds members [start[c], start[c+1]).
+// Cells are at least one largest particle diameter wide, so every contact partner lies in the 27
+// cells around a particle. Cell coordinates wrap modulo the grid dimensions (each >= 3, so the
+// 27 neighbours are distinct cells): particles outside the nominal box, or a box too large for
+// the cell budget, only alias into shared cells, which the distance test sorts out. Results are
+// therefore exact for any positions, and the cost stays proportional to the particle count.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/hd.h"
+#include "core/vec3.h"
+
+namespace tsg {
+
+template <class R>
+struct GridGeometry {
+  Vec3<R> origin{};
+  R inv_cell = 1;
+  std::int32_t dims[3] = {3, 3, 3};
+
+  TSG_HD std::uint32_t cell_count() const {
+    return std::uint32_t(dims[0]) * std::uint32_t(dims[1]) * std::uint32_t(dims[2]);
+  }
+  TSG_HD static std::int32_t wrap(std::int64_t c, std::int32_t d) {
+    const std::int64_t m = c % d;
+    return std::int32_t(m < 0 ? m + d : m);
+  }
+  TSG_HD static std::int64_t axis(R x, R origin, R inv) {
+    R t = std::floor((x - origin) * inv);
+    t = t < R(-4.0e18) ? R(-4.0e18) : (t > R(4.0e18) ? R(4.0e18) : t);
+    return std::int64_t(t);
+  }
+  // Wrapped cell coordinates of a point.
+  TSG_HD void coords(Vec3<R> x, std::int32_t c[3]) const {
+    c[0] = wrap(axis(x.x, origin.x, inv_cell), dims[0]);
+    c[1] = wrap(axis(x.y, origin.y, inv_cell), dims[1]);
+    c[2] = wrap(axis(x.z, origin.z, inv_cell), dims[2]);
+  }
+  TSG_HD std::uint32_t index(std::int32_t cx, std::int32_t cy, std::int32_t cz) const {
+    return (std::uint32_t(cz) * std::uint32_t(dims[1]) + std::uint32_t(cy)) *
+               std::uint32_t(dims[0]) + std::uint32_t(cx);
+  }
+  TSG_HD std::uint32_t cell_of(Vec3<R> x) const {
+    std::int32_t c[3];
+    coords(x, c);
+    return index(c[0], c[1], c[2]);
+  }
+};
+
+// A grid covering [lo, hi] with cells of edge >= `cell`, and at most about `max_cells` cells
+// (dimensions are halved, never below 3, until the budget holds).
+template <class R>
+GridGeometry<R> make_grid_geometry(Vec3<R> lo, Vec3<R> hi, R cell, std::uint64_t max_cells) {
+  GridGeometry<R> g;
+  g.origin = lo;
+  g.inv_cell = R(1) / cell;
+  const R extent[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
+  std::int64_t d[3];
+  for (int a = 0; a < 3; ++a) {
+    const double cells = std::floor(double(extent[a]) / double(cell)) + 1.0;
+    d[a] = std::int64_t(std::clamp(cells, 3.0, 1.0e6));
+  }
+  while (std::uint64_t(d[0] * d[1] * d[2]) > std::max<std::uint64_t>(max_cells, 27)) {
+    std::int64_t* largest = std::max_element(d, d + 3);
+    *largest = std::max<std::int64_t>(3, *largest / 2);
+  }
+  for (int a = 0; a < 3; ++a) g.dims[a] = std::int32_t(d[a]);
+  return g;
+}
+
+// Calls f(cell) for the 27 distinct cells around (and including) cell coordinates c.
+template <class R, class F>
+TSG_HD void for_each_neighbour_cell(const GridGeometry<R>& g, const std::int32_t c[3], F&& f) {
+  for (int dz = -1; dz <= 1; ++dz) {
+    const std::int32_t z = GridGeometry<R>::wrap(c[2] + dz, g.dims[2]);
+    for (int dy = -1; dy <= 1; ++dy) {
+      const std::int32_t y = GridGeometry<R>::wrap(c[1] + dy, g.dims[1]);
+      for (int dx = -1; dx <= 1; ++dx) f(g.index(GridGeometry<R>::wrap(c[0] + dx, g.dims[0]), y, z));
+    }
+  }
+}
+
+// Members sorted by cell; within a cell in their original order (so every traversal order, and
+// with it every floating-point sum, is the same for any thread count).
+struct CellList {
+  std::vector<std::uint32_t> start;   // cell count + 1
+  std::vector<std::uint32_t> member;  // positions in the member list, sorted by cell
+};
+
+// Stable counting sort of members by cell (serial; linear in members + cells).
+inline void sort_into_cells(std::span<const std::uint32_t> cell_of_member,
+                            std::uint32_t cell_count, CellList& out) {
+  out.start.assign(std::size_t(cell_count) + 1, 0);
+  for (std::uint32_t c : cell_of_member) ++out.start[c + 1];
+  for (std::uint32_t c = 0; c < cell_count; ++c) out.start[c + 1] += out.start[c];
+  out.member.resize(cell_of_member.size());
+  // Scatter with start[c] as the fill pointer of cell c; afterwards start[c] is the end of cell
+  // c, i.e. the start of cell c + 1, so shifting by one restores the starts.
+  for (std::uint32_t m = 0; m < cell_of_member.size(); ++m)
+    out.member[out.start[cell_of_member[m]]++] = m;
+  for (std::uint32_t c = cell_count; c > 0; --c) out.start[c] = out.start[c - 1];
+  out.start[0] = 0;
+}
+
+}  // namespace tsg

@@ -1,0 +1,23 @@
+// Errors that reach the user: one clear message naming what is wrong.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace tsg {
+
+// A parameter or input that the engine refuses (names the parameter and the value).
+struct ParameterError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+// The state became NaN or infinite during a run (names the first bad node and the cycle).
+struct NumericalError : std::runtime_error {
+  NumericalError(const std::string& what, std::uint64_t cycle, std::uint32_t node)
+      : std::runtime_error(what), cycle(cycle), node(node) {}
+  std::uint64_t cycle;
+  std::uint32_t node;
+};
+
+}  // namespace tsg

@@ -1,0 +1,90 @@
+#include "core/simulation.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+
+namespace tsg {
+
+Simulation::Simulation(System system, std::unique_ptr<Backend> backend, Environment env)
+    : system_(std::move(system)), backend_(std::move(backend)), env_(env) {
+  validate(system_);
+  validate(env_);
+  backend_->load(system_);
+}
+
+void Simulation::set_environment(const Environment& env) {
+  validate(env);
+  env_ = env;
+}
+
+void Simulation::check_node(std::uint32_t node) const {
+  if (node >= system_.nodes.size())
+    throw ParameterError("node " + std::to_string(node) + " does not exist (" +
+                         std::to_string(system_.nodes.size()) + " nodes)");
+}
+
+void Simulation::set_force(std::uint32_t node, Vec3d force) {
+  check_node(node);
+  if (!is_finite(force))
+    throw ParameterError("force on node " + std::to_string(node) + " must be finite");
+  if (external_.force.empty()) external_.force.assign(system_.nodes.size(), {});
+  external_.force[node] = force;
+  external_dirty_ = true;
+}
+
+void Simulation::clear_forces() {
+  external_.force.clear();
+  external_dirty_ = true;
+}
+
+std::size_t Simulation::add_trap(std::uint32_t node, Vec3d target, double stiffness) {
+  check_node(node);
+  if (!is_finite(target)) throw ParameterError("trap target must be finite");
+  if (!std::isfinite(stiffness) || stiffness < 0)
+    throw ParameterError("trap stiffness must be finite and >= 0, got " +
+                         std::to_string(stiffness));
+  traps_.push_back(Trap{node, target, stiffness});
+  external_dirty_ = true;
+  return traps_.size() - 1;
+}
+
+void Simulation::move_trap(std::size_t trap, Vec3d target) {
+  if (trap >= traps_.size() || !traps_[trap])
+    throw ParameterError("trap " + std::to_string(trap) + " does not exist");
+  if (!is_finite(target)) throw ParameterError("trap target must be finite");
+  traps_[trap]->target = target;
+  external_dirty_ = true;
+}
+
+void Simulation::remove_trap(std::size_t trap) {
+  if (trap >= traps_.size() || !traps_[trap])
+    throw ParameterError("trap " + std::to_string(trap) + " does not exist");
+  traps_[trap].reset();
+  external_dirty_ = true;
+}
+
+RunReport Simulation::run(std::uint64_t cycles) {
+  if (external_dirty_) {
+    external_.traps.clear();
+    for (const auto& t : traps_)
+      if (t) external_.traps.push_back(*t);
+    backend_->set_external(external_);
+    external_dirty_ = false;
+  }
+  const RunStatus s = backend_->run(env_, cycle_, cycles);
+  cycle_ += s.cycles_done;
+  if (s.bad_node != RunStatus::no_node) {
+    const std::uint64_t bad_cycle = cycle_ - 1;
+    throw NumericalError("the simulation became unstable: node " + std::to_string(s.bad_node) +
+                             " has a non-finite position or velocity after cycle " +
+                             std::to_string(bad_cycle) +
+                             " (spring constants, collision strength or forces too large "
+                             "for this drag; see docs/model.md, stability)",
+                         bad_cycle, s.bad_node);
+  }
+  return {s.cycles_done, s.contacts, s.capped_contacts};
+}
+
+}  // namespace tsg

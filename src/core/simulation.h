@@ -1,0 +1,57 @@
+// A running simulation: a system on a backend, the environment, external forces and the cycle
+// counter. Parameters are checked on the way in; a numerical blow-up is reported, never silent.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "core/backend.h"
+
+namespace tsg {
+
+struct RunReport {
+  std::uint64_t cycles = 0;
+  std::uint64_t contacts = 0;
+  std::uint64_t capped_contacts = 0;
+};
+
+class Simulation {
+ public:
+  // Validates the system and the environment (ParameterError) and loads the backend.
+  Simulation(System system, std::unique_ptr<Backend> backend, Environment env = {});
+
+  const System& system() const { return system_; }
+  const Backend& backend() const { return *backend_; }
+  const Environment& environment() const { return env_; }
+  void set_environment(const Environment& env);  // validated; takes effect at the next cycle
+  std::uint64_t cycle() const { return cycle_; }
+
+  // Constant external force on one node (replaces the previous one).
+  void set_force(std::uint32_t node, Vec3d force);
+  void clear_forces();
+  // Trap springs; the returned handle stays valid until the trap is removed.
+  std::size_t add_trap(std::uint32_t node, Vec3d target, double stiffness);
+  void move_trap(std::size_t trap, Vec3d target);
+  void remove_trap(std::size_t trap);
+
+  // Runs `cycles` cycles. Throws NumericalError naming the first bad node and the cycle if the
+  // state becomes NaN/Inf; the simulation then stays at that cycle.
+  RunReport run(std::uint64_t cycles);
+
+  NodeState state() const { return backend_->state(); }
+
+ private:
+  void check_node(std::uint32_t node) const;
+
+  System system_;
+  std::unique_ptr<Backend> backend_;
+  Environment env_;
+  ExternalForces external_;
+  std::vector<std::optional<Trap>> traps_;  // by handle; removed traps leave an empty slot
+  bool external_dirty_ = false;
+  std::uint64_t cycle_ = 0;
+};
+
+}  // namespace tsg

@@ -1,0 +1,73 @@
+// What a simulation is made of: nodes (particles and anchors) as one array per quantity, and the
+// springs between them. Built by the model layer, validated here, loaded by a backend.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/vec3.h"
+
+namespace tsg {
+
+enum class NodeKind : std::uint8_t {
+  particle,  // visible, collides
+  anchor,    // invisible, never collides, still moves
+};
+
+// Which object parameter a spring end's constant comes from, so a live change of one parameter
+// (e.g. k_aa of one object) rewrites exactly the entries of that role.
+enum class SpringRole : std::uint8_t {
+  generic,
+  particle_particle,  // k_pp
+  anchor_anchor,      // k_aa
+  anchor_particle,    // k_ap: felt by the particle from an anchor
+  particle_anchor,    // k_pa: felt by the anchor from a particle
+  bridge,             // anchor to anchor of another anchor set
+  joint,              // to a joint anchor shared by two objects
+};
+
+const char* to_string(SpringRole role);
+
+// One spring between nodes a and b. Each end feels its own constant (the thesis's k_ap / k_pa).
+struct Spring {
+  std::uint32_t a = 0, b = 0;
+  double rest = 0;
+  double k_a = 0, k_b = 0;
+  SpringRole role_a = SpringRole::generic, role_b = SpringRole::generic;
+};
+
+struct Nodes {
+  std::vector<Vec3d> position;
+  std::vector<Vec3d> velocity;
+  std::vector<double> radius;
+  std::vector<NodeKind> kind;
+  std::vector<std::uint8_t> fixed;  // 1: not integrated (a clamped end)
+  std::vector<std::uint32_t> object;
+
+  std::size_t size() const { return position.size(); }
+  // Appends a node at rest and returns its index.
+  std::uint32_t add(NodeKind k, Vec3d x, double r, std::uint32_t object_id = 0,
+                    bool is_fixed = false);
+};
+
+struct System {
+  Nodes nodes;
+  std::vector<Spring> springs;
+
+  std::uint32_t add_spring(std::uint32_t a, std::uint32_t b, double k,
+                           SpringRole role = SpringRole::generic);  // rest = current distance
+  std::size_t particle_count() const;
+};
+
+// Throws ParameterError naming the first invalid node or spring (negative or non-finite radius,
+// non-finite position or velocity, spring to itself or out of range, negative rest length,
+// non-finite constant, arrays of different lengths).
+void validate(const System& system);
+
+// Positions and velocities: what a backend hands back.
+struct NodeState {
+  std::vector<Vec3d> position;
+  std::vector<Vec3d> velocity;
+};
+
+}  // namespace tsg

@@ -1,0 +1,25 @@
+include(GoogleTest)
+# One test program per layer; each backend test body runs for every backend present.
+function(tsg_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE tsg_backends tsg_model tsg_io GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+tsg_test(tsg_core_tests
+  core/test_adjacency.cpp
+  core/test_cell_grid.cpp
+  core/test_philox.cpp
+  core/test_physics.cpp
+  core/test_validation.cpp)
+
+tsg_test(tsg_backend_tests
+  backends/test_closed_form.cpp
+  backends/test_determinism.cpp
+  backends/test_parity.cpp)
+
+tsg_test(tsg_app_tests
+  app/test_cli.cpp)
+target_compile_definitions(tsg_app_tests PRIVATE TSG_BINARY="$<TARGET_FILE:tsg>")
+add_dependencies(tsg_app_tests tsg)

@@ -1,0 +1,88 @@
+// The tsg program as a user runs it.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string command = std::string(TSG_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(command.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::filesystem::path temp_dir() {
+  auto dir = std::filesystem::temp_directory_path() /
+             ("tsg_cli_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(Cli, DemoSaysWhatItDid) {
+  const Result r = run("demo --cycles 200");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("Ran 200 cycles on the cpu backend"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Kinetic temperature"), std::string::npos);
+  EXPECT_NE(r.output.find("reference"), std::string::npos);
+}
+
+TEST(Cli, BenchWritesTheDocumentedJson) {
+  const auto file = temp_dir() / "bench.json";
+  const Result r = run("bench --quick --json " + file.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(file);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  EXPECT_TRUE(doc["machine"].contains("cpu"));
+  ASSERT_EQ(doc["results"].size(), 5u);
+  for (const auto& res : doc["results"]) {
+    for (const char* key : {"name", "backend", "nodes", "springs", "cycles", "cycles_per_s",
+                            "node_cycles_per_s"})
+      EXPECT_TRUE(res.contains(key)) << key;
+    EXPECT_GT(res["cycles"].get<double>(), 0);
+    EXPECT_NEAR(res["node_cycles_per_s"].get<double>(),
+                res["cycles_per_s"].get<double>() * res["nodes"].get<double>(),
+                1e-6 * res["node_cycles_per_s"].get<double>());
+  }
+  std::size_t leftovers = 0;
+  for (const auto& e : std::filesystem::directory_iterator(file.parent_path()))
+    leftovers += e.path().filename().string().find(".tmp") != std::string::npos;
+  EXPECT_EQ(leftovers, 0u) << "no temporary file left behind";
+  std::filesystem::remove_all(file.parent_path());
+}
+
+TEST(Cli, UnknownBackendIsAClearError) {
+  const Result r = run("bench --quick --backend warp9");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("unknown backend 'warp9'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reference, cpu"), std::string::npos) << r.output;
+}
+
+TEST(Cli, UnwritableOutputNamesTheFile) {
+  const Result r = run("bench --quick --json /nonexistent-dir/out.json");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("/nonexistent-dir/out.json"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ListsBackends) {
+  const Result r = run("backends");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.output, "reference\ncpu\n");
+}
+
+}  // namespace
