@@ -49,11 +49,12 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
   Environment env;
   env.drag = 0.05;
   env.temperature = 1e-4;
+  env.exclude_bonded_contacts = true;  // beads of a chain touch by construction
   System system = build_chain_swarm(c.scene);
   const std::size_t nodes = system.nodes.size(), springs = system.springs.size();
   Simulation sim(std::move(system), make_backend(backend, {threads}), env);
-  sim.run(10);  // warm up: first-touch allocation, caches
-  std::uint64_t cycles = 0, contacts = 0, capped = 0, batch = 5;
+  sim.run(300);  // warm up: relax the overlaps of the random start, first-touch memory
+  std::uint64_t cycles = 0, contacts = 0, capped = 0, builds = 0, batch = 5;
   const auto t0 = std::chrono::steady_clock::now();
   double wall = 0;
   while (wall < min_seconds) {
@@ -61,6 +62,7 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
     cycles += r.cycles;
     contacts += r.contacts;
     capped += r.capped_contacts;
+    builds += r.neighbour_list_builds;
     wall = seconds_since(t0);
     batch *= 2;
   }
@@ -73,6 +75,7 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
           {"density", c.scene.density},
           {"contacts_per_cycle", double(contacts) / double(cycles)},
           {"capped_per_cycle", double(capped) / double(cycles)},
+          {"neighbour_list_builds_per_cycle", double(builds) / double(cycles)},
           {"cycles", cycles},
           {"wall_s", wall},
           {"cycles_per_s", cps},

@@ -5,19 +5,47 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "core/adjacency.h"
 #include "core/cell_grid.h"
+#include "core/error.h"
 #include "core/physics.h"
 
 namespace tsg {
 namespace {
 
+// The Brownian kicks of all nodes for one cycle, in a loop of its own so that it vectorises
+// (Philox is integer multiplies). On x86-64 it is built twice, for AVX-512 and for any x86-64,
+// and the program picks one when it loads; both give the same numbers (integer arithmetic and
+// exact conversions).
+template <class R>
+inline void brownian_kicks_body(Vec3<R>* out, std::size_t count, std::uint64_t seed,
+                                std::uint64_t cycle, R half_width, int threads) {
+#pragma omp parallel for simd num_threads(threads) schedule(static)
+  for (std::size_t i = 0; i < count; ++i)
+    out[i] = brownian_kick(seed, std::uint32_t(i), cycle, half_width);
+}
+
+#if defined(__x86_64__)
+__attribute__((target_clones("arch=x86-64-v4", "default")))
+#endif
+void brownian_kicks(Vec3f* out, std::size_t count, std::uint64_t seed, std::uint64_t cycle,
+                    float half_width, int threads) {
+  brownian_kicks_body(out, count, seed, cycle, half_width, threads);
+}
+
+void brownian_kicks(Vec3d* out, std::size_t count, std::uint64_t seed, std::uint64_t cycle,
+                    double half_width, int threads) {
+  brownian_kicks_body(out, count, seed, cycle, half_width, threads);
+}
+
 template <class R>
 class CpuBackend final : public Backend {
  public:
-  explicit CpuBackend(int threads) : threads_(threads > 0 ? threads : omp_get_max_threads()) {}
+  CpuBackend(int threads, double skin)
+      : threads_(threads > 0 ? threads : omp_get_max_threads()), skin_(R(skin)) {}
 
   std::string name() const override {
     return std::is_same_v<R, float> ? "cpu" : "cpu (double)";
@@ -38,15 +66,20 @@ class CpuBackend final : public Backend {
     x_next_.assign(count, {});
     contact_.assign(count, {});
     trap_.assign(count, {});
+    kick_.assign(count, {});
     external_.clear();
     fixed_ = n.fixed;
     particles_.clear();
+    is_particle_.assign(count, 0);
     max_radius_ = 0;
     for (std::uint32_t i = 0; i < count; ++i)
       if (n.kind[i] == NodeKind::particle) {
         particles_.push_back(i);
+        is_particle_[i] = 1;
         max_radius_ = std::max(max_radius_, radius_[i]);
       }
+    x_build_.assign(count, {});
+    rebuild_ = true;
     springs_ = SpringAdjacency<R>::build(system.springs, count);
   }
 
@@ -87,14 +120,52 @@ class CpuBackend final : public Backend {
   }
 
  private:
+  struct SortedParticle {
+    Vec3<R> x;
+    R r;
+  };
   struct TrapR {
     std::uint32_t node;
     Vec3<R> target;
     R k;
   };
 
-  // Sorted cell list of the particles, then every particle gathers its contact forces.
+  // Contact forces from the neighbour list, rebuilt when a particle has moved far enough that
+  // a pair outside the list could touch, or when the bonded-pair exclusion changed.
   void contacts(const Environment& env, RunStatus& status) {
+    if (rebuild_ || env.exclude_bonded_contacts != list_excludes_bonded_) {
+      build_neighbour_list(env.exclude_bonded_contacts);
+      ++status.neighbour_list_builds;
+    }
+    const R strength = R(env.collision_strength), cap = R(env.contact_force_cap);
+    const std::size_t rows = sorted_node_.size();
+    std::uint64_t touching_pairs = 0, capped_pairs = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) \
+    reduction(+ : touching_pairs, capped_pairs)
+    for (std::size_t k = 0; k < rows; ++k) {
+      const std::uint32_t i = sorted_node_[k];
+      const Vec3<R> xi = x_[i];
+      Vec3<R> f{};
+      for (std::uint32_t e = list_start_[k]; e < list_start_[k + 1]; ++e) {
+        const std::uint32_t j = list_node_[e];
+        bool touching, capped;
+        f += contact_force(xi, x_[j], i, j, list_touch_[e], strength, cap, touching, capped);
+        if (touching && i < j) {
+          ++touching_pairs;
+          capped_pairs += capped;
+        }
+      }
+      contact_[i] = f;
+    }
+    status.contacts += touching_pairs;
+    status.capped_contacts += capped_pairs;
+  }
+
+  // Verlet neighbour list from the sorted cell list: for every particle, in cell order, the
+  // particles closer than (sum of radii + skin). It stays complete while no particle has moved
+  // more than skin / 2 since the build; the rebuild is triggered at 0.45 skin, leaving a margin
+  // for rounding.
+  void build_neighbour_list(bool exclude_bonded) {
     const std::size_t members = particles_.size();
     R lo[3] = {std::numeric_limits<R>::max(), std::numeric_limits<R>::max(),
                std::numeric_limits<R>::max()};
@@ -107,60 +178,81 @@ class CpuBackend final : public Backend {
       lo[0] = std::min(lo[0], p.x), lo[1] = std::min(lo[1], p.y), lo[2] = std::min(lo[2], p.z);
       hi[0] = std::max(hi[0], p.x), hi[1] = std::max(hi[1], p.y), hi[2] = std::max(hi[2], p.z);
     }
-    // Cells a little wider than the largest diameter: the margin covers the rounding of the
-    // cell coordinate at these magnitudes, so a touching pair is never two cells apart.
+    // Cells a little wider than the list cut-off: the margin covers the rounding of the cell
+    // coordinate at these magnitudes, so a listed pair is never two cells apart.
     const R eps = std::numeric_limits<R>::epsilon();
     R magnitude = 0;
     for (int a = 0; a < 3; ++a) magnitude = std::max({magnitude, std::abs(lo[a]), std::abs(hi[a])});
-    const R cell = R(2) * max_radius_ * (R(1) + R(16) * eps) + R(16) * eps * magnitude;
+    const R reach = R(2) * max_radius_ + skin_;
+    const R cell = reach * (R(1) + R(16) * eps) + R(16) * eps * magnitude;
     const GridGeometry<R> grid = make_grid_geometry<R>({lo[0], lo[1], lo[2]},
-                                                       {hi[0], hi[1], hi[2]}, cell, 2 * members);
+                                                       {hi[0], hi[1], hi[2]}, cell, 8 * members);
 
     cell_of_.resize(members);
 #pragma omp parallel for num_threads(threads_) schedule(static)
     for (std::size_t m = 0; m < members; ++m) cell_of_[m] = grid.cell_of(x_[particles_[m]]);
     sort_into_cells(cell_of_, grid.cell_count(), cells_);
 
-    sorted_x_.resize(members);
+    sorted_.resize(members);
     sorted_node_.resize(members);
 #pragma omp parallel for num_threads(threads_) schedule(static)
     for (std::size_t k = 0; k < members; ++k) {
       const std::uint32_t node = particles_[cells_.member[k]];
       sorted_node_[k] = node;
-      sorted_x_[k] = x_[node];
+      sorted_[k] = {x_[node], radius_[node]};
+      x_build_[node] = x_[node];
     }
 
-    const R strength = R(env.collision_strength), cap = R(env.contact_force_cap);
-    const bool exclude = env.exclude_bonded_contacts;
-    std::uint64_t touching_pairs = 0, capped_pairs = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) \
-    reduction(+ : touching_pairs, capped_pairs)
-    for (std::size_t k = 0; k < members; ++k) {
-      const std::uint32_t i = sorted_node_[k];
-      const Vec3<R> xi = sorted_x_[k];
-      const R ri = radius_[i];
-      std::int32_t c[3];
-      grid.coords(xi, c);
-      Vec3<R> f{};
-      for_each_neighbour_cell(grid, c, [&](std::uint32_t cell) {
-        for (std::uint32_t s = cells_.start[cell]; s < cells_.start[cell + 1]; ++s) {
-          const std::uint32_t j = sorted_node_[s];
-          if (j == i) continue;
-          bool touching, capped;
-          const Vec3<R> fij = contact_force(xi, sorted_x_[s], i, j, ri + radius_[j], strength,
-                                            cap, touching, capped);
-          if (!touching || (exclude && springs_.joined(i, j))) continue;
-          f += fij;
-          if (i < j) {
-            ++touching_pairs;
-            capped_pairs += capped;
+    // Each thread lists a contiguous block of rows into its own buffer; the buffers are then
+    // joined in row order. A row's entries (and so every force sum) do not depend on the
+    // thread count.
+    const std::uint32_t* start = cells_.start.data();
+    const int threads = threads_;
+    thread_lists_.resize(std::size_t(threads));
+    list_start_.resize(members + 1);
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = omp_get_thread_num();
+      const std::size_t k0 = members * std::size_t(t) / std::size_t(threads);
+      const std::size_t k1 = members * std::size_t(t + 1) / std::size_t(threads);
+      ThreadList& out = thread_lists_[std::size_t(t)];
+      out.node.clear();
+      out.touch.clear();
+      for (std::size_t k = k0; k < k1; ++k) {
+        list_start_[k] = std::uint32_t(out.node.size());  // local offset, made global below
+        const SortedParticle p = sorted_[k];
+        const std::uint32_t i = sorted_node_[k];
+        std::int32_t c[3];
+        grid.coords(p.x, c);
+        for_each_neighbour_range(grid, start, c, [&](std::uint32_t first, std::uint32_t last) {
+          for (std::uint32_t s = first; s < last; ++s) {
+            const SortedParticle q = sorted_[s];
+            const Vec3<R> d = p.x - q.x;
+            const R cutoff = p.r + q.r + skin_;
+            if (dot(d, d) >= cutoff * cutoff || s == k) continue;
+            if (exclude_bonded && springs_.joined(i, sorted_node_[s])) continue;
+            out.node.push_back(sorted_node_[s]);
+            out.touch.push_back(p.r + q.r);
           }
-        }
-      });
-      contact_[i] = f;
+        });
+      }
+#pragma omp barrier
+      std::size_t base = 0;
+      for (int u = 0; u < t; ++u) base += thread_lists_[std::size_t(u)].node.size();
+      for (std::size_t k = k0; k < k1; ++k) list_start_[k] += std::uint32_t(base);
+#pragma omp single
+      {
+        std::size_t total = 0;
+        for (const ThreadList& l : thread_lists_) total += l.node.size();
+        list_node_.resize(total);
+        list_touch_.resize(total);
+        list_start_[members] = std::uint32_t(total);
+      }
+      std::copy(out.node.begin(), out.node.end(), list_node_.begin() + std::ptrdiff_t(base));
+      std::copy(out.touch.begin(), out.touch.end(), list_touch_.begin() + std::ptrdiff_t(base));
     }
-    status.contacts += touching_pairs;
-    status.capped_contacts += capped_pairs;
+    rebuild_ = false;
+    list_excludes_bonded_ = exclude_bonded;
   }
 
   // Forces on every node and the thesis's update, into x_next_; returns the first bad node.
@@ -170,9 +262,11 @@ class CpuBackend final : public Backend {
     const R kick = brownian_half_width(R(env.temperature), R(env.drag));
     const Vec3<R> gravity(env.gravity);
     const bool has_external = !external_.empty();
-    const std::uint64_t seed = env.seed;
+    if (kick > 0) brownian_kicks(kick_.data(), count, env.seed, cycle, kick, threads_);
     std::uint32_t bad = RunStatus::no_node;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad)
+    R moved2 = 0;  // largest squared displacement of a particle since the list was built
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad) \
+    reduction(max : moved2)
     for (std::size_t n = 0; n < count; ++n) {
       const std::uint32_t i = std::uint32_t(n);
       if (fixed_[i]) {
@@ -185,39 +279,59 @@ class CpuBackend final : public Backend {
       for (std::uint32_t e = springs_.offset[i]; e < springs_.offset[i + 1]; ++e)
         f += spring_force(xi, x_[springs_.other[e]], springs_.rest[e], springs_.k[e]);
       if (has_external) f += external_[i];
-      if (kick > 0) f += brownian_kick(seed, i, cycle, kick);
+      if (kick > 0) f += kick_[i];
       Vec3<R> x = xi, v = v_[i];
       integrate(x, v, f, keep);
       x_next_[i] = x;
       v_[i] = v;
       if (!(is_finite(x) && is_finite(v))) bad = std::min(bad, i);
+      if (is_particle_[i]) {
+        const Vec3<R> d = x - x_build_[i];
+        moved2 = std::max(moved2, dot(d, d));
+      }
     }
+    const R trigger = R(0.45) * skin_;
+    if (!(moved2 < trigger * trigger)) rebuild_ = true;
     return bad;
   }
 
   int threads_;
-  std::vector<Vec3<R>> x_, x_next_, v_, contact_, trap_, external_;
+  R skin_;
+  std::vector<Vec3<R>> x_, x_next_, v_, contact_, trap_, external_, kick_;
   std::vector<R> radius_;
-  std::vector<std::uint8_t> fixed_;
+  std::vector<std::uint8_t> fixed_, is_particle_;
   std::vector<std::uint32_t> particles_;
   R max_radius_ = 0;
   SpringAdjacency<R> springs_;
   std::vector<TrapR> traps_;
-  // Cell list scratch, rebuilt every cycle.
+  // Neighbour list: row k lists the neighbours of particle sorted_node_[k] in
+  // [list_start_[k], list_start_[k+1]), with the sum of radii of each pair.
+  std::vector<std::uint32_t> sorted_node_, list_start_, list_node_;
+  std::vector<R> list_touch_;
+  std::vector<Vec3<R>> x_build_;  // particle positions when the list was built
+  bool rebuild_ = true, list_excludes_bonded_ = false;
+  // Scratch of the build.
+  struct ThreadList {
+    std::vector<std::uint32_t> node;
+    std::vector<R> touch;
+  };
+  std::vector<ThreadList> thread_lists_;
   std::vector<std::uint32_t> cell_of_;
   CellList cells_;
-  std::vector<Vec3<R>> sorted_x_;
-  std::vector<std::uint32_t> sorted_node_;
+  std::vector<SortedParticle> sorted_;
 };
 
 }  // namespace
 
 template <class R>
-std::unique_ptr<Backend> make_cpu_backend(int threads) {
-  return std::make_unique<CpuBackend<R>>(threads);
+std::unique_ptr<Backend> make_cpu_backend(int threads, double skin) {
+  if (!(skin > 0) || !std::isfinite(skin))
+    throw ParameterError("cpu backend: neighbour-list skin must be > 0, got " +
+                         std::to_string(skin));
+  return std::make_unique<CpuBackend<R>>(threads, skin);
 }
 
-template std::unique_ptr<Backend> make_cpu_backend<float>(int);
-template std::unique_ptr<Backend> make_cpu_backend<double>(int);
+template std::unique_ptr<Backend> make_cpu_backend<float>(int, double);
+template std::unique_ptr<Backend> make_cpu_backend<double>(int, double);
 
 }  // namespace tsg

@@ -1,5 +1,5 @@
 // The cpu backend: OpenMP over nodes, springs gathered per node from the CSR adjacency, contacts
-// from the sorted cell list, physics from core/physics.h (the functions the cuda backend reuses).
+// from a neighbour list built with the sorted cell list, physics from core/physics.h (the functions the cuda backend reuses).
 // Every parallel loop writes only its own node's entries and reductions are exact (integer
 // counts, min/max), so results are bitwise identical for any thread count.
 #pragma once
@@ -12,8 +12,10 @@ namespace tsg {
 
 // R = float is the "cpu" backend; R = double is the same code in double precision, which the
 // tests compare with the reference backend to separate algorithm errors from float rounding.
-// threads = 0 uses all available cores.
+// threads = 0 uses all available cores. Contacts come from a Verlet neighbour list with the
+// given skin (diameters), rebuilt from the sorted cell list when a particle has moved 0.45 skin.
+inline constexpr double default_skin = 0.8;
 template <class R>
-std::unique_ptr<Backend> make_cpu_backend(int threads = 0);
+std::unique_ptr<Backend> make_cpu_backend(int threads = 0, double skin = default_skin);
 
 }  // namespace tsg

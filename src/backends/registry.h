@@ -6,12 +6,14 @@
 #include <string_view>
 #include <vector>
 
+#include "backends/cpu.h"
 #include "core/backend.h"
 
 namespace tsg {
 
 struct BackendOptions {
-  int threads = 0;  // cpu: OpenMP threads, 0 = all cores
+  int threads = 0;     // cpu: OpenMP threads, 0 = all cores
+  double skin = default_skin;  // cpu: neighbour-list skin, diameters (speed, not results)
 };
 
 // Names of the backends built into this program, the reference first.

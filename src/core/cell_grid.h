@@ -28,8 +28,13 @@ struct GridGeometry {
     return std::uint32_t(dims[0]) * std::uint32_t(dims[1]) * std::uint32_t(dims[2]);
   }
   TSG_HD static std::int32_t wrap(std::int64_t c, std::int32_t d) {
+    if (c >= 0 && c < d) return std::int32_t(c);  // the usual case: no division
     const std::int64_t m = c % d;
     return std::int32_t(m < 0 ? m + d : m);
+  }
+  // Wrap of a coordinate at most one cell outside [0, d).
+  TSG_HD static std::int32_t wrap_near(std::int32_t c, std::int32_t d) {
+    return c < 0 ? c + d : (c >= d ? c - d : c);
   }
   TSG_HD static std::int64_t axis(R x, R origin, R inv) {
     R t = std::floor((x - origin) * inv);
@@ -74,14 +79,26 @@ GridGeometry<R> make_grid_geometry(Vec3<R> lo, Vec3<R> hi, R cell, std::uint64_t
   return g;
 }
 
-// Calls f(cell) for the 27 distinct cells around (and including) cell coordinates c.
+// Calls f(first, last) for ranges of sorted members that together hold exactly the members of
+// the 27 distinct cells around cell coordinates c. Cells are numbered x-fastest, so the three
+// cells of a row along x are one contiguous range unless the row wraps: 9 ranges in general.
 template <class R, class F>
-TSG_HD void for_each_neighbour_cell(const GridGeometry<R>& g, const std::int32_t c[3], F&& f) {
+TSG_HD void for_each_neighbour_range(const GridGeometry<R>& g, const std::uint32_t* start,
+                                     const std::int32_t c[3], F&& f) {
+  const std::int32_t nx = g.dims[0];
+  const bool row_contiguous = c[0] >= 1 && c[0] + 1 < nx;
   for (int dz = -1; dz <= 1; ++dz) {
-    const std::int32_t z = GridGeometry<R>::wrap(c[2] + dz, g.dims[2]);
+    const std::int32_t z = GridGeometry<R>::wrap_near(c[2] + dz, g.dims[2]);
     for (int dy = -1; dy <= 1; ++dy) {
-      const std::int32_t y = GridGeometry<R>::wrap(c[1] + dy, g.dims[1]);
-      for (int dx = -1; dx <= 1; ++dx) f(g.index(GridGeometry<R>::wrap(c[0] + dx, g.dims[0]), y, z));
+      const std::uint32_t row = g.index(0, GridGeometry<R>::wrap_near(c[1] + dy, g.dims[1]), z);
+      if (row_contiguous) {
+        f(start[row + std::uint32_t(c[0] - 1)], start[row + std::uint32_t(c[0] + 2)]);
+      } else {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::uint32_t cell = row + std::uint32_t(GridGeometry<R>::wrap_near(c[0] + dx, nx));
+          f(start[cell], start[cell + 1]);
+        }
+      }
     }
   }
 }

@@ -84,7 +84,7 @@ RunReport Simulation::run(std::uint64_t cycles) {
                              "for this drag; see docs/model.md, stability)",
                          bad_cycle, s.bad_node);
   }
-  return {s.cycles_done, s.contacts, s.capped_contacts};
+  return {s.cycles_done, s.contacts, s.capped_contacts, s.neighbour_list_builds};
 }
 
 }  // namespace tsg

@@ -15,6 +15,7 @@ struct RunReport {
   std::uint64_t cycles = 0;
   std::uint64_t contacts = 0;
   std::uint64_t capped_contacts = 0;
+  std::uint64_t neighbour_list_builds = 0;
 };
 
 class Simulation {

@@ -7,6 +7,7 @@
 #include "backends/backend_cases.h"
 #include "backends/random_scene.h"
 #include "backends/reference.h"
+#include "core/error.h"
 
 namespace tsg::test {
 namespace {
@@ -49,9 +50,9 @@ void expect_parity(const BackendCase& backend, Environment env, std::uint64_t se
   // Tolerance. In double the backends differ only in summation order (1e-16 per operation);
   // this scene roughly doubles a difference every 40 cycles, so after 500 cycles 1e-9
   // diameters leaves three orders of margin (measured: <= 7e-10 at collision strength 0.1,
-  // ~1e-11 here) while any real difference in the physics shows at 1e-6 or more.
+  // <= 1e-13 here) while any real difference in the physics shows at 1e-6 or more.
   // In float, positions up to 7 diameters carry an ulp of 4.8e-7; one ulp per cycle
-  // accumulated over 500 cycles is 2.4e-4, the bound used here (measured: <= 2.4e-5).
+  // accumulated over 500 cycles is 2.4e-4, the bound used here (measured: <= 5.5e-5).
   const bool is_double = backend.make()->epsilon() < 1e-10;
   const double tol = is_double ? 1e-9 : 2.4e-4;
   const Deviation d = deviation(ref.state(), sim.state());
@@ -103,6 +104,39 @@ TEST_P(Parity, OneViolentCycleMatchesReference) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, Parity, testing::ValuesIn(backends_except_reference()),
                          case_name);
+
+}  // namespace
+}  // namespace tsg::test
+
+namespace tsg::test {
+namespace {
+
+// The neighbour list stays exact whatever its skin: a particle shot through a lattice (0.3
+// diameters per cycle) forces rebuilds nearly every cycle at a small skin and rarely at a large
+// one; in double both match the reference to summation order.
+TEST(NeighbourList, AnySkinGivesTheReferenceResult) {
+  RandomScene scene = random_scene(5);
+  const std::uint32_t bullet = scene.system.nodes.add(NodeKind::particle, {-2, 3.1, 2.9}, 0.45);
+  scene.system.nodes.velocity[bullet] = {0.3, 0.01, 0};
+  Environment env = random_scene_environment();
+  env.drag = 0.01;
+  Simulation ref(scene.system, make_reference_backend(), env);
+  ref.run(60);
+  for (double skin : {0.05, 0.8, 3.0}) {
+    Simulation sim(scene.system, make_cpu_backend<double>(2, skin), env);
+    const RunReport r = sim.run(60);
+    // The bullet moves more than 0.45 skin for every skin, so each list is rebuilt mid-run.
+    EXPECT_GT(r.neighbour_list_builds, skin < 0.1 ? 30u : 1u) << "skin " << skin;
+    const Deviation d = deviation(ref.state(), sim.state());
+    EXPECT_LT(d.position, 1e-9) << "skin " << skin;
+  }
+  EXPECT_GT(ref.state().position[bullet].x, 1.5) << "the bullet entered the lattice";
+}
+
+TEST(NeighbourList, NonPositiveSkinIsRefused) {
+  EXPECT_THROW(make_cpu_backend<float>(1, 0.0), ParameterError);
+  EXPECT_THROW(make_cpu_backend<float>(1, std::nan("")), ParameterError);
+}
 
 }  // namespace
 }  // namespace tsg::test

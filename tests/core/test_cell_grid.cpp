@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <set>
 #include <utility>
 #include <vector>
@@ -43,8 +44,8 @@ Pairs with_grid(const std::vector<Vec3<R>>& x, const std::vector<R>& r, std::uin
   for (std::uint32_t i = 0; i < x.size(); ++i) {
     std::int32_t c[3];
     g.coords(x[i], c);
-    for_each_neighbour_cell(g, c, [&](std::uint32_t cell_index) {
-      for (std::uint32_t s = cells.start[cell_index]; s < cells.start[cell_index + 1]; ++s) {
+    for_each_neighbour_range(g, cells.start.data(), c, [&](std::uint32_t first, std::uint32_t last) {
+      for (std::uint32_t s = first; s < last; ++s) {
         const std::uint32_t j = cells.member[s];
         const Vec3<R> d = x[i] - x[j];
         const R touch = r[i] + r[j];
@@ -98,12 +99,27 @@ TEST(CellGrid, CountingSortIsStable) {
   EXPECT_EQ(c.member, (std::vector<std::uint32_t>{1, 4, 3, 0, 2, 5}));
 }
 
-TEST(CellGrid, NeighbourCellsAreDistinct) {
+// With one member per cell, the ranges around any cell (inside, on a face, in a corner where
+// rows wrap) hold exactly its 27 neighbour cells, each once.
+TEST(CellGrid, NeighbourRangesCoverTheTwentySevenCellsOnce) {
   GridGeometry<double> g;
-  const std::int32_t c[3] = {0, 2, 1};
-  std::set<std::uint32_t> seen;
-  for_each_neighbour_cell(g, c, [&](std::uint32_t cell) { seen.insert(cell); });
-  EXPECT_EQ(seen.size(), 27u);
+  g.dims[0] = 5, g.dims[1] = 4, g.dims[2] = 3;
+  std::vector<std::uint32_t> cell_of(g.cell_count());
+  for (std::uint32_t c = 0; c < cell_of.size(); ++c) cell_of[c] = c;
+  CellList cells;
+  sort_into_cells(cell_of, g.cell_count(), cells);
+  for (const auto& at : {std::array<std::int32_t, 3>{2, 1, 1}, {0, 0, 0}, {4, 3, 2}, {1, 2, 0}}) {
+    std::multiset<std::uint32_t> seen;
+    for_each_neighbour_range(g, cells.start.data(), at.data(), [&](std::uint32_t a, std::uint32_t b) {
+      for (std::uint32_t s = a; s < b; ++s) seen.insert(cells.member[s]);
+    });
+    std::multiset<std::uint32_t> expected;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          expected.insert(g.index((at[0] + dx + 5) % 5, (at[1] + dy + 4) % 4, (at[2] + dz + 3) % 3));
+    EXPECT_EQ(seen, expected) << at[0] << "," << at[1] << "," << at[2];
+  }
 }
 
 }  // namespace
