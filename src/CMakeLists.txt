@@ -12,11 +12,23 @@ add_library(tsg_backends
 target_link_libraries(tsg_backends PUBLIC tsg_core PRIVATE OpenMP::OpenMP_CXX)
 
 add_library(tsg_model
-  model/chain_swarm.cpp)
+  model/centre_line.cpp
+  model/chain_swarm.cpp
+  model/joint.cpp
+  model/placement.cpp
+  model/spring_compound.cpp
+  model/tensegrity.cpp
+  model/units.cpp)
 target_link_libraries(tsg_model PUBLIC tsg_core)
 
+add_library(tsg_scene
+  scene/scene.cpp
+  scene/scene_run.cpp)
+target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core PRIVATE tomlplusplus::tomlplusplus)
+
 add_library(tsg_io
-  io/atomic_file.cpp)
-target_include_directories(tsg_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  io/atomic_file.cpp
+  io/xyz_trajectory.cpp)
+target_link_libraries(tsg_io PUBLIC tsg_core)
 
 add_subdirectory(app)

@@ -2,8 +2,9 @@ add_executable(tsg
   main.cpp
   bench.cpp
   demo.cpp
-  machine.cpp)
-target_link_libraries(tsg PRIVATE tsg_backends tsg_model tsg_io CLI11::CLI11
+  machine.cpp
+  run.cpp)
+target_link_libraries(tsg PRIVATE tsg_backends tsg_model tsg_scene tsg_io CLI11::CLI11
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(tsg PRIVATE TSG_VERSION="${PROJECT_VERSION}"
                            TSG_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

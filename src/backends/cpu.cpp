@@ -327,7 +327,7 @@ template <class R>
 std::unique_ptr<Backend> make_cpu_backend(int threads, double skin) {
   if (!(skin > 0) || !std::isfinite(skin))
     throw ParameterError("cpu backend: neighbour-list skin must be > 0, got " +
-                         std::to_string(skin));
+                         number(skin));
   return std::make_unique<CpuBackend<R>>(threads, skin);
 }
 

@@ -11,7 +11,7 @@ namespace {
 void require(bool ok, const char* name, double value, const char* rule) {
   if (!ok)
     throw ParameterError(std::string("environment: ") + name + " must be " + rule + ", got " +
-                         std::to_string(value));
+                         number(value));
 }
 }  // namespace
 

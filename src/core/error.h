@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -19,5 +20,12 @@ struct NumericalError : std::runtime_error {
   std::uint64_t cycle;
   std::uint32_t node;
 };
+
+// A number as a message shows it: shortest of fixed or exponent form, 6 significant digits.
+inline std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 
 }  // namespace tsg

@@ -44,7 +44,7 @@ std::size_t Simulation::add_trap(std::uint32_t node, Vec3d target, double stiffn
   if (!is_finite(target)) throw ParameterError("trap target must be finite");
   if (!std::isfinite(stiffness) || stiffness < 0)
     throw ParameterError("trap stiffness must be finite and >= 0, got " +
-                         std::to_string(stiffness));
+                         number(stiffness));
   traps_.push_back(Trap{node, target, stiffness});
   external_dirty_ = true;
   return traps_.size() - 1;
@@ -62,6 +62,25 @@ void Simulation::remove_trap(std::size_t trap) {
   if (trap >= traps_.size() || !traps_[trap])
     throw ParameterError("trap " + std::to_string(trap) + " does not exist");
   traps_[trap].reset();
+  external_dirty_ = true;
+}
+
+void Simulation::set_rest_lengths(std::size_t first, const std::vector<double>& rest) {
+  if (first > system_.springs.size() || rest.size() > system_.springs.size() - first)
+    throw ParameterError("rest lengths for springs " + std::to_string(first) + " to " +
+                         std::to_string(first + rest.size()) + ": only " +
+                         std::to_string(system_.springs.size()) + " springs");
+  for (std::size_t i = 0; i < rest.size(); ++i)
+    if (!std::isfinite(rest[i]) || rest[i] < 0)
+      throw ParameterError("rest length of spring " + std::to_string(first + i) +
+                           " must be finite and >= 0, got " + number(rest[i]));
+  for (std::size_t i = 0; i < rest.size(); ++i) system_.springs[first + i].rest = rest[i];
+  // The backend takes the springs with the state it holds now.
+  const NodeState now = backend_->state();
+  System current = system_;
+  current.nodes.position = now.position;
+  current.nodes.velocity = now.velocity;
+  backend_->load(current);
   external_dirty_ = true;
 }
 

@@ -37,6 +37,11 @@ class Simulation {
   void move_trap(std::size_t trap, Vec3d target);
   void remove_trap(std::size_t trap);
 
+  // New rest lengths for springs [first, first + rest.size()) (a shape transformation); the
+  // nodes keep their positions and velocities and move towards the new shape from the next
+  // cycle. Throws ParameterError for a range past the end or a negative or non-finite length.
+  void set_rest_lengths(std::size_t first, const std::vector<double>& rest);
+
   // Runs `cycles` cycles. Throws NumericalError naming the first bad node and the cycle if the
   // state becomes NaN/Inf; the simulation then stays at that cycle.
   RunReport run(std::uint64_t cycles);

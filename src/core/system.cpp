@@ -44,7 +44,7 @@ std::size_t System::particle_count() const {
 
 namespace {
 std::string vec(Vec3d v) {
-  return "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")";
+  return "(" + number(v.x) + ", " + number(v.y) + ", " + number(v.z) + ")";
 }
 }  // namespace
 
@@ -60,7 +60,7 @@ void validate(const System& s) {
     const std::string node = "node " + std::to_string(i) + ": ";
     if (!std::isfinite(n.radius[i]) || n.radius[i] < 0)
       throw ParameterError(node + "radius must be finite and >= 0, got " +
-                           std::to_string(n.radius[i]));
+                           number(n.radius[i]));
     if (!is_finite(n.position[i]))
       throw ParameterError(node + "position must be finite, got " + vec(n.position[i]));
     if (!is_finite(n.velocity[i]))
@@ -78,10 +78,10 @@ void validate(const System& s) {
     if (sp.a == sp.b) throw ParameterError(spring + "joins a node to itself");
     if (!std::isfinite(sp.rest) || sp.rest < 0)
       throw ParameterError(spring + "rest length must be finite and >= 0, got " +
-                           std::to_string(sp.rest));
+                           number(sp.rest));
     if (!std::isfinite(sp.k_a) || !std::isfinite(sp.k_b))
       throw ParameterError(spring + "spring constants must be finite, got " +
-                           std::to_string(sp.k_a) + " and " + std::to_string(sp.k_b));
+                           number(sp.k_a) + " and " + number(sp.k_b));
   }
 }
 

@@ -35,6 +35,18 @@ template <class R>
 TSG_HD R norm(Vec3<R> a) { return std::sqrt(dot(a, a)); }
 
 template <class R>
+TSG_HD Vec3<R> cross(Vec3<R> a, Vec3<R> b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+// a / |a|; the zero vector stays zero.
+template <class R>
+TSG_HD Vec3<R> normalized(Vec3<R> a) {
+  const R n = norm(a);
+  return n > R(0) ? a * (R(1) / n) : a;
+}
+
+template <class R>
 TSG_HD bool is_finite(Vec3<R> a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }

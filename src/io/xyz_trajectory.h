@@ -1,0 +1,29 @@
+// Trajectories as extended XYZ: one frame per block, "N", a comment line with the frame's
+// properties, then one line per node "type x y z radius object". VMD (molfile xyz plugin,
+// built in) and OVITO (extended XYZ) open it as it is. Type P = particle, A = anchor;
+// lengths in particle diameters.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/system.h"
+#include "io/atomic_file.h"
+
+namespace tsg {
+
+class XyzTrajectory {
+ public:
+  explicit XyzTrajectory(const std::string& path) : out_(path) {}
+  // Nodes' kinds, radii and objects from `system`, positions from `state`.
+  void frame(const System& system, const NodeState& state, std::uint64_t cycle, double time_s);
+  void commit() { out_.commit(); }
+  std::uint64_t frames() const { return frames_; }
+  const std::string& path() const { return out_.path(); }
+
+ private:
+  AtomicOutput out_;
+  std::uint64_t frames_ = 0;
+};
+
+}  // namespace tsg

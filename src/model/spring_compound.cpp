@@ -1,0 +1,39 @@
+#include "model/spring_compound.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace tsg {
+
+std::vector<Vec3d> lattice_points(std::array<std::uint32_t, 3> size, double spacing) {
+  std::vector<Vec3d> out;
+  for (std::uint32_t z = 0; z < size[2]; ++z)
+    for (std::uint32_t y = 0; y < size[1]; ++y)
+      for (std::uint32_t x = 0; x < size[0]; ++x)
+        out.push_back(Vec3d{double(x), double(y), double(z)} * spacing);
+  return out;
+}
+
+ObjectNodes add_spring_compound(System& system, const std::vector<Vec3d>& points, double cutoff,
+                                double k, double particle_radius, std::uint32_t object_id) {
+  if (points.empty()) throw ParameterError("spring compound: no particles");
+  if (!(cutoff > 0) || !std::isfinite(cutoff))
+    throw ParameterError("spring compound: cutoff must be finite and > 0, got " + number(cutoff));
+  if (!(k > 0) || !std::isfinite(k))
+    throw ParameterError("spring compound: k must be finite and > 0, got " + number(k));
+  ObjectNodes obj;
+  obj.id = object_id;
+  obj.first_spring = system.springs.size();
+  for (const Vec3d& p : points)
+    obj.particles.push_back(system.nodes.add(NodeKind::particle, p, particle_radius, object_id));
+  // Plain pair loop: builders run once, on objects of at most a few thousand particles.
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (std::size_t j = i + 1; j < points.size(); ++j)
+      if (norm(points[j] - points[i]) < cutoff)
+        system.add_spring(obj.particles[i], obj.particles[j], k, SpringRole::particle_particle);
+  obj.spring_count = system.springs.size() - obj.first_spring;
+  return obj;
+}
+
+}  // namespace tsg

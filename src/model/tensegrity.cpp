@@ -1,0 +1,105 @@
+#include "model/tensegrity.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+
+namespace tsg {
+
+void validate(const TensegrityParams& p) {
+  auto positive = [](const char* name, double v) {
+    if (!(v > 0) || !std::isfinite(v))
+      throw ParameterError(std::string("tensegrity: ") + name + " must be finite and > 0, got " +
+                           number(v));
+  };
+  positive("k_pp", p.k_pp);
+  positive("k_aa", p.k_aa);
+  positive("k_ap", p.k_ap);
+  positive("anchor_distance", p.anchor_distance);
+  positive("particle_radius", p.particle_radius);
+  if (p.n_sections < 1) throw ParameterError("tensegrity: n_sections must be >= 1, got 0");
+  if (p.section_length < 1)
+    throw ParameterError("tensegrity: section_length must be >= 1, got 0");
+  if (p.bridge >= p.n_sections)
+    throw ParameterError("tensegrity: bridge must be below n_sections (" +
+                         std::to_string(p.n_sections) + "), got " + std::to_string(p.bridge) +
+                         "; bridge 0 joins no anchor sets directly");
+}
+
+TensegrityCounts tensegrity_counts(const TensegrityParams& p) {
+  const std::uint32_t n = p.n_sections, l = p.section_length, sets = n + 1;
+  TensegrityCounts c{};
+  c.particles = n * l;
+  c.anchors = 4 * sets;
+  c.particle_springs = n * l - 1;
+  c.anchor_particle = 4 * 2 * n * l;  // every section has two flanking sets of 4 anchors
+  c.anchor_anchor = 6 * sets;
+  c.bridges = p.bridge > 0 ? 4 * (sets - p.bridge) : 0;
+  return c;
+}
+
+double tensegrity_length(const TensegrityParams& p) {
+  return double(p.n_sections) * double(p.section_length) - 1.0;
+}
+
+ObjectNodes add_tensegrity(System& system, const TensegrityParams& p, const CentreLine& line,
+                           std::uint32_t object_id) {
+  validate(p);
+  const double length = tensegrity_length(p);
+  if (line.length() < length - 1e-9)
+    throw ParameterError("tensegrity: the path is " + number(line.length()) +
+                         " diameters long, the filament needs " + number(length) +
+                         " (n_sections x section_length - 1)");
+  ObjectNodes obj;
+  obj.id = object_id;
+  obj.first_spring = system.springs.size();
+  Nodes& nodes = system.nodes;
+  const std::uint32_t count = p.n_sections * p.section_length;
+  for (std::uint32_t i = 0; i < count; ++i)
+    obj.particles.push_back(
+        nodes.add(NodeKind::particle, line.point(double(i)), p.particle_radius, object_id));
+  for (std::uint32_t i = 1; i < count; ++i)
+    system.add_spring(obj.particles[i - 1], obj.particles[i], p.k_pp,
+                      SpringRole::particle_particle);
+
+  // Anchor set s flanks sections s-1 and s, half a diameter beyond the particles it ends.
+  std::vector<double> set_arc;
+  for (std::uint32_t s = 0; s <= p.n_sections; ++s)
+    set_arc.push_back(double(s) * double(p.section_length) - 0.5);
+  const std::vector<Frame> frames = line.frames(set_arc);
+  const double a = p.anchor_distance;
+  for (std::uint32_t s = 0; s <= p.n_sections; ++s) {
+    const Frame& f = frames[s];
+    const Vec3d corner[4] = {f.normal * a, f.binormal * a, -f.normal * a, -f.binormal * a};
+    std::array<std::uint32_t, 4> set{};
+    for (int c = 0; c < 4; ++c) set[c] = nodes.add(NodeKind::anchor, f.point + corner[c], 0.0, object_id);
+    obj.anchor_sets.push_back(set);
+    // The square's 4 sides and 2 diagonals hold the set's shape.
+    for (int c = 0; c < 4; ++c) system.add_spring(set[c], set[(c + 1) % 4], p.k_aa, SpringRole::anchor_anchor);
+    system.add_spring(set[0], set[2], p.k_aa, SpringRole::anchor_anchor);
+    system.add_spring(set[1], set[3], p.k_aa, SpringRole::anchor_anchor);
+    // Joined to every particle of the sections beside it; the anchor end feels
+    // k_pa = 1 / (particles joined to that anchor) (thesis Eq. 17).
+    const std::uint32_t first = s == 0 ? 0 : (s - 1) * p.section_length;
+    const std::uint32_t last = s == p.n_sections ? count : (s + 1) * p.section_length;
+    const double k_pa = 1.0 / double(last - first);
+    for (int c = 0; c < 4; ++c)
+      for (std::uint32_t i = first; i < last; ++i) {
+        const std::uint32_t k = system.add_spring(obj.particles[i], set[c], p.k_ap,
+                                                  SpringRole::anchor_particle);
+        system.springs[k].k_b = k_pa;
+        system.springs[k].role_b = SpringRole::particle_anchor;
+      }
+  }
+  // Bridge connection b: each anchor to the matching corner of the set b further on.
+  if (p.bridge > 0)
+    for (std::uint32_t s = 0; s + p.bridge <= p.n_sections; ++s)
+      for (int c = 0; c < 4; ++c)
+        system.add_spring(obj.anchor_sets[s][c], obj.anchor_sets[s + p.bridge][c], p.k_aa,
+                          SpringRole::bridge);
+  obj.spring_count = system.springs.size() - obj.first_spring;
+  return obj;
+}
+
+}  // namespace tsg

@@ -1,0 +1,51 @@
+// The Tensegrity representation filament (thesis section 4.4, docs/model.md): a chain of
+// particles cut into sections, flanked by anchor sets of four anchors that hold it stiff.
+#pragma once
+
+#include <cstdint>
+
+#include "core/system.h"
+#include "model/centre_line.h"
+#include "model/object.h"
+
+namespace tsg {
+
+struct TensegrityParams {
+  double k_pp = 0.1;             // particle - particle (the chain)
+  double k_aa = 0.1;             // anchor - anchor (in a set, and the bridges)
+  double k_ap = 0.1;             // felt by a particle from an anchor
+  double anchor_distance = 2.0;  // anchor to the centre of its set, diameters
+  std::uint32_t n_sections = 10;
+  std::uint32_t section_length = 10;  // particles per section
+  std::uint32_t bridge = 1;           // b: each anchor joined to its match b sets further on
+  double particle_radius = 0.5;
+};
+
+// Throws ParameterError naming the parameter (non-positive sizes or constants, bridge not below
+// n_sections, anchor_distance not above 0).
+void validate(const TensegrityParams& p);
+
+// The springs a filament has, by role: a function of the parameters alone.
+struct TensegrityCounts {
+  std::uint32_t particles, anchors;
+  std::uint32_t particle_springs;  // consecutive particles
+  std::uint32_t anchor_particle;   // each set to every particle of its neighbouring sections
+  std::uint32_t anchor_anchor;     // the 4 sides and 2 diagonals of every set
+  std::uint32_t bridges;           // 4 (n_sections + 1 - bridge), none for bridge 0
+  std::uint32_t springs() const {
+    return particle_springs + anchor_particle + anchor_anchor + bridges;
+  }
+};
+TensegrityCounts tensegrity_counts(const TensegrityParams& p);
+
+// Length of the filament from the first to the last particle centre: n_sections
+// section_length - 1 diameters.
+double tensegrity_length(const TensegrityParams& p);
+
+// Builds the filament along `line` (particle i at arc length i), every spring at its built
+// length, so the object starts in equilibrium in its built shape. Throws ParameterError when a
+// path is shorter than the filament.
+ObjectNodes add_tensegrity(System& system, const TensegrityParams& p, const CentreLine& line,
+                           std::uint32_t object_id);
+
+}  // namespace tsg

@@ -1,0 +1,22 @@
+#include "model/units.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace tsg {
+
+Units microtubule_units() { return {"microtubule", 24e-9, 6.4761023597e-21, 4e-6 / 90.0}; }
+
+void validate(const Units& u) {
+  auto check = [](const char* name, double v) {
+    if (!(v > 0) || !std::isfinite(v))
+      throw ParameterError(std::string("units: ") + name + " must be finite and > 0, got " +
+                           number(v));
+  };
+  check("diameter_m", u.diameter_m);
+  check("mass_kg", u.mass_kg);
+  check("cycle_s", u.cycle_s);
+}
+
+}  // namespace tsg

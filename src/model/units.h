@@ -1,0 +1,34 @@
+// Simulation units (length = particle diameter, mass = particle mass, time = one cycle) and their
+// conversion to SI. The thesis's microtubule units are a named preset.
+#pragma once
+
+#include <string>
+
+namespace tsg {
+
+struct Units {
+  std::string name = "simulation";
+  double diameter_m = 1;  // one length unit in metres
+  double mass_kg = 1;     // one particle mass in kilograms
+  double cycle_s = 1;     // real time of one compute cycle in seconds
+
+  double length_m(double diameters) const { return diameters * diameter_m; }
+  double time_s(double cycles) const { return cycles * cycle_s; }
+  double force_n(double f) const { return f * mass_kg * diameter_m / (cycle_s * cycle_s); }
+  double energy_j(double e) const {
+    return e * mass_kg * diameter_m * diameter_m / (cycle_s * cycle_s);
+  }
+  // Flexural rigidity, thesis Eq. 26: EI = EI_sim m d^3 / t_cycle^2.
+  double flexural_rigidity_si(double ei_sim) const {
+    return ei_sim * mass_kg * diameter_m * diameter_m * diameter_m / (cycle_s * cycle_s);
+  }
+};
+
+// d = 24 nm, m = 6.4761023597e-21 kg (78 tubulin monomers), 90 cycles per second of simulation
+// with 1 s of simulation = 4 us real: one cycle = 4e-6 / 90 s = 44.44 ns (thesis section 4.6).
+Units microtubule_units();
+
+// Throws ParameterError unless every scale is finite and > 0.
+void validate(const Units& units);
+
+}  // namespace tsg

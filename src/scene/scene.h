@@ -1,0 +1,65 @@
+// A scene file (TOML, docs/scenes.md): units, environment, objects and their placement, joints,
+// loads, shape triggers, outputs and run length, parsed into a System ready to simulate.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/environment.h"
+#include "core/error.h"
+#include "core/system.h"
+#include "model/object.h"
+#include "model/units.h"
+
+namespace tsg {
+
+// A scene the program refuses: the message starts with "file:line:column:" and names the key.
+struct SceneError : ParameterError {
+  using ParameterError::ParameterError;
+};
+
+struct SceneObject {
+  std::string name;  // copies of a placement share it
+  std::string type;  // "tensegrity" or "spring_compound"
+  ObjectNodes nodes;
+  // Rest lengths of the object's springs for each named shape; "initial" is the built one.
+  std::map<std::string, std::vector<double>> shapes;
+};
+
+// At `cycle`, every object named `object` takes the rest lengths of `shape`.
+struct ShapeTrigger {
+  std::uint64_t cycle = 0;
+  std::string object, shape;
+};
+
+struct SceneOutput {
+  std::filesystem::path trajectory;  // empty: none
+  std::uint64_t trajectory_every = 100;
+  std::filesystem::path observables;  // CSV; empty: none
+  std::uint64_t observables_every = 10;
+};
+
+struct Scene {
+  std::filesystem::path file;
+  Units units;
+  Environment environment;
+  System system;
+  std::vector<SceneObject> objects;
+  std::vector<Vec3d> loads;  // constant force per node (empty: none)
+  std::vector<ShapeTrigger> triggers;  // sorted by cycle
+  SceneOutput output;
+  std::uint64_t cycles = 1000;
+  std::string backend = "cpu";
+  int threads = 0;
+};
+
+// Reads and builds a scene. Throws SceneError ("file:line:column: message") for a file that
+// cannot be read, a TOML syntax error, an unknown key (with the closest valid key), a value of
+// the wrong type, a missing value, or a value out of range.
+Scene load_scene(const std::filesystem::path& file);
+// The same from text (for tests); `name` stands for the file in messages.
+Scene parse_scene(const std::string& text, const std::string& name);
+
+}  // namespace tsg

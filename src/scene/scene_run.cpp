@@ -1,0 +1,48 @@
+#include "scene/scene_run.h"
+
+#include <algorithm>
+
+namespace tsg {
+
+SceneRun::SceneRun(const Scene& scene, std::unique_ptr<Backend> backend)
+    : scene_(scene), sim_(scene.system, std::move(backend), scene.environment) {
+  for (std::uint32_t i = 0; i < scene.loads.size(); ++i)
+    if (!(scene.loads[i] == Vec3d{})) sim_.set_force(i, scene.loads[i]);
+}
+
+void SceneRun::set_shape(const std::string& object, const std::string& shape) {
+  bool found = false;
+  for (const SceneObject& o : scene_.objects) {
+    if (o.name != object) continue;
+    const auto it = o.shapes.find(shape);
+    if (it == o.shapes.end())
+      throw ParameterError("object '" + object + "' has no shape '" + shape + "'");
+    sim_.set_rest_lengths(o.nodes.first_spring, it->second);
+    found = true;
+  }
+  if (!found) throw ParameterError("no object is named '" + object + "'");
+}
+
+RunReport SceneRun::advance(std::uint64_t cycles) {
+  RunReport total;
+  const std::uint64_t end = sim_.cycle() + cycles;
+  while (true) {
+    const auto& triggers = scene_.triggers;
+    while (next_trigger_ < triggers.size() && triggers[next_trigger_].cycle <= sim_.cycle()) {
+      if (triggers[next_trigger_].cycle == sim_.cycle())
+        set_shape(triggers[next_trigger_].object, triggers[next_trigger_].shape);
+      ++next_trigger_;
+    }
+    if (sim_.cycle() >= end) break;
+    std::uint64_t stop = end;
+    if (next_trigger_ < triggers.size()) stop = std::min(stop, triggers[next_trigger_].cycle);
+    const RunReport r = sim_.run(stop - sim_.cycle());
+    total.cycles += r.cycles;
+    total.contacts += r.contacts;
+    total.capped_contacts += r.capped_contacts;
+    total.neighbour_list_builds += r.neighbour_list_builds;
+  }
+  return total;
+}
+
+}  // namespace tsg

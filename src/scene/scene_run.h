@@ -1,0 +1,31 @@
+// A scene on a backend: the simulation with the scene's loads, advanced so that each shape
+// trigger fires at its cycle; shapes can also be switched by command while it runs.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "core/simulation.h"
+#include "scene/scene.h"
+
+namespace tsg {
+
+class SceneRun {
+ public:
+  SceneRun(const Scene& scene, std::unique_ptr<Backend> backend);
+
+  Simulation& simulation() { return sim_; }
+  const Scene& scene() const { return scene_; }
+  // Runs `cycles` cycles; a trigger for cycle c takes effect before cycle c runs.
+  RunReport advance(std::uint64_t cycles);
+  // Every object named `object` takes the rest lengths of `shape` from the next cycle.
+  // Throws ParameterError for an unknown object or shape.
+  void set_shape(const std::string& object, const std::string& shape);
+
+ private:
+  const Scene& scene_;
+  Simulation sim_;
+  std::size_t next_trigger_ = 0;
+};
+
+}  // namespace tsg
