@@ -23,3 +23,7 @@ tsg_test(tsg_app_tests
   app/test_cli.cpp)
 target_compile_definitions(tsg_app_tests PRIVATE TSG_BINARY="$<TARGET_FILE:tsg>")
 add_dependencies(tsg_app_tests tsg)
+
+tsg_test(tsg_model_tests
+  model/test_joints.cpp
+  model/test_tensegrity.cpp)

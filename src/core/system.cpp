@@ -15,6 +15,7 @@ const char* to_string(SpringRole role) {
     case SpringRole::anchor_particle: return "ap";
     case SpringRole::particle_anchor: return "pa";
     case SpringRole::bridge: return "bridge";
+    case SpringRole::brace: return "brace";
     case SpringRole::joint: return "joint";
   }
   return "?";

@@ -23,6 +23,7 @@ enum class SpringRole : std::uint8_t {
   anchor_particle,    // k_ap: felt by the particle from an anchor
   particle_anchor,    // k_pa: felt by the anchor from a particle
   bridge,             // anchor to anchor of another anchor set
+  brace,              // anchor to a neighbouring corner of the next set (torsional bracing)
   joint,              // to a joint anchor shared by two objects
 };
 

@@ -37,20 +37,20 @@ std::vector<std::uint32_t> add_joint(System& system, const ObjectNodes& a, const
     throw ParameterError("joint: the facing end anchor sets are " + number(best) +
                          " diameters apart; place the objects at least 0.5 apart");
   const Vec3d mid = (ca + cb) * 0.5, along = normalized(cb - ca);
-  // Joint anchors lie between the two sets' planes, never in one, so that each is held to first
-  // order by both squares.
+  // Joint anchors never lie in the plane of either set, so that each is held to first order by
+  // both squares; `half` is the sets' anchor distance.
+  const double half = norm(system.nodes.position[(*set_b)[0]] - cb);
   std::vector<Vec3d> at;
   switch (p.kind) {
     case JointKind::ball_and_socket: at = {mid}; break;
-    case JointKind::rotational:
-      at = {mid - along * (0.25 * best), mid + along * (0.25 * best)};
+    case JointKind::rotational:  // on the axis, `half` behind each set: a long lever
+      at = {ca - along * half, cb + along * half};
       break;
     case JointKind::hinge: {
       Vec3d axis = p.hinge_axis ? *p.hinge_axis : system.nodes.position[(*set_b)[0]] - cb;
       axis = normalized(axis - along * dot(axis, along));
       if (!(norm(axis) > 0.5))
         throw ParameterError("joint: the hinge axis must not be parallel to the connection");
-      const double half = norm(system.nodes.position[(*set_b)[0]] - cb);
       at = {mid - axis * half, mid + axis * half};
       break;
     }

@@ -36,6 +36,7 @@ TensegrityCounts tensegrity_counts(const TensegrityParams& p) {
   c.anchor_particle = 4 * 2 * n * l;  // every section has two flanking sets of 4 anchors
   c.anchor_anchor = 6 * sets;
   c.bridges = p.bridge > 0 ? 4 * (sets - p.bridge) : 0;
+  c.braces = p.twist_brace ? 8 * n : 0;
   return c;
 }
 
@@ -98,6 +99,12 @@ ObjectNodes add_tensegrity(System& system, const TensegrityParams& p, const Cent
       for (int c = 0; c < 4; ++c)
         system.add_spring(obj.anchor_sets[s][c], obj.anchor_sets[s + p.bridge][c], p.k_aa,
                           SpringRole::bridge);
+  if (p.twist_brace)
+    for (std::uint32_t s = 0; s < p.n_sections; ++s)
+      for (int c = 0; c < 4; ++c)
+        for (int side : {1, 3})  // both neighbouring corners: no handedness
+          system.add_spring(obj.anchor_sets[s][c], obj.anchor_sets[s + 1][(c + side) % 4],
+                            p.k_aa, SpringRole::brace);
   obj.spring_count = system.springs.size() - obj.first_spring;
   return obj;
 }

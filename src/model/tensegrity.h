@@ -19,6 +19,10 @@ struct TensegrityParams {
   std::uint32_t section_length = 10;  // particles per section
   std::uint32_t bridge = 1;           // b: each anchor joined to its match b sets further on
   double particle_radius = 0.5;
+  // Not in the thesis: joins each anchor to the two neighbouring corners of the next set
+  // (constant k_aa, X-bracing), which gives the filament first-order torsional stiffness. Without it every anchor set can
+  // spin freely about the axis (docs/model.md, zero modes).
+  bool twist_brace = false;
 };
 
 // Throws ParameterError naming the parameter (non-positive sizes or constants, bridge not below
@@ -32,8 +36,9 @@ struct TensegrityCounts {
   std::uint32_t anchor_particle;   // each set to every particle of its neighbouring sections
   std::uint32_t anchor_anchor;     // the 4 sides and 2 diagonals of every set
   std::uint32_t bridges;           // 4 (n_sections + 1 - bridge), none for bridge 0
+  std::uint32_t braces;            // 8 n_sections with twist_brace, else none
   std::uint32_t springs() const {
-    return particle_springs + anchor_particle + anchor_anchor + bridges;
+    return particle_springs + anchor_particle + anchor_anchor + bridges + braces;
   }
 };
 TensegrityCounts tensegrity_counts(const TensegrityParams& p);

@@ -55,12 +55,13 @@ struct Table {
       std::size_t best_d = 99;
       for (std::string_view c : keys)
         if (const std::size_t d = edit_distance(k.str(), c); d < best_d) best_d = d, best = c;
-      std::string msg = "unknown key '" + std::string(k.str()) + "' in [" + where + "]";
+      std::string msg = "unknown key '";
+      msg.append(k.str()).append("' in [").append(where).append("]");
       if (best_d <= std::max<std::size_t>(2, k.str().size() / 3))
-        msg += " (did you mean '" + std::string(best) + "'?)";
+        msg.append(" (did you mean '").append(best).append("'?)");
       else {
         msg += "; valid keys:";
-        for (std::string_view c : keys) msg += " " + std::string(c);
+        for (std::string_view c : keys) msg.append(" ").append(c);
       }
       fail(k.source(), msg);
     }
@@ -247,6 +248,7 @@ TensegrityParams read_tensegrity(const Table& t) {
   p.section_length = t.count32("section_length", p.section_length);
   p.bridge = t.count32("bridge", p.bridge);
   p.particle_radius = t.number("radius", p.particle_radius);
+  p.twist_brace = t.boolean("twist_brace", p.twist_brace);
   t.checked([&] { validate(p); });
   return p;
 }
@@ -329,7 +331,7 @@ class SceneReader {
  private:
   void read_object(const Table& t, Scene& s) {
     t.allow({"name", "type", "k_pp", "k_aa", "k_ap", "anchor_distance", "n_sections",
-             "section_length", "bridge", "radius", "size", "spacing", "cutoff", "k", "placement",
+             "section_length", "bridge", "twist_brace", "radius", "size", "spacing", "cutoff", "k", "placement",
              "origin", "direction", "path", "smooth", "count", "box_min", "box_max", "seed",
              "fix_anchor_sets", "fix_particles", "load", "shape"});
     if (!t.has("name")) t.fail(t.t.source(), "[" + t.where + "] needs a 'name'");
