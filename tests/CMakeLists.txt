@@ -27,3 +27,11 @@ add_dependencies(tsg_app_tests tsg)
 tsg_test(tsg_model_tests
   model/test_joints.cpp
   model/test_tensegrity.cpp)
+
+tsg_test(tsg_scene_tests
+  scene/test_scene.cpp)
+target_compile_definitions(tsg_scene_tests PRIVATE
+                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+tsg_test(tsg_io_tests
+  io/test_xyz.cpp)

@@ -44,9 +44,11 @@ struct Table {
   }
   [[noreturn]] void fail_key(std::string_view key, const std::string& msg) const {
     const toml::node* n = t.get(key);
-    fail(n ? n->source() : t.source(), where + "." + std::string(key) + ": " + msg);
+    fail(n ? n->source() : t.source(), name(key) + ": " + msg);
   }
-  std::string name(std::string_view key) const { return where + "." + std::string(key); }
+  std::string name(std::string_view key) const {
+    return where.empty() ? std::string(key) : where + "." + std::string(key);
+  }
 
   void allow(std::initializer_list<std::string_view> keys) const {
     for (auto&& [k, v] : t) {
@@ -157,7 +159,7 @@ struct Table {
   Table sub(std::string_view key) const {
     const toml::node* n = t.get(key);
     if (!n->is_table()) fail_key(key, "must be a table");
-    return {*n->as_table(), where + "." + std::string(key), file};
+    return {*n->as_table(), where.empty() ? std::string(key) : name(key), file};
   }
 
   // Runs a check written in the engine (validate(...)); its message names a parameter, which
@@ -293,7 +295,7 @@ class SceneReader {
   explicit SceneReader(std::string file) : file_(std::move(file)) {}
 
   Scene read(const toml::table& root) {
-    Table top{root, "scene", file_};
+    Table top{root, "", file_};
     top.allow({"units", "environment", "run", "output", "object", "joint", "trigger"});
     Scene s;
     s.file = file_;

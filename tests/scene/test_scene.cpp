@@ -1,0 +1,211 @@
+// Scene files: every example parses and runs; malformed files give one clear error naming
+// file, line and key; shape triggers fold a bar into an L and back.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <sstream>
+
+#include "backends/registry.h"
+#include "model/centre_line.h"
+#include "model/units.h"
+#include "scene/scene.h"
+#include "scene/scene_run.h"
+
+namespace tsg::test {
+namespace {
+
+const std::filesystem::path examples = TSG_EXAMPLES_DIR;
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "bad.toml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* minimal = R"(
+[environment]
+drag = 0.05
+
+[[object]]
+name = "mt"
+n_sections = 2
+section_length = 3
+)";
+
+TEST(Scene, MinimalSceneBuildsOneFilament) {
+  const Scene s = parse_scene(minimal, "minimal.toml");
+  ASSERT_EQ(s.objects.size(), 1u);
+  EXPECT_EQ(s.objects[0].nodes.particles.size(), 6u);
+  EXPECT_EQ(s.system.nodes.size(), 6u + 12u);
+  EXPECT_EQ(s.cycles, 1000u);
+  EXPECT_EQ(s.units.name, "simulation");
+}
+
+TEST(Scene, ErrorsNameFileLineAndKey) {
+  // An unknown key, with the closest valid one suggested.
+  std::string e = error_of("[environment]\ndragg = 0.1\n[[object]]\nname = \"a\"\n");
+  EXPECT_NE(e.find("bad.toml:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("'dragg'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'drag'"), std::string::npos) << e;
+  // A value of the wrong type.
+  e = error_of("[environment]\ndrag = \"high\"\n[[object]]\nname = \"a\"\n");
+  EXPECT_NE(e.find("bad.toml:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("environment.drag: must be a number"), std::string::npos) << e;
+  // Out of range, reported at the key's line by the engine's own check.
+  e = error_of("[environment]\nseed = 3\ndrag = 1.5\n[[object]]\nname = \"a\"\n");
+  EXPECT_NE(e.find("bad.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("drag must be in [0, 1)"), std::string::npos) << e;
+  // A missing value.
+  e = error_of("[[object]]\ntype = \"tensegrity\"\n");
+  EXPECT_NE(e.find("needs a 'name'"), std::string::npos) << e;
+  // A builder's refusal points at its key.
+  e = error_of("[[object]]\nname = \"a\"\nn_sections = 3\nbridge = 3\n");
+  EXPECT_NE(e.find("bad.toml:4:"), std::string::npos) << e;
+  EXPECT_NE(e.find("bridge must be below n_sections"), std::string::npos) << e;
+  // TOML syntax.
+  e = error_of("[[object]\nname = 1\n");
+  EXPECT_NE(e.find("bad.toml:1:"), std::string::npos) << e;
+  // A trigger for a shape that does not exist.
+  e = error_of(std::string(minimal) + "[[trigger]]\ncycle = 5\nobject = \"mt\"\nshape = \"L\"\n");
+  EXPECT_NE(e.find("has no shape 'L'"), std::string::npos) << e;
+  // A random placement that cannot fit.
+  e = error_of("[[object]]\nname = \"a\"\nplacement = \"random\"\ncount = 50\nbox_min = [0, 0, 0]\n"
+               "box_max = [100, 3, 3]\n");
+  EXPECT_NE(e.find("copies fit in the box"), std::string::npos) << e;
+}
+
+TEST(Scene, MissingFileSaysWhich) {
+  try {
+    load_scene("/nonexistent/scene.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.toml"), std::string::npos);
+  }
+}
+
+// Mutations of every example: each either parses or gives one SceneError whose message starts
+// with the file name and a line number. Nothing else escapes and nothing crashes.
+TEST(Scene, FuzzedExamplesGiveOneClearErrorEach) {
+  std::mt19937 rng(12345);
+  const std::vector<std::string> junk = {"\"text\"", "-3", "1e400", "[1, 2]", "true", "{ a = 1 }",
+                                         "0", "-1e-9", "nan", "[[0, 0, 0]]", "99999999999"};
+  int errors = 0, cases = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(examples)) {
+    if (entry.path().extension() != ".toml") continue;
+    std::vector<std::string> lines;
+    std::stringstream in(read(entry.path()));
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    for (int k = 0; k < 60; ++k) {
+      std::vector<std::string> m = lines;
+      std::size_t i = rng() % m.size();
+      while (m[i].find('=') == std::string::npos) i = (i + 1) % m.size();
+      const std::string key = m[i].substr(0, m[i].find('='));
+      switch (k % 4) {
+        case 0: m[i] = key + "= " + junk[rng() % junk.size()]; break;   // wrong type or range
+        case 1: m[i] = "x" + m[i]; break;                                 // unknown key
+        case 2: m.erase(m.begin() + std::ptrdiff_t(i)); break;           // missing value
+        case 3: m[i] = key; break;                                        // syntax
+      }
+      std::string text;
+      for (const std::string& l : m) text += l + "\n";
+      // Keep fuzzed random placements small so that parsing stays fast.
+      text = std::regex_replace(text, std::regex("count = 512"), "count = 8");
+      text = std::regex_replace(text, std::regex("count = 128"), "count = 8");
+      ++cases;
+      try {
+        parse_scene(text, "fuzz.toml");
+      } catch (const SceneError& e) {
+        ++errors;
+        EXPECT_TRUE(std::regex_search(e.what(), std::regex("^fuzz\\.toml:[0-9]+:[0-9]+: ")))
+            << e.what();
+      }
+    }
+  }
+  EXPECT_GT(cases, 300);
+  EXPECT_GT(errors, cases / 2);
+}
+
+TEST(Scene, EveryExampleRunsShort) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(examples)) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scene scene = load_scene(entry.path());
+    SceneRun run(scene, make_backend(scene.backend));
+    const RunReport r = run.advance(200);
+    EXPECT_EQ(r.cycles, 200u);
+    ++count;
+  }
+  EXPECT_GE(count, 7);
+}
+
+TEST(Scene, MicrotubuleUnitsGiveTheThesisRigidity) {
+  // SPEC section 4: EI_sim 81 637 <-> 3.7e-24 N m^2 and 353 027 <-> 16e-24 (3 digits given).
+  const Units u = microtubule_units();
+  EXPECT_NEAR(u.flexural_rigidity_si(81637) / 3.7e-24, 1.0, 2e-3);
+  EXPECT_NEAR(u.flexural_rigidity_si(353027) / 16e-24, 1.0, 2e-3);
+  EXPECT_NEAR(u.cycle_s, 44.44e-9, 0.01e-9);
+}
+
+// Root mean square of (spring length - rest length) over the object's springs for a shape.
+double rms_strain(const Scene& scene, const SceneObject& obj, const NodeState& st,
+                  const std::string& shape) {
+  const std::vector<double>& rest = obj.shapes.at(shape);
+  double sum = 0;
+  for (std::size_t i = 0; i < rest.size(); ++i) {
+    const Spring& sp = scene.system.springs[obj.nodes.first_spring + i];
+    const double e = norm(st.position[sp.b] - st.position[sp.a]) - rest[i];
+    sum += e * e;
+  }
+  return std::sqrt(sum / double(rest.size()));
+}
+
+TEST(Scene, ShapeTransformationFoldsIntoTheLAndBack) {
+  const Scene scene = load_scene(examples / "fold_l.toml");
+  const SceneObject& bar = scene.objects.at(0);
+  const std::vector<std::uint32_t>& p = bar.nodes.particles;
+  auto arm_angle = [&](const NodeState& st) {  // between the first and the last 10 particles
+    const Vec3d a = normalized(st.position[p[9]] - st.position[p[0]]);
+    const Vec3d b = normalized(st.position[p[39]] - st.position[p[30]]);
+    return std::acos(dot(a, b)) * 180.0 / 3.14159265358979323846;
+  };
+  SceneRun run(scene, make_backend("cpu"));
+  const NodeState start = run.simulation().state();
+  EXPECT_GT(rms_strain(scene, bar, start, "L"), 0.1);  // the shapes differ
+  run.advance(12000);                                  // folds at 3000
+  const NodeState folded = run.simulation().state();
+  run.advance(8000);                                   // unfolds at 12000
+  const NodeState back = run.simulation().state();
+  std::printf("fold: rms strain against the L %.2e (arms at %.2f deg); back: against the "
+              "straight bar %.2e (arms at %.2f deg)\n",
+              rms_strain(scene, bar, folded, "L"), arm_angle(folded),
+              rms_strain(scene, bar, back, "initial"), arm_angle(back));
+  // 1e-3 diameters rms: the shapes differ by 0.25 rms; 9000 cycles are several creep times of
+  // this 40-particle bar, which settles within 2000 cycles (measured).
+  EXPECT_LT(rms_strain(scene, bar, folded, "L"), 1e-3);
+  // The arms of the L as built along the path of fold_l.toml (its rounded corner leaves them at
+  // about 92 degrees), within 0.1 degree.
+  const CentreLine l_path = CentreLine::path({{0, 0, 0}, {17, 0, 0}, {20, 3, 0}, {20, 25, 0}}, true);
+  const double l_angle = std::acos(dot(normalized(l_path.point(9) - l_path.point(0)),
+                                       normalized(l_path.point(39) - l_path.point(30)))) *
+                         180.0 / 3.14159265358979323846;
+  EXPECT_NEAR(arm_angle(folded), l_angle, 0.1);
+  EXPECT_LT(rms_strain(scene, bar, back, "initial"), 1e-3);
+  EXPECT_NEAR(arm_angle(back), 0.0, 1.0);
+}
+
+}  // namespace
+}  // namespace tsg::test
