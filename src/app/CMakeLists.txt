@@ -7,4 +7,5 @@ add_executable(tsg
 target_link_libraries(tsg PRIVATE tsg_backends tsg_model tsg_scene tsg_io CLI11::CLI11
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(tsg PRIVATE TSG_VERSION="${PROJECT_VERSION}"
+                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
                            TSG_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

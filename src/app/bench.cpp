@@ -1,4 +1,4 @@
-// tsg bench: engine throughput on chain swarms, written as JSON.
+// tsg bench: engine throughput on chain swarms and the thesis's swarm scenes, as JSON.
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -12,32 +12,56 @@
 #include "core/simulation.h"
 #include "io/atomic_file.h"
 #include "model/chain_swarm.h"
+#include "scene/scene.h"
 
 namespace tsg {
 namespace {
 
 struct BenchCase {
   std::string name;
-  ChainSwarmParams scene;
+  System system;
+  Environment env;
+  nlohmann::json about;  // what the case is, for the JSON
 };
 
 // Chains of 100 particles: three densities at 10^5 nodes (the cost per cycle should not depend
-// on how many contacts occur), and 10^4 ... 10^6 nodes at one density (how cost grows).
+// on how many contacts occur), and 10^4 ... 10^6 nodes at one density (how cost grows); then the
+// thesis's swarm scenes (Table 13) from examples/.
 std::vector<BenchCase> bench_cases(bool quick) {
   const std::uint32_t len = quick ? 10 : 100;
   const std::uint32_t base = quick ? 100 : 1000;
-  auto chains = [&](std::uint32_t n, double density) {
+  std::vector<BenchCase> cases;
+  auto chains = [&](const char* name, std::uint32_t n, double density) {
     ChainSwarmParams p;
     p.chains = n;
     p.length = len;
     p.density = density;
-    return p;
+    Environment env;
+    env.drag = 0.05;
+    env.temperature = 1e-4;
+    env.exclude_bonded_contacts = true;  // beads of a chain touch by construction
+    cases.push_back({name, build_chain_swarm(p), env, {{"density", density}}});
   };
-  return {{"chains_dilute", chains(base, 0.01)},
-          {"chains_medium", chains(base, 0.1)},
-          {"chains_dense", chains(base, 0.5)},
-          {"chains_1e4", chains(base / 10, 0.1)},
-          {"chains_1e6", chains(base * 10, 0.1)}};
+  chains("chains_dilute", base, 0.01);
+  chains("chains_medium", base, 0.1);
+  chains("chains_dense", base, 0.5);
+  chains("chains_1e4", base / 10, 0.1);
+  chains("chains_1e6", base * 10, 0.1);
+  // The thesis ran these at about 90 and 55 frames per second (one cycle per frame); the goal
+  // here is twice what LAMMPS reaches on this machine for bead-spring filaments of this size.
+  const struct {
+    const char* name;
+    double thesis_hz, goal;
+  } swarms[] = {{"mt_swarm_128", 90, 2500}, {"mt_swarm_512", 55, 520}};
+  for (const auto& sw : swarms) {
+    const std::string file = std::string(TSG_EXAMPLES_DIR) + "/" + sw.name + ".toml";
+    Scene scene = load_scene(file);
+    cases.push_back({sw.name, std::move(scene.system), scene.environment,
+                     {{"scene", file}, {"thesis_frame_rate_hz", sw.thesis_hz},
+                      {"goal_cycles_per_s", sw.goal}}});
+    if (quick) break;
+  }
+  return cases;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -46,13 +70,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 nlohmann::json run_case(const BenchCase& c, const std::string& backend, int threads,
                         double min_seconds) {
-  Environment env;
-  env.drag = 0.05;
-  env.temperature = 1e-4;
-  env.exclude_bonded_contacts = true;  // beads of a chain touch by construction
-  System system = build_chain_swarm(c.scene);
-  const std::size_t nodes = system.nodes.size(), springs = system.springs.size();
-  Simulation sim(std::move(system), make_backend(backend, {threads}), env);
+  const std::size_t nodes = c.system.nodes.size(), springs = c.system.springs.size();
+  Simulation sim(c.system, make_backend(backend, {threads}), c.env);
   sim.run(300);  // warm up: relax the overlaps of the random start, first-touch memory
   std::uint64_t cycles = 0, contacts = 0, capped = 0, builds = 0, batch = 5;
   const auto t0 = std::chrono::steady_clock::now();
@@ -67,12 +86,12 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
     batch *= 2;
   }
   const double cps = double(cycles) / wall;
-  return {{"name", c.name},
+  nlohmann::json r = {{"name", c.name},
           {"backend", backend},
           {"threads", threads},
           {"nodes", nodes},
+          {"particles", c.system.particle_count()},
           {"springs", springs},
-          {"density", c.scene.density},
           {"contacts_per_cycle", double(contacts) / double(cycles)},
           {"capped_per_cycle", double(capped) / double(cycles)},
           {"neighbour_list_builds_per_cycle", double(builds) / double(cycles)},
@@ -80,6 +99,8 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
           {"wall_s", wall},
           {"cycles_per_s", cps},
           {"node_cycles_per_s", cps * double(nodes)}};
+  r.update(c.about);
+  return r;
 }
 
 }  // namespace
@@ -92,7 +113,7 @@ void add_bench_command(CLI::App& app) {
     double min_seconds = 1.0;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("bench", "Measure engine throughput on chain swarms");
+  CLI::App* cmd = app.add_subcommand("bench", "Measure engine throughput on chain swarms and the swarm scenes");
   cmd->add_option("--json", opt->json, "Write results to this JSON file");
   cmd->add_option("--backend", opt->backend, "Backend to measure")->capture_default_str();
   cmd->add_option("--threads", opt->threads, "OpenMP threads (0: all cores)")

@@ -49,7 +49,8 @@ TEST(Cli, BenchWritesTheDocumentedJson) {
   std::ifstream in(file);
   const nlohmann::json doc = nlohmann::json::parse(in);
   EXPECT_TRUE(doc["machine"].contains("cpu"));
-  ASSERT_EQ(doc["results"].size(), 5u);
+  ASSERT_EQ(doc["results"].size(), 6u);  // 5 chain swarms, then the 128-filament scene
+  EXPECT_EQ(doc["results"][5]["name"], "mt_swarm_128");
   for (const auto& res : doc["results"]) {
     for (const char* key : {"name", "backend", "nodes", "springs", "cycles", "cycles_per_s",
                             "node_cycles_per_s"})
@@ -64,6 +65,36 @@ TEST(Cli, BenchWritesTheDocumentedJson) {
     leftovers += e.path().filename().string().find(".tmp") != std::string::npos;
   EXPECT_EQ(leftovers, 0u) << "no temporary file left behind";
   std::filesystem::remove_all(file.parent_path());
+}
+
+TEST(Cli, RunWritesTrajectoryAndSummary) {
+  const auto dir = temp_dir() / "run";
+  const Result r = run("run " + std::string(TSG_EXAMPLES_DIR) + "/cantilever.toml --cycles 300 "
+                       "--json --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json s = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  for (const char* key : {"nodes", "particles", "anchors", "springs", "cycles", "wall_s",
+                          "cycles_per_s"})
+    EXPECT_TRUE(s.contains(key)) << key;
+  EXPECT_EQ(s["cycles"], 300);
+  EXPECT_EQ(s["particles"], 100);
+  EXPECT_EQ(s["anchors"], 44);
+  EXPECT_EQ(s["nodes"], 144);
+  EXPECT_TRUE(std::filesystem::exists(dir / "cantilever.xyz"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "cantilever.csv"));
+  EXPECT_EQ(s["trajectory"]["frames"], 2);  // cycles 0 and 300 (every 1000)
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, BadSceneNamesFileAndLine) {
+  const auto dir = temp_dir();
+  const auto file = dir / "bad.toml";
+  std::ofstream(file) << "[environment]\ndrag = 0.05\ncolision_strength = 1\n";
+  const Result r = run("run " + file.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("bad.toml:3:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'collision_strength'"), std::string::npos) << r.output;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, UnknownBackendIsAClearError) {
