@@ -1,20 +1,17 @@
-// tsg demo: a small built-in scene, run on the fast backend and checked against the reference.
-#include <chrono>
+// tsg demo: the thesis's 128-microtubule Brownian swarm and a cantilever bend of one
+// microtubule, from the example scenes, with their outputs; then a check of the fast backend
+// against the reference.
+#include <cmath>
 #include <cstdio>
 
 #include "app/jobs.h"
+#include "app/run_scene.h"
 #include "backends/registry.h"
 #include "core/simulation.h"
 #include "model/chain_swarm.h"
 
 namespace tsg {
 namespace {
-
-double mean_square_speed(const NodeState& s) {
-  double sum = 0;
-  for (const Vec3d& v : s.velocity) sum += dot(v, v);
-  return sum / (3.0 * double(s.velocity.size()));
-}
 
 double max_distance(const NodeState& a, const NodeState& b) {
   double d = 0;
@@ -23,53 +20,90 @@ double max_distance(const NodeState& a, const NodeState& b) {
   return d;
 }
 
+// The bend: end deflection under the scene's load and the flexural rigidity it implies by the
+// cantilever equation (thesis Eq. 25-26), and how much the deflection still changed at the end.
+void bend(const RunSettings& settings) {
+  const Scene scene = load_scene(std::string(TSG_EXAMPLES_DIR) + "/cantilever.toml");
+  const SceneObject& mt = scene.objects.at(0);
+  RunSettings early = settings;
+  early.cycles = std::uint64_t(0.9 * double(settings.cycles.value_or(scene.cycles)));
+  early.out_dir = settings.out_dir + "/.bend_check";  // a shorter run, to see the creep left
+  early.progress = false;
+  const SceneResult before = run_scene(scene, early);
+  std::filesystem::remove_all(early.out_dir);
+  const SceneResult r = run_scene(scene, settings);
+  print_summary(r.summary);
+
+  const std::uint32_t tip = mt.nodes.particles.back(), root = mt.nodes.particles.front();
+  const double y = r.final_state.position[tip].y - scene.system.nodes.position[tip].y;
+  const double y_early = before.final_state.position[tip].y - scene.system.nodes.position[tip].y;
+  const double length = scene.system.nodes.position[tip].x - scene.system.nodes.position[root].x;
+  double force = 0;
+  std::size_t pushed = 0;
+  for (const Vec3d& f : scene.loads) {
+    force += f.y;
+    pushed += f.y != 0;
+  }
+  const double ei_sim = force * length * length * length / (3 * y);
+  std::printf("Bend: %zu end particles pushed by %.3g each; end deflection y(L) = %.4g diameters "
+              "(%.3g m), L = %.0f diameters.\n",
+              pushed, force / double(pushed), y, scene.units.length_m(y), length);
+  std::printf("Flexural rigidity by the cantilever equation: EI_sim = %.4g, EI = %.3g N m^2 "
+              "(%s units); y(L) still changed by %.2g %% over the last 10 %% of the run.\n",
+              ei_sim, scene.units.flexural_rigidity_si(ei_sim), scene.units.name.c_str(),
+              100 * (y - y_early) / y);
+}
+
 }  // namespace
 
 void add_demo_command(CLI::App& app) {
   struct Options {
-    std::string backend = "cpu";
-    std::uint64_t cycles = 4000;
+    RunSettings settings;
+    std::uint64_t swarm_cycles = 1000;
+    std::optional<std::uint64_t> bend_cycles;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("demo", "Run the built-in demo scene and say what happened");
-  cmd->add_option("--backend", opt->backend, "Backend to run on")->capture_default_str();
-  cmd->add_option("--cycles", opt->cycles, "Cycles to run")->capture_default_str();
+  opt->settings.out_dir = "out/demo";
+  CLI::App* cmd = app.add_subcommand(
+      "demo", "Run the 128-microtubule swarm and a cantilever bend, and say what happened");
+  cmd->add_option("--backend", opt->settings.backend, "Backend to run on (default: cpu)");
+  cmd->add_option("--out", opt->settings.out_dir, "Folder for the outputs")->capture_default_str();
+  cmd->add_option("--swarm-cycles", opt->swarm_cycles, "Cycles of the swarm")->capture_default_str();
+  cmd->add_option("--bend-cycles", opt->bend_cycles, "Cycles of the bend (default: the scene's)");
   cmd->callback([opt] {
-    ChainSwarmParams scene;
-    scene.chains = 64;
-    scene.length = 32;
-    scene.density = 0.3;
+    std::printf("== The thesis's performance scene: 128 Brownian microtubules ==\n");
+    RunSettings swarm = opt->settings;
+    swarm.cycles = opt->swarm_cycles;
+    print_summary(
+        run_scene(load_scene(std::string(TSG_EXAMPLES_DIR) + "/mt_swarm_128.toml"), swarm)
+            .summary);
+
+    std::printf("\n== A cantilever bend of one microtubule (examples/cantilever.toml) ==\n");
+    RunSettings bending = opt->settings;
+    bending.cycles = opt->bend_cycles;
+    bend(bending);
+
+    std::printf("\n== Check of the fast backend against the reference ==\n");
+    ChainSwarmParams chains;
+    chains.chains = 16;
+    chains.length = 32;
+    chains.density = 0.3;
     Environment env;
-    env.drag = 0.05;
     env.temperature = 1e-4;
-    const System system = build_chain_swarm(scene);
-    std::printf("Scene: %u bead-spring chains of %u particles (%zu nodes, %zu springs) in a cube "
-                "of edge %.1f diameters, Brownian motion at kT = %g, drag %g.\n",
-                scene.chains, scene.length, system.nodes.size(), system.springs.size(),
-                chain_swarm_box(scene), env.temperature, env.drag);
-
-    Simulation sim(system, make_backend(opt->backend), env);
-    const auto t0 = std::chrono::steady_clock::now();
-    const RunReport r = sim.run(opt->cycles);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("Ran %llu cycles on the %s backend in %.2f s (%.0f cycles/s, %.3g "
-                "node-cycles/s); %.1f particle contacts per cycle, %llu capped in all.\n",
-                (unsigned long long)r.cycles, sim.backend().name().c_str(), wall,
-                double(r.cycles) / wall, double(r.cycles) * double(system.nodes.size()) / wall,
-                double(r.contacts) / double(r.cycles), (unsigned long long)r.capped_contacts);
-    std::printf("Kinetic temperature <v^2> per component: %.3g (target kT = %g).\n",
-                mean_square_speed(sim.state()), env.temperature);
-
-    const std::uint64_t check = 200;
-    Simulation fast(system, make_backend(opt->backend), env);
+    const System system = build_chain_swarm(chains);
+    const std::string backend = opt->settings.backend.empty() ? "cpu" : opt->settings.backend;
+    Simulation fast(system, make_backend(backend), env);
     Simulation reference(system, make_backend("reference"), env);
+    const std::uint64_t check = 200;
     fast.run(check);
     reference.run(check);
-    std::printf("Check: after %llu cycles from the same start and seed, the %s and reference "
-                "backends differ by at most %.2g diameters.\n",
-                (unsigned long long)check, fast.backend().name().c_str(),
+    std::printf("%zu bead-spring chain particles with contacts and Brownian forces: after %llu "
+                "cycles from the same start and seed, %s and reference differ by at most %.2g "
+                "diameters.\n",
+                system.nodes.size(), (unsigned long long)check, fast.backend().name().c_str(),
                 max_distance(fast.state(), reference.state()));
+    std::printf("\nOpen the trajectories in OVITO or VMD; run your own scene with "
+                "./tsg run SCENE.toml (see docs/scenes.md).\n");
   });
 }
 

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "app/jobs.h"
+#include "app/run_scene.h"
 #include "backends/registry.h"
 #include "io/atomic_file.h"
 #include "io/xyz_trajectory.h"
@@ -41,129 +42,146 @@ std::string resolve(const std::string& dir, const std::filesystem::path& p) {
 
 }  // namespace
 
+SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
+  const std::string backend = settings.backend.empty() ? scene.backend : settings.backend;
+  const std::uint64_t cycles = settings.cycles.value_or(scene.cycles);
+  if (!settings.out_dir.empty()) std::filesystem::create_directories(settings.out_dir);
+  SceneRun run(scene, make_backend(backend, {scene.threads}));
+  Simulation& sim = run.simulation();
+
+  std::unique_ptr<XyzTrajectory> trajectory;
+  std::unique_ptr<AtomicOutput> observables;
+  const SceneOutput& out = scene.output;
+  if (!out.trajectory.empty())
+    trajectory = std::make_unique<XyzTrajectory>(resolve(settings.out_dir, out.trajectory));
+  if (!out.observables.empty()) {
+    observables = std::make_unique<AtomicOutput>(resolve(settings.out_dir, out.observables));
+    observables->write("cycle,time_s,kinetic_temperature,max_speed,contacts,capped_contacts\n");
+  }
+  RunReport last{};
+  auto record = [&] {
+    const std::uint64_t c = sim.cycle();
+    const bool frame = trajectory && (c % out.trajectory_every == 0 || c == cycles);
+    const bool row = observables && (c % out.observables_every == 0 || c == cycles);
+    if (!frame && !row) return;
+    const NodeState state = sim.state();
+    if (frame) trajectory->frame(scene.system, state, c, scene.units.time_s(double(c)));
+    if (row) {
+      const Observables o = observe(state, scene.system);
+      char line[200];
+      std::snprintf(line, sizeof line, "%llu,%.9g,%.9g,%.9g,%llu,%llu\n",
+                    (unsigned long long)c, scene.units.time_s(double(c)),
+                    o.kinetic_temperature, o.max_speed, (unsigned long long)last.contacts,
+                    (unsigned long long)last.capped_contacts);
+      observables->write(line);
+    }
+  };
+
+  const bool progress = settings.progress && ::isatty(2);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  RunReport total{};
+  record();
+  std::uint64_t chunk = 1;
+  double shown = 0;
+  while (sim.cycle() < cycles) {
+    // Stop at the next output cycle, in chunks of about a tenth of a second.
+    std::uint64_t stop = std::min(cycles, sim.cycle() + chunk);
+    for (std::uint64_t every : {out.trajectory_every, out.observables_every})
+      stop = std::min(stop, (sim.cycle() / every + 1) * every);
+    const double before = elapsed();
+    const std::uint64_t before_cycle = sim.cycle();
+    last = run.advance(stop - sim.cycle());
+    total.cycles += last.cycles;
+    total.contacts += last.contacts;
+    total.capped_contacts += last.capped_contacts;
+    record();
+    const double took = elapsed() - before;
+    if (took < 0.05 && stop - before_cycle == chunk) chunk = std::min<std::uint64_t>(chunk * 2, 1u << 20);
+    if (took > 0.2 && chunk > 1) chunk /= 2;
+    if (progress && elapsed() - shown > 0.25) {
+      shown = elapsed();
+      const double rate = double(sim.cycle()) / shown;
+      std::fprintf(stderr, "\rcycle %llu / %llu  %.0f cycles/s  ETA %.1f s   ",
+                   (unsigned long long)sim.cycle(), (unsigned long long)cycles, rate,
+                   double(cycles - sim.cycle()) / rate);
+    }
+  }
+  const double wall = elapsed();
+  if (progress) std::fprintf(stderr, "\r%60s\r", "");
+  if (trajectory) trajectory->commit();
+  if (observables) observables->commit();
+
+  const System& sys = scene.system;
+  const std::size_t particles = sys.particle_count();
+  nlohmann::json summary = {
+      {"scene", scene.file.string()},
+      {"backend", sim.backend().name()},
+      {"nodes", sys.nodes.size()},
+      {"particles", particles},
+      {"anchors", sys.nodes.size() - particles},
+      {"springs", sys.springs.size()},
+      {"objects", scene.objects.size()},
+      {"cycles", total.cycles},
+      {"simulated_time_s", scene.units.time_s(double(total.cycles))},
+      {"units", scene.units.name},
+      {"wall_s", wall},
+      {"cycles_per_s", double(total.cycles) / wall},
+      {"contacts_per_cycle", total.cycles ? double(total.contacts) / double(total.cycles) : 0.0},
+      {"capped_contacts", total.capped_contacts}};
+  if (trajectory)
+    summary["trajectory"] = {{"file", trajectory->path()}, {"frames", trajectory->frames()},
+                             {"format", "extended XYZ"}};
+  if (observables) summary["observables"] = observables->path();
+  return {summary, sim.state()};
+}
+
+void print_summary(const nlohmann::json& s) {
+  std::printf("Ran %s: %zu objects, %zu particles, %zu anchors, %zu springs.\n",
+              s["scene"].get<std::string>().c_str(), s["objects"].get<std::size_t>(),
+              s["particles"].get<std::size_t>(), s["anchors"].get<std::size_t>(),
+              s["springs"].get<std::size_t>());
+  std::printf("%llu cycles on %s in %.2f s: %.0f cycles/s", s["cycles"].get<unsigned long long>(),
+              s["backend"].get<std::string>().c_str(), s["wall_s"].get<double>(),
+              s["cycles_per_s"].get<double>());
+  if (s["units"] != "simulation")
+    std::printf(" (%.3g s of real time in %s units)", s["simulated_time_s"].get<double>(),
+                s["units"].get<std::string>().c_str());
+  std::printf(".\n");
+  if (s.contains("trajectory"))
+    std::printf("Trajectory: %s (%llu frames, extended XYZ: opens in VMD and OVITO)\n",
+                s["trajectory"]["file"].get<std::string>().c_str(),
+                s["trajectory"]["frames"].get<unsigned long long>());
+  if (s.contains("observables"))
+    std::printf("Observables: %s (CSV)\n", s["observables"].get<std::string>().c_str());
+}
+
 void add_run_command(CLI::App& app) {
   struct Options {
-    std::string scene, out_dir, backend;
-    std::optional<std::uint64_t> cycles;
+    std::string scene;
+    RunSettings settings;
     bool json = false, quiet = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scene file headless and write its outputs");
   cmd->add_option("scene", opt->scene, "Scene file (TOML, see docs/scenes.md)")->required();
-  cmd->add_option("--cycles", opt->cycles, "Run this many cycles instead of the scene's");
-  cmd->add_option("--backend", opt->backend, "Backend instead of the scene's");
-  cmd->add_option("--out", opt->out_dir, "Folder for the outputs (default: the current one)");
+  cmd->add_option("--cycles", opt->settings.cycles, "Run this many cycles instead of the scene's");
+  cmd->add_option("--backend", opt->settings.backend, "Backend instead of the scene's");
+  cmd->add_option("--out", opt->settings.out_dir,
+                  "Folder for the outputs (default: the current one)");
   cmd->add_flag("--json", opt->json, "Print a JSON summary on stdout");
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   cmd->callback([opt] {
+    opt->settings.progress = !opt->quiet;
     const Scene scene = load_scene(opt->scene);
-    const std::string backend = opt->backend.empty() ? scene.backend : opt->backend;
-    const std::uint64_t cycles = opt->cycles.value_or(scene.cycles);
-    if (!opt->out_dir.empty()) std::filesystem::create_directories(opt->out_dir);
-    SceneRun run(scene, make_backend(backend, {scene.threads}));
-    Simulation& sim = run.simulation();
-
-    std::unique_ptr<XyzTrajectory> trajectory;
-    std::unique_ptr<AtomicOutput> observables;
-    const SceneOutput& out = scene.output;
-    if (!out.trajectory.empty())
-      trajectory = std::make_unique<XyzTrajectory>(resolve(opt->out_dir, out.trajectory));
-    if (!out.observables.empty()) {
-      observables = std::make_unique<AtomicOutput>(resolve(opt->out_dir, out.observables));
-      observables->write("cycle,time_s,kinetic_temperature,max_speed,contacts,capped_contacts\n");
-    }
-    RunReport last{};
-    auto record = [&] {
-      const std::uint64_t c = sim.cycle();
-      const bool frame = trajectory && (c % out.trajectory_every == 0 || c == cycles);
-      const bool row = observables && (c % out.observables_every == 0 || c == cycles);
-      if (!frame && !row) return;
-      const NodeState state = sim.state();
-      if (frame) trajectory->frame(scene.system, state, c, scene.units.time_s(double(c)));
-      if (row) {
-        const Observables o = observe(state, scene.system);
-        char line[200];
-        std::snprintf(line, sizeof line, "%llu,%.9g,%.9g,%.9g,%llu,%llu\n",
-                      (unsigned long long)c, scene.units.time_s(double(c)),
-                      o.kinetic_temperature, o.max_speed, (unsigned long long)last.contacts,
-                      (unsigned long long)last.capped_contacts);
-        observables->write(line);
-      }
-    };
-
-    const bool progress = !opt->quiet && ::isatty(2);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto elapsed = [&] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    };
-    RunReport total{};
-    record();
-    std::uint64_t chunk = 1;
-    double shown = 0;
-    while (sim.cycle() < cycles) {
-      // Stop at the next output cycle, in chunks of about a tenth of a second.
-      std::uint64_t stop = std::min(cycles, sim.cycle() + chunk);
-      for (std::uint64_t every : {out.trajectory_every, out.observables_every})
-        stop = std::min(stop, (sim.cycle() / every + 1) * every);
-      const double before = elapsed();
-      const std::uint64_t before_cycle = sim.cycle();
-      last = run.advance(stop - sim.cycle());
-      total.cycles += last.cycles;
-      total.contacts += last.contacts;
-      total.capped_contacts += last.capped_contacts;
-      record();
-      const double took = elapsed() - before;
-      if (took < 0.05 && stop - before_cycle == chunk) chunk = std::min<std::uint64_t>(chunk * 2, 1u << 20);
-      if (took > 0.2 && chunk > 1) chunk /= 2;
-      if (progress && elapsed() - shown > 0.25) {
-        shown = elapsed();
-        const double rate = double(sim.cycle()) / shown;
-        std::fprintf(stderr, "\rcycle %llu / %llu  %.0f cycles/s  ETA %.1f s   ",
-                     (unsigned long long)sim.cycle(), (unsigned long long)cycles, rate,
-                     double(cycles - sim.cycle()) / rate);
-      }
-    }
-    const double wall = elapsed();
-    if (progress) std::fprintf(stderr, "\r%60s\r", "");
-    if (trajectory) trajectory->commit();
-    if (observables) observables->commit();
-
-    const System& sys = scene.system;
-    const std::size_t particles = sys.particle_count();
-    nlohmann::json summary = {
-        {"scene", opt->scene},
-        {"backend", sim.backend().name()},
-        {"nodes", sys.nodes.size()},
-        {"particles", particles},
-        {"anchors", sys.nodes.size() - particles},
-        {"springs", sys.springs.size()},
-        {"objects", scene.objects.size()},
-        {"cycles", total.cycles},
-        {"simulated_time_s", scene.units.time_s(double(total.cycles))},
-        {"units", scene.units.name},
-        {"wall_s", wall},
-        {"cycles_per_s", double(total.cycles) / wall},
-        {"contacts_per_cycle", total.cycles ? double(total.contacts) / double(total.cycles) : 0.0},
-        {"capped_contacts", total.capped_contacts}};
-    if (trajectory)
-      summary["trajectory"] = {{"file", trajectory->path()}, {"frames", trajectory->frames()},
-                               {"format", "extended XYZ"}};
-    if (observables) summary["observables"] = observables->path();
+    const nlohmann::json summary = run_scene(scene, opt->settings).summary;
     if (opt->json) {
       std::printf("%s\n", summary.dump(2).c_str());
       return;
     }
-    std::printf("Ran %s: %zu objects, %zu particles, %zu anchors, %zu springs.\n",
-                opt->scene.c_str(), scene.objects.size(), particles, sys.nodes.size() - particles,
-                sys.springs.size());
-    std::printf("%llu cycles (%.3g s in %s units) on %s in %.2f s: %.0f cycles/s.\n",
-                (unsigned long long)total.cycles, scene.units.time_s(double(total.cycles)),
-                scene.units.name.c_str(), sim.backend().name().c_str(), wall,
-                double(total.cycles) / wall);
-    if (trajectory)
-      std::printf("Trajectory: %s (%llu frames, extended XYZ: VMD, OVITO)\n",
-                  trajectory->path().c_str(), (unsigned long long)trajectory->frames());
-    if (observables) std::printf("Observables: %s\n", observables->path().c_str());
+    print_summary(summary);
   });
 }
 

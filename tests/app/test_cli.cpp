@@ -34,12 +34,19 @@ std::filesystem::path temp_dir() {
   return dir;
 }
 
-TEST(Cli, DemoSaysWhatItDid) {
-  const Result r = run("demo --cycles 200");
+TEST(Cli, DemoSaysWhatItDidAndWhereTheOutputsAre) {
+  const auto dir = temp_dir() / "demo";
+  const Result r = run("demo --swarm-cycles 100 --bend-cycles 2000 --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("Ran 200 cycles on the cpu backend"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("Kinetic temperature"), std::string::npos);
-  EXPECT_NE(r.output.find("reference"), std::string::npos);
+  EXPECT_NE(r.output.find("128 objects, 12800 particles, 5632 anchors"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("EI_sim = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("and reference differ by at most"), std::string::npos) << r.output;
+  for (const char* f : {"mt_swarm_128.xyz", "mt_swarm_128.csv", "cantilever.xyz", "cantilever.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+    EXPECT_NE(r.output.find((dir / f).string()), std::string::npos) << f;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, BenchWritesTheDocumentedJson) {

@@ -1,0 +1,30 @@
+// Runs a scene to its end with its outputs (trajectory, observables) written atomically and
+// progress on a terminal: the body of `tsg run`, also used by `tsg demo`.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "scene/scene.h"
+
+namespace tsg {
+
+struct RunSettings {
+  std::string backend;                  // empty: the scene's
+  std::optional<std::uint64_t> cycles;  // empty: the scene's
+  std::string out_dir;                  // outputs go here (empty: the current folder)
+  bool progress = true;                 // a progress line when stderr is a terminal
+};
+
+struct SceneResult {
+  nlohmann::json summary;  // nodes, particles, anchors, springs, cycles, wall_s, ...
+  NodeState final_state;
+};
+
+SceneResult run_scene(const Scene& scene, const RunSettings& settings);
+
+// The summary in sentences, on stdout.
+void print_summary(const nlohmann::json& summary);
+
+}  // namespace tsg
