@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -35,6 +36,11 @@ Observables observe(const NodeState& s, const System& system) {
   if (free_nodes) o.kinetic_temperature /= 3.0 * double(free_nodes);
   return o;
 }
+
+// Ctrl-C stops the run between chunks; the outputs' temporary files are then removed, so an
+// interrupted run leaves nothing half-written.
+volatile std::sig_atomic_t interrupted = 0;
+void on_interrupt(int) { interrupted = 1; }
 
 std::string resolve(const std::string& dir, const std::filesystem::path& p) {
   return (p.is_absolute() || dir.empty() ? p : std::filesystem::path(dir) / p).string();
@@ -86,7 +92,20 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
   record();
   std::uint64_t chunk = 1;
   double shown = 0;
+  interrupted = 0;
+  auto* previous_int = std::signal(SIGINT, on_interrupt);
+  auto* previous_term = std::signal(SIGTERM, on_interrupt);
+  struct Restore {
+    decltype(previous_int) i, t;
+    ~Restore() {
+      std::signal(SIGINT, i);
+      std::signal(SIGTERM, t);
+    }
+  } restore{previous_int, previous_term};
   while (sim.cycle() < cycles) {
+    if (interrupted)
+      throw std::runtime_error("interrupted at cycle " + std::to_string(sim.cycle()) +
+                               "; no output was written");
     // Stop at the next output cycle, in chunks of about a tenth of a second.
     std::uint64_t stop = std::min(cycles, sim.cycle() + chunk);
     for (std::uint64_t every : {out.trajectory_every, out.observables_every})

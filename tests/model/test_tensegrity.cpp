@@ -129,6 +129,28 @@ TEST(Tensegrity, BadParametersAreRefusedByName) {
                ParameterError);  // a path shorter than the filament
 }
 
+TEST(SpringCompound, JoinsEveryPairWithinTheCutoff) {
+  struct Case {
+    std::array<std::uint32_t, 3> size;
+    double cutoff;
+    std::size_t springs;  // counted by hand
+  } cases[] = {{{10, 1, 1}, 1.5, 9},      // chain: neighbours
+               {{10, 1, 1}, 2.5, 17},     // and next neighbours
+               {{3, 3, 1}, 1.5, 20},      // sheet: 6 + 6 edges, 8 diagonals of sqrt 2
+               {{2, 2, 2}, 1.5, 24},      // cube: 12 edges, 12 face diagonals
+               {{2, 2, 2}, 1.8, 28}};     // and the 4 body diagonals of sqrt 3
+  for (const Case& c : cases) {
+    System s;
+    const ObjectNodes obj = add_spring_compound(s, lattice_points(c.size, 1.0), c.cutoff, 0.1, 0.5, 0);
+    EXPECT_EQ(obj.particles.size(), std::size_t(c.size[0] * c.size[1] * c.size[2]));
+    EXPECT_EQ(s.springs.size(), c.springs) << c.size[0] << "x" << c.size[1] << "x" << c.size[2];
+    EXPECT_EQ(s.nodes.size() - s.particle_count(), 0u);  // no anchors
+  }
+  System s;
+  EXPECT_THROW(add_spring_compound(s, {}, 1.5, 0.1, 0.5, 0), ParameterError);
+  EXPECT_THROW(add_spring_compound(s, lattice_points({2, 1, 1}, 1.0), 0, 0.1, 0.5, 0), ParameterError);
+}
+
 double max_displacement(const System& s, const NodeState& now) {
   double d = 0;
   for (std::size_t i = 0; i < now.position.size(); ++i)
