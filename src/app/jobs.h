@@ -8,5 +8,6 @@ namespace tsg {
 void add_demo_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_run_command(CLI::App& app);
+void add_bend_command(CLI::App& app);
 
 }  // namespace tsg

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -102,6 +103,22 @@ TEST(Cli, BadSceneNamesFileAndLine) {
   EXPECT_NE(r.output.find("bad.toml:3:"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("did you mean 'collision_strength'"), std::string::npos) << r.output;
   std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, BendReportsRigidityAsJson) {
+  const Result r = run("bend --method static --json -");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  for (const char* key : {"ei_sim", "ei_si", "length", "deflection_end", "profile_max_error",
+                          "converged", "method", "params"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["method"], "static");
+  EXPECT_NEAR(j["deflection_ratio"].get<double>(), 0.01, 1e-6);  // the automatic push
+  EXPECT_NEAR(j["ei_si"].get<double>() / j["ei_sim"].get<double>(),
+              6.4761023597e-21 * 24e-9 * 24e-9 * 24e-9 / std::pow(4e-6 / 90, 2), 1e-30);
+  const Result bad = run("bend --sections 0");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("n_sections"), std::string::npos) << bad.output;
 }
 
 TEST(Cli, UnknownBackendIsAClearError) {

@@ -1,0 +1,128 @@
+// tsg bend: the cantilever bend of a tensegrity filament (docs/mechanics.md): EI_sim (Eq. 25), EI
+// in SI (Eq. 26), the profile against Eq. 28; dynamically (the thesis's protocol) or by one
+// static solve.
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "app/jobs.h"
+#include "io/atomic_file.h"
+#include "measure/bend.h"
+
+namespace tsg {
+namespace {
+
+nlohmann::json to_json(const BendResult& r, const Cantilever& c, const Units& u) {
+  nlohmann::json j = {{"method", r.method},
+                      {"ei_sim", r.ei_sim},
+                      {"ei_si", u.flexural_rigidity_si(r.ei_sim)},
+                      {"length", c.length},
+                      {"length_m", u.length_m(c.length)},
+                      {"deflection_end", r.deflection_end},
+                      {"deflection_ratio", r.deflection_end / c.length},
+                      {"profile_max_error", r.profile_max_error},
+                      {"converged", r.converged}};
+  if (r.method == "dynamic") {
+    j["cycles"] = r.cycles;
+    j["remaining_creep"] = r.remaining_creep;
+  }
+  return j;
+}
+
+}  // namespace
+
+void add_bend_command(CLI::App& app) {
+  struct Options {
+    TensegrityParams p;
+    std::string units = "microtubule", method = "dynamic", backend = "cpu", json, csv;
+    std::optional<double> push;
+    std::uint32_t pushed = 0;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "bend", "Cantilever bend of a tensegrity filament: flexural rigidity and bending profile");
+  cmd->add_option("--kpp", opt->p.k_pp, "Particle-particle constant")->capture_default_str();
+  cmd->add_option("--kaa", opt->p.k_aa, "Anchor-anchor constant")->capture_default_str();
+  cmd->add_option("--kap", opt->p.k_ap, "Anchor-to-particle constant")->capture_default_str();
+  cmd->add_option("--anchor-distance", opt->p.anchor_distance, "Diameters")->capture_default_str();
+  cmd->add_option("--sections", opt->p.n_sections, "Number of sections")->capture_default_str();
+  cmd->add_option("--section-length", opt->p.section_length, "Particles per section")
+      ->capture_default_str();
+  cmd->add_option("--bridge", opt->p.bridge, "Bridge connection")->capture_default_str();
+  cmd->add_flag("--twist-brace", opt->p.twist_brace, "Add X-bracing between anchor sets");
+  cmd->add_option("--units", opt->units, "microtubule or simulation")
+      ->check(CLI::IsMember({"microtubule", "simulation"}))
+      ->capture_default_str();
+  cmd->add_option("--method", opt->method, "dynamic (the thesis's protocol), static, or both")
+      ->check(CLI::IsMember({"dynamic", "static", "both"}))
+      ->capture_default_str();
+  cmd->add_option("--backend", opt->backend, "Backend for the dynamic bend")->capture_default_str();
+  cmd->add_option("--push", opt->push,
+                  "Force on each pushed particle (default: chosen so that y(L) = 1 % of L)");
+  cmd->add_option("--pushed", opt->pushed, "End particles pushed (default: the last section)");
+  cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
+  cmd->add_option("--csv", opt->csv, "Write the profile (x, y, Eq. 28) as CSV to this file");
+  cmd->callback([opt] {
+    const Units units = opt->units == "microtubule" ? microtubule_units() : Units{};
+    // The push: given, or scaled from a static solve so that the deflection is 1 % of L,
+    // well inside the small-deflection regime of Eq. 25 and 28.
+    double push = opt->push.value_or(1e-5);
+    if (!opt->push) {
+      const Cantilever trial = make_cantilever(opt->p, opt->pushed, push);
+      push *= 0.01 * trial.length / bend_static(trial).deflection_end;
+    }
+    const Cantilever c = make_cantilever(opt->p, opt->pushed, push);
+    std::vector<BendResult> results;
+    if (opt->method != "dynamic") results.push_back(bend_static(c));
+    if (opt->method != "static") results.push_back(bend_dynamic(c, opt->backend));
+    nlohmann::json doc = {{"params",
+                           {{"k_pp", opt->p.k_pp}, {"k_aa", opt->p.k_aa}, {"k_ap", opt->p.k_ap},
+                            {"anchor_distance", opt->p.anchor_distance},
+                            {"n_sections", opt->p.n_sections},
+                            {"section_length", opt->p.section_length},
+                            {"bridge", opt->p.bridge}, {"twist_brace", opt->p.twist_brace}}},
+                          {"units", units.name},
+                          {"pushed", c.pushed},
+                          {"push", push}};
+    for (const BendResult& r : results) doc[r.method] = to_json(r, c, units);
+    // The headline result: the dynamic one when measured (the ground truth), else the static.
+    doc.update(to_json(results.back(), c, units));
+    for (const BendResult& r : results) {
+      std::printf("%-8s EI_sim = %.6g  EI = %.4g N m^2  y(L) = %.4g (%.2f %% of L)  profile "
+                  "error %.2f %% of y(L)%s\n",
+                  r.method.c_str(), r.ei_sim, units.flexural_rigidity_si(r.ei_sim),
+                  r.deflection_end, 100 * r.deflection_end / c.length,
+                  100 * r.profile_max_error,
+                  r.method == "dynamic"
+                      ? (r.converged ? ("  converged after " + std::to_string(r.cycles) + " cycles").c_str()
+                                     : "  NOT converged")
+                      : "");
+      if (r.deflection_end / c.length > 0.05)
+        std::printf("warning: y(L) is %.1f %% of L; Eq. 25 and 28 hold for small deflections "
+                    "(leave --push out to choose it automatically)\n",
+                    100 * r.deflection_end / c.length);
+    }
+    if (results.size() == 2)
+      std::printf("static and dynamic EI differ by %.3f %%\n",
+                  100 * (results[0].ei_sim / results[1].ei_sim - 1));
+    if (!opt->csv.empty()) {
+      const BendResult& r = results.back();
+      std::string text = "x,y,y_eq28\n";
+      const double L = c.length, F = double(c.pushed) * push;
+      for (std::size_t k = 0; k < r.x.size(); ++k) {
+        const double s = r.x[k] / L;
+        char line[96];
+        std::snprintf(line, sizeof line, "%.6g,%.9g,%.9g\n", r.x[k], r.y[k],
+                      F * L * L * L / (6 * r.ei_sim) * (3 * s * s - s * s * s));
+        text += line;
+      }
+      write_file_atomically(opt->csv, text);
+    }
+    if (opt->json == "-")
+      std::printf("%s\n", doc.dump(2).c_str());
+    else if (!opt->json.empty())
+      write_file_atomically(opt->json, doc.dump(2) + "\n");
+  });
+}
+
+}  // namespace tsg

@@ -1,0 +1,136 @@
+#include "measure/bend.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
+
+#include "backends/registry.h"
+#include "core/error.h"
+#include "core/simulation.h"
+
+namespace tsg {
+namespace {
+
+// EI and the profile error from the particles' deflections.
+void analyse(const Cantilever& c, const std::vector<Vec3d>& position, BendResult& r) {
+  const std::vector<std::uint32_t>& p = c.object.particles;
+  r.x.clear();
+  r.y.clear();
+  for (std::uint32_t i : p) {
+    r.x.push_back(c.system.nodes.position[i].x);
+    r.y.push_back(position[i].y - c.system.nodes.position[i].y);
+  }
+  const double L = c.length, yL = r.y.back();
+  r.deflection_end = yL;
+  const double force = double(c.pushed) * c.push;
+  r.ei_sim = force * L * L * L / (3.0 * yL);
+  r.profile_max_error = 0;
+  for (std::size_t k = 0; k < r.x.size(); ++k) {
+    const double s = r.x[k] / L;
+    const double beam = force * L * L * L / (6.0 * r.ei_sim) * (3 * s * s - s * s * s);
+    r.profile_max_error = std::max(r.profile_max_error, std::abs(r.y[k] - beam) / std::abs(yL));
+  }
+}
+
+}  // namespace
+
+Cantilever make_cantilever(const TensegrityParams& p, std::uint32_t pushed, double push) {
+  if (!(push > 0) || !std::isfinite(push))
+    throw ParameterError("bend: push must be finite and > 0, got " + number(push));
+  Cantilever c;
+  c.object = add_tensegrity(c.system, p, CentreLine::straight({}, {1, 0, 0}), 0);
+  for (std::uint32_t a : c.object.anchor_sets.front()) c.system.nodes.fixed[a] = 1;
+  c.pushed = pushed ? pushed : p.section_length;
+  if (c.pushed > c.object.particles.size())
+    throw ParameterError("bend: cannot push " + std::to_string(c.pushed) + " end particles of " +
+                         std::to_string(c.object.particles.size()));
+  c.push = push;
+  c.length = tensegrity_length(p);
+  return c;
+}
+
+BendResult bend_dynamic(const Cantilever& c, const std::string& backend,
+                        std::uint64_t max_cycles, std::uint64_t window, double tolerance) {
+  Environment env;
+  env.exclude_bonded_contacts = true;
+  Simulation sim(c.system, make_backend(backend), env);
+  const auto& p = c.object.particles;
+  for (std::size_t k = p.size() - c.pushed; k < p.size(); ++k) sim.set_force(p[k], {0, c.push, 0});
+  BendResult r;
+  r.method = "dynamic";
+  // The creep approaches y(L) exponentially: successive changes over a window shrink by
+  // q = exp(-window / tau), so the creep still to come is change q / (1 - q).
+  double last = 0, last_change = 0;
+  while (sim.cycle() < max_cycles) {
+    sim.run(window);
+    const double y = sim.state().position[p.back()].y - c.system.nodes.position[p.back()].y;
+    const double change = y - last;
+    if (y > 0 && change > 0 && last_change > 0 && change < last_change) {
+      const double q = change / last_change;
+      r.remaining_creep = change * q / (1 - q) / y;
+      if (r.remaining_creep < tolerance) {
+        r.converged = true;
+        break;
+      }
+    }
+    last = y;
+    last_change = change;
+  }
+  r.cycles = sim.cycle();
+  analyse(c, sim.state().position, r);
+  return r;
+}
+
+BendResult bend_static(const Cantilever& c) {
+  const Nodes& n = c.system.nodes;
+  const std::size_t count = n.size();
+  // Free nodes get unknowns 3 k .. 3 k + 2.
+  std::vector<std::ptrdiff_t> unknown(count, -1);
+  std::ptrdiff_t free_nodes = 0;
+  for (std::size_t i = 0; i < count; ++i)
+    if (!n.fixed[i]) unknown[i] = free_nodes++;
+  // Node i feels k_i P (u_j - u_i) from a spring to j, P = d d^T the projector on the spring's
+  // direction: the linearisation at rest length. Equilibrium: sum = -f.
+  std::vector<Eigen::Triplet<double>> t;
+  double k_max = 0;
+  auto add = [&](std::size_t i, std::size_t j, double k, Vec3d d) {
+    if (unknown[i] < 0) return;
+    k_max = std::max(k_max, k);
+    const double dd[3] = {d.x, d.y, d.z};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const double v = k * dd[a] * dd[b];
+        t.emplace_back(3 * unknown[i] + a, 3 * unknown[i] + b, v);
+        if (unknown[j] >= 0) t.emplace_back(3 * unknown[i] + a, 3 * unknown[j] + b, -v);
+      }
+  };
+  for (const Spring& s : c.system.springs) {
+    const Vec3d d = normalized(n.position[s.b] - n.position[s.a]);
+    add(s.a, s.b, s.k_a, d);
+    add(s.b, s.a, s.k_b, d);
+  }
+  const std::ptrdiff_t size = 3 * free_nodes;
+  for (std::ptrdiff_t i = 0; i < size; ++i) t.emplace_back(i, i, 1e-12 * k_max);
+  Eigen::SparseMatrix<double> K(size, size);
+  K.setFromTriplets(t.begin(), t.end());
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(size);
+  const auto& p = c.object.particles;
+  for (std::size_t k = p.size() - c.pushed; k < p.size(); ++k) f[3 * unknown[p[k]] + 1] = c.push;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(K);
+  if (lu.info() != Eigen::Success)
+    throw NumericalError("bend: the static solve failed to factorise the spring network", 0, 0);
+  const Eigen::VectorXd u = lu.solve(f);
+  std::vector<Vec3d> position = n.position;
+  for (std::size_t i = 0; i < count; ++i)
+    if (unknown[i] >= 0)
+      position[i] += Vec3d{u[3 * unknown[i]], u[3 * unknown[i] + 1], u[3 * unknown[i] + 2]};
+  BendResult r;
+  r.method = "static";
+  r.converged = lu.info() == Eigen::Success;
+  analyse(c, position, r);
+  return r;
+}
+
+}  // namespace tsg

@@ -1,0 +1,53 @@
+// The static cantilever bend (thesis section 4.5, SPEC section 4): the first anchor set clamped,
+// a constant push r on the n end particles; the end deflection y(L) gives the flexural rigidity
+// EI_sim = n r L^3 / (3 y(L)) (Eq. 25), in SI by the units (Eq. 26), and the particles'
+// deflections are compared with the cantilever curve (Eq. 28).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/system.h"
+#include "model/object.h"
+#include "model/tensegrity.h"
+#include "model/units.h"
+
+namespace tsg {
+
+struct Cantilever {
+  System system;       // the filament along +x from the origin, first anchor set fixed
+  ObjectNodes object;
+  std::uint32_t pushed = 0;  // end particles pushed
+  double push = 0;           // force on each, along +y
+  double length = 0;         // first to last particle, diameters
+};
+
+// `pushed` = 0 pushes the last section. Throws ParameterError for bad parameters or a push
+// that is not finite and > 0.
+Cantilever make_cantilever(const TensegrityParams& p, std::uint32_t pushed, double push);
+
+struct BendResult {
+  std::string method;        // "dynamic" or "static"
+  double deflection_end = 0;  // y(L), diameters
+  double ei_sim = 0;
+  double profile_max_error = 0;  // max |y_i - Eq. 28| / y(L) over the particles
+  bool converged = false;
+  std::uint64_t cycles = 0;      // dynamic: cycles run
+  double remaining_creep = 0;    // dynamic: estimated creep still to come, as a fraction of y(L)
+  std::vector<double> x, y;      // the profile: particle position along the axis, deflection
+};
+
+// Runs the thesis's update until the end deflection has converged: the creep still to come,
+// estimated from the geometric shrinking of its change over successive windows of `window`
+// cycles, is below `tolerance` of y(L); or until `max_cycles` have run (converged = false).
+BendResult bend_dynamic(const Cantilever& c, const std::string& backend,
+                        std::uint64_t max_cycles = 4000000, std::uint64_t window = 2000,
+                        double tolerance = 1e-3);
+
+// The same equilibrium from one sparse linear solve of the spring network linearised at its
+// rest shape. The anchor sets' free spin makes the matrix singular; a regularisation of 1e-12
+// of the largest constant on the diagonal fixes those modes without touching the loaded ones.
+BendResult bend_static(const Cantilever& c);
+
+}  // namespace tsg
