@@ -11,6 +11,7 @@
 #include "backends/registry.h"
 #include "core/simulation.h"
 #include "io/atomic_file.h"
+#include "measure/bend.h"
 #include "model/chain_swarm.h"
 #include "scene/scene.h"
 
@@ -103,6 +104,27 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
   return r;
 }
 
+// The mechanics lab's measurements on the default filament: one static solve and one dynamic
+// bend to convergence, with their wall times.
+nlohmann::json bend_case(const std::string& backend) {
+  const Cantilever c = make_cantilever(TensegrityParams{}, 0, 7.5e-6);  // y(L) about 1 % of L
+  const auto t0 = std::chrono::steady_clock::now();
+  const BendResult s = bend_static(c);
+  const double static_s = seconds_since(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  const BendResult d = bend_dynamic(c, backend);
+  const double dynamic_s = seconds_since(t1);
+  std::fprintf(stderr, "bend_default   static %.4f s (EI_sim %.5g), dynamic %.2f s (%llu cycles, "
+               "EI_sim %.5g)\n", static_s, s.ei_sim, dynamic_s, (unsigned long long)d.cycles,
+               d.ei_sim);
+  return {{"name", "bend_default"}, {"backend", backend}, {"nodes", c.system.nodes.size()},
+          {"springs", c.system.springs.size()}, {"cycles", d.cycles},
+          {"cycles_per_s", double(d.cycles) / dynamic_s},
+          {"node_cycles_per_s", double(d.cycles) * double(c.system.nodes.size()) / dynamic_s},
+          {"static_solve_s", static_s}, {"dynamic_bend_s", dynamic_s},
+          {"ei_sim_static", s.ei_sim}, {"ei_sim_dynamic", d.ei_sim}};
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -133,6 +155,7 @@ void add_bench_command(CLI::App& app) {
                    r["node_cycles_per_s"].get<double>(), r["contacts_per_cycle"].get<double>());
       results.push_back(std::move(r));
     }
+    if (!opt->quick) results.push_back(bend_case(opt->backend));
     const nlohmann::json doc = {{"machine", machine_description()}, {"results", results}};
     if (!opt->json.empty()) {
       write_file_atomically(opt->json, doc.dump(2) + "\n");
