@@ -59,7 +59,8 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
   std::unique_ptr<AtomicOutput> observables;
   const SceneOutput& out = scene.output;
   if (!out.trajectory.empty())
-    trajectory = std::make_unique<XyzTrajectory>(resolve(settings.out_dir, out.trajectory));
+    trajectory = std::make_unique<XyzTrajectory>(resolve(settings.out_dir, out.trajectory),
+                                                 scene.units.diameter_m);
   if (!out.observables.empty()) {
     observables = std::make_unique<AtomicOutput>(resolve(settings.out_dir, out.observables));
     observables->write("cycle,time_s,kinetic_temperature,max_speed,contacts,capped_contacts\n");

@@ -11,8 +11,8 @@ void XyzTrajectory::frame(const System& system, const NodeState& state, std::uin
   char line[160];
   std::snprintf(line, sizeof line,
                 "Properties=species:S:1:pos:R:3:radius:R:1:object:I:1 cycle=%llu time_s=%.9g "
-                "units=diameter\n",
-                (unsigned long long)cycle, time_s);
+                "length_unit=diameter diameter_m=%.9g\n",
+                (unsigned long long)cycle, time_s, diameter_m_);
   text += line;
   text.reserve(text.size() + n.size() * 48);
   for (std::size_t i = 0; i < n.size(); ++i) {

@@ -1,7 +1,7 @@
 // Trajectories as extended XYZ: one frame per block, "N", a comment line with the frame's
 // properties, then one line per node "type x y z radius object". VMD (molfile xyz plugin,
 // built in) and OVITO (extended XYZ) open it as it is. Type P = particle, A = anchor;
-// lengths in particle diameters.
+// lengths in particle diameters (diameter_m in the comment line gives one in metres).
 #pragma once
 
 #include <cstdint>
@@ -14,7 +14,10 @@ namespace tsg {
 
 class XyzTrajectory {
  public:
-  explicit XyzTrajectory(const std::string& path) : out_(path) {}
+  // `diameter_m`: one length unit in metres, written in every frame's comment line so that a
+  // reader can convert positions to SI.
+  XyzTrajectory(const std::string& path, double diameter_m)
+      : out_(path), diameter_m_(diameter_m) {}
   // Nodes' kinds, radii and objects from `system`, positions from `state`.
   void frame(const System& system, const NodeState& state, std::uint64_t cycle, double time_s);
   void commit() { out_.commit(); }
@@ -23,6 +26,7 @@ class XyzTrajectory {
 
  private:
   AtomicOutput out_;
+  double diameter_m_;
   std::uint64_t frames_ = 0;
 };
 

@@ -21,7 +21,7 @@ TEST(XyzTrajectory, FramesParseAndAppearOnlyAtCommit) {
   s.nodes.add(NodeKind::anchor, {-1.5, 0, 2.25}, 0.0, 1);
   NodeState st{s.nodes.position, s.nodes.velocity};
   {
-    XyzTrajectory t(path);
+    XyzTrajectory t(path, 24e-9);
     t.frame(s, st, 0, 0.0);
     st.position[0].x = 4.5;
     t.frame(s, st, 10, 1e-6);
@@ -36,6 +36,7 @@ TEST(XyzTrajectory, FramesParseAndAppearOnlyAtCommit) {
     std::getline(in, comment);
     EXPECT_NE(comment.find("Properties=species:S:1:pos:R:3:radius:R:1:object:I:1"), std::string::npos);
     EXPECT_NE(comment.find("cycle=" + std::to_string(frames * 10)), std::string::npos);
+    EXPECT_NE(comment.find("diameter_m=2.4e-08"), std::string::npos) << comment;
     for (int i = 0; i < 2; ++i) {
       std::string line;
       std::getline(in, line);
@@ -59,7 +60,7 @@ TEST(XyzTrajectory, AbandonedTrajectoryLeavesNothing) {
   const auto dir = std::filesystem::temp_directory_path() / "tsg_xyz_abandon";
   std::filesystem::create_directories(dir);
   {
-    XyzTrajectory t((dir / "t.xyz").string());
+    XyzTrajectory t((dir / "t.xyz").string(), 1.0);
     System s;
     s.nodes.add(NodeKind::particle, {}, 0.5);
     t.frame(s, {s.nodes.position, s.nodes.velocity}, 0, 0);
