@@ -27,8 +27,11 @@ add_library(tsg_scene
 target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core PRIVATE tomlplusplus::tomlplusplus)
 
 add_library(tsg_measure
-  measure/bend.cpp)
-target_link_libraries(tsg_measure PUBLIC tsg_model tsg_backends tsg_core PRIVATE Eigen3::Eigen)
+  measure/bend.cpp
+  measure/creep.cpp
+  measure/linear.cpp
+  measure/stability.cpp)
+target_link_libraries(tsg_measure PUBLIC tsg_model tsg_backends tsg_core Eigen3::Eigen)
 
 add_library(tsg_io
   io/atomic_file.cpp

@@ -1,13 +1,12 @@
 #include "measure/bend.h"
 
-#include <Eigen/Sparse>
-#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 
 #include "backends/registry.h"
 #include "core/error.h"
 #include "core/simulation.h"
+#include "measure/linear.h"
 
 namespace tsg {
 namespace {
@@ -83,52 +82,15 @@ BendResult bend_dynamic(const Cantilever& c, const std::string& backend,
 }
 
 BendResult bend_static(const Cantilever& c) {
-  const Nodes& n = c.system.nodes;
-  const std::size_t count = n.size();
-  // Free nodes get unknowns 3 k .. 3 k + 2.
-  std::vector<std::ptrdiff_t> unknown(count, -1);
-  std::ptrdiff_t free_nodes = 0;
-  for (std::size_t i = 0; i < count; ++i)
-    if (!n.fixed[i]) unknown[i] = free_nodes++;
-  // Node i feels k_i P (u_j - u_i) from a spring to j, P = d d^T the projector on the spring's
-  // direction: the linearisation at rest length. Equilibrium: sum = -f.
-  std::vector<Eigen::Triplet<double>> t;
-  double k_max = 0;
-  auto add = [&](std::size_t i, std::size_t j, double k, Vec3d d) {
-    if (unknown[i] < 0) return;
-    k_max = std::max(k_max, k);
-    const double dd[3] = {d.x, d.y, d.z};
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) {
-        const double v = k * dd[a] * dd[b];
-        t.emplace_back(3 * unknown[i] + a, 3 * unknown[i] + b, v);
-        if (unknown[j] >= 0) t.emplace_back(3 * unknown[i] + a, 3 * unknown[j] + b, -v);
-      }
-  };
-  for (const Spring& s : c.system.springs) {
-    const Vec3d d = normalized(n.position[s.b] - n.position[s.a]);
-    add(s.a, s.b, s.k_a, d);
-    add(s.b, s.a, s.k_b, d);
-  }
-  const std::ptrdiff_t size = 3 * free_nodes;
-  for (std::ptrdiff_t i = 0; i < size; ++i) t.emplace_back(i, i, 1e-12 * k_max);
-  Eigen::SparseMatrix<double> K(size, size);
-  K.setFromTriplets(t.begin(), t.end());
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(size);
+  std::vector<Vec3d> force(c.system.nodes.size());
   const auto& p = c.object.particles;
-  for (std::size_t k = p.size() - c.pushed; k < p.size(); ++k) f[3 * unknown[p[k]] + 1] = c.push;
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  lu.compute(K);
-  if (lu.info() != Eigen::Success)
-    throw NumericalError("bend: the static solve failed to factorise the spring network", 0, 0);
-  const Eigen::VectorXd u = lu.solve(f);
-  std::vector<Vec3d> position = n.position;
-  for (std::size_t i = 0; i < count; ++i)
-    if (unknown[i] >= 0)
-      position[i] += Vec3d{u[3 * unknown[i]], u[3 * unknown[i] + 1], u[3 * unknown[i] + 2]};
+  for (std::size_t k = p.size() - c.pushed; k < p.size(); ++k) force[p[k]] = {0, c.push, 0};
+  const std::vector<Vec3d> u = static_displacement(c.system, force);
+  std::vector<Vec3d> position = c.system.nodes.position;
+  for (std::size_t i = 0; i < position.size(); ++i) position[i] += u[i];
   BendResult r;
   r.method = "static";
-  r.converged = lu.info() == Eigen::Success;
+  r.converged = true;
   analyse(c, position, r);
   return r;
 }

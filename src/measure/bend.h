@@ -46,8 +46,7 @@ BendResult bend_dynamic(const Cantilever& c, const std::string& backend,
                         double tolerance = 1e-3);
 
 // The same equilibrium from one sparse linear solve of the spring network linearised at its
-// rest shape. The anchor sets' free spin makes the matrix singular; a regularisation of 1e-12
-// of the largest constant on the diagonal fixes those modes without touching the loaded ones.
+// rest shape (measure/linear.h).
 BendResult bend_static(const Cantilever& c);
 
 }  // namespace tsg

@@ -1,0 +1,73 @@
+#include "measure/stability.h"
+
+#include <cmath>
+
+#include "backends/registry.h"
+#include "core/error.h"
+#include "core/simulation.h"
+#include "measure/bend.h"
+#include "measure/linear.h"
+
+namespace tsg {
+
+const char* to_string(Stability s) {
+  switch (s) {
+    case Stability::stable: return "stable";
+    case Stability::vibrating: return "vibrating";
+    case Stability::broken: return "break";
+  }
+  return "?";
+}
+
+StabilityCell classify_stability(TensegrityParams p, const std::string& backend,
+                                 std::uint64_t cycles) {
+  StabilityCell cell;
+  cell.k_aa = p.k_aa;
+  cell.k_ap = p.k_ap;
+  const Cantilever c = make_cantilever(p, 0, 1e-4);
+  Environment env;
+  env.exclude_bonded_contacts = true;
+  cell.stiffest_mode = stiffest_mode(c.system);
+  cell.limit = stability_limit(env.drag);
+  Simulation sim(c.system, make_backend(backend), env);
+  const auto& nodes = c.object.particles;
+  for (std::size_t k = nodes.size() - c.pushed; k < nodes.size(); ++k)
+    sim.set_force(nodes[k], {0, c.push, 0});
+  auto runaway = [&] {
+    const NodeState s = sim.state();
+    for (std::size_t i = 0; i < s.position.size(); ++i)
+      if (norm(s.position[i] - c.system.nodes.position[i]) > c.length) return true;
+    return false;
+  };
+  auto kinetic = [&] {
+    double e = 0;
+    for (const Vec3d& v : sim.state().velocity) e += 0.5 * dot(v, v);
+    return e;
+  };
+  try {
+    sim.run(cycles);
+    if (runaway()) {
+      cell.observed = Stability::broken;
+      return cell;
+    }
+    sim.clear_forces();
+    double early = 0, late = 0;
+    const std::uint64_t quarter = cycles / 4, step = std::max<std::uint64_t>(quarter / 50, 1);
+    for (std::uint64_t t = 0; t < cycles; t += step) {
+      sim.run(step);
+      if (t < quarter) early += kinetic();
+      if (t >= cycles - quarter) late += kinetic();
+    }
+    if (runaway()) {
+      cell.observed = Stability::broken;
+      return cell;
+    }
+    cell.energy_ratio = early > 0 ? late / early : 0;
+    cell.observed = cell.energy_ratio > 0.5 ? Stability::vibrating : Stability::stable;
+  } catch (const NumericalError&) {
+    cell.observed = Stability::broken;
+  }
+  return cell;
+}
+
+}  // namespace tsg

@@ -1,0 +1,30 @@
+// Stability of a filament under the thesis's update (its Table 12): each parameter set is run
+// through a load and a release and classified, beside the limit predicted by the stiffest mode
+// of the linearised network (measure/linear.h).
+#pragma once
+
+#include <string>
+
+#include "model/tensegrity.h"
+
+namespace tsg {
+
+enum class Stability { stable, vibrating, broken };
+const char* to_string(Stability s);
+
+struct StabilityCell {
+  double k_aa = 0, k_ap = 0;
+  double stiffest_mode = 0, limit = 0;  // predicted: stable when stiffest_mode < limit
+  Stability observed = Stability::stable;
+  double energy_ratio = 0;  // kinetic energy late / early after release (vibrating when > 0.5)
+};
+
+// The filament (first anchor set clamped) is pushed at its end for `cycles` cycles, then
+// released for as long. Criteria, in order: broken when the state becomes non-finite or a node
+// moves more than the filament's length; vibrating when the kinetic energy in the last quarter
+// after release is more than half of that in the first quarter (no damping of an oscillation);
+// otherwise stable. Drag 0.05.
+StabilityCell classify_stability(TensegrityParams p, const std::string& backend,
+                                 std::uint64_t cycles = 4000);
+
+}  // namespace tsg
