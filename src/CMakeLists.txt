@@ -28,6 +28,7 @@ target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core PRIVATE tomlplusplus::
 
 add_library(tsg_measure
   measure/bend.cpp
+  measure/calibrate.cpp
   measure/creep.cpp
   measure/linear.cpp
   measure/stability.cpp)

@@ -38,4 +38,5 @@ tsg_test(tsg_io_tests
   io/test_xyz.cpp)
 
 tsg_test(tsg_measure_tests
-  measure/test_bend.cpp)
+  measure/test_bend.cpp
+  measure/test_mechanics.cpp)

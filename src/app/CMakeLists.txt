@@ -4,6 +4,7 @@ add_executable(tsg
   bend.cpp
   demo.cpp
   machine.cpp
+  mechanics.cpp
   run.cpp)
 target_link_libraries(tsg PRIVATE tsg_backends tsg_model tsg_scene tsg_measure tsg_io CLI11::CLI11
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

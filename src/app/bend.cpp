@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "app/jobs.h"
+#include "app/object_options.h"
 #include "io/atomic_file.h"
 #include "measure/bend.h"
 
@@ -41,18 +42,8 @@ void add_bend_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "bend", "Cantilever bend of a tensegrity filament: flexural rigidity and bending profile");
-  cmd->add_option("--kpp", opt->p.k_pp, "Particle-particle constant")->capture_default_str();
-  cmd->add_option("--kaa", opt->p.k_aa, "Anchor-anchor constant")->capture_default_str();
-  cmd->add_option("--kap", opt->p.k_ap, "Anchor-to-particle constant")->capture_default_str();
-  cmd->add_option("--anchor-distance", opt->p.anchor_distance, "Diameters")->capture_default_str();
-  cmd->add_option("--sections", opt->p.n_sections, "Number of sections")->capture_default_str();
-  cmd->add_option("--section-length", opt->p.section_length, "Particles per section")
-      ->capture_default_str();
-  cmd->add_option("--bridge", opt->p.bridge, "Bridge connection")->capture_default_str();
-  cmd->add_flag("--twist-brace", opt->p.twist_brace, "Add X-bracing between anchor sets");
-  cmd->add_option("--units", opt->units, "microtubule or simulation")
-      ->check(CLI::IsMember({"microtubule", "simulation"}))
-      ->capture_default_str();
+  add_object_options(cmd, opt->p);
+  add_units_option(cmd, opt->units);
   cmd->add_option("--method", opt->method, "dynamic (the thesis's protocol), static, or both")
       ->check(CLI::IsMember({"dynamic", "static", "both"}))
       ->capture_default_str();
@@ -63,7 +54,7 @@ void add_bend_command(CLI::App& app) {
   cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
   cmd->add_option("--csv", opt->csv, "Write the profile (x, y, Eq. 28) as CSV to this file");
   cmd->callback([opt] {
-    const Units units = opt->units == "microtubule" ? microtubule_units() : Units{};
+    const Units units = units_named(opt->units);
     // The push: given, or scaled from a static solve so that the deflection is 1 % of L,
     // well inside the small-deflection regime of Eq. 25 and 28.
     double push = opt->push.value_or(1e-5);

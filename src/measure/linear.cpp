@@ -60,14 +60,16 @@ std::vector<Vec3d> static_displacement(const System& system, const std::vector<V
 double stiffest_mode(const System& system) {
   const Stiffness s = stiffness_matrix(system);
   if (s.K.rows() == 0) return 0;
-  // Power iteration from a fixed, generic start; 500 steps resolve the largest eigenvalue to
-  // well under 1 % for these networks (its gap to the next is not small: it is a local mode).
+  // Power iteration from a fixed, generic start, until the estimate changes by less than 1e-6
+  // relative (at most 2000 steps); the stiffest mode is a local one, well separated.
   Eigen::VectorXd v(s.K.rows());
   for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = std::sin(1.0 + 0.7 * double(i));
   double lambda = 0;
-  for (int it = 0; it < 500; ++it) {
+  for (int it = 0; it < 2000; ++it) {
     const Eigen::VectorXd w = s.K * v;
-    lambda = v.dot(w) / v.dot(v);
+    const double next = v.dot(w) / v.dot(v);
+    if (it > 10 && std::abs(next - lambda) < 1e-6 * std::abs(next)) return next;
+    lambda = next;
     const double norm_w = w.norm();
     if (norm_w == 0) return 0;
     v = w / norm_w;

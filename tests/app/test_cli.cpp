@@ -121,6 +121,32 @@ TEST(Cli, BendReportsRigidityAsJson) {
   EXPECT_NE(bad.output.find("n_sections"), std::string::npos) << bad.output;
 }
 
+TEST(Cli, MechanicsJobsWriteTheirJsonKeys) {
+  const auto dir = temp_dir() / "mech";
+  std::filesystem::create_directories(dir);
+  struct Job {
+    std::string args, file;
+    std::vector<std::string> keys;
+  } jobs[] = {
+      {"creep --sections 4 --section-length 5", "creep.json",
+       {"tau_load", "tau_recovery", "r2_load", "r2_recovery", "permanent_deformation"}},
+      {"calibrate --ei 1e-26", "calibrate.json",
+       {"params", "ei_target", "ei_measured", "relative_error"}},
+      {"stability --sections 4 --section-length 5 --kaa-values 0.1,1.2 --kap-values 0.1",
+       "stability.json", {"cells", "disagreements"}}};
+  for (const Job& j : jobs) {
+    const Result r = run(j.args + " --json " + (dir / j.file).string());
+    ASSERT_EQ(r.status, 0) << j.args << "\n" << r.output;
+    std::ifstream in(dir / j.file);
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    for (const std::string& key : j.keys) EXPECT_TRUE(doc.contains(key)) << j.file << " " << key;
+  }
+  const Result far = run("calibrate --ei 1e-18");
+  EXPECT_EQ(far.status, 2);
+  EXPECT_NE(far.output.find("outside what this formation reaches"), std::string::npos) << far.output;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, UnknownBackendIsAClearError) {
   const Result r = run("bench --quick --backend warp9");
   EXPECT_EQ(r.status, 2);

@@ -1,0 +1,181 @@
+// tsg creep, tsg calibrate, tsg stability: the mechanics laboratory's other jobs
+// (docs/mechanics.md). Each prints what it found and writes --json.
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "app/jobs.h"
+#include "app/object_options.h"
+#include "io/atomic_file.h"
+#include "measure/calibrate.h"
+#include "measure/creep.h"
+#include "measure/linear.h"
+#include "measure/stability.h"
+
+namespace tsg {
+namespace {
+
+void emit(const std::string& target, const nlohmann::json& doc) {
+  if (target == "-")
+    std::printf("%s\n", doc.dump(2).c_str());
+  else if (!target.empty())
+    write_file_atomically(target, doc.dump(2) + "\n");
+}
+
+nlohmann::json params_json(const TensegrityParams& p) {
+  return {{"k_pp", p.k_pp}, {"k_aa", p.k_aa}, {"k_ap", p.k_ap},
+          {"anchor_distance", p.anchor_distance}, {"n_sections", p.n_sections},
+          {"section_length", p.section_length}, {"bridge", p.bridge},
+          {"twist_brace", p.twist_brace}};
+}
+
+void add_creep(CLI::App& app) {
+  struct Options {
+    TensegrityParams p;
+    std::string units = "microtubule", backend = "cpu", json, csv;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("creep", "Load, hold and release a cantilever: Kelvin-Voigt fits");
+  add_object_options(cmd, opt->p);
+  add_units_option(cmd, opt->units);
+  cmd->add_option("--backend", opt->backend)->capture_default_str();
+  cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
+  cmd->add_option("--csv", opt->csv, "Write cycle, time_s, deflection as CSV to this file");
+  cmd->callback([opt] {
+    const Units u = units_named(opt->units);
+    const Cantilever trial = make_cantilever(opt->p, 0, 1e-5);
+    const double push = 1e-5 * 0.01 * trial.length / bend_static(trial).deflection_end;
+    const CreepResult r = creep(make_cantilever(opt->p, 0, push), opt->backend);
+    std::printf("load:     tau = %.0f cycles (%.3g s), R^2 = %.4f, retardation %llu cycles\n",
+                r.load.tau, u.time_s(r.load.tau), r.load.r2,
+                (unsigned long long)r.retardation_cycles);
+    std::printf("recovery: tau = %.0f cycles (%.3g s), R^2 = %.4f, relaxation %llu cycles\n",
+                r.recovery.tau, u.time_s(r.recovery.tau), r.recovery.r2,
+                (unsigned long long)r.relaxation_cycles);
+    std::printf("permanent deformation: %.3g %% of the deflection at release%s\n",
+                100 * r.permanent_deformation, r.converged ? "" : " (NOT settled)");
+    emit(opt->json, {{"params", params_json(opt->p)}, {"units", u.name}, {"push", push},
+                     {"tau_load", r.load.tau}, {"tau_load_s", u.time_s(r.load.tau)},
+                     {"y_inf", r.load.amplitude}, {"r2_load", r.load.r2},
+                     {"tau_recovery", r.recovery.tau}, {"tau_recovery_s", u.time_s(r.recovery.tau)},
+                     {"r2_recovery", r.recovery.r2}, {"release_cycle", r.release_cycle},
+                     {"retardation_cycles", r.retardation_cycles},
+                     {"relaxation_cycles", r.relaxation_cycles},
+                     {"permanent_deformation", r.permanent_deformation},
+                     {"converged", r.converged}});
+    if (!opt->csv.empty()) {
+      std::string text = "cycle,time_s,deflection\n";
+      for (std::size_t k = 0; k < r.cycle.size(); ++k) {
+        char line[96];
+        std::snprintf(line, sizeof line, "%.0f,%.9g,%.9g\n", r.cycle[k], u.time_s(r.cycle[k]),
+                      r.deflection[k]);
+        text += line;
+      }
+      write_file_atomically(opt->csv, text);
+    }
+  });
+}
+
+void add_calibrate(CLI::App& app) {
+  struct Options {
+    CalibrateRequest q;
+    double ei = 3.7e-24;
+    std::string units = "microtubule", json;
+    bool verify = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate", "Find filament parameters for a flexural rigidity EI (N m^2)");
+  cmd->add_option("--ei", opt->ei, "Target EI in N m^2 (simulation units with --units simulation)")
+      ->capture_default_str();
+  add_object_options(cmd, opt->q.start);
+  add_units_option(cmd, opt->units);
+  cmd->add_flag("--fix-anchor-distance", opt->q.fix_anchor_distance,
+                "Keep --anchor-distance; adjust k_ap only");
+  cmd->add_flag("--verify", opt->verify, "Also measure the result with a dynamic bend");
+  cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
+  cmd->callback([opt] {
+    const Units u = units_named(opt->units);
+    opt->q.ei_sim = opt->ei / u.flexural_rigidity_si(1.0);
+    const CalibrateResult r = calibrate(opt->q);
+    std::printf("EI target %.4g N m^2 = EI_sim %.6g; static EI_sim %.6g (%+.2e); stiffest mode "
+                "%.3f of limit %.3f\n",
+                opt->ei, opt->q.ei_sim, r.ei_sim, r.relative_error, r.stiffest_mode, r.limit);
+    nlohmann::json doc = {{"params", params_json(r.params)}, {"ei_target", opt->ei},
+                          {"ei_target_sim", opt->q.ei_sim},
+                          {"ei_measured", u.flexural_rigidity_si(r.ei_sim)},
+                          {"ei_measured_sim", r.ei_sim}, {"relative_error", r.relative_error},
+                          {"method", "static"}, {"stiffest_mode", r.stiffest_mode},
+                          {"stability_limit", r.limit},
+                          {"reachable_ei", {u.flexural_rigidity_si(r.ei_min),
+                                            u.flexural_rigidity_si(r.ei_max)}}};
+    if (opt->verify) {
+      const Cantilever trial = make_cantilever(r.params, 0, 1e-5);
+      const double push = 1e-5 * 0.01 * trial.length / bend_static(trial).deflection_end;
+      const BendResult d = bend_dynamic(make_cantilever(r.params, 0, push), "cpu");
+      const double err = d.ei_sim / opt->q.ei_sim - 1;
+      std::printf("dynamic bend: EI_sim %.6g (%+.3f %%) after %llu cycles\n", d.ei_sim, 100 * err,
+                  (unsigned long long)d.cycles);
+      doc["ei_measured"] = u.flexural_rigidity_si(d.ei_sim);
+      doc["ei_measured_sim"] = d.ei_sim;
+      doc["relative_error"] = err;
+      doc["method"] = "dynamic";
+      doc["ei_static_sim"] = r.ei_sim;
+    }
+    std::printf("\nScene snippet:\n%s", toml_snippet(r.params).c_str());
+    emit(opt->json, doc);
+  });
+}
+
+void add_stability(CLI::App& app) {
+  struct Options {
+    TensegrityParams p;
+    std::vector<double> k_aa = {0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.0, 1.5};
+    std::vector<double> k_ap = {0.05, 0.1, 0.2, 0.3, 0.5, 0.6, 1.0, 1.5};
+    std::string backend = "cpu", json;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "stability", "Map stable / vibrating / break over k_aa x k_ap (the thesis's Table 12)");
+  add_object_options(cmd, opt->p);
+  cmd->add_option("--kaa-values", opt->k_aa, "k_aa across")->delimiter(',');
+  cmd->add_option("--kap-values", opt->k_ap, "k_ap down")->delimiter(',');
+  cmd->add_option("--backend", opt->backend)->capture_default_str();
+  cmd->add_option("--json", opt->json, "Write the map as JSON to this file ('-': stdout)");
+  cmd->callback([opt] {
+    nlohmann::json cells = nlohmann::json::array();
+    std::printf("k_ap \\ k_aa");
+    for (double a : opt->k_aa) std::printf(" %10g", a);
+    std::printf("\n");
+    int disagree = 0;
+    for (double kap : opt->k_ap) {
+      std::printf("%10g ", kap);
+      for (double kaa : opt->k_aa) {
+        TensegrityParams p = opt->p;
+        p.k_aa = kaa, p.k_ap = kap;
+        const StabilityCell c = classify_stability(p, opt->backend);
+        const bool predicted_stable = c.stiffest_mode < c.limit;
+        disagree += predicted_stable == (c.observed == Stability::broken);
+        std::printf(" %10s", to_string(c.observed));
+        cells.push_back({{"k_aa", kaa}, {"k_ap", kap}, {"observed", to_string(c.observed)},
+                         {"stiffest_mode", c.stiffest_mode}, {"limit", c.limit},
+                         {"predicted", predicted_stable ? "stable" : "break"},
+                         {"energy_ratio", c.energy_ratio}});
+      }
+      std::printf("\n");
+    }
+    std::printf("prediction (stiffest mode < %.3f) disagrees with the run in %d of %zu cells\n",
+                stability_limit(0.05), disagree, cells.size());
+    emit(opt->json, {{"params", params_json(opt->p)}, {"drag", 0.05}, {"cells", cells},
+                     {"disagreements", disagree}});
+  });
+}
+
+}  // namespace
+
+void add_mechanics_commands(CLI::App& app) {
+  add_creep(app);
+  add_calibrate(app);
+  add_stability(app);
+}
+
+}  // namespace tsg

@@ -1,0 +1,131 @@
+#include "measure/calibrate.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
+#include "measure/bend.h"
+#include "measure/linear.h"
+
+namespace tsg {
+namespace {
+
+constexpr double k_ap_floor = 1e-3, distance_floor = 0.5;
+
+BendResult measure(const TensegrityParams& p) {
+  // Any push gives the same linear EI; this one keeps the numbers near 1.
+  return bend_static(make_cantilever(p, 0, 1e-5));
+}
+
+double mode(const TensegrityParams& p) { return stiffest_mode(make_cantilever(p, 0, 1e-5).system); }
+
+// Largest k_ap whose stiffest mode stays under `bound`. The mode is nearly affine in k_ap, so
+// a secant search converges in a few steps; the result is then backed off until it is under.
+double stable_k_ap(TensegrityParams p, double bound) {
+  p.k_ap = k_ap_floor;
+  const double f_floor = mode(p) - bound;
+  if (f_floor >= 0) return 0;
+  double k0 = k_ap_floor, f0 = f_floor, k1 = 0.3;
+  p.k_ap = k1;
+  double f1 = mode(p) - bound;
+  for (int it = 0; it < 30 && std::abs(f1) > 1e-4 * bound; ++it) {
+    const double k2 = std::max(k_ap_floor, k1 - f1 * (k1 - k0) / (f1 - f0));
+    k0 = k1, f0 = f1, k1 = k2;
+    p.k_ap = k1;
+    f1 = mode(p) - bound;
+  }
+  p.k_ap = k1;
+  while (mode(p) >= bound) p.k_ap *= 0.999;
+  return p.k_ap;
+}
+
+// Largest anchor distance whose bending profile stays within 2 % of Eq. 28.
+double beam_like_distance(TensegrityParams p) {
+  double lo = p.anchor_distance, hi = 1000.0;
+  p.anchor_distance = hi;
+  if (measure(p).profile_max_error < 0.02) return hi;
+  while (hi / lo > 1.01) {
+    p.anchor_distance = std::sqrt(lo * hi);
+    (measure(p).profile_max_error < 0.02 ? lo : hi) = p.anchor_distance;
+  }
+  return lo;
+}
+
+}  // namespace
+
+CalibrateResult calibrate(const CalibrateRequest& q) {
+  if (!(q.ei_sim > 0) || !std::isfinite(q.ei_sim))
+    throw ParameterError("calibrate: the target EI must be finite and > 0, got " + number(q.ei_sim));
+  validate(q.start);
+  const double bound = q.margin * stability_limit(q.drag);
+  CalibrateResult r;
+  r.limit = stability_limit(q.drag);
+  TensegrityParams p = q.start;
+
+  // The reachable range: k_ap from its floor to the stable maximum, and (unless fixed) the
+  // anchor distance from its floor to the beam-like maximum. EI grows with both.
+  TensegrityParams low = p, high = p;
+  if (!q.fix_anchor_distance) {
+    low.anchor_distance = distance_floor;
+    high.anchor_distance = beam_like_distance(p);
+  }
+  low.k_ap = k_ap_floor;
+  high.k_ap = stable_k_ap(high, bound);
+  if (high.k_ap <= 0)
+    throw ParameterError("calibrate: no k_ap keeps this formation stable (k_pp " +
+                         number(p.k_pp) + ", k_aa " + number(p.k_aa) + "); lower k_aa or k_pp");
+  r.ei_min = measure(low).ei_sim;
+  r.ei_max = measure(high).ei_sim;
+  if (q.ei_sim < r.ei_min * (1 - q.tolerance) || q.ei_sim > r.ei_max * (1 + q.tolerance))
+    throw ParameterError("calibrate: target EI_sim " + number(q.ei_sim) +
+                         " is outside what this formation reaches while stable and beam-like: " +
+                         number(r.ei_min) + " to " + number(r.ei_max) +
+                         (q.fix_anchor_distance ? " (anchor distance fixed)" : "") +
+                         "; change n_sections, section_length or bridge");
+
+  // First k_ap alone, by ratio; if it leaves [floor, stable], move the anchor distance
+  // (bisection on its logarithm at the bounding k_ap), then set k_ap by ratio again.
+  const double k0 = p.k_ap;
+  p.k_ap = k0 * q.ei_sim / measure(p).ei_sim;
+  const double k_max = stable_k_ap(p, bound);
+  if (!q.fix_anchor_distance && (p.k_ap > k_max || p.k_ap < k_ap_floor)) {
+    const bool up = p.k_ap > k_max;
+    double lo = up ? q.start.anchor_distance : distance_floor;
+    double hi = up ? high.anchor_distance : q.start.anchor_distance;
+    for (int it = 0; it < 60; ++it) {
+      p.anchor_distance = std::sqrt(lo * hi);
+      p.k_ap = up ? stable_k_ap(p, bound) : k_ap_floor;
+      (measure(p).ei_sim < q.ei_sim ? lo : hi) = p.anchor_distance;
+      if (hi / lo < 1.001) break;
+    }
+    p.anchor_distance = hi;  // EI there is just above the target: k_ap comes down to it
+    p.k_ap = up ? stable_k_ap(p, bound) : k_ap_floor;
+  }
+  for (int it = 0; it < 4; ++it) {  // EI is linear in k_ap: one step, repeated for round-off
+    const double ei = measure(p).ei_sim;
+    if (std::abs(ei / q.ei_sim - 1) < 0.1 * q.tolerance) break;
+    p.k_ap *= q.ei_sim / ei;
+  }
+  r.params = p;
+  r.ei_sim = measure(p).ei_sim;
+  r.relative_error = r.ei_sim / q.ei_sim - 1;
+  r.stiffest_mode = mode(p);
+  if (std::abs(r.relative_error) > q.tolerance || r.stiffest_mode >= bound)
+    throw NumericalError("calibrate: did not converge (EI_sim " + number(r.ei_sim) + " for " +
+                             number(q.ei_sim) + ")",
+                         0, 0);
+  return r;
+}
+
+std::string toml_snippet(const TensegrityParams& p) {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "[[object]]\nname = \"microtubule\"\ntype = \"tensegrity\"\nk_pp = %.9g\n"
+                "k_aa = %.9g\nk_ap = %.9g\nanchor_distance = %.9g\nn_sections = %u\n"
+                "section_length = %u\nbridge = %u\n",
+                p.k_pp, p.k_aa, p.k_ap, p.anchor_distance, p.n_sections, p.section_length,
+                p.bridge);
+  return text;
+}
+
+}  // namespace tsg

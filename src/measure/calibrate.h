@@ -1,0 +1,37 @@
+// Calibration: the parameters of a filament whose flexural rigidity is a given EI (SPEC section
+// 4), found with the static solve and kept inside the stable region of the update.
+#pragma once
+
+#include <string>
+
+#include "model/tensegrity.h"
+
+namespace tsg {
+
+struct CalibrateRequest {
+  double ei_sim = 0;          // target, simulation units
+  TensegrityParams start;     // formation (n_sections, section_length, bridge) and k_pp, k_aa
+  bool fix_anchor_distance = false;  // otherwise it is chosen when k_ap alone cannot reach
+  double drag = 0.05;         // the stability limit depends on it
+  double margin = 0.9;        // stiffest mode kept below margin x the limit
+  double tolerance = 0.005;   // relative error of the static EI
+};
+
+struct CalibrateResult {
+  TensegrityParams params;
+  double ei_sim = 0;          // static solve at params
+  double relative_error = 0;  // (ei_sim - target) / target
+  double stiffest_mode = 0, limit = 0;
+  double ei_min = 0, ei_max = 0;  // the reachable range at this formation
+};
+
+// k_ap scales EI exactly (SPEC section 8), so it is set by ratio; when it would leave the
+// stable region (or fall below 1e-3) the anchor distance is moved instead, between 0.5 and the
+// distance where the profile departs from Eq. 28 by 2 % (beyond it the object no longer bends
+// like a beam). Throws ParameterError naming the reachable range when the target lies outside.
+CalibrateResult calibrate(const CalibrateRequest& request);
+
+// The [[object]] lines a scene uses for these parameters.
+std::string toml_snippet(const TensegrityParams& p);
+
+}  // namespace tsg

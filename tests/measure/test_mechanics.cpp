@@ -1,0 +1,106 @@
+// Creep and recovery, calibration and stability against the acceptance of the mechanics issue
+// (small sizes; docs/mechanics.md has the full figures).
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "measure/calibrate.h"
+#include "measure/creep.h"
+#include "measure/linear.h"
+#include "measure/stability.h"
+#include "model/units.h"
+
+namespace tsg::test {
+namespace {
+
+TEST(Creep, KelvinVoigtBothWaysLongerObjectsSlowerNoPermanentSet) {
+  std::uint64_t previous = 0;
+  for (std::uint32_t sections : {4u, 6u, 8u}) {
+    TensegrityParams p;
+    p.n_sections = sections;
+    p.section_length = 5;
+    const CreepResult r = creep(make_cantilever(p, 0, 1e-5), "cpu");
+    std::printf("%u sections: tau %.0f / %.0f cycles, R^2 %.4f / %.4f, retardation %llu, "
+                "permanent %.2e\n",
+                sections, r.load.tau, r.recovery.tau, r.load.r2, r.recovery.r2,
+                (unsigned long long)r.retardation_cycles, r.permanent_deformation);
+    EXPECT_TRUE(r.converged);
+    EXPECT_GE(r.load.r2, 0.95);  // the issue's bound; measured >= 0.998
+    EXPECT_GE(r.recovery.r2, 0.95);
+    EXPECT_LT(std::abs(r.permanent_deformation), 0.01);
+    EXPECT_NEAR(r.load.tau / r.recovery.tau, 1.0, 0.1);  // one solid, both ways
+    EXPECT_GT(r.retardation_cycles, previous);            // longer objects take longer
+    previous = r.retardation_cycles;
+  }
+}
+
+TEST(Creep, FitRecoversAKnownExponential) {
+  std::vector<double> t, rise, fall;
+  for (int k = 0; k <= 100; ++k) {
+    t.push_back(50.0 * k);
+    rise.push_back(2.5 * (1 - std::exp(-t.back() / 700.0)));
+    fall.push_back(1.5 * std::exp(-t.back() / 300.0));
+  }
+  const ExponentialFit a = fit_exponential(t, rise, true), b = fit_exponential(t, fall, false);
+  EXPECT_NEAR(a.tau, 700, 1e-3);
+  EXPECT_NEAR(a.amplitude, 2.5, 1e-6);
+  EXPECT_NEAR(b.tau, 300, 1e-3);
+  EXPECT_NEAR(b.r2, 1.0, 1e-9);
+}
+
+// Five targets across the range this formation reaches, each measured by the dynamic bend:
+// within 1 % (the issue's bound; the static result is within 0.5 % by construction).
+TEST(Calibrate, ReachesTargetsAsMeasuredDynamically) {
+  const Units u = microtubule_units();
+  for (double ei : {1e-27, 1e-26, 1e-25, 3e-25, 6e-25}) {
+    CalibrateRequest q;
+    q.ei_sim = ei / u.flexural_rigidity_si(1.0);
+    const CalibrateResult r = calibrate(q);
+    EXPECT_LT(std::abs(r.relative_error), 0.005);
+    EXPECT_LT(r.stiffest_mode, r.limit);
+    const Cantilever trial = make_cantilever(r.params, 0, 1e-5);
+    const double push = 1e-5 * 0.01 * trial.length / bend_static(trial).deflection_end;
+    const BendResult d = bend_dynamic(make_cantilever(r.params, 0, push), "cpu");
+    std::printf("EI %.1e N m^2: k_ap %.4g, anchor distance %.4g; dynamic error %+.3f %%\n", ei,
+                r.params.k_ap, r.params.anchor_distance, 100 * (d.ei_sim / q.ei_sim - 1));
+    EXPECT_NEAR(d.ei_sim / q.ei_sim, 1.0, 0.01) << ei;
+  }
+}
+
+TEST(Calibrate, StableSpanCoversFourOrdersAndOutsideIsExplained) {
+  CalibrateRequest q;
+  q.ei_sim = 100;
+  const CalibrateResult r = calibrate(q);
+  EXPECT_GT(r.ei_max / r.ei_min, 1e4);
+  q.ei_sim = 1e9;
+  try {
+    calibrate(q);
+    FAIL() << "an unreachable target was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside what this formation reaches"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find(number(r.ei_max)), std::string::npos) << e.what();
+  }
+  q.ei_sim = -1;
+  EXPECT_THROW(calibrate(q), ParameterError);
+}
+
+// The thesis update's bound 2 (2 - d) / (1 - d) on the stiffest mode separates the runs that
+// break from the others (SPEC section 8), on both sides of the limit.
+TEST(Stability, StiffestModePredictsBreaking) {
+  int broken = 0, cells = 0;
+  for (double kap : {0.1, 0.5, 0.6, 1.0})
+    for (double kaa : {0.1, 0.8, 1.2}) {
+      TensegrityParams p;
+      p.k_aa = kaa, p.k_ap = kap;
+      const StabilityCell c = classify_stability(p, "cpu");
+      EXPECT_EQ(c.stiffest_mode >= c.limit, c.observed == Stability::broken)
+          << "k_aa " << kaa << " k_ap " << kap << ": mode " << c.stiffest_mode;
+      broken += c.observed == Stability::broken;
+      ++cells;
+    }
+  EXPECT_GT(broken, 2);
+  EXPECT_LT(broken, cells - 2);
+  EXPECT_NEAR(stability_limit(0.05), 2 * 1.95 / 0.95, 1e-12);
+}
+
+}  // namespace
+}  // namespace tsg::test
