@@ -36,6 +36,7 @@ target_link_libraries(tsg_measure PUBLIC tsg_model tsg_backends tsg_core Eigen3:
 
 add_library(tsg_io
   io/atomic_file.cpp
+  io/svg_plot.cpp
   io/xyz_trajectory.cpp)
 target_link_libraries(tsg_io PUBLIC tsg_core)
 

@@ -8,6 +8,7 @@
 #include "app/jobs.h"
 #include "app/object_options.h"
 #include "io/atomic_file.h"
+#include "io/svg_plot.h"
 #include "measure/bend.h"
 
 namespace tsg {
@@ -35,7 +36,7 @@ nlohmann::json to_json(const BendResult& r, const Cantilever& c, const Units& u)
 void add_bend_command(CLI::App& app) {
   struct Options {
     TensegrityParams p;
-    std::string units = "microtubule", method = "dynamic", backend = "cpu", json, csv;
+    std::string units = "microtubule", method = "dynamic", backend = "cpu", json, csv, plot;
     std::optional<double> push;
     std::uint32_t pushed = 0;
   };
@@ -53,6 +54,7 @@ void add_bend_command(CLI::App& app) {
   cmd->add_option("--pushed", opt->pushed, "End particles pushed (default: the last section)");
   cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
   cmd->add_option("--csv", opt->csv, "Write the profile (x, y, Eq. 28) as CSV to this file");
+  cmd->add_option("--plot", opt->plot, "Draw the profile against Eq. 28 into this SVG file");
   cmd->callback([opt] {
     const Units units = units_named(opt->units);
     // The push: given, or scaled from a static solve so that the deflection is 1 % of L,
@@ -96,19 +98,23 @@ void add_bend_command(CLI::App& app) {
     if (results.size() == 2)
       std::printf("static and dynamic EI differ by %.3f %%\n",
                   100 * (results[0].ei_sim / results[1].ei_sim - 1));
+    const BendResult& r = results.back();
+    const double L = c.length, F = double(c.pushed) * push;
+    std::vector<double> beam;
+    for (double x : r.x) beam.push_back(F * L * L * L / (6 * r.ei_sim) * (3 * (x / L) * (x / L) - (x / L) * (x / L) * (x / L)));
     if (!opt->csv.empty()) {
-      const BendResult& r = results.back();
       std::string text = "x,y,y_eq28\n";
-      const double L = c.length, F = double(c.pushed) * push;
       for (std::size_t k = 0; k < r.x.size(); ++k) {
-        const double s = r.x[k] / L;
         char line[96];
-        std::snprintf(line, sizeof line, "%.6g,%.9g,%.9g\n", r.x[k], r.y[k],
-                      F * L * L * L / (6 * r.ei_sim) * (3 * s * s - s * s * s));
+        std::snprintf(line, sizeof line, "%.6g,%.9g,%.9g\n", r.x[k], r.y[k], beam[k]);
         text += line;
       }
       write_file_atomically(opt->csv, text);
     }
+    if (!opt->plot.empty())
+      write_svg(opt->plot, {"Cantilever profile (" + r.method + "), EI_sim " + std::to_string(r.ei_sim),
+                            "x (diameters)", "deflection y (diameters)", false, false,
+                            {{"particles", r.x, r.y, true}, {"Eq. 28", r.x, beam, false}}});
     if (opt->json == "-")
       std::printf("%s\n", doc.dump(2).c_str());
     else if (!opt->json.empty())

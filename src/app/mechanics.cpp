@@ -5,7 +5,10 @@
 
 #include "app/jobs.h"
 #include "app/object_options.h"
+#include <cmath>
+
 #include "io/atomic_file.h"
+#include "io/svg_plot.h"
 #include "measure/calibrate.h"
 #include "measure/creep.h"
 #include "measure/linear.h"
@@ -31,7 +34,7 @@ nlohmann::json params_json(const TensegrityParams& p) {
 void add_creep(CLI::App& app) {
   struct Options {
     TensegrityParams p;
-    std::string units = "microtubule", backend = "cpu", json, csv;
+    std::string units = "microtubule", backend = "cpu", json, csv, plot;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("creep", "Load, hold and release a cantilever: Kelvin-Voigt fits");
@@ -40,6 +43,7 @@ void add_creep(CLI::App& app) {
   cmd->add_option("--backend", opt->backend)->capture_default_str();
   cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
   cmd->add_option("--csv", opt->csv, "Write cycle, time_s, deflection as CSV to this file");
+  cmd->add_option("--plot", opt->plot, "Draw the deflection and both fits into this SVG file");
   cmd->callback([opt] {
     const Units u = units_named(opt->units);
     const Cantilever trial = make_cantilever(opt->p, 0, 1e-5);
@@ -71,6 +75,18 @@ void add_creep(CLI::App& app) {
         text += line;
       }
       write_file_atomically(opt->csv, text);
+    }
+    if (!opt->plot.empty()) {
+      std::vector<double> fit;
+      for (double t : r.cycle)
+        fit.push_back(t <= double(r.release_cycle)
+                          ? r.load.amplitude * (1 - std::exp(-t / r.load.tau))
+                          : r.recovery.amplitude *
+                                std::exp(-(t - double(r.release_cycle)) / r.recovery.tau));
+      write_svg(opt->plot, {"Creep and recovery of the end deflection", "cycle",
+                            "deflection y(L) (diameters)", false, false,
+                            {{"simulation", r.cycle, r.deflection, false},
+                             {"Kelvin-Voigt fits", r.cycle, fit, false}}});
     }
   });
 }
