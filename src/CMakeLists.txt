@@ -31,7 +31,8 @@ add_library(tsg_measure
   measure/calibrate.cpp
   measure/creep.cpp
   measure/linear.cpp
-  measure/stability.cpp)
+  measure/stability.cpp
+  measure/sweep.cpp)
 target_link_libraries(tsg_measure PUBLIC tsg_model tsg_backends tsg_core Eigen3::Eigen)
 
 add_library(tsg_io

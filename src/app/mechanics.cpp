@@ -1,4 +1,4 @@
-// tsg creep, tsg calibrate, tsg stability: the mechanics laboratory's other jobs
+// tsg creep, tsg calibrate, tsg stability, tsg sweep: the mechanics laboratory's other jobs
 // (docs/mechanics.md). Each prints what it found and writes --json.
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -6,6 +6,7 @@
 #include "app/jobs.h"
 #include "app/object_options.h"
 #include <cmath>
+#include <filesystem>
 
 #include "io/atomic_file.h"
 #include "io/svg_plot.h"
@@ -13,6 +14,7 @@
 #include "measure/creep.h"
 #include "measure/linear.h"
 #include "measure/stability.h"
+#include "measure/sweep.h"
 
 namespace tsg {
 namespace {
@@ -186,12 +188,61 @@ void add_stability(CLI::App& app) {
   });
 }
 
+void add_sweep(CLI::App& app) {
+  struct Options {
+    std::string json, csv, plot_dir;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep", "The thesis's parameter study (Fig. 24): EI against each parameter, with trends");
+  cmd->add_option("--json", opt->json, "Write every series and fit as JSON ('-': stdout)");
+  cmd->add_option("--csv", opt->csv, "Write parameter, modified, value, ei_sim as CSV");
+  cmd->add_option("--plot-dir", opt->plot_dir, "Draw one SVG per parameter into this folder");
+  cmd->callback([opt] {
+    const std::vector<SweepSeries> series = run_sweep(default_sweep_plan());
+    nlohmann::json list = nlohmann::json::array();
+    std::string csv = "parameter,modified,value,ei_sim\n";
+    for (const SweepSeries& s : series) {
+      list.push_back({{"parameter", s.parameter}, {"modified", s.modified}, {"x", s.x},
+                      {"ei_sim", s.ei_sim},
+                      {"linear", {{"slope", s.fit.slope}, {"offset", s.fit.offset}, {"r2", s.fit.r2}}},
+                      {"power", {{"coefficient", s.fit.coefficient}, {"exponent", s.fit.exponent},
+                                 {"r2", s.fit.power_r2}}}});
+      for (std::size_t k = 0; k < s.x.size(); ++k) {
+        char line[160];
+        std::snprintf(line, sizeof line, "%s,%s,%.9g,%.9g\n", s.parameter.c_str(),
+                      s.modified.c_str(), s.x[k], s.ei_sim[k]);
+        csv += line;
+      }
+      if (s.modified.empty())
+        std::printf("%-16s linear R^2 %.4f (EI ~ x + %.3g), power exponent %.3f (R^2 %.4f)\n",
+                    s.parameter.c_str(), s.fit.r2, s.fit.offset, s.fit.exponent, s.fit.power_r2);
+    }
+    const std::vector<std::string> findings = assess_findings(series);
+    std::printf("\nThe thesis's findings on these objects:\n");
+    for (const std::string& f : findings) std::printf("- %s\n", f.c_str());
+    if (!opt->csv.empty()) write_file_atomically(opt->csv, csv);
+    if (!opt->plot_dir.empty()) {
+      std::filesystem::create_directories(opt->plot_dir);
+      for (const std::string& name : object_parameters()) {
+        Plot plot{"EI_sim against " + name + " (static solve)", name, "EI_sim", false, false, {}};
+        for (const SweepSeries& s : series)
+          if (s.parameter == name)
+            plot.series.push_back({s.modified.empty() ? "defaults" : s.modified, s.x, s.ei_sim, false});
+        write_svg((std::filesystem::path(opt->plot_dir) / ("sweep_" + name + ".svg")).string(), plot);
+      }
+    }
+    emit(opt->json, {{"series", list}, {"findings", findings}});
+  });
+}
+
 }  // namespace
 
 void add_mechanics_commands(CLI::App& app) {
   add_creep(app);
   add_calibrate(app);
   add_stability(app);
+  add_sweep(app);
 }
 
 }  // namespace tsg

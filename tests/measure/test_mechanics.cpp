@@ -7,6 +7,7 @@
 #include "measure/creep.h"
 #include "measure/linear.h"
 #include "measure/stability.h"
+#include "measure/sweep.h"
 #include "model/units.h"
 
 namespace tsg::test {
@@ -100,6 +101,41 @@ TEST(Stability, StiffestModePredictsBreaking) {
   EXPECT_GT(broken, 2);
   EXPECT_LT(broken, cells - 2);
   EXPECT_NEAR(stability_limit(0.05), 2 * 1.95 / 0.95, 1e-12);
+}
+
+}  // namespace
+}  // namespace tsg::test
+
+namespace tsg::test {
+namespace {
+
+const SweepSeries& at_defaults(const std::vector<SweepSeries>& all, const std::string& name) {
+  for (const SweepSeries& s : all)
+    if (s.parameter == name && s.modified.empty()) return s;
+  throw std::runtime_error("no series for " + name);
+}
+
+// The trends SPEC section 8 reports from an independent linear analysis of this wiring; the
+// bounds are that analysis's figures with the spread over our modified values.
+TEST(Sweep, ReproducesTheTrendsOfTheIndependentAnalysis) {
+  const std::vector<SweepSeries> all = run_sweep(default_sweep_plan());
+  const SweepSeries& kpp = at_defaults(all, "k_pp");
+  EXPECT_LT(*std::max_element(kpp.ei_sim.begin(), kpp.ei_sim.end()) /
+                *std::min_element(kpp.ei_sim.begin(), kpp.ei_sim.end()) - 1, 1e-3);
+  const SweepSeries& kaa = at_defaults(all, "k_aa");
+  EXPECT_GT(kaa.fit.r2, 0.999);
+  EXPECT_NEAR(kaa.fit.offset, 0.055, 0.01);  // EI ~ k_aa + 0.055
+  const SweepSeries& kap = at_defaults(all, "k_ap");
+  EXPECT_NEAR(kap.fit.exponent, 1.0, 1e-6);  // exactly proportional
+  EXPECT_NEAR(at_defaults(all, "anchor_distance").fit.exponent, 2.0, 0.15);
+  EXPECT_NEAR(at_defaults(all, "section_length").fit.exponent, 2.1, 0.15);
+  const SweepSeries& ns = at_defaults(all, "n_sections");
+  EXPECT_LT(ns.fit.r2, 0.99);  // not linear: it saturates
+  EXPECT_LT(ns.ei_sim.back() / ns.ei_sim.front(), 1.1);
+  const SweepSeries& b = at_defaults(all, "bridge");
+  const auto peak = b.x[std::size_t(std::max_element(b.ei_sim.begin(), b.ei_sim.end()) - b.ei_sim.begin())];
+  EXPECT_GE(peak, 3);  // about n_sections / 3 for 10 sections
+  EXPECT_LE(peak, 5);
 }
 
 }  // namespace
