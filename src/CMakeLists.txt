@@ -24,12 +24,14 @@ target_link_libraries(tsg_model PUBLIC tsg_core)
 add_library(tsg_scene
   scene/scene.cpp
   scene/scene_run.cpp)
-target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core PRIVATE tsg_measure
+                      tomlplusplus::tomlplusplus)
 
 add_library(tsg_measure
   measure/bend.cpp
   measure/calibrate.cpp
   measure/creep.cpp
+  measure/fit.cpp
   measure/linear.cpp
   measure/stability.cpp
   measure/sweep.cpp)

@@ -12,6 +12,7 @@
 #include "core/simulation.h"
 #include "io/atomic_file.h"
 #include "measure/bend.h"
+#include "measure/calibrate.h"
 #include "model/chain_swarm.h"
 #include "scene/scene.h"
 
@@ -104,8 +105,8 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
   return r;
 }
 
-// The mechanics lab's measurements on the default filament: one static solve and one dynamic
-// bend to convergence, with their wall times.
+// The mechanics lab's measurements on the default filament: one static solve, one dynamic
+// bend to convergence and one calibration (to 1e-25 N m^2 in microtubule units), timed.
 nlohmann::json bend_case(const std::string& backend) {
   const Cantilever c = make_cantilever(TensegrityParams{}, 0, 7.5e-6);  // y(L) about 1 % of L
   const auto t0 = std::chrono::steady_clock::now();
@@ -117,7 +118,15 @@ nlohmann::json bend_case(const std::string& backend) {
   std::fprintf(stderr, "bend_default   static %.4f s (EI_sim %.5g), dynamic %.2f s (%llu cycles, "
                "EI_sim %.5g)\n", static_s, s.ei_sim, dynamic_s, (unsigned long long)d.cycles,
                d.ei_sim);
-  return {{"name", "bend_default"}, {"backend", backend}, {"nodes", c.system.nodes.size()},
+  const auto t2 = std::chrono::steady_clock::now();
+  CalibrateRequest q;
+  q.ei_sim = 1e-25 / microtubule_units().flexural_rigidity_si(1.0);
+  const CalibrateResult cal = calibrate(q);
+  const double calibrate_s = seconds_since(t2);
+  std::fprintf(stderr, "calibrate      to 1e-25 N m^2 in %.3f s (static error %.1e)\n",
+               calibrate_s, cal.relative_error);
+  return {{"name", "bend_default"}, {"calibrate_s", calibrate_s},
+          {"calibrate_relative_error", cal.relative_error}, {"backend", backend}, {"nodes", c.system.nodes.size()},
           {"springs", c.system.springs.size()}, {"cycles", d.cycles},
           {"cycles_per_s", double(d.cycles) / dynamic_s},
           {"node_cycles_per_s", double(d.cycles) * double(c.system.nodes.size()) / dynamic_s},

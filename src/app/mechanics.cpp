@@ -1,4 +1,4 @@
-// tsg creep, tsg calibrate, tsg stability, tsg sweep: the mechanics laboratory's other jobs
+// tsg creep, calibrate, stability, sweep, fit: the mechanics laboratory's other jobs
 // (docs/mechanics.md). Each prints what it found and writes --json.
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -12,6 +12,7 @@
 #include "io/svg_plot.h"
 #include "measure/calibrate.h"
 #include "measure/creep.h"
+#include "measure/fit.h"
 #include "measure/linear.h"
 #include "measure/stability.h"
 #include "measure/sweep.h"
@@ -236,9 +237,43 @@ void add_sweep(CLI::App& app) {
   });
 }
 
+void add_fit(CLI::App& app) {
+  auto out = std::make_shared<std::string>("ei_fit.json");
+  CLI::App* cmd = app.add_subcommand(
+      "fit", "Fit the thesis's Eq. 31 form to the parameter study; write the coefficients");
+  cmd->add_option("--out", *out, "Coefficients file (the shipped one is data/ei_fit.json)")
+      ->capture_default_str();
+  cmd->callback([out] {
+    // The study's points on the rising side of the bridge curve (bridge <= 3): Eq. 31's factor
+    // (bridge + c5) cannot follow the fall beyond n_sections / 3.
+    std::vector<TensegrityParams> params;
+    std::vector<double> ei;
+    for (const SweepSeries& s : run_sweep(default_sweep_plan()))
+      for (std::size_t k = 0; k < s.x.size(); ++k)
+        if (s.params[k].bridge <= 3) params.push_back(s.params[k]), ei.push_back(s.ei_sim[k]);
+    const FitReport r = fit_ei_function(params, ei);
+    const auto& c = r.f.c;
+    std::printf("EI_sim = %.4g (k_aa + %.4g) k_ap a^%.3f (n_sections + %.4g) section_length^%.3f "
+                "(bridge + %.4g)\n", c[0], c[1], c[2], c[3], c[4], c[5]);
+    std::printf("fitted on %zu points (rms error of log EI %.3f); on %zu points left out: mean "
+                "error %.1f %%, largest %.1f %%\n",
+                r.fitted, r.rms_log_error, r.held_out, 100 * r.held_out_mean_error,
+                100 * r.held_out_max_error);
+    emit(*out, {{"form", "EI_sim = c0 (k_aa + c1) k_ap anchor_distance^c2 (n_sections + c3) "
+                         "section_length^c4 (bridge + c5)"},
+                {"c", c}, {"fitted_points", r.fitted}, {"held_out_points", r.held_out},
+                {"rms_log_error", r.rms_log_error},
+                {"held_out_mean_error", r.held_out_mean_error},
+                {"held_out_max_error", r.held_out_max_error},
+                {"data", "tsg sweep (static solve), bridge <= 3"}});
+    std::printf("wrote %s\n", out->c_str());
+  });
+}
+
 }  // namespace
 
 void add_mechanics_commands(CLI::App& app) {
+  add_fit(app);
   add_creep(app);
   add_calibrate(app);
   add_stability(app);

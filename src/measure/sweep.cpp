@@ -114,6 +114,7 @@ std::vector<SweepSeries> run_sweep(const SweepPlan& plan) {
           continue;  // e.g. bridge >= n_sections
         }
         s.x.push_back(v);
+        s.params.push_back(p);
         s.ei_sim.push_back(bend_static(make_cantilever(p, 0, 1e-5)).ei_sim);
       }
       if (s.x.size() >= 3) {

@@ -26,6 +26,7 @@ struct SweepSeries {
   std::string parameter;  // the one varied
   std::string modified;   // "" at the defaults, else "name=value" of the other one changed
   std::vector<double> x, ei_sim;
+  std::vector<TensegrityParams> params;  // the object of each point
   TrendFit fit;
 };
 

@@ -13,6 +13,7 @@
 #include "model/placement.h"
 #include "model/spring_compound.h"
 #include "model/tensegrity.h"
+#include "measure/calibrate.h"
 
 namespace tsg {
 namespace {
@@ -240,7 +241,7 @@ Environment read_environment(const Table& t) {
   return e;
 }
 
-TensegrityParams read_tensegrity(const Table& t) {
+TensegrityParams read_tensegrity(const Table& t, const Units& units) {
   TensegrityParams p;
   p.k_pp = t.number("k_pp", p.k_pp);
   p.k_aa = t.number("k_aa", p.k_aa);
@@ -252,6 +253,19 @@ TensegrityParams read_tensegrity(const Table& t) {
   p.particle_radius = t.number("radius", p.particle_radius);
   p.twist_brace = t.boolean("twist_brace", p.twist_brace);
   t.checked([&] { validate(p); });
+  if (t.has("ei")) {  // a flexural rigidity in N m^2: k_ap (and the anchor distance) calibrated
+    if (t.has("k_ap"))
+      t.fail_key("ei", "give either ei or k_ap: ei sets k_ap by calibration");
+    CalibrateRequest q;
+    q.start = p;
+    q.fix_anchor_distance = t.has("anchor_distance");
+    q.ei_sim = t.number("ei", 0) / units.flexural_rigidity_si(1.0);
+    try {
+      p = calibrate(q).params;
+    } catch (const ParameterError& e) {
+      t.fail_key("ei", e.what());
+    }
+  }
   return p;
 }
 
@@ -333,7 +347,7 @@ class SceneReader {
  private:
   void read_object(const Table& t, Scene& s) {
     t.allow({"name", "type", "k_pp", "k_aa", "k_ap", "anchor_distance", "n_sections",
-             "section_length", "bridge", "twist_brace", "radius", "size", "spacing", "cutoff", "k", "placement",
+             "section_length", "bridge", "twist_brace", "ei", "radius", "size", "spacing", "cutoff", "k", "placement",
              "origin", "direction", "path", "smooth", "count", "box_min", "box_max", "seed",
              "fix_anchor_sets", "fix_particles", "load", "shape"});
     if (!t.has("name")) t.fail(t.t.source(), "[" + t.where + "] needs a 'name'");
@@ -343,7 +357,7 @@ class SceneReader {
     Builder b;
     b.type = t.choice("type", "tensegrity", {"tensegrity", "spring_compound"});
     if (b.type == "tensegrity") {
-      b.tensegrity = read_tensegrity(t);
+      b.tensegrity = read_tensegrity(t, s.units);
       b.length = tensegrity_length(b.tensegrity);
     } else {
       const auto size = t.size3("size", {10, 1, 1});

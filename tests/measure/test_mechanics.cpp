@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "measure/calibrate.h"
 #include "measure/creep.h"
+#include "measure/fit.h"
 #include "measure/linear.h"
 #include "measure/stability.h"
 #include "measure/sweep.h"
@@ -136,6 +137,29 @@ TEST(Sweep, ReproducesTheTrendsOfTheIndependentAnalysis) {
   const auto peak = b.x[std::size_t(std::max_element(b.ei_sim.begin(), b.ei_sim.end()) - b.ei_sim.begin())];
   EXPECT_GE(peak, 3);  // about n_sections / 3 for 10 sections
   EXPECT_LE(peak, 5);
+}
+
+}  // namespace
+}  // namespace tsg::test
+
+namespace tsg::test {
+namespace {
+
+// Eq. 31's form fitted to the study: its exponents match the power trends, and it predicts the
+// points left out within 10 % on average (measured 5.4 %; the form has no saturation in
+// n_sections, which c3 stands in for by growing large).
+TEST(Fit, Eq31FormPredictsPointsLeftOut) {
+  std::vector<TensegrityParams> params;
+  std::vector<double> ei;
+  for (const SweepSeries& s : run_sweep(default_sweep_plan()))
+    for (std::size_t k = 0; k < s.x.size(); ++k)
+      if (s.params[k].bridge <= 3) params.push_back(s.params[k]), ei.push_back(s.ei_sim[k]);
+  const FitReport r = fit_ei_function(params, ei);
+  EXPECT_NEAR(r.f.c[2], 1.9, 0.15);   // anchor distance exponent
+  EXPECT_NEAR(r.f.c[4], 2.15, 0.15);  // section length exponent
+  EXPECT_NEAR(r.f.c[1], 0.055, 0.02); // k_aa offset
+  EXPECT_LT(r.held_out_mean_error, 0.1);
+  EXPECT_GT(r.held_out, 20u);
 }
 
 }  // namespace

@@ -87,6 +87,22 @@ TEST(Scene, ErrorsNameFileLineAndKey) {
   EXPECT_NE(e.find("copies fit in the box"), std::string::npos) << e;
 }
 
+TEST(Scene, AnObjectMayAskForItsRigidity) {
+  const Scene s = parse_scene("[units]\npreset = \"microtubule\"\n[[object]]\nname = \"mt\"\n"
+                              "ei = 1e-26\n", "ei.toml");
+  const ObjectNodes& mt = s.objects.at(0).nodes;
+  EXPECT_EQ(mt.particles.size(), 100u);
+  // The calibrated k_ap differs from the default and sits on the particles' anchor springs.
+  double k_ap = 0;
+  for (const Spring& sp : s.system.springs)
+    if (sp.role_a == SpringRole::anchor_particle) k_ap = sp.k_a;
+  EXPECT_GT(k_ap, 0.2);
+  const std::string e = error_of("[units]\npreset = \"microtubule\"\n[[object]]\nname = \"a\"\n"
+                                 "ei = 1e-18\n");
+  EXPECT_NE(e.find("bad.toml:5:"), std::string::npos) << e;
+  EXPECT_NE(e.find("outside what this formation reaches"), std::string::npos) << e;
+}
+
 TEST(Scene, MissingFileSaysWhich) {
   try {
     load_scene("/nonexistent/scene.toml");

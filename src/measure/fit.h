@@ -1,0 +1,31 @@
+// A fitting function of the thesis's form (Eq. 31) for EI_sim over the object parameters:
+//   EI = c0 (k_aa + c1) k_ap a^c2 (n_sections + c3) section_length^c4 (bridge + c5)
+// fitted by least squares on log EI (variable projection: c0, c2, c4 solved exactly for each
+// c1, c3, c5, which a Nelder-Mead search sets).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "model/tensegrity.h"
+
+namespace tsg {
+
+struct EiFunction {
+  std::array<double, 6> c{};
+  double operator()(const TensegrityParams& p) const;
+};
+
+struct FitReport {
+  EiFunction f;
+  std::size_t fitted = 0, held_out = 0;
+  double rms_log_error = 0;             // on the fitted points
+  double held_out_mean_error = 0, held_out_max_error = 0;  // relative, on the points left out
+};
+
+// Fits to every point but each `hold_every`-th, which measures the prediction error.
+FitReport fit_ei_function(const std::vector<TensegrityParams>& params,
+                          const std::vector<double>& ei_sim, std::size_t hold_every = 4);
+
+}  // namespace tsg
