@@ -5,6 +5,7 @@ add_executable(tsg
   demo.cpp
   machine.cpp
   mechanics.cpp
+  report.cpp
   run.cpp)
 target_link_libraries(tsg PRIVATE tsg_backends tsg_model tsg_scene tsg_measure tsg_io CLI11::CLI11
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
