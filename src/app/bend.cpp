@@ -9,7 +9,10 @@
 #include "app/object_options.h"
 #include "io/atomic_file.h"
 #include "io/svg_plot.h"
+#include "core/error.h"
 #include "measure/bend.h"
+#include "measure/creep.h"
+#include "scene/scene.h"
 
 namespace tsg {
 namespace {
@@ -39,6 +42,7 @@ void add_bend_command(CLI::App& app) {
     std::string units = "microtubule", method = "dynamic", backend = "cpu", json, csv, plot;
     std::optional<double> push;
     std::uint32_t pushed = 0;
+    std::string scene, object;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -52,11 +56,24 @@ void add_bend_command(CLI::App& app) {
   cmd->add_option("--push", opt->push,
                   "Force on each pushed particle (default: chosen so that y(L) = 1 % of L)");
   cmd->add_option("--pushed", opt->pushed, "End particles pushed (default: the last section)");
+  cmd->add_option("--scene", opt->scene, "Take the filament from this scene file...");
+  cmd->add_option("--object", opt->object, "...the tensegrity object of this name");
   cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
   cmd->add_option("--csv", opt->csv, "Write the profile (x, y, Eq. 28) as CSV to this file");
   cmd->add_option("--plot", opt->plot, "Draw the profile against Eq. 28 into this SVG file");
   cmd->callback([opt] {
-    const Units units = units_named(opt->units);
+    Units units = units_named(opt->units);
+    if (!opt->scene.empty()) {  // the object's parameters and the scene's units
+      const Scene scene = load_scene(opt->scene);
+      const SceneObject* found = nullptr;
+      for (const SceneObject& o : scene.objects)
+        if (o.name == opt->object && o.type == "tensegrity") found = &o;
+      if (!found)
+        throw ParameterError(opt->scene + ": no tensegrity object named '" + opt->object +
+                             "' (give --object NAME)");
+      opt->p = found->params;
+      units = scene.units;
+    }
     // The push: given, or scaled from a static solve so that the deflection is 1 % of L,
     // well inside the small-deflection regime of Eq. 25 and 28.
     double push = opt->push.value_or(1e-5);
@@ -78,6 +95,18 @@ void add_bend_command(CLI::App& app) {
                           {"pushed", c.pushed},
                           {"push", push}};
     for (const BendResult& r : results) doc[r.method] = to_json(r, c, units);
+    if (opt->method != "static") {  // the viscoelastic times of the same load: load and release
+      const CreepResult cr = creep(c, opt->backend);
+      doc["retardation_cycles"] = cr.retardation_cycles;
+      doc["retardation_s"] = units.time_s(double(cr.retardation_cycles));
+      doc["relaxation_cycles"] = cr.relaxation_cycles;
+      doc["relaxation_s"] = units.time_s(double(cr.relaxation_cycles));
+      std::printf("retardation %llu cycles (%.3g s), relaxation after release %llu cycles (%.3g s)\n",
+                  (unsigned long long)cr.retardation_cycles,
+                  units.time_s(double(cr.retardation_cycles)),
+                  (unsigned long long)cr.relaxation_cycles,
+                  units.time_s(double(cr.relaxation_cycles)));
+    }
     // The headline result: the dynamic one when measured (the ground truth), else the static.
     doc.update(to_json(results.back(), c, units));
     for (const BendResult& r : results) {

@@ -446,7 +446,7 @@ class SceneReader {
         for (std::size_t k = obj.particles.size() - load->first; k < obj.particles.size(); ++k)
           s.loads[obj.particles[k]] = load->second;
       }
-      SceneObject so{name, b.type, obj, shapes};
+      SceneObject so{name, b.type, obj, shapes, b.tensegrity};
       so.shapes["initial"] = rest_lengths(s.system, obj);
       s.objects.push_back(std::move(so));
     }

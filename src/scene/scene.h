@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/system.h"
 #include "model/object.h"
+#include "model/tensegrity.h"
 #include "model/units.h"
 
 namespace tsg {
@@ -26,6 +27,7 @@ struct SceneObject {
   ObjectNodes nodes;
   // Rest lengths of the object's springs for each named shape; "initial" is the built one.
   std::map<std::string, std::vector<double>> shapes;
+  TensegrityParams params;  // tensegrity objects: what they were built from (ei calibrated)
 };
 
 // At `cycle`, every object named `object` takes the rest lengths of `shape`.

@@ -116,6 +116,17 @@ TEST(Cli, BendReportsRigidityAsJson) {
   EXPECT_NEAR(j["deflection_ratio"].get<double>(), 0.01, 1e-6);  // the automatic push
   EXPECT_NEAR(j["ei_si"].get<double>() / j["ei_sim"].get<double>(),
               6.4761023597e-21 * 24e-9 * 24e-9 * 24e-9 / std::pow(4e-6 / 90, 2), 1e-30);
+  const Result dyn = run("bend --sections 4 --section-length 5 --json -");
+  ASSERT_EQ(dyn.status, 0) << dyn.output;
+  const nlohmann::json d = nlohmann::json::parse(dyn.output.substr(dyn.output.find('{')));
+  for (const char* key : {"retardation_cycles", "relaxation_cycles", "converged", "static"})
+    if (key != std::string("static")) EXPECT_TRUE(d.contains(key)) << key;
+  EXPECT_EQ(d["method"], "dynamic");
+  EXPECT_TRUE(d["converged"].get<bool>());
+  EXPECT_GT(d["retardation_cycles"].get<double>(), 0);
+  const Result from_scene = run("bend --method static --scene " + std::string(TSG_EXAMPLES_DIR) +
+                                "/cantilever.toml --object microtubule");
+  EXPECT_EQ(from_scene.status, 0) << from_scene.output;
   const Result bad = run("bend --sections 0");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.output.find("n_sections"), std::string::npos) << bad.output;
