@@ -119,8 +119,8 @@ TEST(Cli, BendReportsRigidityAsJson) {
   const Result dyn = run("bend --sections 4 --section-length 5 --json -");
   ASSERT_EQ(dyn.status, 0) << dyn.output;
   const nlohmann::json d = nlohmann::json::parse(dyn.output.substr(dyn.output.find('{')));
-  for (const char* key : {"retardation_cycles", "relaxation_cycles", "converged", "static"})
-    if (key != std::string("static")) EXPECT_TRUE(d.contains(key)) << key;
+  for (const char* key : {"retardation_cycles", "relaxation_cycles", "converged"})
+    EXPECT_TRUE(d.contains(key)) << key;
   EXPECT_EQ(d["method"], "dynamic");
   EXPECT_TRUE(d["converged"].get<bool>());
   EXPECT_GT(d["retardation_cycles"].get<double>(), 0);
