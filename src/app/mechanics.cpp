@@ -31,7 +31,7 @@ nlohmann::json params_json(const TensegrityParams& p) {
   return {{"k_pp", p.k_pp}, {"k_aa", p.k_aa}, {"k_ap", p.k_ap},
           {"anchor_distance", p.anchor_distance}, {"n_sections", p.n_sections},
           {"section_length", p.section_length}, {"bridge", p.bridge},
-          {"twist_brace", p.twist_brace}};
+          {"twist_brace", p.twist_brace}, {"bridge_all_corners", p.bridge_all_corners}};
 }
 
 void add_creep(CLI::App& app) {

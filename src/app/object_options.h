@@ -18,6 +18,8 @@ inline void add_object_options(CLI::App* cmd, TensegrityParams& p) {
       ->capture_default_str();
   cmd->add_option("--bridge", p.bridge, "Bridge connection")->capture_default_str();
   cmd->add_flag("--twist-brace", p.twist_brace, "Add X-bracing between anchor sets");
+  cmd->add_flag("--bridge-all-corners", p.bridge_all_corners,
+                "Bridge each anchor to all four anchors of the bridged set");
 }
 
 inline void add_units_option(CLI::App* cmd, std::string& units) {

@@ -35,7 +35,7 @@ TensegrityCounts tensegrity_counts(const TensegrityParams& p) {
   c.particle_springs = n * l - 1;
   c.anchor_particle = 4 * 2 * n * l;  // every section has two flanking sets of 4 anchors
   c.anchor_anchor = 6 * sets;
-  c.bridges = p.bridge > 0 ? 4 * (sets - p.bridge) : 0;
+  c.bridges = p.bridge > 0 ? (p.bridge_all_corners ? 16 : 4) * (sets - p.bridge) : 0;
   c.braces = p.twist_brace ? 8 * n : 0;
   return c;
 }
@@ -93,12 +93,15 @@ ObjectNodes add_tensegrity(System& system, const TensegrityParams& p, const Cent
         system.springs[k].role_b = SpringRole::particle_anchor;
       }
   }
-  // Bridge connection b: each anchor to the matching corner of the set b further on.
+  // Bridge connection b: each anchor to the matching corner of the set b further on (or to
+  // all four of its anchors).
   if (p.bridge > 0)
     for (std::uint32_t s = 0; s + p.bridge <= p.n_sections; ++s)
       for (int c = 0; c < 4; ++c)
-        system.add_spring(obj.anchor_sets[s][c], obj.anchor_sets[s + p.bridge][c], p.k_aa,
-                          SpringRole::bridge);
+        for (int d = 0; d < 4; ++d)
+          if (p.bridge_all_corners || d == c)
+            system.add_spring(obj.anchor_sets[s][c], obj.anchor_sets[s + p.bridge][d], p.k_aa,
+                              SpringRole::bridge);
   if (p.twist_brace)
     for (std::uint32_t s = 0; s < p.n_sections; ++s)
       for (int c = 0; c < 4; ++c)

@@ -23,6 +23,9 @@ struct TensegrityParams {
   // (constant k_aa, X-bracing), which gives the filament first-order torsional stiffness. Without it every anchor set can
   // spin freely about the axis (docs/model.md, zero modes).
   bool twist_brace = false;
+  // The other reading of the thesis's Fig. 18: each anchor bridged to all four anchors of the
+  // set b further on (16 links per pair of sets instead of 4).
+  bool bridge_all_corners = false;
 };
 
 // Throws ParameterError naming the parameter (non-positive sizes or constants, bridge not below
@@ -35,7 +38,7 @@ struct TensegrityCounts {
   std::uint32_t particle_springs;  // consecutive particles
   std::uint32_t anchor_particle;   // each set to every particle of its neighbouring sections
   std::uint32_t anchor_anchor;     // the 4 sides and 2 diagonals of every set
-  std::uint32_t bridges;           // 4 (n_sections + 1 - bridge), none for bridge 0
+  std::uint32_t bridges;           // 4 (n_sections + 1 - bridge), x 4 with bridge_all_corners
   std::uint32_t braces;            // 8 n_sections with twist_brace, else none
   std::uint32_t springs() const {
     return particle_springs + anchor_particle + anchor_anchor + bridges + braces;

@@ -252,6 +252,7 @@ TensegrityParams read_tensegrity(const Table& t, const Units& units) {
   p.bridge = t.count32("bridge", p.bridge);
   p.particle_radius = t.number("radius", p.particle_radius);
   p.twist_brace = t.boolean("twist_brace", p.twist_brace);
+  p.bridge_all_corners = t.boolean("bridge_all_corners", p.bridge_all_corners);
   t.checked([&] { validate(p); });
   if (t.has("ei")) {  // a flexural rigidity in N m^2: k_ap (and the anchor distance) calibrated
     if (t.has("k_ap"))
@@ -347,7 +348,7 @@ class SceneReader {
  private:
   void read_object(const Table& t, Scene& s) {
     t.allow({"name", "type", "k_pp", "k_aa", "k_ap", "anchor_distance", "n_sections",
-             "section_length", "bridge", "twist_brace", "ei", "radius", "size", "spacing", "cutoff", "k", "placement",
+             "section_length", "bridge", "twist_brace", "bridge_all_corners", "ei", "radius", "size", "spacing", "cutoff", "k", "placement",
              "origin", "direction", "path", "smooth", "count", "box_min", "box_max", "seed",
              "fix_anchor_sets", "fix_particles", "load", "shape"});
     if (!t.has("name")) t.fail(t.t.source(), "[" + t.where + "] needs a 'name'");

@@ -26,9 +26,11 @@ TEST(Tensegrity, CountsAndWiringFollowTheParameters) {
   for (std::uint32_t n : {1u, 2u, 3u, 4u, 10u})
     for (std::uint32_t l : {1u, 2u, 5u, 10u})
       for (std::uint32_t b = 0; b < n; ++b)
-      for (bool brace : {false, true}) {
+      for (bool brace : {false, true})
+      for (bool all : {false, true}) {
         TensegrityParams p;
         p.n_sections = n, p.section_length = l, p.bridge = b, p.twist_brace = brace;
+        p.bridge_all_corners = all;
         System s;
         const ObjectNodes obj = add_tensegrity(s, p, CentreLine::straight({}, {1, 0, 0}), 3);
         const std::uint32_t sets = n + 1;
@@ -40,7 +42,8 @@ TEST(Tensegrity, CountsAndWiringFollowTheParameters) {
         EXPECT_EQ((roles[{SpringRole::particle_particle, SpringRole::particle_particle}]), n * l - 1);
         EXPECT_EQ((roles[{SpringRole::anchor_anchor, SpringRole::anchor_anchor}]), 6 * sets);
         EXPECT_EQ((roles[{SpringRole::anchor_particle, SpringRole::particle_anchor}]), 8 * n * l);
-        EXPECT_EQ((roles[{SpringRole::bridge, SpringRole::bridge}]), b ? 4 * (sets - b) : 0);
+        EXPECT_EQ((roles[{SpringRole::bridge, SpringRole::bridge}]),
+                  b ? (all ? 16 : 4) * (sets - b) : 0);
         EXPECT_EQ((roles[{SpringRole::brace, SpringRole::brace}]), brace ? 8 * n : 0);
         const TensegrityCounts c = tensegrity_counts(p);
         EXPECT_EQ(c.springs(), s.springs.size());
@@ -75,7 +78,7 @@ TEST(Tensegrity, CountsAndWiringFollowTheParameters) {
           }
         ++cases;
       }
-  EXPECT_EQ(cases, 160);  // 4 section lengths x (1 + 2 + 3 + 4 + 10) bridges x 2 bracings
+  EXPECT_EQ(cases, 320);  // 4 section lengths x (1 + 2 + 3 + 4 + 10) bridges x 2 x 2 options
 }
 
 TEST(Tensegrity, AnchorSetsAreSquaresAcrossTheAxis) {
