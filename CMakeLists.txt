@@ -16,6 +16,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)  # gemmi reads gzipped PDB / mmCIF through it
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

@@ -21,6 +21,12 @@ add_library(tsg_model
   model/units.cpp)
 target_link_libraries(tsg_model PUBLIC tsg_core)
 
+add_library(tsg_molecule
+  molecule/kmeans.cpp
+  molecule/molecule_model.cpp
+  molecule/structure.cpp)
+target_link_libraries(tsg_molecule PUBLIC tsg_model tsg_core PRIVATE ZLIB::ZLIB)
+
 add_library(tsg_scene
   scene/scene.cpp
   scene/scene_run.cpp)
@@ -34,6 +40,7 @@ add_library(tsg_measure
   measure/fit.cpp
   measure/linear.cpp
   measure/stability.cpp
+  measure/superpose.cpp
   measure/sweep.cpp)
 target_link_libraries(tsg_measure PUBLIC tsg_model tsg_backends tsg_core Eigen3::Eigen)
 

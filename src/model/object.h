@@ -14,6 +14,7 @@ struct ObjectNodes {
   std::vector<std::uint32_t> particles;  // in chain order
   std::vector<std::array<std::uint32_t, 4>> anchor_sets;  // tensegrity only, along the axis
   std::size_t first_spring = 0, spring_count = 0;         // springs [first, first + count)
+  std::vector<double> b_factor;  // molecules: per particle (atom or grain mean), Angstrom^2
 };
 
 }  // namespace tsg
