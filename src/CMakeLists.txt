@@ -30,7 +30,7 @@ target_link_libraries(tsg_molecule PUBLIC tsg_model tsg_core PRIVATE ZLIB::ZLIB)
 add_library(tsg_scene
   scene/scene.cpp
   scene/scene_run.cpp)
-target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core PRIVATE tsg_measure
+target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core PRIVATE tsg_measure tsg_molecule
                       tomlplusplus::tomlplusplus)
 
 add_library(tsg_measure

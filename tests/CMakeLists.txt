@@ -40,3 +40,9 @@ tsg_test(tsg_io_tests
 tsg_test(tsg_measure_tests
   measure/test_bend.cpp
   measure/test_mechanics.cpp)
+
+tsg_test(tsg_molecule_tests
+  molecule/test_molecule.cpp)
+target_compile_definitions(tsg_molecule_tests PRIVATE
+                           TSG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+                           TSG_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

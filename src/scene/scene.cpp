@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "model/spring_compound.h"
 #include "model/tensegrity.h"
 #include "measure/calibrate.h"
+#include "molecule/molecule_model.h"
 
 namespace tsg {
 namespace {
@@ -287,12 +289,21 @@ struct Builder {
   std::vector<Vec3d> compound_points;  // own frame
   double cutoff = 1.5, k = 0.1, radius = 0.5;
   double length = 0;  // extent along the axis, for random placement
+  // molecules: read once, built centred on each pose's origin (their own orientation)
+  std::shared_ptr<const Molecule> molecule;
+  bool coarse = false;
+  AtomicModelParams atomic;
+  CoarseParams coarse_params;
+  std::shared_ptr<const CoarseModel> coarse_model;
 
   ObjectNodes at(System& s, const CentreLine& line, std::uint32_t id) const {
     return add_tensegrity(s, tensegrity, line, id);
   }
   ObjectNodes at(System& s, const Pose& pose, std::uint32_t id) const {
     if (type == "tensegrity") return at(s, CentreLine::straight(pose.origin, pose.direction), id);
+    if (type == "molecule")
+      return coarse ? add_coarse_model(s, *coarse_model, coarse_params, pose.origin, id)
+                    : add_atomic_model(s, *molecule, atomic, pose.origin, id);
     std::vector<Vec3d> pts;
     for (const Vec3d& p : compound_points) pts.push_back(to_scene(pose, p));
     return add_spring_compound(s, pts, cutoff, k, radius, id);
@@ -311,7 +322,7 @@ class SceneReader {
 
   Scene read(const toml::table& root) {
     Table top{root, "", file_};
-    top.allow({"units", "environment", "run", "output", "object", "joint", "trigger"});
+    top.allow({"units", "environment", "run", "output", "object", "joint", "trigger", "trap"});
     Scene s;
     s.file = file_;
     if (top.has("units")) s.units = read_units(top.sub("units"));
@@ -339,6 +350,7 @@ class SceneReader {
     for (const Table& t : objects) read_object(t, s);
     for (const Table& t : tables(root, "joint", file_)) read_joint(t, s);
     for (const Table& t : tables(root, "trigger", file_)) read_trigger(t, s);
+    for (const Table& t : tables(root, "trap", file_)) read_trap(t, s);
     std::stable_sort(s.triggers.begin(), s.triggers.end(),
                      [](const ShapeTrigger& a, const ShapeTrigger& b) { return a.cycle < b.cycle; });
     top.checked([&] { validate(s.system); });
@@ -350,14 +362,17 @@ class SceneReader {
     t.allow({"name", "type", "k_pp", "k_aa", "k_ap", "anchor_distance", "n_sections",
              "section_length", "bridge", "twist_brace", "bridge_all_corners", "ei", "radius", "size", "spacing", "cutoff", "k", "placement",
              "origin", "direction", "path", "smooth", "count", "box_min", "box_max", "seed",
-             "fix_anchor_sets", "fix_particles", "load", "shape"});
+             "fix_anchor_sets", "fix_particles", "load", "shape", "file", "model", "hydrogens",
+             "waters", "angstrom_per_unit", "k_spring", "b_weight"});
     if (!t.has("name")) t.fail(t.t.source(), "[" + t.where + "] needs a 'name'");
     const std::string name = t.string("name", "");
     for (const SceneObject& o : s.objects)
       if (o.name == name) t.fail_key("name", "'" + name + "' is used by another object");
     Builder b;
-    b.type = t.choice("type", "tensegrity", {"tensegrity", "spring_compound"});
-    if (b.type == "tensegrity") {
+    b.type = t.choice("type", "tensegrity", {"tensegrity", "spring_compound", "molecule"});
+    if (b.type == "molecule") {
+      read_molecule_object(t, b);
+    } else if (b.type == "tensegrity") {
       b.tensegrity = read_tensegrity(t, s.units);
       b.length = tensegrity_length(b.tensegrity);
     } else {
@@ -454,6 +469,37 @@ class SceneReader {
     if (!s.loads.empty()) s.loads.resize(s.system.nodes.size());
   }
 
+  // A molecule from a PDB / mmCIF file, relative to the scene file's folder.
+  void read_molecule_object(const Table& t, Builder& b) const {
+    if (!t.has("file")) t.fail(t.t.source(), "[" + t.where + "] a molecule needs a 'file'");
+    std::filesystem::path file = t.string("file", "");
+    if (file.is_relative()) file = std::filesystem::path(file_).parent_path() / file;
+    ReadOptions read;
+    read.hydrogens = t.boolean("hydrogens", false);
+    read.waters = t.boolean("waters", false);
+    try {
+      b.molecule = std::make_shared<const Molecule>(read_molecule(file.string(), read));
+    } catch (const ParameterError& e) {
+      t.fail_key("file", e.what());
+    }
+    b.coarse = t.choice("model", "atomic", {"atomic", "coarse"}) == "coarse";
+    const double unit = t.number("angstrom_per_unit", 3.4);
+    if (!(unit > 0)) t.fail_key("angstrom_per_unit", "must be > 0");
+    b.atomic.angstrom_per_unit = b.coarse_params.angstrom_per_unit = unit;
+    b.atomic.cutoff_angstrom = t.number("cutoff", b.atomic.cutoff_angstrom);
+    b.atomic.k = b.coarse_params.spring_k = t.number("k_spring", b.atomic.k);
+    if (!(b.atomic.cutoff_angstrom > 0)) t.fail_key("cutoff", "must be > 0 (Angstrom)");
+    if (!(b.atomic.k > 0)) t.fail_key("k_spring", "must be > 0");
+    if (b.coarse) {
+      b.coarse_params.k = t.count32("k", b.coarse_params.k);
+      b.coarse_params.seed = t.count("seed", b.coarse_params.seed);
+      b.coarse_params.b_weight = t.number("b_weight", b.coarse_params.b_weight);
+      t.checked([&] {
+        b.coarse_model = std::make_shared<const CoarseModel>(coarse_grain(*b.molecule, b.coarse_params));
+      });
+    }
+  }
+
   static double max_radius(const System& s, const Builder& b) {
     double r = b.type == "tensegrity" ? b.tensegrity.particle_radius : b.radius;
     for (std::size_t i = 0; i < s.nodes.size(); ++i) r = std::max(r, s.nodes.radius[i]);
@@ -503,6 +549,25 @@ class SceneReader {
     const ObjectNodes na = a.nodes, nb = b.nodes;
     t.checked([&] { add_joint(s.system, na, nb, p, std::uint32_t(s.objects.size())); });
     if (!s.loads.empty()) s.loads.resize(s.system.nodes.size());
+  }
+
+  // A trap spring pulling one particle of an object towards its position plus `offset`, until
+  // `release` (0: never).
+  void read_trap(const Table& t, Scene& s) {
+    t.allow({"object", "particle", "offset", "stiffness", "release"});
+    if (!t.has("object")) t.fail(t.t.source(), "[" + t.where + "] needs 'object'");
+    const SceneObject& o = find(s, t, "object");
+    const std::uint64_t index = t.count("particle", 0);
+    if (index >= o.nodes.particles.size())
+      t.fail_key("particle", "is " + std::to_string(index) + "; object '" + o.name + "' has " +
+                                 std::to_string(o.nodes.particles.size()) + " particles");
+    SceneTrap trap;
+    trap.node = o.nodes.particles[index];
+    trap.target = s.system.nodes.position[trap.node] + t.vec("offset", {});
+    trap.stiffness = t.number("stiffness", 0.01);
+    if (!(trap.stiffness >= 0)) t.fail_key("stiffness", "must be >= 0");
+    trap.release_cycle = t.count("release", 0);
+    s.traps.push_back(trap);
   }
 
   void read_trigger(const Table& t, Scene& s) {

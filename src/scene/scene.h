@@ -36,6 +36,14 @@ struct ShapeTrigger {
   std::string object, shape;
 };
 
+// A trap spring on one node towards a fixed target, removed at release_cycle (0: never).
+struct SceneTrap {
+  std::uint32_t node = 0;
+  Vec3d target{};
+  double stiffness = 0;
+  std::uint64_t release_cycle = 0;
+};
+
 struct SceneOutput {
   std::filesystem::path trajectory;  // empty: none
   std::uint64_t trajectory_every = 100;
@@ -51,6 +59,7 @@ struct Scene {
   std::vector<SceneObject> objects;
   std::vector<Vec3d> loads;  // constant force per node (empty: none)
   std::vector<ShapeTrigger> triggers;  // sorted by cycle
+  std::vector<SceneTrap> traps;
   SceneOutput output;
   std::uint64_t cycles = 1000;
   std::string backend = "cpu";

@@ -1,6 +1,7 @@
 #include "scene/scene_run.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace tsg {
 
@@ -8,6 +9,8 @@ SceneRun::SceneRun(const Scene& scene, std::unique_ptr<Backend> backend)
     : scene_(scene), sim_(scene.system, std::move(backend), scene.environment) {
   for (std::uint32_t i = 0; i < scene.loads.size(); ++i)
     if (!(scene.loads[i] == Vec3d{})) sim_.set_force(i, scene.loads[i]);
+  for (const SceneTrap& t : scene.traps)
+    trap_handles_.push_back(sim_.add_trap(t.node, t.target, t.stiffness));
 }
 
 void SceneRun::set_shape(const std::string& object, const std::string& shape) {
@@ -33,8 +36,18 @@ RunReport SceneRun::advance(std::uint64_t cycles) {
         set_shape(triggers[next_trigger_].object, triggers[next_trigger_].shape);
       ++next_trigger_;
     }
-    if (sim_.cycle() >= end) break;
     std::uint64_t stop = end;
+    for (std::size_t k = 0; k < scene_.traps.size(); ++k) {
+      const std::uint64_t release = scene_.traps[k].release_cycle;
+      if (release == 0 || trap_handles_[k] == SIZE_MAX) continue;
+      if (release <= sim_.cycle()) {
+        sim_.remove_trap(trap_handles_[k]);
+        trap_handles_[k] = SIZE_MAX;
+      } else {
+        stop = std::min(stop, release);
+      }
+    }
+    if (sim_.cycle() >= end) break;
     if (next_trigger_ < triggers.size()) stop = std::min(stop, triggers[next_trigger_].cycle);
     const RunReport r = sim_.run(stop - sim_.cycle());
     total.cycles += r.cycles;

@@ -16,7 +16,8 @@ class SceneRun {
 
   Simulation& simulation() { return sim_; }
   const Scene& scene() const { return scene_; }
-  // Runs `cycles` cycles; a trigger for cycle c takes effect before cycle c runs.
+  // Runs `cycles` cycles; a trigger for cycle c takes effect before cycle c runs, and so does
+  // the release of a trap at cycle c.
   RunReport advance(std::uint64_t cycles);
   // Every object named `object` takes the rest lengths of `shape` from the next cycle.
   // Throws ParameterError for an unknown object or shape.
@@ -26,6 +27,7 @@ class SceneRun {
   const Scene& scene_;
   Simulation sim_;
   std::size_t next_trigger_ = 0;
+  std::vector<std::size_t> trap_handles_;  // per scene trap, in the simulation
 };
 
 }  // namespace tsg
