@@ -22,7 +22,8 @@ tsg_test(tsg_backend_tests
 tsg_test(tsg_app_tests
   app/test_cli.cpp)
 target_compile_definitions(tsg_app_tests PRIVATE TSG_BINARY="$<TARGET_FILE:tsg>"
-                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+                           TSG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 add_dependencies(tsg_app_tests tsg)
 
 tsg_test(tsg_model_tests

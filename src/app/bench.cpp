@@ -1,6 +1,7 @@
 // tsg bench: engine throughput on chain swarms and the thesis's swarm scenes, as JSON.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -14,10 +15,15 @@
 #include "measure/bend.h"
 #include "measure/calibrate.h"
 #include "model/chain_swarm.h"
+#include "molecule/molecule_model.h"
 #include "scene/scene.h"
 
 namespace tsg {
 namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 struct BenchCase {
   std::string name;
@@ -63,12 +69,22 @@ std::vector<BenchCase> bench_cases(bool quick) {
                       {"goal_cycles_per_s", sw.goal}}});
     if (quick) break;
   }
+  // The tubulin dimer 1JFF as an atomic model (6702 particles), when the shared data is here.
+  const std::string pdb = std::string(TSG_EXAMPLES_DIR) + "/../../shared/data/1jff.pdb";
+  if (!quick && std::filesystem::exists(pdb)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Molecule m = read_molecule(pdb);
+    const double load_s = seconds_since(t0);
+    System system;
+    add_atomic_model(system, m, {}, {}, 0);
+    Environment env;
+    env.exclude_bonded_contacts = true;
+    cases.push_back({"molecule_1jff_atomic", std::move(system), env,
+                     {{"file", pdb}, {"load_s", load_s}, {"goal_cycles_per_s", 900}}});
+  }
   return cases;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 nlohmann::json run_case(const BenchCase& c, const std::string& backend, int threads,
                         double min_seconds) {

@@ -75,7 +75,8 @@ void add_pdb_command(CLI::App& app) {
     if (!opt->out.empty()) {
       char text[1024];
       std::snprintf(text, sizeof text,
-                    "# Coarse-grained %s: %u grains (tsg pdb coarse-grain)\n[run]\ncycles = 2000\n\n"
+                    "# Coarse-grained %s: %u grains (tsg pdb coarse-grain)\n[units]\n"
+                    "preset = \"molecule\"\n\n[run]\ncycles = 2000\n\n"
                     "[[object]]\nname = \"molecule\"\ntype = \"molecule\"\nfile = \"%s\"\n"
                     "model = \"coarse\"\nk = %u\nseed = %llu\nb_weight = %g\n",
                     opt->file.c_str(), opt->coarse.k, std::filesystem::absolute(opt->file).c_str(),

@@ -145,12 +145,13 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
       {"springs", sys.springs.size()},
       {"objects", scene.objects.size()},
       {"cycles", total.cycles},
-      {"simulated_time_s", scene.units.time_s(double(total.cycles))},
       {"units", scene.units.name},
       {"wall_s", wall},
       {"cycles_per_s", double(total.cycles) / wall},
       {"contacts_per_cycle", total.cycles ? double(total.contacts) / double(total.cycles) : 0.0},
       {"capped_contacts", total.capped_contacts}};
+  if (scene.units.real_time)
+    summary["simulated_time_s"] = scene.units.time_s(double(total.cycles));
   if (trajectory)
     summary["trajectory"] = {{"file", trajectory->path()}, {"frames", trajectory->frames()},
                              {"format", "extended XYZ"}};
@@ -166,7 +167,7 @@ void print_summary(const nlohmann::json& s) {
   std::printf("%llu cycles on %s in %.2f s: %.0f cycles/s", s["cycles"].get<unsigned long long>(),
               s["backend"].get<std::string>().c_str(), s["wall_s"].get<double>(),
               s["cycles_per_s"].get<double>());
-  if (s["units"] != "simulation")
+  if (s.contains("simulated_time_s"))
     std::printf(" (%.3g s of real time in %s units)", s["simulated_time_s"].get<double>(),
                 s["units"].get<std::string>().c_str());
   std::printf(".\n");

@@ -11,6 +11,7 @@ struct Units {
   double diameter_m = 1;  // one length unit in metres
   double mass_kg = 1;     // one particle mass in kilograms
   double cycle_s = 1;     // real time of one compute cycle in seconds
+  bool real_time = false; // whether cycle_s is a physical time scale (reports give seconds)
 
   double length_m(double diameters) const { return diameters * diameter_m; }
   double time_s(double cycles) const { return cycles * cycle_s; }
@@ -27,6 +28,11 @@ struct Units {
 // d = 24 nm, m = 6.4761023597e-21 kg (78 tubulin monomers), 90 cycles per second of simulation
 // with 1 s of simulation = 4 us real: one cycle = 4e-6 / 90 s = 44.44 ns (thesis section 4.6).
 Units microtubule_units();
+
+// Molecules (docs/molecules.md): one length unit = 3.4 Angstrom (the van der Waals diameter of
+// carbon), one mass unit = 12 Da (a carbon atom). No physical time scale is claimed for a cycle:
+// cycle_s = 1, and times are reported in cycles.
+Units molecule_units();
 
 // Throws ParameterError unless every scale is finite and > 0.
 void validate(const Units& units);

@@ -218,9 +218,13 @@ std::vector<Table> tables(const toml::table& root, std::string_view key, const s
 
 Units read_units(const Table& t) {
   t.allow({"preset", "diameter_m", "mass_kg", "cycle_s"});
-  const std::string preset = t.choice("preset", "simulation", {"simulation", "microtubule"});
-  Units u = preset == "microtubule" ? microtubule_units() : Units{};
+  const std::string preset =
+      t.choice("preset", "simulation", {"simulation", "microtubule", "molecule"});
+  Units u = preset == "microtubule" ? microtubule_units()
+            : preset == "molecule"  ? molecule_units()
+                                    : Units{};
   if (t.has("diameter_m") || t.has("mass_kg") || t.has("cycle_s")) u.name = "user";
+  if (t.has("cycle_s")) u.real_time = true;
   u.diameter_m = t.number("diameter_m", u.diameter_m);
   u.mass_kg = t.number("mass_kg", u.mass_kg);
   u.cycle_s = t.number("cycle_s", u.cycle_s);
@@ -326,6 +330,7 @@ class SceneReader {
     Scene s;
     s.file = file_;
     if (top.has("units")) s.units = read_units(top.sub("units"));
+    units_ = s.units;
     if (top.has("environment")) s.environment = read_environment(top.sub("environment"));
     if (top.has("run")) {
       const Table run = top.sub("run");
@@ -483,7 +488,10 @@ class SceneReader {
       t.fail_key("file", e.what());
     }
     b.coarse = t.choice("model", "atomic", {"atomic", "coarse"}) == "coarse";
-    const double unit = t.number("angstrom_per_unit", 3.4);
+    // One length unit in Angstrom: the scene's units when they have a length (the molecule
+    // preset: 3.4), else 3.4.
+    const double unit = t.number("angstrom_per_unit",
+                                 units_.diameter_m != 1 ? units_.diameter_m * 1e10 : 3.4);
     if (!(unit > 0)) t.fail_key("angstrom_per_unit", "must be > 0");
     b.atomic.angstrom_per_unit = b.coarse_params.angstrom_per_unit = unit;
     b.atomic.cutoff_angstrom = t.number("cutoff", b.atomic.cutoff_angstrom);
@@ -585,6 +593,7 @@ class SceneReader {
   }
 
   std::string file_;
+  Units units_;
 };
 
 }  // namespace

@@ -158,6 +158,28 @@ TEST(Cli, MechanicsJobsWriteTheirJsonKeys) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, PdbInfoAndCoarseGrainIntoARunnableScene) {
+  const std::string fixture = std::string(TSG_FIXTURES_DIR) + "/tubulin_fragment.pdb";
+  const Result info = run("pdb info " + fixture + " --json -");
+  ASSERT_EQ(info.status, 0) << info.output;
+  const nlohmann::json j = nlohmann::json::parse(info.output.substr(info.output.find('{')));
+  EXPECT_EQ(j["atoms"], 56);
+  EXPECT_EQ(j["hetero_groups"], nlohmann::json({"MG", "ZN"}));
+  EXPECT_EQ(j["length_unit"], "angstrom");
+  const auto dir = temp_dir() / "pdb";
+  std::filesystem::create_directories(dir);
+  const Result cg = run("pdb coarse-grain " + fixture + " -k 3 --out " + (dir / "cg.toml").string());
+  ASSERT_EQ(cg.status, 0) << cg.output;
+  EXPECT_NE(cg.output.find("grain 2:"), std::string::npos) << cg.output;
+  const Result ran = run("run " + (dir / "cg.toml").string() + " --cycles 50 --json --out " + dir.string());
+  ASSERT_EQ(ran.status, 0) << ran.output;
+  EXPECT_NE(ran.output.find("\"particles\": 3"), std::string::npos) << ran.output;
+  const Result bad = run("pdb info " + (dir / "cg.toml").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("cg.toml"), std::string::npos) << bad.output;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, UnknownBackendIsAClearError) {
   const Result r = run("bench --quick --backend warp9");
   EXPECT_EQ(r.status, 2);
