@@ -244,14 +244,7 @@ void add_fit(CLI::App& app) {
   cmd->add_option("--out", *out, "Coefficients file (the shipped one is data/ei_fit.json)")
       ->capture_default_str();
   cmd->callback([out] {
-    // The study's points on the rising side of the bridge curve (bridge <= 3): Eq. 31's factor
-    // (bridge + c5) cannot follow the fall beyond n_sections / 3.
-    std::vector<TensegrityParams> params;
-    std::vector<double> ei;
-    for (const SweepSeries& s : run_sweep(default_sweep_plan()))
-      for (std::size_t k = 0; k < s.x.size(); ++k)
-        if (s.params[k].bridge <= 3) params.push_back(s.params[k]), ei.push_back(s.ei_sim[k]);
-    const FitReport r = fit_ei_function(params, ei);
+    const FitReport r = fit_ei_to_study(run_sweep(default_sweep_plan()));
     const auto& c = r.f.c;
     std::printf("EI_sim = %.4g (k_aa + %.4g) k_ap a^%.3f (n_sections + %.4g) section_length^%.3f "
                 "(bridge + %.4g)\n", c[0], c[1], c[2], c[3], c[4], c[5]);

@@ -121,4 +121,13 @@ FitReport fit_ei_function(const std::vector<TensegrityParams>& params,
   return r;
 }
 
+FitReport fit_ei_to_study(const std::vector<SweepSeries>& series) {
+  std::vector<TensegrityParams> params;
+  std::vector<double> ei;
+  for (const SweepSeries& s : series)
+    for (std::size_t k = 0; k < s.x.size(); ++k)
+      if (s.params[k].bridge <= 3) params.push_back(s.params[k]), ei.push_back(s.ei_sim[k]);
+  return fit_ei_function(params, ei);
+}
+
 }  // namespace tsg

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "measure/sweep.h"
 #include "model/tensegrity.h"
 
 namespace tsg {
@@ -27,5 +28,9 @@ struct FitReport {
 // Fits to every point but each `hold_every`-th, which measures the prediction error.
 FitReport fit_ei_function(const std::vector<TensegrityParams>& params,
                           const std::vector<double>& ei_sim, std::size_t hold_every = 4);
+
+// The fit to a parameter study's points on the rising side of the bridge curve (bridge <= 3):
+// Eq. 31's factor (bridge + c5) cannot follow the fall beyond n_sections / 3.
+FitReport fit_ei_to_study(const std::vector<SweepSeries>& series);
 
 }  // namespace tsg

@@ -149,12 +149,7 @@ namespace {
 // points left out within 10 % on average (measured 5.4 %; the form has no saturation in
 // n_sections, which c3 stands in for by growing large).
 TEST(Fit, Eq31FormPredictsPointsLeftOut) {
-  std::vector<TensegrityParams> params;
-  std::vector<double> ei;
-  for (const SweepSeries& s : run_sweep(default_sweep_plan()))
-    for (std::size_t k = 0; k < s.x.size(); ++k)
-      if (s.params[k].bridge <= 3) params.push_back(s.params[k]), ei.push_back(s.ei_sim[k]);
-  const FitReport r = fit_ei_function(params, ei);
+  const FitReport r = fit_ei_to_study(run_sweep(default_sweep_plan()));
   EXPECT_NEAR(r.f.c[2], 1.9, 0.15);   // anchor distance exponent
   EXPECT_NEAR(r.f.c[4], 2.15, 0.15);  // section length exponent
   EXPECT_NEAR(r.f.c[1], 0.055, 0.02); // k_aa offset
