@@ -110,6 +110,9 @@ void add_calibrate(CLI::App& app) {
   add_units_option(cmd, opt->units);
   cmd->add_flag("--fix-anchor-distance", opt->q.fix_anchor_distance,
                 "Keep --anchor-distance; adjust k_ap only");
+  cmd->add_flag("--fix-length", opt->q.fix_length,
+                "Keep --sections x --section-length; otherwise longer sections are taken when "
+                "the target is above what this length reaches");
   cmd->add_flag("--verify", opt->verify, "Also measure the result with a dynamic bend");
   cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
   cmd->callback([opt] {

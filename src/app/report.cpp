@@ -200,18 +200,19 @@ void write_report(const std::filesystem::path& dir) {
   // Calibration to the microtubule rigidities.
   md << "## Calibration to microtubule rigidities\n\n"
         "| target N m^2 | formation | k_ap | anchor distance | EI static | EI dynamic | error (dynamic) |\n|---|---|---|---|---|---|---|\n";
-  for (double target : {3.7e-24, 16e-24}) {
-    CalibrateRequest q;
-    q.start.section_length = 30;  // 10 x 30 particles: 7.2 um; 10 x 10 reaches only 6.6e-25
+  for (double target : {1e-25, 3.7e-24, 16e-24, 1e-21}) {
+    CalibrateRequest q;  // from the default 10 x 10, lengthened where it cannot reach
     q.ei_sim = target / u.flexural_rigidity_si(1.0);
     const CalibrateResult r = calibrate(q);
     const BendResult d = bend_dynamic(small_deflection(r.params), "cpu");
-    md << fmt("| %.3g | 10 x 30 | %.4g | %.4g | %.4g", target, r.params.k_ap, r.params.anchor_distance,
-              u.flexural_rigidity_si(r.ei_sim))
+    md << fmt("| %.3g | %u x %u (%.2f um) | %.4g | %.4g | %.4g", target, r.params.n_sections,
+              r.params.section_length, u.length_m(tensegrity_length(r.params)) * 1e6,
+              r.params.k_ap, r.params.anchor_distance, u.flexural_rigidity_si(r.ei_sim))
        << fmt(" | %.4g | %+.2f %% |\n", u.flexural_rigidity_si(d.ei_sim), 100 * (d.ei_sim / q.ei_sim - 1));
   }
   {
     CalibrateRequest q;
+    q.fix_length = true;
     q.ei_sim = 1;
     const CalibrateResult r = calibrate(q);
     md << fmt("\nThe default 10 x 10 formation reaches %.3g to %.3g N m^2 while stable and "

@@ -11,6 +11,7 @@ namespace tsg {
 namespace {
 
 constexpr double k_ap_floor = 1e-3, distance_floor = 0.5;
+constexpr std::uint32_t max_section_length = 200;  // 10 sections: 2000 particles, 48 um
 
 BendResult measure(const TensegrityParams& p) {
   // Any push gives the same linear EI; this one keeps the numbers near 1.
@@ -53,6 +54,35 @@ double beam_like_distance(TensegrityParams p) {
 
 }  // namespace
 
+namespace {
+
+// What a formation reaches: k_ap from its floor to the stable maximum, and (unless fixed) the
+// anchor distance from its floor to the beam-like maximum. EI grows with both.
+struct Reach {
+  double ei_min = 0, ei_max = 0;
+  TensegrityParams high;  // the parameters of ei_max
+};
+
+Reach reach(const TensegrityParams& p, bool fix_distance, double bound) {
+  TensegrityParams low = p;
+  Reach r;
+  r.high = p;
+  if (!fix_distance) {
+    low.anchor_distance = distance_floor;
+    r.high.anchor_distance = beam_like_distance(p);
+  }
+  low.k_ap = k_ap_floor;
+  r.high.k_ap = stable_k_ap(r.high, bound);
+  if (r.high.k_ap <= 0)
+    throw ParameterError("calibrate: no k_ap keeps this formation stable (k_pp " +
+                         number(p.k_pp) + ", k_aa " + number(p.k_aa) + "); lower k_aa or k_pp");
+  r.ei_min = measure(low).ei_sim;
+  r.ei_max = measure(r.high).ei_sim;
+  return r;
+}
+
+}  // namespace
+
 CalibrateResult calibrate(const CalibrateRequest& q) {
   if (!(q.ei_sim > 0) || !std::isfinite(q.ei_sim))
     throw ParameterError("calibrate: the target EI must be finite and > 0, got " + number(q.ei_sim));
@@ -61,27 +91,39 @@ CalibrateResult calibrate(const CalibrateRequest& q) {
   CalibrateResult r;
   r.limit = stability_limit(q.drag);
   TensegrityParams p = q.start;
+  Reach range = reach(p, q.fix_anchor_distance, bound);
 
-  // The reachable range: k_ap from its floor to the stable maximum, and (unless fixed) the
-  // anchor distance from its floor to the beam-like maximum. EI grows with both.
-  TensegrityParams low = p, high = p;
-  if (!q.fix_anchor_distance) {
-    low.anchor_distance = distance_floor;
-    high.anchor_distance = beam_like_distance(p);
+  // Above the ceiling of this length, and the length not fixed: longer sections (EI grows as
+  // section_length^2.2) — doubling, then bisection on the smallest that reaches.
+  if (!q.fix_length && q.ei_sim > range.ei_max * (1 + q.tolerance)) {
+    std::uint32_t lo = p.section_length, hi = p.section_length;
+    Reach at_hi = range;
+    while (q.ei_sim > at_hi.ei_max && hi < max_section_length) {
+      lo = hi;
+      hi = std::min(2 * hi, max_section_length);
+      p.section_length = hi;
+      at_hi = reach(p, q.fix_anchor_distance, bound);
+    }
+    while (hi - lo > 1) {
+      p.section_length = (lo + hi) / 2;
+      const Reach mid = reach(p, q.fix_anchor_distance, bound);
+      if (q.ei_sim > mid.ei_max) lo = p.section_length;
+      else hi = p.section_length, at_hi = mid;
+    }
+    p.section_length = hi;
+    range = at_hi;
   }
-  low.k_ap = k_ap_floor;
-  high.k_ap = stable_k_ap(high, bound);
-  if (high.k_ap <= 0)
-    throw ParameterError("calibrate: no k_ap keeps this formation stable (k_pp " +
-                         number(p.k_pp) + ", k_aa " + number(p.k_aa) + "); lower k_aa or k_pp");
-  r.ei_min = measure(low).ei_sim;
-  r.ei_max = measure(high).ei_sim;
+  r.ei_min = range.ei_min;
+  r.ei_max = range.ei_max;
   if (q.ei_sim < r.ei_min * (1 - q.tolerance) || q.ei_sim > r.ei_max * (1 + q.tolerance))
     throw ParameterError("calibrate: target EI_sim " + number(q.ei_sim) +
                          " is outside what this formation reaches while stable and beam-like: " +
                          number(r.ei_min) + " to " + number(r.ei_max) +
                          (q.fix_anchor_distance ? " (anchor distance fixed)" : "") +
+                         (q.fix_length ? " (length fixed)" : " (up to section_length " +
+                                                                 std::to_string(max_section_length) + ")") +
                          "; change n_sections, section_length or bridge");
+  const TensegrityParams high = range.high;
 
   // First k_ap alone, by ratio; if it leaves [floor, stable], move the anchor distance
   // (bisection on its logarithm at the bounding k_ap), then set k_ap by ratio again.
@@ -90,8 +132,8 @@ CalibrateResult calibrate(const CalibrateRequest& q) {
   const double k_max = stable_k_ap(p, bound);
   if (!q.fix_anchor_distance && (p.k_ap > k_max || p.k_ap < k_ap_floor)) {
     const bool up = p.k_ap > k_max;
-    double lo = up ? q.start.anchor_distance : distance_floor;
-    double hi = up ? high.anchor_distance : q.start.anchor_distance;
+    double lo = up ? p.anchor_distance : distance_floor;
+    double hi = up ? high.anchor_distance : p.anchor_distance;
     for (int it = 0; it < 60; ++it) {
       p.anchor_distance = std::sqrt(lo * hi);
       p.k_ap = up ? stable_k_ap(p, bound) : k_ap_floor;

@@ -12,6 +12,8 @@ struct CalibrateRequest {
   double ei_sim = 0;          // target, simulation units
   TensegrityParams start;     // formation (n_sections, section_length, bridge) and k_pp, k_aa
   bool fix_anchor_distance = false;  // otherwise it is chosen when k_ap alone cannot reach
+  bool fix_length = false;  // otherwise longer sections are taken when the target is above the
+                            // ceiling of the given length
   double drag = 0.05;         // the stability limit depends on it
   double margin = 0.9;        // stiffest mode kept below margin x the limit
   double tolerance = 0.005;   // relative error of the static EI
@@ -28,7 +30,9 @@ struct CalibrateResult {
 // k_ap scales EI exactly (SPEC section 8), so it is set by ratio; when it would leave the
 // stable region (or fall below 1e-3) the anchor distance is moved instead, between 0.5 and the
 // distance where the profile departs from Eq. 28 by 2 % (beyond it the object no longer bends
-// like a beam). Throws ParameterError naming the reachable range when the target lies outside.
+// like a beam). A target above what the given length reaches lengthens the sections (unless
+// fix_length), up to 200 particles each. Throws ParameterError naming the reachable range when
+// the target lies outside.
 CalibrateResult calibrate(const CalibrateRequest& request);
 
 // The [[object]] lines a scene uses for these parameters.

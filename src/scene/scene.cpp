@@ -266,6 +266,7 @@ TensegrityParams read_tensegrity(const Table& t, const Units& units) {
     CalibrateRequest q;
     q.start = p;
     q.fix_anchor_distance = t.has("anchor_distance");
+    q.fix_length = t.has("n_sections") || t.has("section_length");
     q.ei_sim = t.number("ei", 0) / units.flexural_rigidity_si(1.0);
     try {
       p = calibrate(q).params;

@@ -152,7 +152,7 @@ TEST(Cli, MechanicsJobsWriteTheirJsonKeys) {
     const nlohmann::json doc = nlohmann::json::parse(in);
     for (const std::string& key : j.keys) EXPECT_TRUE(doc.contains(key)) << j.file << " " << key;
   }
-  const Result far = run("calibrate --ei 1e-18");
+  const Result far = run("calibrate --ei 1e-18 --fix-length");
   EXPECT_EQ(far.status, 2);
   EXPECT_NE(far.output.find("outside what this formation reaches"), std::string::npos) << far.output;
   std::filesystem::remove_all(dir);

@@ -49,11 +49,13 @@ TEST(Creep, FitRecoversAKnownExponential) {
   EXPECT_NEAR(b.r2, 1.0, 1e-9);
 }
 
-// Five targets across the range this formation reaches, each measured by the dynamic bend:
-// within 1 % (the bound; the static result is within 0.5 % by construction).
+// Five targets across [1e-25, 1e-21] N m^2 (the range), each measured by the dynamic
+// bend: within 1 % (the bound; the static result is within 0.5 % by construction).
+// Above 6.6e-25 the default 10 x 10 formation is too short, and calibration lengthens the
+// sections.
 TEST(Calibrate, ReachesTargetsAsMeasuredDynamically) {
   const Units u = microtubule_units();
-  for (double ei : {1e-27, 1e-26, 1e-25, 3e-25, 6e-25}) {
+  for (double ei : {1e-25, 1e-24, 1e-23, 1e-22, 1e-21}) {
     CalibrateRequest q;
     q.ei_sim = ei / u.flexural_rigidity_si(1.0);
     const CalibrateResult r = calibrate(q);
@@ -62,14 +64,16 @@ TEST(Calibrate, ReachesTargetsAsMeasuredDynamically) {
     const Cantilever trial = make_cantilever(r.params, 0, 1e-5);
     const double push = 1e-5 * 0.01 * trial.length / bend_static(trial).deflection_end;
     const BendResult d = bend_dynamic(make_cantilever(r.params, 0, push), "cpu");
-    std::printf("EI %.1e N m^2: k_ap %.4g, anchor distance %.4g; dynamic error %+.3f %%\n", ei,
-                r.params.k_ap, r.params.anchor_distance, 100 * (d.ei_sim / q.ei_sim - 1));
+    std::printf("EI %.1e N m^2: section_length %u, k_ap %.4g, anchor distance %.4g; dynamic "
+                "error %+.3f %%\n", ei, r.params.section_length, r.params.k_ap,
+                r.params.anchor_distance, 100 * (d.ei_sim / q.ei_sim - 1));
     EXPECT_NEAR(d.ei_sim / q.ei_sim, 1.0, 0.01) << ei;
   }
 }
 
 TEST(Calibrate, StableSpanCoversFourOrdersAndOutsideIsExplained) {
   CalibrateRequest q;
+  q.fix_length = true;
   q.ei_sim = 100;
   const CalibrateResult r = calibrate(q);
   EXPECT_GT(r.ei_max / r.ei_min, 1e4);

@@ -98,8 +98,8 @@ TEST(Scene, AnObjectMayAskForItsRigidity) {
     if (sp.role_a == SpringRole::anchor_particle) k_ap = sp.k_a;
   EXPECT_GT(k_ap, 0.2);
   const std::string e = error_of("[units]\npreset = \"microtubule\"\n[[object]]\nname = \"a\"\n"
-                                 "ei = 1e-18\n");
-  EXPECT_NE(e.find("bad.toml:5:"), std::string::npos) << e;
+                                 "section_length = 10\nei = 1e-18\n");
+  EXPECT_NE(e.find("bad.toml:6:"), std::string::npos) << e;
   EXPECT_NE(e.find("outside what this formation reaches"), std::string::npos) << e;
 }
 
