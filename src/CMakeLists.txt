@@ -27,6 +27,11 @@ add_library(tsg_molecule
   molecule/structure.cpp)
 target_link_libraries(tsg_molecule PUBLIC tsg_model tsg_core PRIVATE ZLIB::ZLIB)
 
+add_library(tsg_interact
+  interact/haptic_device.cpp
+  interact/twelite.cpp)
+target_link_libraries(tsg_interact PUBLIC tsg_io)
+
 add_library(tsg_scene
   scene/scene.cpp
   scene/scene_run.cpp)

@@ -2,7 +2,7 @@ include(GoogleTest)
 # One test program per layer; each backend test body runs for every backend present.
 function(tsg_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE tsg_backends tsg_model tsg_scene tsg_measure tsg_molecule tsg_io GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE tsg_backends tsg_model tsg_scene tsg_measure tsg_molecule tsg_interact tsg_io GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -47,3 +47,6 @@ tsg_test(tsg_molecule_tests
 target_compile_definitions(tsg_molecule_tests PRIVATE
                            TSG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
                            TSG_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+tsg_test(tsg_interact_tests
+  interact/test_twelite.cpp)

@@ -1,0 +1,94 @@
+#include "interact/haptic_device.h"
+
+#include <fcntl.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "io/atomic_file.h"
+
+namespace tsg {
+namespace {
+
+class SerialDevice final : public HapticDevice {
+ public:
+  explicit SerialDevice(std::string path) : path_(std::move(path)) {
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK);
+    if (fd_ < 0)
+      throw std::runtime_error("haptic device " + path_ + ": cannot open: " +
+                               std::strerror(errno) +
+                               " (is the MONOSTICK plugged in, and may this user use the port? "
+                               "try --device log:FILE to record the commands instead)");
+    termios t{};
+    if (::tcgetattr(fd_, &t) == 0) {  // 115200 8N1, raw
+      ::cfmakeraw(&t);
+      ::cfsetispeed(&t, B115200);
+      ::cfsetospeed(&t, B115200);
+      t.c_cflag &= ~tcflag_t(CSTOPB | PARENB);
+      t.c_cflag |= CS8 | CLOCAL;
+      ::tcsetattr(fd_, TCSANOW, &t);
+    }
+  }
+  ~SerialDevice() override {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  std::string name() const override { return "serial " + path_; }
+  bool send(const HapticCommand& c, double) override {
+    if (fd_ < 0) return false;
+    const std::string frame = encode_twelite_frame(haptic_payload(c));
+    const ssize_t n = ::write(fd_, frame.data(), frame.size());
+    if (n == ssize_t(frame.size())) return true;
+    if (n < 0 && errno == EAGAIN) return false;  // full: this frame is dropped, not the run
+    lost_reason_ = "haptic device " + path_ + " is gone: " +
+                   (n < 0 ? std::string(std::strerror(errno)) : "short write");
+    ::close(fd_);
+    fd_ = -1;
+    return false;
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+class LogDevice final : public HapticDevice {
+ public:
+  explicit LogDevice(const std::string& path) : out_(path) {
+    out_.write("time_s,part,frequency,amplitude,pressure,frame\n");
+  }
+  ~LogDevice() override {
+    try {
+      out_.commit();
+    } catch (const std::exception&) {  // the log is lost, not the run
+    }
+  }
+  std::string name() const override { return "log " + out_.path(); }
+  bool send(const HapticCommand& c, double time_s) override {
+    std::string frame = encode_twelite_frame(haptic_payload(c));
+    frame.resize(frame.size() - 2);  // without CRLF
+    char line[160];
+    std::snprintf(line, sizeof line, "%.9g,%u,%u,%u,%u,%s\n", time_s, c.part, c.frequency,
+                  c.amplitude, c.pressure, frame.c_str());
+    out_.write(line);
+    return true;
+  }
+
+ private:
+  AtomicOutput out_;
+};
+
+}  // namespace
+
+std::unique_ptr<HapticDevice> open_serial_device(const std::string& path) {
+  return std::make_unique<SerialDevice>(path);
+}
+
+std::unique_ptr<HapticDevice> open_log_device(const std::string& path) {
+  return std::make_unique<LogDevice>(path);
+}
+
+}  // namespace tsg
