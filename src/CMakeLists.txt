@@ -29,6 +29,7 @@ target_link_libraries(tsg_molecule PUBLIC tsg_model tsg_core PRIVATE ZLIB::ZLIB)
 
 add_library(tsg_interact
   interact/haptic_device.cpp
+  interact/haptic_rendering.cpp
   interact/twelite.cpp)
 target_link_libraries(tsg_interact PUBLIC tsg_io)
 
