@@ -30,6 +30,7 @@ target_link_libraries(tsg_molecule PUBLIC tsg_model tsg_core PRIVATE ZLIB::ZLIB)
 add_library(tsg_interact
   interact/haptic_device.cpp
   interact/haptic_rendering.cpp
+  interact/hand_skeleton.cpp
   interact/twelite.cpp)
 target_link_libraries(tsg_interact PUBLIC tsg_io)
 

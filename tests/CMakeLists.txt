@@ -49,5 +49,6 @@ target_compile_definitions(tsg_molecule_tests PRIVATE
                            TSG_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
 tsg_test(tsg_interact_tests
+  interact/test_hand_skeleton.cpp
   interact/test_haptic_rendering.cpp
   interact/test_twelite.cpp)
