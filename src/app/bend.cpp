@@ -74,14 +74,10 @@ void add_bend_command(CLI::App& app) {
       opt->p = found->params;
       units = scene.units;
     }
-    // The push: given, or scaled from a static solve so that the deflection is 1 % of L,
-    // well inside the small-deflection regime of Eq. 25 and 28.
-    double push = opt->push.value_or(1e-5);
-    if (!opt->push) {
-      const Cantilever trial = make_cantilever(opt->p, opt->pushed, push);
-      push *= 0.01 * trial.length / bend_static(trial).deflection_end;
-    }
-    const Cantilever c = make_cantilever(opt->p, opt->pushed, push);
+    // The push: given, or chosen so that y(L) = 1 % of L (small-deflection regime).
+    const Cantilever c = opt->push ? make_cantilever(opt->p, opt->pushed, *opt->push)
+                                   : make_small_deflection_cantilever(opt->p, opt->pushed);
+    const double push = c.push;
     std::vector<BendResult> results;
     if (opt->method != "dynamic") results.push_back(bend_static(c));
     if (opt->method != "static") results.push_back(bend_dynamic(c, opt->backend));

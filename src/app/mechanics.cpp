@@ -49,9 +49,9 @@ void add_creep(CLI::App& app) {
   cmd->add_option("--plot", opt->plot, "Draw the deflection and both fits into this SVG file");
   cmd->callback([opt] {
     const Units u = units_named(opt->units);
-    const Cantilever trial = make_cantilever(opt->p, 0, 1e-5);
-    const double push = 1e-5 * 0.01 * trial.length / bend_static(trial).deflection_end;
-    const CreepResult r = creep(make_cantilever(opt->p, 0, push), opt->backend);
+    const Cantilever c = make_small_deflection_cantilever(opt->p);
+    const double push = c.push;
+    const CreepResult r = creep(c, opt->backend);
     std::printf("load:     tau = %.0f cycles (%.3g s), R^2 = %.4f, retardation %llu cycles\n",
                 r.load.tau, u.time_s(r.load.tau), r.load.r2,
                 (unsigned long long)r.retardation_cycles);
@@ -131,9 +131,7 @@ void add_calibrate(CLI::App& app) {
                           {"reachable_ei", {u.flexural_rigidity_si(r.ei_min),
                                             u.flexural_rigidity_si(r.ei_max)}}};
     if (opt->verify) {
-      const Cantilever trial = make_cantilever(r.params, 0, 1e-5);
-      const double push = 1e-5 * 0.01 * trial.length / bend_static(trial).deflection_end;
-      const BendResult d = bend_dynamic(make_cantilever(r.params, 0, push), "cpu");
+      const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params), "cpu");
       const double err = d.ei_sim / opt->q.ei_sim - 1;
       std::printf("dynamic bend: EI_sim %.6g (%+.3f %%) after %llu cycles\n", d.ei_sim, 100 * err,
                   (unsigned long long)d.cycles);

@@ -30,11 +30,6 @@ std::string fmt(const char* f, A... a) {
   return buf;
 }
 
-Cantilever small_deflection(const TensegrityParams& p) {
-  const Cantilever trial = make_cantilever(p, 0, 1e-5);
-  return make_cantilever(p, 0, 1e-5 * 0.01 * trial.length / bend_static(trial).deflection_end);
-}
-
 // End deflection of a clamped spring-compound chain of n particles after `cycles` cycles under
 // the same load as the filament (no equilibrium exists: it has no bending stiffness).
 double compound_deflection(std::uint32_t n, double push, std::uint32_t pushed, std::uint64_t cycles) {
@@ -73,7 +68,7 @@ void write_report(const std::filesystem::path& dir) {
            {"flexible", 0.02}, {"default", 0.1}, {"rigid", 0.3}}) {
     TensegrityParams p;
     p.k_aa = p.k_ap = k;
-    const Cantilever c = small_deflection(p);
+    const Cantilever c = make_small_deflection_cantilever(p);
     const BendResult d = bend_dynamic(c, "cpu"), s = bend_static(c);
     md << "| " << name << fmt(" | %.2f | %.5g | %.5g | %+.2f %% | %.0f | %.2f %% |\n", k, d.ei_sim,
                               s.ei_sim, 100 * (d.ei_sim / s.ei_sim - 1), double(d.cycles),
@@ -116,7 +111,7 @@ void write_report(const std::filesystem::path& dir) {
   for (std::uint32_t n = 5; n <= 10; ++n) {
     TensegrityParams p;
     p.n_sections = n, p.section_length = 5;
-    const CreepResult r = creep(small_deflection(p), "cpu");
+    const CreepResult r = creep(make_small_deflection_cantilever(p), "cpu");
     md << fmt("| %u | %.0f | %.0f | %.0f | %.0f", n, 24.0 * (5 * n - 1), double(r.retardation_cycles),
               double(r.relaxation_cycles), r.load.tau)
        << " | " << thesis8[n - 5] << " |\n";
@@ -125,7 +120,7 @@ void write_report(const std::filesystem::path& dir) {
   for (std::uint32_t l = 2; l <= 10; l += 2) {
     TensegrityParams p;
     p.section_length = l;
-    const CreepResult r = creep(small_deflection(p), "cpu");
+    const CreepResult r = creep(make_small_deflection_cantilever(p), "cpu");
     md << fmt("| %u | %.0f | %.0f | %.0f | %.0f", l, 24.0 * (10 * l - 1), double(r.retardation_cycles),
               double(r.relaxation_cycles), r.load.tau)
        << " | " << thesis9[l / 2 - 1] << " |\n";
@@ -137,7 +132,7 @@ void write_report(const std::filesystem::path& dir) {
   // Creep of the default object.
   {
     TensegrityParams p;
-    const CreepResult r = creep(small_deflection(p), "cpu");
+    const CreepResult r = creep(make_small_deflection_cantilever(p), "cpu");
     std::vector<double> fit;
     for (double t : r.cycle)
       fit.push_back(t <= double(r.release_cycle)
@@ -204,7 +199,7 @@ void write_report(const std::filesystem::path& dir) {
     CalibrateRequest q;  // from the default 10 x 10, lengthened where it cannot reach
     q.ei_sim = target / u.flexural_rigidity_si(1.0);
     const CalibrateResult r = calibrate(q);
-    const BendResult d = bend_dynamic(small_deflection(r.params), "cpu");
+    const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params), "cpu");
     md << fmt("| %.3g | %u x %u (%.2f um) | %.4g | %.4g | %.4g", target, r.params.n_sections,
               r.params.section_length, u.length_m(tensegrity_length(r.params)) * 1e6,
               r.params.k_ap, r.params.anchor_distance, u.flexural_rigidity_si(r.ei_sim))

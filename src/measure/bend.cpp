@@ -49,6 +49,13 @@ Cantilever make_cantilever(const TensegrityParams& p, std::uint32_t pushed, doub
   return c;
 }
 
+Cantilever make_small_deflection_cantilever(const TensegrityParams& p, std::uint32_t pushed,
+                                            double ratio) {
+  const Cantilever trial = make_cantilever(p, pushed, 1e-5);  // the response is linear
+  return make_cantilever(p, pushed,
+                         1e-5 * ratio * trial.length / bend_static(trial).deflection_end);
+}
+
 BendResult bend_dynamic(const Cantilever& c, const std::string& backend,
                         std::uint64_t max_cycles, std::uint64_t window, double tolerance) {
   Environment env;

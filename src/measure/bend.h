@@ -27,6 +27,11 @@ struct Cantilever {
 // that is not finite and > 0.
 Cantilever make_cantilever(const TensegrityParams& p, std::uint32_t pushed, double push);
 
+// The cantilever pushed so that the end deflects by `ratio` of L (from a static solve): inside
+// the small-deflection regime of Eq. 25 and 28 at the default 1 %.
+Cantilever make_small_deflection_cantilever(const TensegrityParams& p, std::uint32_t pushed = 0,
+                                            double ratio = 0.01);
+
 struct BendResult {
   std::string method;        // "dynamic" or "static"
   double deflection_end = 0;  // y(L), diameters

@@ -8,11 +8,6 @@
 namespace tsg::test {
 namespace {
 
-// A push giving y(L) of about 1 % of L: the small-deflection regime of Eq. 25 and 28.
-Cantilever small_deflection(TensegrityParams p) {
-  const Cantilever trial = make_cantilever(p, 0, 1e-5);
-  return make_cantilever(p, 0, 1e-5 * 0.01 * trial.length / bend_static(trial).deflection_end);
-}
 
 // 1 %: the bound. The dynamic run stops when the estimated creep left is below 0.1 % of
 // y(L); the rest of the difference is the linearisation of the static solve (y/L = 1 %).
@@ -20,7 +15,7 @@ TEST(Bend, StaticAndDynamicAgreeWithinOnePercent) {
   for (double k : {0.1, 0.3}) {
     TensegrityParams p;
     p.k_aa = p.k_ap = k;
-    const Cantilever c = small_deflection(p);
+    const Cantilever c = make_small_deflection_cantilever(p);
     const BendResult s = bend_static(c), d = bend_dynamic(c, "cpu");
     std::printf("k_aa = k_ap = %.2f: static EI_sim %.5g, dynamic %.5g after %llu cycles\n", k,
                 s.ei_sim, d.ei_sim, (unsigned long long)d.cycles);
@@ -35,20 +30,20 @@ TEST(Bend, ProfileFollowsTheCantileverEquation) {
   for (double k : {0.02, 0.1, 0.3}) {
     TensegrityParams p;
     p.k_aa = p.k_ap = k;
-    const BendResult s = bend_static(small_deflection(p));
+    const BendResult s = bend_static(make_small_deflection_cantilever(p));
     EXPECT_LT(s.profile_max_error, 0.02) << "k " << k;
     EXPECT_GT(s.ei_sim, 0);
   }
   TensegrityParams p;
-  const BendResult d = bend_dynamic(small_deflection(p), "cpu");
+  const BendResult d = bend_dynamic(make_small_deflection_cantilever(p), "cpu");
   EXPECT_LT(d.profile_max_error, 0.02);
 }
 
 TEST(Bend, RigidityGrowsWithTheAnchorConstants) {
   TensegrityParams soft, stiff;
   stiff.k_ap = 2 * soft.k_ap;
-  const double a = bend_static(small_deflection(soft)).ei_sim;
-  const double b = bend_static(small_deflection(stiff)).ei_sim;
+  const double a = bend_static(make_small_deflection_cantilever(soft)).ei_sim;
+  const double b = bend_static(make_small_deflection_cantilever(stiff)).ei_sim;
   EXPECT_GT(b, 1.5 * a);  // SPEC section 8: EI exactly proportional to k_ap (here 2x)
   EXPECT_NEAR(b / a, 2.0, 0.02);
 }

@@ -61,9 +61,7 @@ TEST(Calibrate, ReachesTargetsAsMeasuredDynamically) {
     const CalibrateResult r = calibrate(q);
     EXPECT_LT(std::abs(r.relative_error), 0.005);
     EXPECT_LT(r.stiffest_mode, r.limit);
-    const Cantilever trial = make_cantilever(r.params, 0, 1e-5);
-    const double push = 1e-5 * 0.01 * trial.length / bend_static(trial).deflection_end;
-    const BendResult d = bend_dynamic(make_cantilever(r.params, 0, push), "cpu");
+    const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params), "cpu");
     std::printf("EI %.1e N m^2: section_length %u, k_ap %.4g, anchor distance %.4g; dynamic "
                 "error %+.3f %%\n", ei, r.params.section_length, r.params.k_ap,
                 r.params.anchor_distance, 100 * (d.ei_sim / q.ei_sim - 1));
