@@ -31,6 +31,7 @@ add_library(tsg_interact
   interact/haptic_device.cpp
   interact/haptic_rendering.cpp
   interact/hand_skeleton.cpp
+  interact/tracking.cpp
   interact/twelite.cpp)
 target_link_libraries(tsg_interact PUBLIC tsg_io)
 

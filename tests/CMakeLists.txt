@@ -51,4 +51,5 @@ target_compile_definitions(tsg_molecule_tests PRIVATE
 tsg_test(tsg_interact_tests
   interact/test_hand_skeleton.cpp
   interact/test_haptic_rendering.cpp
+  interact/test_tracking.cpp
   interact/test_twelite.cpp)
