@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -26,6 +27,12 @@ inline std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
+}
+
+// Refuses a value that is not finite and > 0: "<what> must be finite and > 0, got <v>".
+inline void require_positive(const std::string& what, double v) {
+  if (!(v > 0) || !(v < HUGE_VAL))
+    throw ParameterError(what + " must be finite and > 0, got " + number(v));
 }
 
 }  // namespace tsg

@@ -35,8 +35,7 @@ void analyse(const Cantilever& c, const std::vector<Vec3d>& position, BendResult
 }  // namespace
 
 Cantilever make_cantilever(const TensegrityParams& p, std::uint32_t pushed, double push) {
-  if (!(push > 0) || !std::isfinite(push))
-    throw ParameterError("bend: push must be finite and > 0, got " + number(push));
+  require_positive("bend: push", push);
   Cantilever c;
   c.object = add_tensegrity(c.system, p, CentreLine::straight({}, {1, 0, 0}), 0);
   for (std::uint32_t a : c.object.anchor_sets.front()) c.system.nodes.fixed[a] = 1;

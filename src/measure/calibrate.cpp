@@ -84,8 +84,7 @@ Reach reach(const TensegrityParams& p, bool fix_distance, double bound) {
 }  // namespace
 
 CalibrateResult calibrate(const CalibrateRequest& q) {
-  if (!(q.ei_sim > 0) || !std::isfinite(q.ei_sim))
-    throw ParameterError("calibrate: the target EI must be finite and > 0, got " + number(q.ei_sim));
+  require_positive("calibrate: the target EI", q.ei_sim);
   validate(q.start);
   const double bound = q.margin * stability_limit(q.drag);
   CalibrateResult r;

@@ -20,8 +20,7 @@ std::vector<std::uint32_t> add_joint(System& system, const ObjectNodes& a, const
                                      const JointParams& p, std::uint32_t object_id) {
   if (a.anchor_sets.empty() || b.anchor_sets.empty())
     throw ParameterError("joint: both objects must be tensegrity filaments (with anchor sets)");
-  if (!(p.k > 0) || !std::isfinite(p.k))
-    throw ParameterError("joint: k must be finite and > 0, got " + number(p.k));
+  require_positive("joint: k", p.k);
   // The facing ends: the pair of end sets whose centres are nearest.
   const std::array<std::uint32_t, 4>* ends_a[2] = {&a.anchor_sets.front(), &a.anchor_sets.back()};
   const std::array<std::uint32_t, 4>* ends_b[2] = {&b.anchor_sets.front(), &b.anchor_sets.back()};

@@ -18,10 +18,8 @@ std::vector<Vec3d> lattice_points(std::array<std::uint32_t, 3> size, double spac
 ObjectNodes add_spring_compound(System& system, const std::vector<Vec3d>& points, double cutoff,
                                 double k, double particle_radius, std::uint32_t object_id) {
   if (points.empty()) throw ParameterError("spring compound: no particles");
-  if (!(cutoff > 0) || !std::isfinite(cutoff))
-    throw ParameterError("spring compound: cutoff must be finite and > 0, got " + number(cutoff));
-  if (!(k > 0) || !std::isfinite(k))
-    throw ParameterError("spring compound: k must be finite and > 0, got " + number(k));
+  require_positive("spring compound: cutoff", cutoff);
+  require_positive("spring compound: k", k);
   ObjectNodes obj;
   obj.id = object_id;
   obj.first_spring = system.springs.size();

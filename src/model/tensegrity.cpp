@@ -9,9 +9,7 @@ namespace tsg {
 
 void validate(const TensegrityParams& p) {
   auto positive = [](const char* name, double v) {
-    if (!(v > 0) || !std::isfinite(v))
-      throw ParameterError(std::string("tensegrity: ") + name + " must be finite and > 0, got " +
-                           number(v));
+    require_positive(std::string("tensegrity: ") + name, v);
   };
   positive("k_pp", p.k_pp);
   positive("k_aa", p.k_aa);

@@ -13,11 +13,7 @@ Units microtubule_units() {
 Units molecule_units() { return {"molecule", 3.4e-10, 12 * 1.66053906660e-27, 1.0, false}; }
 
 void validate(const Units& u) {
-  auto check = [](const char* name, double v) {
-    if (!(v > 0) || !std::isfinite(v))
-      throw ParameterError(std::string("units: ") + name + " must be finite and > 0, got " +
-                           number(v));
-  };
+  auto check = [](const char* name, double v) { require_positive(std::string("units: ") + name, v); };
   check("diameter_m", u.diameter_m);
   check("mass_kg", u.mass_kg);
   check("cycle_s", u.cycle_s);
