@@ -17,6 +17,7 @@ tsg_test(tsg_core_tests
 tsg_test(tsg_backend_tests
   backends/test_closed_form.cpp
   backends/test_determinism.cpp
+  backends/test_cuda_bodies.cpp
   backends/test_parity.cpp)
 
 tsg_test(tsg_app_tests

@@ -178,15 +178,9 @@ class CpuBackend final : public Backend {
       lo[0] = std::min(lo[0], p.x), lo[1] = std::min(lo[1], p.y), lo[2] = std::min(lo[2], p.z);
       hi[0] = std::max(hi[0], p.x), hi[1] = std::max(hi[1], p.y), hi[2] = std::max(hi[2], p.z);
     }
-    // Cells a little wider than the list cut-off: the margin covers the rounding of the cell
-    // coordinate at these magnitudes, so a listed pair is never two cells apart.
-    const R eps = std::numeric_limits<R>::epsilon();
-    R magnitude = 0;
-    for (int a = 0; a < 3; ++a) magnitude = std::max({magnitude, std::abs(lo[a]), std::abs(hi[a])});
-    const R reach = R(2) * max_radius_ + skin_;
-    const R cell = reach * (R(1) + R(16) * eps) + R(16) * eps * magnitude;
-    const GridGeometry<R> grid = make_grid_geometry<R>({lo[0], lo[1], lo[2]},
-                                                       {hi[0], hi[1], hi[2]}, cell, 8 * members);
+    const GridGeometry<R> grid = neighbour_list_grid<R>({lo[0], lo[1], lo[2]},
+                                                        {hi[0], hi[1], hi[2]}, max_radius_,
+                                                        skin_, members);
 
     cell_of_.resize(members);
 #pragma omp parallel for num_threads(threads_) schedule(static)

@@ -19,6 +19,10 @@ struct BackendOptions {
 // Names of the backends built into this program, the reference first.
 std::vector<std::string> backend_names();
 
+// Why a backend of this build cannot run on this machine (the cuda backend without a usable
+// GPU); empty when it can.
+std::string backend_unavailable(std::string_view name);
+
 // Throws ParameterError naming the unknown backend and the ones available.
 std::unique_ptr<Backend> make_backend(std::string_view name, const BackendOptions& options = {});
 

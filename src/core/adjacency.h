@@ -7,9 +7,18 @@
 #include <span>
 #include <vector>
 
+#include "core/hd.h"
 #include "core/system.h"
 
 namespace tsg {
+
+// Whether node n has a spring to node m, in a CSR of (offset, other).
+TSG_HD bool joined(const std::uint32_t* offset, const std::uint32_t* other, std::uint32_t n,
+                   std::uint32_t m) {
+  for (std::uint32_t e = offset[n]; e < offset[n + 1]; ++e)
+    if (other[e] == m) return true;
+  return false;
+}
 
 template <class R>
 struct SpringAdjacency {
@@ -49,9 +58,7 @@ struct SpringAdjacency {
   }
 
   bool joined(std::uint32_t n, std::uint32_t m) const {
-    for (std::uint32_t e = offset[n]; e < offset[n + 1]; ++e)
-      if (other[e] == m) return true;
-    return false;
+    return tsg::joined(offset.data(), other.data(), n, m);
   }
 };
 

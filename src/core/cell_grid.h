@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -61,7 +62,7 @@ struct GridGeometry {
 // A grid covering [lo, hi] with cells of edge >= `cell`, and at most about `max_cells` cells
 // (dimensions are halved, never below 3, until the budget holds).
 template <class R>
-GridGeometry<R> make_grid_geometry(Vec3<R> lo, Vec3<R> hi, R cell, std::uint64_t max_cells) {
+TSG_HD GridGeometry<R> make_grid_geometry(Vec3<R> lo, Vec3<R> hi, R cell, std::uint64_t max_cells) {
   GridGeometry<R> g;
   g.origin = lo;
   g.inv_cell = R(1) / cell;
@@ -69,14 +70,32 @@ GridGeometry<R> make_grid_geometry(Vec3<R> lo, Vec3<R> hi, R cell, std::uint64_t
   std::int64_t d[3];
   for (int a = 0; a < 3; ++a) {
     const double cells = std::floor(double(extent[a]) / double(cell)) + 1.0;
-    d[a] = std::int64_t(std::clamp(cells, 3.0, 1.0e6));
+    d[a] = std::int64_t(cells < 3.0 ? 3.0 : (cells > 1.0e6 ? 1.0e6 : cells));
   }
-  while (std::uint64_t(d[0] * d[1] * d[2]) > std::max<std::uint64_t>(max_cells, 27)) {
-    std::int64_t* largest = std::max_element(d, d + 3);
-    *largest = std::max<std::int64_t>(3, *largest / 2);
+  const std::uint64_t budget = max_cells > 27 ? max_cells : 27;
+  while (std::uint64_t(d[0] * d[1] * d[2]) > budget) {
+    int largest = 0;  // the first of the largest, as std::max_element picks
+    for (int a = 1; a < 3; ++a)
+      if (d[a] > d[largest]) largest = a;
+    d[largest] = d[largest] / 2 > 3 ? d[largest] / 2 : 3;
   }
   for (int a = 0; a < 3; ++a) g.dims[a] = std::int32_t(d[a]);
   return g;
+}
+
+// The grid of a Verlet neighbour list over particles in [lo, hi]: cells a little wider than the
+// list cut-off (2 max_radius + skin), the margin covering the rounding of the cell coordinate
+// at these magnitudes so that a listed pair is never two cells apart; about 8 cells per member.
+template <class R>
+TSG_HD GridGeometry<R> neighbour_list_grid(Vec3<R> lo, Vec3<R> hi, R max_radius, R skin,
+                                           std::uint64_t members) {
+  const R eps = std::numeric_limits<R>::epsilon();
+  const R m[6] = {lo.x, lo.y, lo.z, hi.x, hi.y, hi.z};
+  R magnitude = 0;
+  for (R v : m) magnitude = std::abs(v) > magnitude ? std::abs(v) : magnitude;
+  const R reach = R(2) * max_radius + skin;
+  const R cell = reach * (R(1) + R(16) * eps) + R(16) * eps * magnitude;
+  return make_grid_geometry<R>(lo, hi, cell, 8 * members);
 }
 
 // Calls f(first, last) for ranges of sorted members that together hold exactly the members of

@@ -1,5 +1,7 @@
 // The backends every backend test body runs on: each one the registry has, plus the cpu code in
-// double precision and on one thread (to separate algorithm errors from float rounding).
+// double precision and on one thread (to separate algorithm errors from float rounding), and the
+// cuda backend's kernel bodies run on the host (in float and double). A registered backend that
+// cannot run on this machine (cuda without a GPU) is listed with the reason, and its tests skip.
 #pragma once
 
 #include <functional>
@@ -8,6 +10,7 @@
 #include <vector>
 
 #include "backends/cpu.h"
+#include "backends/cuda_host_device.h"
 #include "backends/registry.h"
 
 namespace tsg::test {
@@ -15,14 +18,18 @@ namespace tsg::test {
 struct BackendCase {
   std::string label;
   std::function<std::unique_ptr<Backend>()> make;
+  std::string unavailable;  // why it cannot run here; empty when it can
 };
 
 inline std::vector<BackendCase> all_backends() {
   std::vector<BackendCase> cases;
   for (const std::string& name : backend_names())
-    cases.push_back({name, [name] { return make_backend(name); }});
-  cases.push_back({"cpu_double", [] { return make_cpu_backend<double>(); }});
-  cases.push_back({"cpu_1_thread", [] { return make_cpu_backend<float>(1); }});
+    cases.push_back({name, [name] { return make_backend(name); }, backend_unavailable(name)});
+  cases.push_back({"cpu_double", [] { return make_cpu_backend<double>(); }, ""});
+  cases.push_back({"cpu_1_thread", [] { return make_cpu_backend<float>(1); }, ""});
+  cases.push_back({"cuda_bodies_on_host", [] { return make_cuda_bodies_on_host<float>(); }, ""});
+  cases.push_back(
+      {"cuda_bodies_on_host_double", [] { return make_cuda_bodies_on_host<double>(); }, ""});
   return cases;
 }
 
@@ -31,6 +38,12 @@ inline std::vector<BackendCase> backends_except_reference() {
   cases.erase(cases.begin());
   return cases;
 }
+
+// For SetUp: GTEST_SKIP() << reason when the case cannot run here.
+#define TSG_SKIP_IF_UNAVAILABLE(c) \
+  do {                             \
+    if (!(c).unavailable.empty()) GTEST_SKIP() << (c).unavailable; \
+  } while (0)
 
 inline std::string case_name(const testing::TestParamInfo<BackendCase>& info) {
   return info.param.label;

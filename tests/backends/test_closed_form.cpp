@@ -14,6 +14,7 @@ namespace {
 
 class ClosedForm : public testing::TestWithParam<BackendCase> {
  protected:
+  void SetUp() override { TSG_SKIP_IF_UNAVAILABLE(GetParam()); }
   double eps() const { return GetParam().make()->epsilon(); }
   Simulation simulate(System s, Environment env) {
     return Simulation(std::move(s), GetParam().make(), env);

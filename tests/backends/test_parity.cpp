@@ -12,7 +12,10 @@
 namespace tsg::test {
 namespace {
 
-class Parity : public testing::TestWithParam<BackendCase> {};
+class Parity : public testing::TestWithParam<BackendCase> {
+ protected:
+  void SetUp() override { TSG_SKIP_IF_UNAVAILABLE(GetParam()); }
+};
 
 Simulation start(const RandomScene& scene, std::unique_ptr<Backend> backend, Environment env) {
   Simulation sim(scene.system, std::move(backend), env);

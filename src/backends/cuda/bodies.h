@@ -1,0 +1,426 @@
+// The per-thread bodies of the cuda backend's kernels: one functor per kernel, called once per
+// thread index by a kernel launch on the device (cuda.cu) or by a loop over the launch grid on
+// the host (tests/backends/test_cuda_bodies.cpp), so everything but the launch itself is tested
+// on the CPU. All physics comes from core/physics.h, the grid from core/cell_grid.h.
+//
+// Every body first asks `active()`: the cycle is recorded once (a CUDA graph) and replayed, so
+// the steps that run only sometimes (the neighbour-list build, every step after a bad node) are
+// switched by flags in device memory instead of by the host.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include "core/adjacency.h"
+#include "core/cell_grid.h"
+#include "core/hd.h"
+#include "core/physics.h"
+
+namespace tsg::cuda {
+
+// Atomics: the hardware's on the device; plain on the host, where the launch grid is a serial loop.
+TSG_HD std::uint32_t atomic_add(std::uint32_t* p, std::uint32_t v) {
+#if defined(__CUDA_ARCH__)
+  return atomicAdd(p, v);
+#else
+  const std::uint32_t old = *p;
+  *p += v;
+  return old;
+#endif
+}
+TSG_HD void atomic_add(unsigned long long* p, unsigned long long v) {
+#if defined(__CUDA_ARCH__)
+  atomicAdd(p, v);
+#else
+  *p += v;
+#endif
+}
+TSG_HD void atomic_min(std::uint32_t* p, std::uint32_t v) {
+#if defined(__CUDA_ARCH__)
+  atomicMin(p, v);
+#else
+  *p = v < *p ? v : *p;
+#endif
+}
+TSG_HD void atomic_max(std::uint32_t* p, std::uint32_t v) {
+#if defined(__CUDA_ARCH__)
+  atomicMax(p, v);
+#else
+  *p = v > *p ? v : *p;
+#endif
+}
+
+// A float (double) as a signed integer of the same order, so that bounds reduce with integer
+// atomic min / max (exact, order-independent). The map is its own inverse.
+template <class R>
+struct OrderedKey;
+template <>
+struct OrderedKey<float> {
+  using type = int;
+  static constexpr int flip = 0x7fffffff;
+};
+template <>
+struct OrderedKey<double> {
+  using type = long long;
+  static constexpr long long flip = 0x7fffffffffffffffll;
+};
+template <class R>
+TSG_HD typename OrderedKey<R>::type ordered_key(R value) {
+  typename OrderedKey<R>::type i;
+  std::memcpy(&i, &value, sizeof i);
+  return i >= 0 ? i : i ^ OrderedKey<R>::flip;
+}
+template <class R>
+TSG_HD R from_ordered_key(typename OrderedKey<R>::type key) {
+  const typename OrderedKey<R>::type i = key >= 0 ? key : key ^ OrderedKey<R>::flip;
+  R value;
+  std::memcpy(&value, &i, sizeof value);
+  return value;
+}
+
+// The environment as the kernels read it (uploaded before each run, never inside it).
+template <class R>
+struct CycleParams {
+  R keep = 1, kick = 0, strength = 0, cap = 0;
+  Vec3<R> gravity{};
+  std::uint64_t seed = 0;
+  std::uint32_t exclude_bonded = 0;
+};
+
+// Counters of one run, uploaded zeroed at its start and read back at its end.
+struct RunCounters {
+  unsigned long long cycle = 0;        // number of the next cycle (keys the Brownian kicks)
+  unsigned long long cycles_done = 0;
+  unsigned long long contacts = 0, capped = 0, builds = 0;
+  std::uint32_t bad_node = std::numeric_limits<std::uint32_t>::max();
+  std::uint32_t stopped = 0;        // a cycle left a bad node: the rest of the run does nothing
+  std::uint32_t force_rebuild = 0;  // rebuild at the first cycle (the exclusion changed)
+  std::uint32_t max_row = 0;        // longest neighbour row of this run's builds
+};
+
+// The neighbour-list state that persists between runs.
+template <class R>
+struct BuildState {
+  typename OrderedKey<R>::type lo[3], hi[3];  // particle bounds, as ordered keys
+  GridGeometry<R> grid;
+  std::uint32_t rebuild = 1;   // a particle moved 0.45 skin since the build (or nothing built)
+  std::uint32_t building = 0;  // this cycle rebuilds
+  std::uint32_t excludes_bonded = 0;  // the exclusion the list was built with
+};
+
+template <class R>
+struct SortedParticle {
+  Vec3<R> x;
+  R r;
+};
+
+// Every array of the resident state, as raw pointers (device or host memory alike).
+template <class R>
+struct CycleData {
+  std::uint32_t nodes = 0, members = 0;  // members: the particles (the contact search's rows)
+  std::uint32_t cell_capacity = 0;       // most cells a grid may have
+  std::uint32_t row_capacity = 0;        // neighbour entries stored per row; longer rows are
+                                         // enumerated again from the cell list when used
+  std::uint32_t trap_groups = 0;         // nodes with traps
+  R max_radius = 0, skin = 0;
+  Vec3<R>* x[2] = {};  // positions: x[p] is current at parity p, the cycle writes x[1 - p]
+  Vec3<R>* v = nullptr;
+  const R* radius = nullptr;
+  const std::uint8_t* fixed = nullptr;
+  const std::uint8_t* is_particle = nullptr;
+  const std::uint32_t* particles = nullptr;  // member -> node
+  Vec3<R>* contact = nullptr;                // per node, written by the contact step
+  Vec3<R>* trap = nullptr;                   // per node, the traps' sum during a cycle
+  const Vec3<R>* external = nullptr;         // per node, or null for none
+  const std::uint32_t* spring_offset = nullptr;  // CSR of core/adjacency.h
+  const std::uint32_t* spring_other = nullptr;
+  const R* spring_rest = nullptr;
+  const R* spring_k = nullptr;
+  const std::uint32_t* trap_start = nullptr;  // group g: traps [trap_start[g], trap_start[g+1])
+  const std::uint32_t* trap_node = nullptr;   // group -> node
+  const Vec3<R>* trap_target = nullptr;
+  const R* trap_k = nullptr;
+  std::uint32_t* cell_start = nullptr;     // cell_capacity + 1: counts, then (scanned) starts
+  std::uint32_t* cell_fill = nullptr;      // cell_capacity: fill pointers of the scatter
+  std::uint32_t* member_cell = nullptr;    // members
+  std::uint32_t* sorted_member = nullptr;  // members, sorted by cell, by member within a cell
+  std::uint32_t* sorted_node = nullptr;
+  SortedParticle<R>* sorted = nullptr;     // positions and radii at the build
+  Vec3<R>* x_build = nullptr;              // per node: position at the build (particles)
+  std::uint32_t* row_count = nullptr;      // members: full length of each neighbour row
+  std::uint32_t* row_node = nullptr;       // row_capacity x members, entry-major (coalesced)
+  R* row_touch = nullptr;
+  std::uint32_t* scan_partial = nullptr;   // scratch of the exclusive scan
+  RunCounters* run = nullptr;
+  BuildState<R>* build = nullptr;
+  const CycleParams<R>* params = nullptr;
+
+  bool operator==(const CycleData&) const = default;
+};
+
+template <class R>
+struct RunningBody {
+  CycleData<R> d;
+  TSG_HD bool active() const { return !d.run->stopped; }
+};
+template <class R>
+struct BuildingBody {
+  CycleData<R> d;
+  TSG_HD bool active() const { return d.build->building != 0; }
+};
+
+// Decides whether this cycle rebuilds the neighbour list and resets the bounds.
+template <class R>
+struct BeginBuild : RunningBody<R> {
+  TSG_HD void operator()(std::uint32_t) const {
+    BuildState<R>& b = *this->d.build;
+    RunCounters& run = *this->d.run;
+    b.building = (b.rebuild || run.force_rebuild) ? 1 : 0;
+    if (!b.building) return;
+    b.rebuild = 0;
+    run.force_rebuild = 0;
+    ++run.builds;
+    for (int a = 0; a < 3; ++a) {
+      b.lo[a] = ordered_key(std::numeric_limits<R>::max());
+      b.hi[a] = ordered_key(std::numeric_limits<R>::lowest());
+    }
+  }
+};
+
+// Position of member m, for the bounds reduction.
+template <class R>
+struct MemberPosition : BuildingBody<R> {
+  int parity = 0;
+  TSG_HD Vec3<R> operator()(std::uint32_t m) const {
+    return this->d.x[parity][this->d.particles[m]];
+  }
+};
+
+// Folds one point into the bounds (the reduction's last step, or the host's whole loop).
+template <class R>
+TSG_HD void add_to_bounds(BuildState<R>& b, Vec3<R> p) {
+  const R c[3] = {p.x, p.y, p.z};
+  for (int a = 0; a < 3; ++a) {
+    const auto k = ordered_key(c[a]);
+    b.lo[a] = k < b.lo[a] ? k : b.lo[a];
+    b.hi[a] = k > b.hi[a] ? k : b.hi[a];
+  }
+}
+
+template <class R>
+struct PlanGrid : BuildingBody<R> {
+  TSG_HD void operator()(std::uint32_t) const {
+    BuildState<R>& b = *this->d.build;
+    const Vec3<R> lo{from_ordered_key<R>(b.lo[0]), from_ordered_key<R>(b.lo[1]),
+                     from_ordered_key<R>(b.lo[2])};
+    const Vec3<R> hi{from_ordered_key<R>(b.hi[0]), from_ordered_key<R>(b.hi[1]),
+                     from_ordered_key<R>(b.hi[2])};
+    b.grid = neighbour_list_grid<R>(lo, hi, this->d.max_radius, this->d.skin, this->d.members);
+    b.excludes_bonded = this->d.params->exclude_bonded;
+  }
+};
+
+// Cell c (of cell_capacity + 1): count and fill pointer to zero.
+template <class R>
+struct ClearCells : BuildingBody<R> {
+  TSG_HD void operator()(std::uint32_t c) const {
+    this->d.cell_start[c] = 0;
+    if (c < this->d.cell_capacity) this->d.cell_fill[c] = 0;
+  }
+};
+
+template <class R>
+struct CountCells : BuildingBody<R> {
+  int parity = 0;
+  TSG_HD void operator()(std::uint32_t m) const {
+    const std::uint32_t c = this->d.build->grid.cell_of(this->d.x[parity][this->d.particles[m]]);
+    this->d.member_cell[m] = c;
+    atomic_add(&this->d.cell_start[c], 1u);
+  }
+};
+
+// After the exclusive scan of the counts: member m into a free slot of its cell.
+template <class R>
+struct ScatterMembers : BuildingBody<R> {
+  TSG_HD void operator()(std::uint32_t m) const {
+    const std::uint32_t c = this->d.member_cell[m];
+    this->d.sorted_member[this->d.cell_start[c] + atomic_add(&this->d.cell_fill[c], 1u)] = m;
+  }
+};
+
+// The scatter fills a cell in arrival order; sorting each cell by member restores the order of
+// the stable counting sort (core/cell_grid.h), so the list does not depend on thread timing.
+template <class R>
+struct SortCell : BuildingBody<R> {
+  TSG_HD void operator()(std::uint32_t c) const {
+    if (c >= this->d.build->grid.cell_count()) return;
+    std::uint32_t* m = this->d.sorted_member;
+    for (std::uint32_t k = this->d.cell_start[c] + 1; k < this->d.cell_start[c + 1]; ++k) {
+      const std::uint32_t key = m[k];
+      std::uint32_t j = k;
+      for (; j > this->d.cell_start[c] && m[j - 1] > key; --j) m[j] = m[j - 1];
+      m[j] = key;
+    }
+  }
+};
+
+template <class R>
+struct GatherSorted : BuildingBody<R> {
+  int parity = 0;
+  TSG_HD void operator()(std::uint32_t k) const {
+    const std::uint32_t node = this->d.particles[this->d.sorted_member[k]];
+    const Vec3<R> x = this->d.x[parity][node];
+    this->d.sorted_node[k] = node;
+    this->d.sorted[k] = {x, this->d.radius[node]};
+    this->d.x_build[node] = x;
+  }
+};
+
+// The neighbours of row k in the list's order: the particles of the 27 cells around it, in cell
+// order, closer than the sum of radii + skin at the build, less bonded ones if excluded; calls
+// f(node, sum of radii). The same traversal and test as the cpu backend's list build.
+template <class R, class F>
+TSG_HD void for_each_listed(const CycleData<R>& d, std::uint32_t k, F&& f) {
+  const BuildState<R>& b = *d.build;
+  const SortedParticle<R> p = d.sorted[k];
+  const std::uint32_t i = d.sorted_node[k];
+  std::int32_t c[3];
+  b.grid.coords(p.x, c);
+  for_each_neighbour_range(b.grid, d.cell_start, c, [&](std::uint32_t first, std::uint32_t last) {
+    for (std::uint32_t s = first; s < last; ++s) {
+      const SortedParticle<R> q = d.sorted[s];
+      const Vec3<R> dx = p.x - q.x;
+      const R cutoff = p.r + q.r + d.skin;
+      if (dot(dx, dx) >= cutoff * cutoff || s == k) continue;
+      if (b.excludes_bonded && joined(d.spring_offset, d.spring_other, i, d.sorted_node[s]))
+        continue;
+      f(d.sorted_node[s], p.r + q.r);
+    }
+  });
+}
+
+// Row k of the neighbour list: its first row_capacity entries and its full length.
+template <class R>
+struct ListRow {
+  CycleData<R> d;
+  bool always = false;  // a refill after the capacity grew, outside any build
+  TSG_HD bool active() const { return always || d.build->building != 0; }
+  TSG_HD void operator()(std::uint32_t k) const {
+    std::uint32_t count = 0;
+    for_each_listed(d, k, [&](std::uint32_t node, R touch) {
+      if (count < d.row_capacity) {
+        d.row_node[std::size_t(count) * d.members + k] = node;
+        d.row_touch[std::size_t(count) * d.members + k] = touch;
+      }
+      ++count;
+    });
+    d.row_count[k] = count;
+    atomic_max(&d.run->max_row, count);
+  }
+};
+
+template <class R>
+struct EndBuild : BuildingBody<R> {
+  TSG_HD void operator()(std::uint32_t) const { this->d.build->building = 0; }
+};
+
+// Contact force on the particle of row k from its listed neighbours, summed in list order.
+template <class R>
+struct Contacts : RunningBody<R> {
+  int parity = 0;
+  TSG_HD void operator()(std::uint32_t k) const {
+    const CycleData<R>& d = this->d;
+    const Vec3<R>* x = d.x[parity];
+    const std::uint32_t i = d.sorted_node[k];
+    const Vec3<R> xi = x[i];
+    const R strength = d.params->strength, cap = d.params->cap;
+    Vec3<R> f{};
+    std::uint32_t touching_pairs = 0, capped_pairs = 0;
+    auto add = [&](std::uint32_t j, R touch) {
+      bool touching, capped;
+      f += contact_force(xi, x[j], i, j, touch, strength, cap, touching, capped);
+      if (touching && i < j) {
+        ++touching_pairs;
+        capped_pairs += capped;
+      }
+    };
+    const std::uint32_t count = d.row_count[k];
+    if (count <= d.row_capacity) {
+      for (std::uint32_t e = 0; e < count; ++e)
+        add(d.row_node[std::size_t(e) * d.members + k], d.row_touch[std::size_t(e) * d.members + k]);
+    } else {
+      for_each_listed(d, k, add);
+    }
+    d.contact[i] = f;
+    if (touching_pairs) atomic_add(&d.run->contacts, touching_pairs);
+    if (capped_pairs) atomic_add(&d.run->capped, capped_pairs);
+  }
+};
+
+// The traps of one node, summed in the order they were given.
+template <class R>
+struct Traps : RunningBody<R> {
+  int parity = 0;
+  TSG_HD void operator()(std::uint32_t g) const {
+    const CycleData<R>& d = this->d;
+    const std::uint32_t node = d.trap_node[g];
+    const Vec3<R> x = d.x[parity][node];
+    Vec3<R> t{};
+    for (std::uint32_t e = d.trap_start[g]; e < d.trap_start[g + 1]; ++e)
+      t += trap_force(x, d.trap_target[e], d.trap_k[e]);
+    d.trap[node] = t;
+  }
+};
+
+template <class R>
+struct ClearTraps : RunningBody<R> {
+  TSG_HD void operator()(std::uint32_t g) const { this->d.trap[this->d.trap_node[g]] = {}; }
+};
+
+// Every force on node i and the thesis's update, in the cpu backend's order of summation.
+template <class R>
+struct Integrate : RunningBody<R> {
+  int parity = 0;
+  TSG_HD void operator()(std::uint32_t i) const {
+    const CycleData<R>& d = this->d;
+    const CycleParams<R>& p = *d.params;
+    const Vec3<R>* x_in = d.x[parity];
+    Vec3<R>* x_out = d.x[1 - parity];
+    if (d.fixed[i]) {
+      x_out[i] = x_in[i];
+      d.v[i] = {};
+      return;
+    }
+    const Vec3<R> xi = x_in[i];
+    Vec3<R> f = d.contact[i];
+    if (d.trap_groups) f += d.trap[i];
+    f += p.gravity;
+    for (std::uint32_t e = d.spring_offset[i]; e < d.spring_offset[i + 1]; ++e)
+      f += spring_force(xi, x_in[d.spring_other[e]], d.spring_rest[e], d.spring_k[e]);
+    if (d.external) f += d.external[i];
+    if (p.kick > 0) f += brownian_kick(p.seed, i, d.run->cycle, p.kick);
+    Vec3<R> x = xi, v = d.v[i];
+    integrate(x, v, f, p.keep);
+    x_out[i] = x;
+    d.v[i] = v;
+    if (!(is_finite(x) && is_finite(v))) atomic_min(&d.run->bad_node, i);
+    if (d.is_particle[i]) {
+      const Vec3<R> moved = x - d.x_build[i];
+      const R trigger = R(0.45) * d.skin;
+      if (!(dot(moved, moved) < trigger * trigger)) d.build->rebuild = 1;
+    }
+  }
+};
+
+template <class R>
+struct EndCycle : RunningBody<R> {
+  TSG_HD void operator()(std::uint32_t) const {
+    RunCounters& run = *this->d.run;
+    ++run.cycles_done;
+    ++run.cycle;
+    if (run.bad_node != std::numeric_limits<std::uint32_t>::max()) run.stopped = 1;
+  }
+};
+
+}  // namespace tsg::cuda

@@ -1,0 +1,261 @@
+// A Backend whose whole state lives in the memory of a `Device` and whose cycles are
+// record_cycle (cycle.h) run by that device: the CUDA device in cuda.cu; the host, for tests of
+// everything but the launches. Uploads happen in load and in the setters, downloads in state()
+// and once per run (its counters); never inside the cycle loop.
+//
+// A Device provides Buffer<T> (data, size), upload / zero / download (which size the buffer),
+// run_cycles(data, parity, cycles), refill(data) and scan_scratch(n). A device that records
+// launch sequences compares the CycleData it gets with the one it recorded for.
+#pragma once
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "backends/cuda/cycle.h"
+#include "core/adjacency.h"
+#include "core/backend.h"
+
+namespace tsg::cuda {
+
+// Neighbour entries stored per row at first; the capacity grows to the longest row seen.
+inline constexpr std::uint32_t initial_row_capacity = 32;
+
+template <class R, class Device>
+class ResidentBackend final : public Backend {
+ public:
+  ResidentBackend(Device device, std::string name, double skin,
+                  std::uint32_t row_capacity = initial_row_capacity)
+      : dev_(std::move(device)), name_(std::move(name)), skin_(R(skin)),
+        row_capacity_(row_capacity) {}
+
+  std::string name() const override { return name_; }
+  double epsilon() const override { return std::numeric_limits<R>::epsilon(); }
+
+  void load(const System& system) override {
+    const Nodes& n = system.nodes;
+    const std::size_t count = n.size();
+    std::vector<Vec3<R>> x(count), v(count);
+    std::vector<R> radius(count);
+    std::vector<std::uint8_t> is_particle(count, 0);
+    std::vector<std::uint32_t> particles;
+    max_radius_ = 0;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      x[i] = Vec3<R>(n.position[i]);
+      v[i] = Vec3<R>(n.velocity[i]);
+      radius[i] = R(n.radius[i]);
+      if (n.kind[i] == NodeKind::particle) {
+        particles.push_back(i);
+        is_particle[i] = 1;
+        max_radius_ = std::max(max_radius_, radius[i]);
+      }
+    }
+    nodes_ = std::uint32_t(count);
+    members_ = std::uint32_t(particles.size());
+    cell_capacity_ = std::uint32_t(std::max<std::uint64_t>(8 * std::uint64_t(members_), 27));
+    dev_.upload(x_[0], x);
+    dev_.zero(x_[1], count);
+    dev_.upload(v_, v);
+    dev_.upload(radius_, radius);
+    dev_.upload(fixed_, n.fixed);
+    dev_.upload(is_particle_, is_particle);
+    dev_.upload(particles_, particles);
+    dev_.zero(contact_, count);
+    dev_.zero(trap_, count);
+    dev_.zero(x_build_, count);
+    const SpringAdjacency<R> springs = SpringAdjacency<R>::build(system.springs, count);
+    dev_.upload(spring_offset_, springs.offset);
+    dev_.upload(spring_other_, springs.other);
+    dev_.upload(spring_rest_, springs.rest);
+    dev_.upload(spring_k_, springs.k);
+    dev_.zero(cell_start_, std::size_t(cell_capacity_) + 1);
+    dev_.zero(cell_fill_, cell_capacity_);
+    dev_.zero(scan_partial_, dev_.scan_scratch(std::size_t(cell_capacity_) + 1));
+    dev_.zero(member_cell_, members_);
+    dev_.zero(sorted_member_, members_);
+    dev_.zero(sorted_node_, members_);
+    dev_.zero(sorted_, members_);
+    dev_.zero(row_count_, members_);
+    allocate_rows();
+    dev_.upload(build_, std::vector<BuildState<R>>(1));
+    dev_.zero(run_, 1);
+    dev_.zero(params_, 1);
+    external_host_.clear();
+    external_.resize(0);
+    trap_groups_ = 0;
+    trap_layout_.clear();
+    parity_ = 0;
+    built_ = false;
+  }
+
+  void set_external(const ExternalForces& e) override {
+    std::vector<Vec3<R>> external;
+    if (!e.force.empty()) {
+      external.resize(e.force.size());
+      for (std::size_t i = 0; i < e.force.size(); ++i) external[i] = Vec3<R>(e.force[i]);
+    }
+    if (external != external_host_) {  // a trap moved: the forces stay where they are
+      dev_.upload(external_, external);
+      external_host_ = std::move(external);
+    }
+    // Traps grouped by node (each group summed by one thread), in their order within a group.
+    std::vector<std::uint32_t> order(e.traps.size());
+    for (std::uint32_t t = 0; t < order.size(); ++t) order[t] = t;
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return e.traps[a].node < e.traps[b].node;
+    });
+    std::vector<std::uint32_t> start, node;
+    std::vector<Vec3<R>> target;
+    std::vector<R> k;
+    for (std::uint32_t t : order) {
+      if (node.empty() || node.back() != e.traps[t].node) {
+        start.push_back(std::uint32_t(target.size()));
+        node.push_back(e.traps[t].node);
+      }
+      target.push_back(Vec3<R>(e.traps[t].target));
+      k.push_back(R(e.traps[t].stiffness));
+    }
+    start.push_back(std::uint32_t(target.size()));
+    std::vector<std::uint32_t> layout = start;
+    layout.insert(layout.end(), node.begin(), node.end());
+    if (layout != trap_layout_) {  // other nodes or counts: a new layout
+      dev_.upload(trap_start_, start);
+      dev_.upload(trap_node_, node);
+      trap_layout_ = std::move(layout);
+      trap_groups_ = std::uint32_t(node.size());
+    }
+    dev_.upload(trap_target_, target);  // same sizes as before: in place
+    dev_.upload(trap_k_, k);
+  }
+
+  NodeState state() const override {
+    std::vector<Vec3<R>> x, v;
+    dev_.download(x, x_[parity_], nodes_);
+    dev_.download(v, v_, nodes_);
+    NodeState s;
+    s.position.resize(nodes_);
+    s.velocity.resize(nodes_);
+    for (std::size_t i = 0; i < nodes_; ++i) {
+      s.position[i] = Vec3d(x[i]);
+      s.velocity[i] = Vec3d(v[i]);
+    }
+    return s;
+  }
+
+  RunStatus run(const Environment& env, std::uint64_t first_cycle,
+                std::uint64_t cycles) override {
+    CycleParams<R> p;
+    p.keep = R(1) - R(env.drag);
+    p.kick = brownian_half_width(R(env.temperature), R(env.drag));
+    p.strength = R(env.collision_strength);
+    p.cap = R(env.contact_force_cap);
+    p.gravity = Vec3<R>(env.gravity);
+    p.seed = env.seed;
+    p.exclude_bonded = env.exclude_bonded_contacts ? 1 : 0;
+    RunCounters counters;
+    counters.cycle = first_cycle;
+    counters.force_rebuild = (built_ && env.exclude_bonded_contacts != list_excludes_) ? 1 : 0;
+    if (cycles > 0) {
+      list_excludes_ = env.exclude_bonded_contacts;
+      built_ = true;  // the first cycle builds if nothing was built
+    }
+    dev_.upload(params_, std::vector<CycleParams<R>>{p});
+    dev_.upload(run_, std::vector<RunCounters>{counters});
+    dev_.run_cycles(data(), parity_, cycles);
+    std::vector<RunCounters> done;
+    dev_.download(done, run_, 1);
+    const RunCounters& c = done[0];
+    parity_ ^= int(c.cycles_done & 1);
+    if (c.max_row > row_capacity_) {  // store the long rows in full from now on
+      row_capacity_ = c.max_row + c.max_row / 4;
+      allocate_rows();
+      dev_.refill(data());
+    }
+    RunStatus s;
+    s.cycles_done = c.cycles_done;
+    s.contacts = c.contacts;
+    s.capped_contacts = c.capped;
+    s.neighbour_list_builds = c.builds;
+    s.bad_node = c.bad_node;
+    return s;
+  }
+
+ private:
+  template <class T>
+  using Buffer = typename Device::template Buffer<T>;
+
+  void allocate_rows() {
+    dev_.zero(row_node_, std::size_t(row_capacity_) * members_);
+    dev_.zero(row_touch_, std::size_t(row_capacity_) * members_);
+  }
+
+  CycleData<R> data() {
+    CycleData<R> d;
+    d.nodes = nodes_;
+    d.members = members_;
+    d.cell_capacity = cell_capacity_;
+    d.row_capacity = row_capacity_;
+    d.trap_groups = trap_groups_;
+    d.max_radius = max_radius_;
+    d.skin = skin_;
+    d.x[0] = x_[0].data();
+    d.x[1] = x_[1].data();
+    d.v = v_.data();
+    d.radius = radius_.data();
+    d.fixed = fixed_.data();
+    d.is_particle = is_particle_.data();
+    d.particles = particles_.data();
+    d.contact = contact_.data();
+    d.trap = trap_.data();
+    d.external = external_host_.empty() ? nullptr : external_.data();
+    d.spring_offset = spring_offset_.data();
+    d.spring_other = spring_other_.data();
+    d.spring_rest = spring_rest_.data();
+    d.spring_k = spring_k_.data();
+    d.trap_start = trap_start_.data();
+    d.trap_node = trap_node_.data();
+    d.trap_target = trap_target_.data();
+    d.trap_k = trap_k_.data();
+    d.cell_start = cell_start_.data();
+    d.cell_fill = cell_fill_.data();
+    d.member_cell = member_cell_.data();
+    d.sorted_member = sorted_member_.data();
+    d.sorted_node = sorted_node_.data();
+    d.sorted = sorted_.data();
+    d.x_build = x_build_.data();
+    d.row_count = row_count_.data();
+    d.row_node = row_node_.data();
+    d.row_touch = row_touch_.data();
+    d.scan_partial = scan_partial_.data();
+    d.run = run_.data();
+    d.build = build_.data();
+    d.params = params_.data();
+    return d;
+  }
+
+  Device dev_;
+  std::string name_;
+  R skin_;
+  std::uint32_t row_capacity_;
+  std::uint32_t nodes_ = 0, members_ = 0, cell_capacity_ = 0, trap_groups_ = 0;
+  R max_radius_ = 0;
+  int parity_ = 0;  // x_[parity_] holds the current positions
+  bool built_ = false, list_excludes_ = false;
+  std::vector<Vec3<R>> external_host_;     // what external_ holds, to upload only changes
+  std::vector<std::uint32_t> trap_layout_;  // group starts and nodes of the uploaded traps
+  Buffer<Vec3<R>> x_[2], v_, contact_, trap_, external_, trap_target_, x_build_;
+  Buffer<R> radius_, spring_rest_, spring_k_, trap_k_, row_touch_;
+  Buffer<std::uint8_t> fixed_, is_particle_;
+  Buffer<std::uint32_t> particles_, spring_offset_, spring_other_, trap_start_, trap_node_,
+      cell_start_, cell_fill_, member_cell_, sorted_member_, sorted_node_, row_count_, row_node_,
+      scan_partial_;
+  Buffer<SortedParticle<R>> sorted_;
+  Buffer<RunCounters> run_;
+  Buffer<BuildState<R>> build_;
+  Buffer<CycleParams<R>> params_;
+};
+
+}  // namespace tsg::cuda

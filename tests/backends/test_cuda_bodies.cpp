@@ -1,0 +1,90 @@
+// The cuda backend's kernel bodies on the host (cuda_host_device.h). The closed-form and parity
+// suites run them too (backend_cases.h); here what is particular to them: they reproduce the
+// cpu backend bit for bit, long neighbour rows are exact, bounds keys keep the order.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "backends/cuda_host_device.h"
+#include "backends/random_scene.h"
+#include "model/chain_swarm.h"
+
+namespace tsg::test {
+namespace {
+
+bool bitwise_equal(const NodeState& a, const NodeState& b) {
+  return a.position.size() == b.position.size() &&
+         std::memcmp(a.position.data(), b.position.data(), a.position.size() * sizeof(Vec3d)) ==
+             0 &&
+         std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(Vec3d)) == 0;
+}
+
+struct Outcome {
+  NodeState state;
+  RunReport report;
+};
+
+Outcome run_swarm(std::unique_ptr<Backend> backend, bool exclude_bonded) {
+  ChainSwarmParams p;
+  p.chains = 30;
+  p.length = 40;
+  p.density = 0.3;
+  Environment env;
+  env.temperature = 1e-4;
+  env.exclude_bonded_contacts = exclude_bonded;
+  System s = build_chain_swarm(p);
+  s.nodes.fixed[3] = 1;
+  Simulation sim(s, std::move(backend), env);
+  sim.set_force(7, {0.01, 0, 0});
+  sim.add_trap(100, {0, 0, 0}, 0.01);
+  sim.add_trap(100, {1, 0, 0}, 0.02);
+  sim.add_trap(50, {0, 1, 0}, 0.01);
+  const RunReport report = sim.run(200);
+  return {sim.state(), report};
+}
+
+// Same neighbour list, same order of every sum, same rebuild decisions: the same numbers.
+TEST(CudaBodies, ReproduceTheCpuBackendBitForBit) {
+  for (bool exclude : {false, true}) {
+    const Outcome cpu = run_swarm(make_cpu_backend<float>(1), exclude);
+    const Outcome bodies = run_swarm(make_cuda_bodies_on_host<float>(), exclude);
+    EXPECT_GT(cpu.report.contacts, 1000u);
+    EXPECT_EQ(cpu.report.contacts, bodies.report.contacts);
+    EXPECT_EQ(cpu.report.neighbour_list_builds, bodies.report.neighbour_list_builds);
+    EXPECT_TRUE(bitwise_equal(cpu.state, bodies.state)) << "exclude bonded " << exclude;
+  }
+}
+
+// Rows longer than the stored capacity are enumerated again from the cell list, in the same
+// order, and the capacity then grows: the result does not depend on the capacity.
+TEST(CudaBodies, RowCapacityDoesNotChangeTheResult) {
+  const Outcome full = run_swarm(make_cuda_bodies_on_host<float>(64), false);
+  const Outcome tiny = run_swarm(make_cuda_bodies_on_host<float>(1), false);
+  EXPECT_TRUE(bitwise_equal(full.state, tiny.state));
+  EXPECT_EQ(full.report.contacts, tiny.report.contacts);
+}
+
+TEST(CudaBodies, SplittingARunIntoPiecesChangesNothing) {
+  const RandomScene scene = random_scene(9);
+  const Environment env = random_scene_environment();
+  Simulation whole(scene.system, make_cuda_bodies_on_host<float>(2), env);
+  Simulation pieces(scene.system, make_cuda_bodies_on_host<float>(2), env);
+  whole.run(150);
+  pieces.run(50);
+  pieces.run(1);
+  pieces.run(99);
+  EXPECT_TRUE(bitwise_equal(whole.state(), pieces.state()));
+}
+
+TEST(CudaBodies, OrderedKeysKeepTheOrderOfFloats) {
+  const float values[] = {-1e30f, -2.0f, -1.0f, -0.0f, 0.0f, 1e-30f, 1.0f, 3.5f, 1e30f};
+  for (std::size_t a = 0; a + 1 < std::size(values); ++a) {
+    EXPECT_LE(cuda::ordered_key(values[a]), cuda::ordered_key(values[a + 1]));
+    EXPECT_EQ(cuda::from_ordered_key<float>(cuda::ordered_key(values[a])), values[a]);
+  }
+  EXPECT_LT(cuda::ordered_key(-1.5), cuda::ordered_key(-1.25));
+  EXPECT_EQ(cuda::from_ordered_key<double>(cuda::ordered_key(-1.5)), -1.5);
+}
+
+}  // namespace
+}  // namespace tsg::test
