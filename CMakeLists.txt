@@ -18,7 +18,38 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)  # gemmi reads gzipped PDB / mmCIF through it
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
+                    $<$<COMPILE_LANGUAGE:CXX>:-Wpedantic>)
+
+# The cuda backend, built when a CUDA compiler is found (docs/architecture.md); -DTSG_CUDA=OFF
+# builds without it. Real code for sm_80 (A100), real code and PTX for sm_90 (H100 and later).
+option(TSG_CUDA "Build the cuda backend when a CUDA compiler is found" ON)
+if(TSG_CUDA)
+  include(CheckLanguage)
+  if(NOT DEFINED CMAKE_CUDA_COMPILER AND NOT DEFINED ENV{CUDACXX} AND EXISTS /usr/local/cuda/bin/nvcc)
+    set(CMAKE_CUDA_COMPILER /usr/local/cuda/bin/nvcc)
+  endif()
+  check_language(CUDA)
+endif()
+if(TSG_CUDA AND CMAKE_CUDA_COMPILER)
+  if(NOT DEFINED CMAKE_CUDA_HOST_COMPILER)
+    set(CMAKE_CUDA_HOST_COMPILER ${CMAKE_CXX_COMPILER})
+  endif()
+  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+    set(CMAKE_CUDA_ARCHITECTURES 80-real 90)
+  endif()
+  enable_language(CUDA)
+  # CMake 3.25 knows no C++20 flag for nvcc (CUDA 12+ has it); CUDA takes CXX_STANDARD.
+  if(NOT CMAKE_CUDA20_STANDARD_COMPILE_OPTION)
+    set(CMAKE_CUDA20_STANDARD_COMPILE_OPTION -std=c++20)
+    set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION -std=c++20)
+  endif()
+  find_package(CUDAToolkit REQUIRED)
+  set(TSG_HAVE_CUDA ON)
+  message(STATUS "cuda backend: on (${CMAKE_CUDA_COMPILER}, architectures ${CMAKE_CUDA_ARCHITECTURES})")
+else()
+  message(STATUS "cuda backend: off (no CUDA compiler found)")
+endif()
 
 add_subdirectory(src)
 

@@ -10,6 +10,15 @@ add_library(tsg_backends
   backends/reference.cpp
   backends/registry.cpp)
 target_link_libraries(tsg_backends PUBLIC tsg_core PRIVATE OpenMP::OpenMP_CXX)
+if(TSG_HAVE_CUDA)
+  # --fmad=false: no fused multiply-adds, so the device rounds as the cpu backend does.
+  target_sources(tsg_backends PRIVATE backends/cuda.cu)
+  target_compile_definitions(tsg_backends PUBLIC TSG_HAVE_CUDA)
+  target_compile_options(tsg_backends PRIVATE
+                         $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false --expt-relaxed-constexpr>)
+  set_target_properties(tsg_backends PROPERTIES CUDA_RUNTIME_LIBRARY Static)
+  target_link_libraries(tsg_backends PRIVATE CUDA::cudart_static)
+endif()
 
 add_library(tsg_model
   model/centre_line.cpp

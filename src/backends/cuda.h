@@ -20,4 +20,7 @@ std::unique_ptr<Backend> make_cuda_backend(double skin);
 // Name of the device the backend runs on (for reports), or the reason none can be used.
 std::string cuda_device_name();
 
+// The device's peak memory bandwidth in bytes/s from its memory clock and bus width (0 if none).
+double cuda_peak_bandwidth();
+
 }  // namespace tsg

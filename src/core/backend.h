@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "core/environment.h"
 #include "core/external.h"
@@ -21,12 +22,24 @@ struct RunStatus {
   std::uint32_t bad_node = no_node;   // first node whose state became NaN/Inf (run stopped)
 };
 
+// Time spent in one step of the cycle (a kernel), over the runs since the backend was made.
+struct StepTime {
+  std::string step;
+  std::uint64_t launches = 0;
+  double seconds = 0;
+  double bytes_per_launch = 0;  // the step's compulsory memory traffic; 0 where not modelled
+};
+
 class Backend {
  public:
   virtual ~Backend() = default;
   virtual std::string name() const = 0;
   // Machine epsilon of the precision it computes in (for test tolerances and reports).
   virtual double epsilon() const = 0;
+  // Where it computes, for reports: "host" or the GPU's name.
+  virtual std::string device() const { return "host"; }
+  // Per-step times, for backends that measure them (cuda with TSG_CUDA_PROFILE=1); else empty.
+  virtual std::vector<StepTime> step_times() const { return {}; }
 
   // Takes a validated system: nodes, their state and the springs.
   virtual void load(const System& system) = 0;

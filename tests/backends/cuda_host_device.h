@@ -43,6 +43,8 @@ struct HostDevice {
     host.assign(b.begin(), b.begin() + std::ptrdiff_t(n));
   }
   std::size_t scan_scratch(std::size_t) const { return 0; }
+  std::string name() const { return "host"; }
+  std::vector<StepTime> step_times() const { return {}; }
   template <class R>
   void run_cycles(const cuda::CycleData<R>& d, int parity, std::uint64_t cycles) {
     HostExec exec;

@@ -123,6 +123,7 @@ struct CycleData {
   std::uint32_t row_capacity = 0;        // neighbour entries stored per row; longer rows are
                                          // enumerated again from the cell list when used
   std::uint32_t trap_groups = 0;         // nodes with traps
+  std::uint32_t spring_entries = 0;      // of the CSR (two per spring)
   R max_radius = 0, skin = 0;
   Vec3<R>* x[2] = {};  // positions: x[p] is current at parity p, the cycle writes x[1 - p]
   Vec3<R>* v = nullptr;

@@ -4,7 +4,7 @@
 // and once per run (its counters); never inside the cycle loop.
 //
 // A Device provides Buffer<T> (data, size), upload / zero / download (which size the buffer),
-// run_cycles(data, parity, cycles), refill(data) and scan_scratch(n). A device that records
+// run_cycles(data, parity, cycles), refill(data), scan_scratch(n), name() and step_times(). A device that records
 // launch sequences compares the CycleData it gets with the one it recorded for.
 #pragma once
 
@@ -21,6 +21,12 @@
 
 namespace tsg::cuda {
 
+// Vec3's conversion, called by name (nvcc 13 reads Vec3<S>(v) as aggregate initialisation).
+template <class S, class R>
+Vec3<S> convert(Vec3<R> v) {
+  return v.operator Vec3<S>();
+}
+
 // Neighbour entries stored per row at first; the capacity grows to the longest row seen.
 inline constexpr std::uint32_t initial_row_capacity = 32;
 
@@ -34,6 +40,8 @@ class ResidentBackend final : public Backend {
 
   std::string name() const override { return name_; }
   double epsilon() const override { return std::numeric_limits<R>::epsilon(); }
+  std::string device() const override { return dev_.name(); }
+  std::vector<StepTime> step_times() const override { return dev_.step_times(); }
 
   void load(const System& system) override {
     const Nodes& n = system.nodes;
@@ -44,8 +52,8 @@ class ResidentBackend final : public Backend {
     std::vector<std::uint32_t> particles;
     max_radius_ = 0;
     for (std::uint32_t i = 0; i < count; ++i) {
-      x[i] = Vec3<R>(n.position[i]);
-      v[i] = Vec3<R>(n.velocity[i]);
+      x[i] = convert<R>(n.position[i]);
+      v[i] = convert<R>(n.velocity[i]);
       radius[i] = R(n.radius[i]);
       if (n.kind[i] == NodeKind::particle) {
         particles.push_back(i);
@@ -71,6 +79,7 @@ class ResidentBackend final : public Backend {
     dev_.upload(spring_other_, springs.other);
     dev_.upload(spring_rest_, springs.rest);
     dev_.upload(spring_k_, springs.k);
+    spring_entries_ = std::uint32_t(springs.other.size());
     dev_.zero(cell_start_, std::size_t(cell_capacity_) + 1);
     dev_.zero(cell_fill_, cell_capacity_);
     dev_.zero(scan_partial_, dev_.scan_scratch(std::size_t(cell_capacity_) + 1));
@@ -95,7 +104,7 @@ class ResidentBackend final : public Backend {
     std::vector<Vec3<R>> external;
     if (!e.force.empty()) {
       external.resize(e.force.size());
-      for (std::size_t i = 0; i < e.force.size(); ++i) external[i] = Vec3<R>(e.force[i]);
+      for (std::size_t i = 0; i < e.force.size(); ++i) external[i] = convert<R>(e.force[i]);
     }
     if (external != external_host_) {  // a trap moved: the forces stay where they are
       dev_.upload(external_, external);
@@ -115,7 +124,7 @@ class ResidentBackend final : public Backend {
         start.push_back(std::uint32_t(target.size()));
         node.push_back(e.traps[t].node);
       }
-      target.push_back(Vec3<R>(e.traps[t].target));
+      target.push_back(convert<R>(e.traps[t].target));
       k.push_back(R(e.traps[t].stiffness));
     }
     start.push_back(std::uint32_t(target.size()));
@@ -139,8 +148,8 @@ class ResidentBackend final : public Backend {
     s.position.resize(nodes_);
     s.velocity.resize(nodes_);
     for (std::size_t i = 0; i < nodes_; ++i) {
-      s.position[i] = Vec3d(x[i]);
-      s.velocity[i] = Vec3d(v[i]);
+      s.position[i] = convert<double>(x[i]);
+      s.velocity[i] = convert<double>(v[i]);
     }
     return s;
   }
@@ -152,7 +161,7 @@ class ResidentBackend final : public Backend {
     p.kick = brownian_half_width(R(env.temperature), R(env.drag));
     p.strength = R(env.collision_strength);
     p.cap = R(env.contact_force_cap);
-    p.gravity = Vec3<R>(env.gravity);
+    p.gravity = convert<R>(env.gravity);
     p.seed = env.seed;
     p.exclude_bonded = env.exclude_bonded_contacts ? 1 : 0;
     RunCounters counters;
@@ -199,6 +208,7 @@ class ResidentBackend final : public Backend {
     d.cell_capacity = cell_capacity_;
     d.row_capacity = row_capacity_;
     d.trap_groups = trap_groups_;
+    d.spring_entries = spring_entries_;
     d.max_radius = max_radius_;
     d.skin = skin_;
     d.x[0] = x_[0].data();
@@ -240,7 +250,8 @@ class ResidentBackend final : public Backend {
   std::string name_;
   R skin_;
   std::uint32_t row_capacity_;
-  std::uint32_t nodes_ = 0, members_ = 0, cell_capacity_ = 0, trap_groups_ = 0;
+  std::uint32_t nodes_ = 0, members_ = 0, cell_capacity_ = 0, trap_groups_ = 0,
+                spring_entries_ = 0;
   R max_radius_ = 0;
   int parity_ = 0;  // x_[parity_] holds the current positions
   bool built_ = false, list_excludes_ = false;
