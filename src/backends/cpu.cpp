@@ -69,6 +69,17 @@ class CpuBackend final : public Backend {
     kick_.assign(count, {});
     external_.clear();
     fixed_ = n.fixed;
+    fixed_slot_.assign(count, 0);
+    std::uint32_t fixed_count = 0;
+    for (std::size_t i = 0; i < count; ++i)
+      if (fixed_[i]) fixed_slot_[i] = fixed_count++;
+    reaction_.assign(fixed_count, {});
+    scale_.resize(count);
+    scaled_contacts_ = false;
+    for (std::size_t i = 0; i < count; ++i) {
+      scale_[i] = R(n.contact_scale[i]);
+      scaled_contacts_ = scaled_contacts_ || n.contact_scale[i] != 1.0;
+    }
     particles_.clear();
     is_particle_.assign(count, 0);
     max_radius_ = 0;
@@ -104,9 +115,30 @@ class CpuBackend final : public Backend {
     return s;
   }
 
+  void move_fixed(const std::vector<KinematicMove>& moves) override {
+    const R trigger = R(0.45) * skin_;
+    for (const KinematicMove& m : moves) {
+      x_[m.node] = Vec3<R>(m.position);
+      v_[m.node] = Vec3<R>(m.velocity);
+      const Vec3<R> d = x_[m.node] - x_build_[m.node];
+      if (is_particle_[m.node] && !(dot(d, d) < trigger * trigger)) rebuild_ = true;
+    }
+  }
+
+  std::vector<Vec3d> fixed_reactions() const override {
+    std::vector<Vec3d> r(reaction_.size());
+    for (std::size_t i = 0; i < r.size(); ++i) r[i] = Vec3d(reaction_[i]);
+    return r;
+  }
+
+  void update_springs(const std::vector<Spring>& springs) override {
+    springs_ = SpringAdjacency<R>::build(springs, x_.size());
+  }
+
   RunStatus run(const Environment& env, std::uint64_t first_cycle,
                 std::uint64_t cycles) override {
     RunStatus status;
+    std::fill(reaction_.begin(), reaction_.end(), Vec3<R>{});
     for (std::uint64_t c = 0; c < cycles; ++c) {
       if (max_radius_ > 0) contacts(env, status);
       for (const TrapR& t : traps_) trap_[t.node] += trap_force(x_[t.node], t.target, t.k);
@@ -149,7 +181,8 @@ class CpuBackend final : public Backend {
       for (std::uint32_t e = list_start_[k]; e < list_start_[k + 1]; ++e) {
         const std::uint32_t j = list_node_[e];
         bool touching, capped;
-        f += contact_force(xi, x_[j], i, j, list_touch_[e], strength, cap, touching, capped);
+        const R s = scaled_contacts_ ? pair_strength(strength, scale_[i], scale_[j]) : strength;
+        f += contact_force(xi, x_[j], i, j, list_touch_[e], s, cap, touching, capped);
         if (touching && i < j) {
           ++touching_pairs;
           capped_pairs += capped;
@@ -269,19 +302,20 @@ class CpuBackend final : public Backend {
     reduction(max : moved2)
     for (std::size_t n = 0; n < count; ++n) {
       const std::uint32_t i = std::uint32_t(n);
-      if (fixed_[i]) {
-        x_next_[i] = x_[i];
-        v_[i] = {};
-        continue;
-      }
       const Vec3<R> xi = x_[i];
-      Vec3<R> f = contact_[i] + trap_[i] + gravity;
+      Vec3<R> f = contact_[i];
       for (std::uint32_t e = springs_.offset[i]; e < springs_.offset[i + 1]; ++e)
         f += spring_force(xi, x_[springs_.other[e]], springs_.rest[e], springs_.k[e]);
-      if (has_external) f += external_[i];
-      if (kick > 0) f += kick_[i];
       Vec3<R> x = xi, v = v_[i];
-      integrate(x, v, f, keep);
+      if (fixed_[i]) {
+        reaction_[fixed_slot_[i]] += f;
+        x += v;
+      } else {
+        f += trap_[i] + gravity;
+        if (has_external) f += external_[i];
+        if (kick > 0) f += kick_[i];
+        integrate(x, v, f, keep);
+      }
       x_next_[i] = x;
       v_[i] = v;
       if (!(is_finite(x) && is_finite(v))) bad = std::min(bad, i);
@@ -300,6 +334,10 @@ class CpuBackend final : public Backend {
   std::vector<Vec3<R>> x_, x_next_, v_, contact_, trap_, external_, kick_;
   std::vector<R> radius_;
   std::vector<std::uint8_t> fixed_, is_particle_;
+  std::vector<std::uint32_t> fixed_slot_;  // a fixed node's index into reaction_
+  std::vector<Vec3<R>> reaction_;
+  std::vector<R> scale_;
+  bool scaled_contacts_ = false;  // some node's contact scale is not 1
   std::vector<std::uint32_t> particles_;
   R max_radius_ = 0;
   SpringAdjacency<R> springs_;

@@ -24,15 +24,29 @@ class ReferenceBackend final : public Backend {
     bonded_.clear();
     for (const Spring& s : system.springs) bonded_.push_back(ordered(s.a, s.b));
     std::sort(bonded_.begin(), bonded_.end());
+    fixed_count_ = std::size_t(std::count(system.nodes.fixed.begin(), system.nodes.fixed.end(), 1));
+    reactions_.assign(fixed_count_, {});
   }
 
   void set_external(const ExternalForces& external) override { external_ = external; }
 
   NodeState state() const override { return {system_.nodes.position, system_.nodes.velocity}; }
 
+  void move_fixed(const std::vector<KinematicMove>& moves) override {
+    for (const KinematicMove& m : moves) {
+      system_.nodes.position[m.node] = m.position;
+      system_.nodes.velocity[m.node] = m.velocity;
+    }
+  }
+
+  std::vector<Vec3d> fixed_reactions() const override { return reactions_; }
+
+  void update_springs(const std::vector<Spring>& springs) override { system_.springs = springs; }
+
   RunStatus run(const Environment& env, std::uint64_t first_cycle,
                 std::uint64_t cycles) override {
     RunStatus status;
+    reactions_.assign(fixed_count_, {});
     for (std::uint64_t c = 0; c < cycles; ++c) {
       cycle(env, first_cycle + c, status);
       ++status.cycles_done;
@@ -63,7 +77,9 @@ class ReferenceBackend final : public Backend {
         if (env.exclude_bonded_contacts && bonded(i, j)) continue;
         bool touching = false, capped = false;
         const Vec3d f = contact_force(n.position[i], n.position[j], i, j,
-                                      n.radius[i] + n.radius[j], env.collision_strength,
+                                      n.radius[i] + n.radius[j],
+                                      pair_strength(env.collision_strength, n.contact_scale[i],
+                                                    n.contact_scale[j]),
                                       env.contact_force_cap, touching, capped);
         if (!touching) continue;
         force_[i] += f;
@@ -73,6 +89,10 @@ class ReferenceBackend final : public Backend {
       }
     }
 
+    std::size_t f = 0;
+    for (std::uint32_t i = 0; i < count; ++i)
+      if (n.fixed[i]) reactions_[f++] += force_[i];
+
     for (const Trap& t : external_.traps)
       force_[t.node] += trap_force(n.position[t.node], t.target, t.stiffness);
 
@@ -80,7 +100,7 @@ class ReferenceBackend final : public Backend {
     const double kick = brownian_half_width(env.temperature, env.drag);
     for (std::uint32_t i = 0; i < count; ++i) {
       if (n.fixed[i]) {
-        n.velocity[i] = {};
+        n.position[i] += n.velocity[i];
         continue;
       }
       Vec3d f = force_[i] + env.gravity;
@@ -97,6 +117,8 @@ class ReferenceBackend final : public Backend {
   ExternalForces external_;
   std::vector<Vec3d> force_;
   std::vector<NodePair> bonded_;
+  std::size_t fixed_count_ = 0;
+  std::vector<Vec3d> reactions_;  // per fixed node, over the last run
 };
 
 }  // namespace

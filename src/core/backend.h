@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "core/environment.h"
 #include "core/external.h"
@@ -21,6 +22,12 @@ struct RunStatus {
   std::uint32_t bad_node = no_node;   // first node whose state became NaN/Inf (run stopped)
 };
 
+// Where a fixed (kinematic) node is now and the velocity it moves with from the next cycle.
+struct KinematicMove {
+  std::uint32_t node = 0;
+  Vec3d position{}, velocity{};
+};
+
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -32,6 +39,15 @@ class Backend {
   virtual void load(const System& system) = 0;
   virtual void set_external(const ExternalForces& external) = 0;
   virtual NodeState state() const = 0;
+
+  // Places fixed nodes and sets the velocity they move with (Simulation checks they are fixed).
+  virtual void move_fixed(const std::vector<KinematicMove>& moves) = 0;
+  // For each fixed node, in increasing node index: the spring and contact forces it felt, summed
+  // over the cycles of the last run (what a clamp holds, what a hand presses with).
+  virtual std::vector<Vec3d> fixed_reactions() const = 0;
+  // The same springs (count, ends and order) with new rest lengths and constants; positions and
+  // velocities are kept.
+  virtual void update_springs(const std::vector<Spring>& springs) = 0;
 
   // Runs cycles first_cycle, first_cycle + 1, ... (the cycle number keys the Brownian forces),
   // stopping early after a cycle that leaves a node non-finite.

@@ -55,6 +55,12 @@ TSG_HD R contact_energy(R r, R touch, R strength) {
   return strength * touch * touch * (q - R(1)) * (q - R(1)) / R(72);
 }
 
+// The contact strength of a pair: the stronger node's factor sets it (docs/model.md, hands).
+template <class R>
+TSG_HD R pair_strength(R collision_strength, R scale_i, R scale_j) {
+  return collision_strength * (scale_i > scale_j ? scale_i : scale_j);
+}
+
 // Contact force on particle i from particle j (radii sum `touch`). Exactly antisymmetric:
 // swapping (i, xi) with (j, xj) negates it. Coincident centres are pushed apart along x, the
 // lower index towards -x, so even that case is deterministic and momentum-conserving.
@@ -97,7 +103,8 @@ TSG_HD Vec3<R> brownian_kick(std::uint64_t seed, std::uint32_t node, std::uint64
                  symmetric_unit<R>(w.v[2])} * half_width;
 }
 
-// The thesis's update (Eq. 4-5): v <- (v + F)(1 - drag), x <- x + v.
+// The thesis's update (Eq. 4-5): v <- (v + F)(1 - drag), x <- x + v. A fixed (kinematic) node
+// skips it and moves by its own velocity: x <- x + v.
 template <class R>
 TSG_HD void integrate(Vec3<R>& x, Vec3<R>& v, Vec3<R> force, R keep) {
   v = (v + force) * keep;

@@ -12,6 +12,8 @@ Simulation::Simulation(System system, std::unique_ptr<Backend> backend, Environm
   validate(system_);
   validate(env_);
   backend_->load(system_);
+  for (std::uint32_t i = 0; i < system_.nodes.size(); ++i)
+    if (system_.nodes.fixed[i]) fixed_nodes_.push_back(i);
 }
 
 void Simulation::set_environment(const Environment& env) {
@@ -75,13 +77,34 @@ void Simulation::set_rest_lengths(std::size_t first, const std::vector<double>& 
       throw ParameterError("rest length of spring " + std::to_string(first + i) +
                            " must be finite and >= 0, got " + number(rest[i]));
   for (std::size_t i = 0; i < rest.size(); ++i) system_.springs[first + i].rest = rest[i];
-  // The backend takes the springs with the state it holds now.
-  const NodeState now = backend_->state();
-  System current = system_;
-  current.nodes.position = now.position;
-  current.nodes.velocity = now.velocity;
-  backend_->load(current);
-  external_dirty_ = true;
+  backend_->update_springs(system_.springs);
+}
+
+std::size_t Simulation::set_spring_constants(std::uint32_t object, SpringRole role, double k) {
+  if (!std::isfinite(k) || k < 0)
+    throw ParameterError(std::string("spring constant (") + to_string(role) +
+                         ") must be finite and >= 0, got " + number(k));
+  const std::vector<std::uint32_t>& owner = system_.nodes.object;
+  std::size_t changed = 0;
+  for (Spring& s : system_.springs) {
+    if (s.role_a == role && owner[s.a] == object) s.k_a = k, ++changed;
+    if (s.role_b == role && owner[s.b] == object) s.k_b = k, ++changed;
+  }
+  if (changed) backend_->update_springs(system_.springs);
+  return changed;
+}
+
+void Simulation::move_fixed(const std::vector<KinematicMove>& moves) {
+  for (const KinematicMove& m : moves) {
+    check_node(m.node);
+    if (!system_.nodes.fixed[m.node])
+      throw ParameterError("node " + std::to_string(m.node) +
+                           " is not fixed: only fixed (kinematic) nodes can be moved");
+    if (!is_finite(m.position) || !is_finite(m.velocity))
+      throw ParameterError("node " + std::to_string(m.node) +
+                           ": kinematic position and velocity must be finite");
+  }
+  backend_->move_fixed(moves);
 }
 
 RunReport Simulation::run(std::uint64_t cycles) {

@@ -41,6 +41,19 @@ class Simulation {
   // nodes keep their positions and velocities and move towards the new shape from the next
   // cycle. Throws ParameterError for a range past the end or a negative or non-finite length.
   void set_rest_lengths(std::size_t first, const std::vector<double>& rest);
+  // Live tuning: every spring end of `role` on a node of `object` feels `k` from the next cycle
+  // (e.g. one filament's k_aa). Returns how many ends changed; throws ParameterError for k < 0
+  // or non-finite.
+  std::size_t set_spring_constants(std::uint32_t object, SpringRole role, double k);
+
+  // Kinematic nodes (Nodes::fixed): where they are now and the velocity they move with each
+  // cycle until the next call. Throws ParameterError for a node that is not fixed or a
+  // non-finite value.
+  void move_fixed(const std::vector<KinematicMove>& moves);
+  // The fixed nodes in increasing index, and the spring + contact force each felt, summed
+  // over the cycles of the last run (same order).
+  const std::vector<std::uint32_t>& fixed_nodes() const { return fixed_nodes_; }
+  std::vector<Vec3d> fixed_reactions() const { return backend_->fixed_reactions(); }
 
   // Runs `cycles` cycles. Throws NumericalError naming the first bad node and the cycle if the
   // state becomes NaN/Inf; the simulation then stays at that cycle.
@@ -56,6 +69,7 @@ class Simulation {
   Environment env_;
   ExternalForces external_;
   std::vector<std::optional<Trap>> traps_;  // by handle; removed traps leave an empty slot
+  std::vector<std::uint32_t> fixed_nodes_;
   bool external_dirty_ = false;
   std::uint64_t cycle_ = 0;
 };

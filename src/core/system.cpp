@@ -28,6 +28,7 @@ std::uint32_t Nodes::add(NodeKind k, Vec3d x, double r, std::uint32_t object_id,
   kind.push_back(k);
   fixed.push_back(is_fixed ? 1 : 0);
   object.push_back(object_id);
+  contact_scale.push_back(1.0);
   return std::uint32_t(position.size() - 1);
 }
 
@@ -53,7 +54,8 @@ void validate(const System& s) {
   const Nodes& n = s.nodes;
   const std::size_t count = n.size();
   if (n.velocity.size() != count || n.radius.size() != count || n.kind.size() != count ||
-      n.fixed.size() != count || n.object.size() != count)
+      n.fixed.size() != count || n.object.size() != count ||
+      n.contact_scale.size() != count)
     throw ParameterError("nodes: the per-node arrays have different lengths");
   if (count > std::size_t(UINT32_MAX))
     throw ParameterError("nodes: more than 2^32 - 1 nodes");
@@ -66,6 +68,9 @@ void validate(const System& s) {
       throw ParameterError(node + "position must be finite, got " + vec(n.position[i]));
     if (!is_finite(n.velocity[i]))
       throw ParameterError(node + "velocity must be finite, got " + vec(n.velocity[i]));
+    if (!std::isfinite(n.contact_scale[i]) || n.contact_scale[i] < 0)
+      throw ParameterError(node + "contact scale must be finite and >= 0, got " +
+                           number(n.contact_scale[i]));
     if (n.kind[i] != NodeKind::particle && n.kind[i] != NodeKind::anchor)
       throw ParameterError(node + "kind must be particle or anchor");
   }

@@ -42,8 +42,13 @@ struct Nodes {
   std::vector<Vec3d> velocity;
   std::vector<double> radius;
   std::vector<NodeKind> kind;
-  std::vector<std::uint8_t> fixed;  // 1: not integrated (a clamped end)
+  // 1: kinematic. A fixed node feels no force; each cycle it moves by its own velocity, which
+  // only Simulation::move_fixed changes (zero for a clamped end, the tracked motion for a hand).
+  std::vector<std::uint8_t> fixed;
   std::vector<std::uint32_t> object;
+  // Contact strength factor: a contact between i and j has strength
+  // collision_strength * max(contact_scale[i], contact_scale[j]) (hands touch harder).
+  std::vector<double> contact_scale;
 
   std::size_t size() const { return position.size(); }
   // Appends a node at rest and returns its index.
@@ -61,7 +66,7 @@ struct System {
 };
 
 // Throws ParameterError naming the first invalid node or spring (negative or non-finite radius,
-// non-finite position or velocity, spring to itself or out of range, negative rest length,
+// non-finite position or velocity, negative or non-finite contact scale, spring to itself or out of range, negative rest length,
 // non-finite constant, arrays of different lengths).
 void validate(const System& system);
 

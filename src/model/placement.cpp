@@ -25,6 +25,7 @@ void append(System& system, const System& part, ObjectNodes& obj) {
   n.kind.insert(n.kind.end(), m.kind.begin(), m.kind.end());
   n.fixed.insert(n.fixed.end(), m.fixed.begin(), m.fixed.end());
   n.object.insert(n.object.end(), m.object.begin(), m.object.end());
+  n.contact_scale.insert(n.contact_scale.end(), m.contact_scale.begin(), m.contact_scale.end());
   obj.first_spring += system.springs.size();
   for (Spring sp : part.springs) {
     sp.a += offset;

@@ -1,6 +1,7 @@
 // A random scene touching every force term: particles of several radii on a jittered lattice
 // (some overlapping), anchors among them, springs to near neighbours with different constants at
-// the two ends, fixed nodes, constant forces, traps and Brownian motion.
+// the two ends, fixed nodes (some moving kinematically), particles that touch harder (contact
+// scale), constant forces, traps and Brownian motion.
 #pragma once
 
 #include <cstdint>
@@ -38,6 +39,10 @@ inline RandomScene random_scene(std::uint64_t seed, SceneShape shape = {}) {
               u() < 0.03);
       }
   const std::size_t count = n.size();
+  for (std::uint32_t i = 0; i < count; ++i) {
+    if (n.fixed[i] && u() < 0.5) n.velocity[i] = {0.002 * (u() - 0.5), 0.002 * (u() - 0.5), 0.001};
+    if (u() < 0.1) n.contact_scale[i] = 1 + u();
+  }
   for (std::uint32_t i = 0; i < count; ++i)
     for (std::uint32_t j = i + 1; j < count; ++j)
       if (norm(n.position[i] - n.position[j]) < 1.2 && u() < 0.5) {

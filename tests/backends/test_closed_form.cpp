@@ -172,8 +172,8 @@ TEST_P(ClosedForm, EquipartitionUnderBrownianForces) {
   }
 }
 
-// Fixed nodes are not integrated: neither springs, forces, traps, gravity nor Brownian motion
-// move them.
+// A clamped node (fixed, at rest) is not integrated: neither springs, forces, traps, gravity
+// nor Brownian motion move it.
 TEST_P(ClosedForm, FixedNodeNeverMoves) {
   System s;
   for (int i = 0; i < 10; ++i) s.nodes.add(NodeKind::particle, {i * 0.9, 0.5, -2.0}, 0.5, 0, i == 0);
@@ -193,6 +193,90 @@ TEST_P(ClosedForm, FixedNodeNeverMoves) {
     ASSERT_EQ(st.velocity[0], Vec3d{});
   }
   EXPECT_GT(norm(sim.state().position[9] - s.nodes.position[9]), 0.1) << "the rest moves";
+}
+
+// A fixed node is kinematic: it moves by the velocity it was given, exactly, whatever pulls on
+// it, and a new move places it and changes its velocity between two cycles.
+TEST_P(ClosedForm, KinematicNodeFollowsItsVelocityExactly) {
+  System s;
+  s.nodes.add(NodeKind::particle, {0, 0, 0}, 0.5, 0, true);
+  s.nodes.add(NodeKind::particle, {0.9, 0, 0}, 0.5);
+  s.add_spring(0, 1, 0.1);
+  s.nodes.velocity[0] = {0.01, 0, 0};
+  Environment env;
+  env.temperature = 1e-3;
+  Simulation sim = simulate(s, env);
+  sim.add_trap(0, {5, 5, 5}, 0.5);
+  sim.run(50);
+  // 50 additions of 0.01: a few ulps of 0.5.
+  EXPECT_NEAR(sim.state().position[0].x, 0.5, 8 * eps());
+  EXPECT_EQ(sim.state().position[0].y, 0.0);
+  sim.move_fixed({{0, {1, 2, 3}, {0, -0.02, 0}}});
+  sim.run(10);
+  const NodeState st = sim.state();
+  EXPECT_NEAR(st.position[0].x, 1.0, 4 * eps());
+  EXPECT_NEAR(st.position[0].y, 2.0 - 0.2, 8 * eps());
+  EXPECT_NEAR(st.velocity[0].y, -0.02, 4 * eps());
+  EXPECT_GT(st.position[1].y, 0.05) << "the free node is dragged along by the spring";
+  EXPECT_THROW(sim.move_fixed({{1, {0, 0, 0}, {0, 0, 0}}}), ParameterError);
+}
+
+// Two fixed particles overlapping and joined by a stretched spring feel constant forces, so
+// the reaction summed over n cycles is n times the closed form; a contact scale of 3 on one of
+// them triples the contact part.
+TEST_P(ClosedForm, FixedReactionsAndContactScale) {
+  const double gap = 0.8, rest = 0.5, k = 0.02, strength = 0.1, cap = 10;
+  for (double scale : {1.0, 3.0}) {
+    System s;
+    s.nodes.add(NodeKind::particle, {0, 0, 0}, 0.5, 0, true);
+    s.nodes.add(NodeKind::particle, {gap, 0, 0}, 0.5, 0, true);
+    s.nodes.add(NodeKind::particle, {0, 5, 0}, 0.5);  // free, far away
+    s.nodes.contact_scale[1] = scale;
+    s.springs.push_back({0, 1, rest, k, k, SpringRole::generic, SpringRole::generic});
+    Environment env;
+    env.collision_strength = strength;
+    env.contact_force_cap = cap;
+    Simulation sim = simulate(s, env);
+    const int n = 40;
+    sim.run(n);
+    ASSERT_EQ(sim.fixed_nodes(), (std::vector<std::uint32_t>{0, 1}));
+    const std::vector<Vec3d> r = sim.fixed_reactions();
+    ASSERT_EQ(r.size(), 2u);
+    bool capped = false;
+    const double push = contact_force_magnitude(gap, 1.0, strength * scale, cap, capped);
+    const double pull = k * (gap - rest);
+    // Node 0 is pulled towards +x by the spring and pushed towards -x by the contact.
+    const double expected = n * (pull - push);
+    EXPECT_NEAR(r[0].x, expected, 64 * eps() * n * (pull + push)) << "scale " << scale;
+    EXPECT_NEAR(r[1].x, -expected, 64 * eps() * n * (pull + push)) << "scale " << scale;
+    EXPECT_EQ(r[0].y, 0.0);
+    sim.run(1);
+    EXPECT_NEAR(sim.fixed_reactions()[0].x, pull - push, 64 * eps() * (pull + push))
+        << "each run sums afresh";
+  }
+}
+
+// Live tuning: changing one object's constants of one role acts from the next cycle, on that
+// object only, and leaves the state where it was.
+TEST_P(ClosedForm, SpringConstantsChangeBetweenCyclesForOneObjectAndRole) {
+  System s;
+  for (std::uint32_t object : {0u, 1u}) {
+    const double y = 3.0 * object;
+    const std::uint32_t a = s.nodes.add(NodeKind::anchor, {0, y, 0}, 0, object, true);
+    const std::uint32_t b = s.nodes.add(NodeKind::anchor, {1, y, 0}, 0, object, true);
+    s.springs.push_back({a, b, 0.5, 0.1, 0.1, SpringRole::anchor_anchor, SpringRole::anchor_anchor});
+  }
+  Simulation sim = simulate(s, Environment{});
+  sim.run(1);
+  EXPECT_NEAR(sim.fixed_reactions()[0].x, 0.1 * 0.5, 8 * eps());
+  EXPECT_EQ(sim.set_spring_constants(1, SpringRole::anchor_anchor, 0.4), 2u);
+  EXPECT_EQ(sim.set_spring_constants(1, SpringRole::anchor_particle, 0.4), 0u);
+  sim.run(1);
+  const std::vector<Vec3d> r = sim.fixed_reactions();
+  EXPECT_NEAR(r[0].x, 0.1 * 0.5, 8 * eps()) << "object 0 unchanged";
+  EXPECT_NEAR(r[2].x, 0.4 * 0.5, 8 * eps()) << "object 1 stiffer";
+  EXPECT_NEAR(r[3].x, -0.4 * 0.5, 8 * eps());
+  EXPECT_THROW(sim.set_spring_constants(0, SpringRole::anchor_anchor, -1), ParameterError);
 }
 
 // Anchors never collide.

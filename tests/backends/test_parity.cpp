@@ -52,12 +52,23 @@ void expect_parity(const BackendCase& backend, Environment env, std::uint64_t se
   // diameters leaves three orders of margin (measured: <= 7e-10 at collision strength 0.1,
   // <= 1e-13 here) while any real difference in the physics shows at 1e-6 or more.
   // In float, positions up to 7 diameters carry an ulp of 4.8e-7; one ulp per cycle
-  // accumulated over 500 cycles is 2.4e-4, the bound used here (measured: <= 5.5e-5).
+  // accumulated over 500 cycles is 2.4e-4, the bound used here (measured: <= 2.1e-4 with the
+  // kinematic nodes and harder contacts of the scene, <= 5.5e-5 without).
   const bool is_double = backend.make()->epsilon() < 1e-10;
   const double tol = is_double ? 1e-9 : 2.4e-4;
   const Deviation d = deviation(ref.state(), sim.state());
   EXPECT_LT(d.position, tol) << backend.label << " seed " << seed;
   EXPECT_LT(d.velocity, tol) << backend.label << " seed " << seed;
+  // What the fixed nodes felt over the last 100 cycles: a sum of 100 forces, each within the
+  // force tolerance of the state's (spring constants <= 0.12 times the position deviation, and
+  // contacts as stiff as 0.1 with the largest contact scale), so 100 x 0.2 x tol.
+  const std::vector<Vec3d> ref_reaction = ref.fixed_reactions(), reaction = sim.fixed_reactions();
+  ASSERT_EQ(reaction.size(), ref_reaction.size());
+  ASSERT_GT(reaction.size(), 0u);
+  double reaction_deviation = 0;
+  for (std::size_t i = 0; i < reaction.size(); ++i)
+    reaction_deviation = std::max(reaction_deviation, norm(reaction[i] - ref_reaction[i]));
+  EXPECT_LT(reaction_deviation, 100 * 0.2 * tol) << backend.label << " seed " << seed;
   // The same pairs touch; in float a pair within rounding of touching may differ.
   const double contacts_tol = is_double ? 0 : 0.005 * double(ref_report.contacts);
   EXPECT_LE(std::abs(double(ref_report.contacts) - double(sim_report.contacts)), contacts_tol)

@@ -152,7 +152,9 @@ TEST(KMeans, GrainMeanBIsTheMeanOfItsAtoms) {
     for (std::size_t i = 0; i < m.atoms.size(); ++i)
       if (cm.grain_of_atom[i] == g) sum += m.atoms[i].b_factor, ++n;
     EXPECT_EQ(cm.grains[g].atoms, n);
-    if (n) EXPECT_NEAR(cm.grains[g].mean_b, sum / double(n), 1e-9);
+    if (n) {
+      EXPECT_NEAR(cm.grains[g].mean_b, sum / double(n), 1e-9);
+    }
   }
   p.k = 57;
   EXPECT_THROW(coarse_grain(m, p), ParameterError);
