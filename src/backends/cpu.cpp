@@ -263,6 +263,7 @@ class CpuBackend final : public Backend {
             const Vec3<R> d = p.x - q.x;
             const R cutoff = p.r + q.r + skin_;
             if (dot(d, d) >= cutoff * cutoff || s == k) continue;
+            if (fixed_[i] && fixed_[sorted_node_[s]]) continue;  // neither would move
             if (exclude_bonded && springs_.joined(i, sorted_node_[s])) continue;
             out.node.push_back(sorted_node_[s]);
             out.touch.push_back(p.r + q.r);

@@ -73,7 +73,7 @@ class ReferenceBackend final : public Backend {
     for (std::uint32_t i = 0; i < count; ++i) {
       if (n.kind[i] != NodeKind::particle) continue;
       for (std::uint32_t j = i + 1; j < count; ++j) {
-        if (n.kind[j] != NodeKind::particle) continue;
+        if (n.kind[j] != NodeKind::particle || (n.fixed[i] && n.fixed[j])) continue;
         if (env.exclude_bonded_contacts && bonded(i, j)) continue;
         bool touching = false, capped = false;
         const Vec3d f = contact_force(n.position[i], n.position[j], i, j,

@@ -221,38 +221,39 @@ TEST_P(ClosedForm, KinematicNodeFollowsItsVelocityExactly) {
   EXPECT_THROW(sim.move_fixed({{1, {0, 0, 0}, {0, 0, 0}}}), ParameterError);
 }
 
-// Two fixed particles overlapping and joined by a stretched spring feel constant forces, so
-// the reaction summed over n cycles is n times the closed form; a contact scale of 3 on one of
-// them triples the contact part.
+// Reactions. Two fixed nodes joined by a stretched spring feel a constant force, so the
+// reaction summed over n cycles is n times the closed form. A fixed particle overlapping a
+// free one feels the contact force of the first cycle exactly, tripled by a contact scale of 3
+// on either of them; two overlapping fixed particles do not touch at all.
 TEST_P(ClosedForm, FixedReactionsAndContactScale) {
   const double gap = 0.8, rest = 0.5, k = 0.02, strength = 0.1, cap = 10;
   for (double scale : {1.0, 3.0}) {
     System s;
     s.nodes.add(NodeKind::particle, {0, 0, 0}, 0.5, 0, true);
-    s.nodes.add(NodeKind::particle, {gap, 0, 0}, 0.5, 0, true);
-    s.nodes.add(NodeKind::particle, {0, 5, 0}, 0.5);  // free, far away
-    s.nodes.contact_scale[1] = scale;
+    s.nodes.add(NodeKind::particle, {gap, 0, 0}, 0.5, 0, true);  // overlaps 0: no contact
+    s.nodes.add(NodeKind::particle, {0, gap, 0}, 0.5);            // overlaps 0: contact
+    s.nodes.contact_scale[scale > 2 ? 2 : 0] = scale;
     s.springs.push_back({0, 1, rest, k, k, SpringRole::generic, SpringRole::generic});
     Environment env;
     env.collision_strength = strength;
     env.contact_force_cap = cap;
     Simulation sim = simulate(s, env);
-    const int n = 40;
-    sim.run(n);
+    sim.run(1);
     ASSERT_EQ(sim.fixed_nodes(), (std::vector<std::uint32_t>{0, 1}));
-    const std::vector<Vec3d> r = sim.fixed_reactions();
+    std::vector<Vec3d> r = sim.fixed_reactions();
     ASSERT_EQ(r.size(), 2u);
     bool capped = false;
     const double push = contact_force_magnitude(gap, 1.0, strength * scale, cap, capped);
     const double pull = k * (gap - rest);
-    // Node 0 is pulled towards +x by the spring and pushed towards -x by the contact.
-    const double expected = n * (pull - push);
-    EXPECT_NEAR(r[0].x, expected, 64 * eps() * n * (pull + push)) << "scale " << scale;
-    EXPECT_NEAR(r[1].x, -expected, 64 * eps() * n * (pull + push)) << "scale " << scale;
-    EXPECT_EQ(r[0].y, 0.0);
-    sim.run(1);
-    EXPECT_NEAR(sim.fixed_reactions()[0].x, pull - push, 64 * eps() * (pull + push))
-        << "each run sums afresh";
+    // Node 0: pulled towards +x by the spring, pushed towards -y by node 2.
+    EXPECT_NEAR(r[0].x, pull, 8 * eps() * pull) << "scale " << scale;
+    EXPECT_NEAR(r[0].y, -push, 8 * eps() * push) << "scale " << scale;
+    EXPECT_NEAR(r[1].x, -pull, 8 * eps() * pull);
+    EXPECT_EQ(r[1].y, 0.0) << "fixed particles do not touch";
+    const int n = 40;
+    sim.run(n);
+    r = sim.fixed_reactions();
+    EXPECT_NEAR(r[1].x, -n * pull, 8 * eps() * n * pull) << "each run sums its own cycles";
   }
 }
 
