@@ -28,12 +28,16 @@ add_library(tsg_molecule
 target_link_libraries(tsg_molecule PUBLIC tsg_model tsg_core PRIVATE ZLIB::ZLIB)
 
 add_library(tsg_interact
+  interact/grab.cpp
+  interact/hand_haptics.cpp
+  interact/hand_skeleton.cpp
   interact/haptic_device.cpp
   interact/haptic_rendering.cpp
-  interact/hand_skeleton.cpp
+  interact/particle_hand.cpp
+  interact/procedural_hand.cpp
   interact/tracking.cpp
   interact/twelite.cpp)
-target_link_libraries(tsg_interact PUBLIC tsg_io)
+target_link_libraries(tsg_interact PUBLIC tsg_io tsg_core)
 
 add_library(tsg_scene
   scene/scene.cpp

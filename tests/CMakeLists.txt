@@ -50,6 +50,7 @@ target_compile_definitions(tsg_molecule_tests PRIVATE
 
 tsg_test(tsg_interact_tests
   interact/test_hand_skeleton.cpp
+  interact/test_particle_hand.cpp
   interact/test_haptic_rendering.cpp
   interact/test_tracking.cpp
   interact/test_twelite.cpp)

@@ -1,6 +1,8 @@
 #include "interact/haptic_device.h"
 
 #include <fcntl.h>
+#include <poll.h>
+#include <stdlib.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -81,7 +83,68 @@ class LogDevice final : public HapticDevice {
   AtomicOutput out_;
 };
 
+class SimulatedDevice final : public HapticDevice {
+ public:
+  SimulatedDevice() : serial_(open_serial_device(stick_.port())) {}
+  std::string name() const override { return "simulated stick on " + stick_.port(); }
+  bool send(const HapticCommand& c, double time_s) override {
+    const bool ok = serial_->send(c, time_s);
+    if (ok) ++sent_;
+    stick_.receive(0, 0);  // drain, so that the pseudo-terminal never fills
+    lost_reason_ = serial_->lost_reason();
+    return ok;
+  }
+  std::string summary() const override {
+    auto& stick = const_cast<SimulatedStick&>(stick_);
+    const std::size_t got = stick.receive(sent_, 1000).size();
+    return "the simulated stick decoded " + std::to_string(got) + " of " +
+           std::to_string(sent_) + " commands sent, " + std::to_string(stick.bad_frames()) +
+           " bad frames";
+  }
+
+ private:
+  SimulatedStick stick_;
+  std::unique_ptr<HapticDevice> serial_;
+  std::size_t sent_ = 0;
+};
+
 }  // namespace
+
+SimulatedStick::SimulatedStick() {
+  master_ = ::posix_openpt(O_RDWR | O_NOCTTY);
+  if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0)
+    throw std::runtime_error(std::string("simulated stick: no pseudo-terminal: ") +
+                             std::strerror(errno));
+  port_ = ::ptsname(master_);
+}
+
+SimulatedStick::~SimulatedStick() {
+  if (master_ >= 0) ::close(master_);
+}
+
+const std::vector<HapticCommand>& SimulatedStick::receive(std::size_t expected, int timeout_ms) {
+  for (;;) {
+    pollfd p{master_, POLLIN, 0};
+    const bool waiting = received_.size() < expected;
+    if (::poll(&p, 1, waiting ? timeout_ms : 0) <= 0) break;
+    char buf[4096];
+    const ssize_t n = ::read(master_, buf, sizeof buf);
+    if (n <= 0) break;
+    pending_.append(buf, std::size_t(n));
+    for (std::size_t end; (end = pending_.find("\r\n")) != std::string::npos;
+         pending_.erase(0, end + 2)) {
+      const auto payload = decode_twelite_frame(std::string_view(pending_).substr(0, end));
+      const auto command = payload ? haptic_command(*payload) : std::nullopt;
+      if (command) received_.push_back(*command);
+      else ++bad_frames_;
+    }
+  }
+  return received_;
+}
+
+std::unique_ptr<HapticDevice> open_simulated_device() {
+  return std::make_unique<SimulatedDevice>();
+}
 
 std::unique_ptr<HapticDevice> open_serial_device(const std::string& path) {
   return std::make_unique<SerialDevice>(path);

@@ -84,6 +84,12 @@ TrackedHand ReplaySource::sample(Hand hand, double t) {
     }
   }
   TrackedHand out;
+  if (!before)  // not started yet: waiting where the hand will appear
+    for (const RecordedFrame& f : frames_)
+      if (f.hand == hand && f.tracked) {
+        seen = &f;
+        break;
+      }
   if (seen) out.skeleton = seen->skeleton;  // lost: frozen at the last pose the tracker saw
   out.tracked = before && before->tracked;
   if (out.tracked && after && after->tracked && after->time_s > before->time_s) {
@@ -94,5 +100,13 @@ TrackedHand ReplaySource::sample(Hand hand, double t) {
   }
   return out;
 }
+
+bool ReplaySource::present(Hand hand) const {
+  for (const RecordedFrame& f : frames_)
+    if (f.hand == hand && f.tracked) return true;
+  return false;
+}
+
+double ReplaySource::duration_s() const { return frames_.empty() ? 0 : frames_.back().time_s; }
 
 }  // namespace tsg

@@ -22,6 +22,9 @@ class TrackingSource {
  public:
   virtual ~TrackingSource() = default;
   virtual TrackedHand sample(Hand hand, double time_s) = 0;
+  // Whether the source ever tracks this hand, and how long it runs (seconds).
+  virtual bool present(Hand hand) const = 0;
+  virtual double duration_s() const = 0;
 };
 
 struct RecordedFrame {
@@ -37,11 +40,14 @@ std::vector<RecordedFrame> read_recording(const std::string& file);
 void write_recording(const std::string& file, const std::vector<RecordedFrame>& frames);
 
 // Replays frames: positions interpolated linearly between the two frames around the time
-// (orientation and radius from the earlier one); lost frames freeze the hand.
+// (orientation and radius from the earlier one); lost frames freeze the hand. Before a hand's
+// first frame it sits, untracked, on that frame's pose.
 class ReplaySource final : public TrackingSource {
  public:
   explicit ReplaySource(std::vector<RecordedFrame> frames);
   TrackedHand sample(Hand hand, double time_s) override;
+  bool present(Hand hand) const override;
+  double duration_s() const override;
 
  private:
   std::vector<RecordedFrame> frames_;

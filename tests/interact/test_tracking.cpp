@@ -38,7 +38,7 @@ TEST(Tracking, RecordingRoundTripsAndReplaysWithInterpolation) {
   const std::vector<RecordedFrame> back = read_recording(file);
   ASSERT_EQ(back.size(), frames.size());
   EXPECT_EQ(back[2].tracked, false);
-  EXPECT_DOUBLE_EQ(back[1].skeleton[index_tip].position.y, 0.01 * index_tip);
+  EXPECT_DOUBLE_EQ(back[1].skeleton[index_tip].position.y, 0.01 * double(index_tip));
   ReplaySource replay(back);
   const TrackedHand mid = replay.sample(Hand::right, 0.05);
   EXPECT_TRUE(mid.tracked);

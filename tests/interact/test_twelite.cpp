@@ -3,8 +3,6 @@
 // exactly what was sent, and a vanished stick is survived); the log device.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <poll.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -49,52 +47,20 @@ TEST(Twelite, RoundTripsAndRefusals) {
   EXPECT_FALSE(haptic_command({0x00, 0x01, 1, 2, 3, 4}));  // not addressed to the children
 }
 
-// A simulated MONOSTICK: the master side of a pseudo-terminal, read and decoded here.
-struct SimulatedStick {
-  int master = -1;
-  std::string slave;
-  SimulatedStick() {
-    master = ::posix_openpt(O_RDWR | O_NOCTTY);
-    if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0)
-      throw std::runtime_error("no pseudo-terminal");
-    slave = ::ptsname(master);
-  }
-  ~SimulatedStick() {
-    if (master >= 0) ::close(master);
-  }
-  std::vector<HapticCommand> receive(std::size_t expected) {
-    std::string text;
-    std::vector<HapticCommand> out;
-    while (out.size() < expected) {
-      pollfd p{master, POLLIN, 0};
-      if (::poll(&p, 1, 2000) <= 0) break;
-      char buf[256];
-      const ssize_t n = ::read(master, buf, sizeof buf);
-      if (n <= 0) break;
-      text.append(buf, std::size_t(n));
-      for (std::size_t end; (end = text.find("\r\n")) != std::string::npos; text.erase(0, end + 2)) {
-        const auto payload = decode_twelite_frame(text.substr(0, end));
-        EXPECT_TRUE(payload) << text.substr(0, end);
-        if (payload) out.push_back(*haptic_command(*payload));
-      }
-    }
-    return out;
-  }
-};
-
 TEST(HapticDevice, SimulatedStickReceivesExactlyWhatWasSent) {
   SimulatedStick stick;
-  const auto device = open_serial_device(stick.slave);
+  const auto device = open_serial_device(stick.port());
   std::vector<HapticCommand> sent;
   for (std::uint8_t part = 0x10; part < 0x16; ++part)  // six parts of one hand
     sent.push_back({part, std::uint8_t(part * 3), std::uint8_t(255 - part), 128});
   for (const HapticCommand& c : sent) EXPECT_TRUE(device->send(c, 0.0));
-  EXPECT_EQ(stick.receive(sent.size()), sent);
+  EXPECT_EQ(stick.receive(sent.size(), 2000), sent);
+  EXPECT_EQ(stick.bad_frames(), 0u);
 }
 
 TEST(HapticDevice, AVanishedStickIsSurvived) {
   auto stick = std::make_unique<SimulatedStick>();
-  const auto device = open_serial_device(stick->slave);
+  const auto device = open_serial_device(stick->port());
   EXPECT_TRUE(device->send({1, 2, 3, 4}, 0.0));
   stick.reset();  // unplugged
   bool delivered = true;
