@@ -313,6 +313,12 @@ class CudaDevice {
     check(cudaGetLastError(), "neighbour list refill");
   }
 
+  template <class Body>
+  void apply(std::size_t n, const Body& body) {
+    CudaExec{stream_}.for_each("apply", n, body);
+    check(cudaGetLastError(), "apply");
+  }
+
   std::vector<StepTime> step_times() const {
     if (!timer_) return {};
     std::vector<StepTime> t = timer_->times;

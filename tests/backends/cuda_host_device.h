@@ -50,6 +50,10 @@ struct HostDevice {
     HostExec exec;
     for (std::uint64_t c = 0; c < cycles; ++c, parity ^= 1) cuda::record_cycle(exec, d, parity);
   }
+  template <class Body>
+  void apply(std::size_t n, const Body& body) {
+    HostExec().for_each("apply", n, body);
+  }
   template <class R>
   void refill(const cuda::CycleData<R>& d) {
     HostExec exec;

@@ -22,6 +22,7 @@ bool bitwise_equal(const NodeState& a, const NodeState& b) {
 struct Outcome {
   NodeState state;
   RunReport report;
+  std::vector<Vec3d> reactions;
 };
 
 Outcome run_swarm(std::unique_ptr<Backend> backend, bool exclude_bonded) {
@@ -33,17 +34,25 @@ Outcome run_swarm(std::unique_ptr<Backend> backend, bool exclude_bonded) {
   env.temperature = 1e-4;
   env.exclude_bonded_contacts = exclude_bonded;
   System s = build_chain_swarm(p);
-  s.nodes.fixed[3] = 1;
+  s.nodes.fixed[3] = s.nodes.fixed[4] = s.nodes.fixed[900] = 1;
+  s.nodes.velocity[900] = {0.01, 0, 0};
+  for (std::uint32_t i = 0; i < s.nodes.size(); i += 7) s.nodes.contact_scale[i] = 2.5;
   Simulation sim(s, std::move(backend), env);
   sim.set_force(7, {0.01, 0, 0});
   sim.add_trap(100, {0, 0, 0}, 0.01);
   sim.add_trap(100, {1, 0, 0}, 0.02);
   sim.add_trap(50, {0, 1, 0}, 0.01);
-  const RunReport report = sim.run(200);
-  return {sim.state(), report};
+  RunReport report = sim.run(120);
+  sim.move_fixed({{900, {2, 2, 2}, {0, 0.02, 0}}, {3, {0, 0, 1}, {}}});
+  sim.set_spring_constants(0, SpringRole::generic, 0.3);
+  std::vector<double> rest(50, 0.9);
+  sim.set_rest_lengths(100, rest);
+  report = sim.run(80);
+  return {sim.state(), report, sim.fixed_reactions()};
 }
 
-// Same neighbour list, same order of every sum, same rebuild decisions: the same numbers.
+// Same neighbour list, same order of every sum, same rebuild decisions: the same numbers, with
+// harder contacts, kinematic nodes moved between runs and springs changed live.
 TEST(CudaBodies, ReproduceTheCpuBackendBitForBit) {
   for (bool exclude : {false, true}) {
     const Outcome cpu = run_swarm(make_cpu_backend<float>(1), exclude);
@@ -52,6 +61,9 @@ TEST(CudaBodies, ReproduceTheCpuBackendBitForBit) {
     EXPECT_EQ(cpu.report.contacts, bodies.report.contacts);
     EXPECT_EQ(cpu.report.neighbour_list_builds, bodies.report.neighbour_list_builds);
     EXPECT_TRUE(bitwise_equal(cpu.state, bodies.state)) << "exclude bonded " << exclude;
+    ASSERT_EQ(cpu.reactions.size(), 3u);
+    ASSERT_EQ(bodies.reactions.size(), 3u);
+    EXPECT_EQ(std::memcmp(cpu.reactions.data(), bodies.reactions.data(), 3 * sizeof(Vec3d)), 0);
   }
 }
 

@@ -131,6 +131,9 @@ struct CycleData {
   const std::uint8_t* fixed = nullptr;
   const std::uint8_t* is_particle = nullptr;
   const std::uint32_t* particles = nullptr;  // member -> node
+  const R* scale = nullptr;                  // per node contact scale, or null when all are 1
+  const std::uint32_t* fixed_slot = nullptr; // per node: a fixed node's index into reaction
+  Vec3<R>* reaction = nullptr;               // per fixed node: its forces, summed over the run
   Vec3<R>* contact = nullptr;                // per node, written by the contact step
   Vec3<R>* trap = nullptr;                   // per node, the traps' sum during a cycle
   const Vec3<R>* external = nullptr;         // per node, or null for none
@@ -159,6 +162,14 @@ struct CycleData {
 
   bool operator==(const CycleData&) const = default;
 };
+
+// Marks the neighbour list for a rebuild when particle i at x has moved 0.45 skin since it.
+template <class R>
+TSG_HD void check_moved(const CycleData<R>& d, std::uint32_t i, Vec3<R> x) {
+  const Vec3<R> moved = x - d.x_build[i];
+  const R trigger = R(0.45) * d.skin;
+  if (!(dot(moved, moved) < trigger * trigger)) d.build->rebuild = 1;
+}
 
 template <class R>
 struct RunningBody {
@@ -294,6 +305,7 @@ TSG_HD void for_each_listed(const CycleData<R>& d, std::uint32_t k, F&& f) {
       const Vec3<R> dx = p.x - q.x;
       const R cutoff = p.r + q.r + d.skin;
       if (dot(dx, dx) >= cutoff * cutoff || s == k) continue;
+      if (d.fixed[i] && d.fixed[d.sorted_node[s]]) continue;  // neither would move
       if (b.excludes_bonded && joined(d.spring_offset, d.spring_other, i, d.sorted_node[s]))
         continue;
       f(d.sorted_node[s], p.r + q.r);
@@ -340,7 +352,8 @@ struct Contacts : RunningBody<R> {
     std::uint32_t touching_pairs = 0, capped_pairs = 0;
     auto add = [&](std::uint32_t j, R touch) {
       bool touching, capped;
-      f += contact_force(xi, x[j], i, j, touch, strength, cap, touching, capped);
+      const R s = d.scale ? pair_strength(strength, d.scale[i], d.scale[j]) : strength;
+      f += contact_force(xi, x[j], i, j, touch, s, cap, touching, capped);
       if (touching && i < j) {
         ++touching_pairs;
         capped_pairs += capped;
@@ -379,7 +392,8 @@ struct ClearTraps : RunningBody<R> {
   TSG_HD void operator()(std::uint32_t g) const { this->d.trap[this->d.trap_node[g]] = {}; }
 };
 
-// Every force on node i and the thesis's update, in the cpu backend's order of summation.
+// Every force on node i and the thesis's update, in the cpu backend's order of summation. A
+// fixed node is kinematic: it sums what it feels into its reaction and moves by its velocity.
 template <class R>
 struct Integrate : RunningBody<R> {
   int parity = 0;
@@ -387,30 +401,24 @@ struct Integrate : RunningBody<R> {
     const CycleData<R>& d = this->d;
     const CycleParams<R>& p = *d.params;
     const Vec3<R>* x_in = d.x[parity];
-    Vec3<R>* x_out = d.x[1 - parity];
-    if (d.fixed[i]) {
-      x_out[i] = x_in[i];
-      d.v[i] = {};
-      return;
-    }
     const Vec3<R> xi = x_in[i];
     Vec3<R> f = d.contact[i];
-    if (d.trap_groups) f += d.trap[i];
-    f += p.gravity;
     for (std::uint32_t e = d.spring_offset[i]; e < d.spring_offset[i + 1]; ++e)
       f += spring_force(xi, x_in[d.spring_other[e]], d.spring_rest[e], d.spring_k[e]);
-    if (d.external) f += d.external[i];
-    if (p.kick > 0) f += brownian_kick(p.seed, i, d.run->cycle, p.kick);
     Vec3<R> x = xi, v = d.v[i];
-    integrate(x, v, f, p.keep);
-    x_out[i] = x;
+    if (d.fixed[i]) {
+      d.reaction[d.fixed_slot[i]] += f;
+      x += v;
+    } else {
+      f += (d.trap_groups ? d.trap[i] : Vec3<R>{}) + p.gravity;
+      if (d.external) f += d.external[i];
+      if (p.kick > 0) f += brownian_kick(p.seed, i, d.run->cycle, p.kick);
+      integrate(x, v, f, p.keep);
+    }
+    d.x[1 - parity][i] = x;
     d.v[i] = v;
     if (!(is_finite(x) && is_finite(v))) atomic_min(&d.run->bad_node, i);
-    if (d.is_particle[i]) {
-      const Vec3<R> moved = x - d.x_build[i];
-      const R trigger = R(0.45) * d.skin;
-      if (!(dot(moved, moved) < trigger * trigger)) d.build->rebuild = 1;
-    }
+    if (d.is_particle[i]) check_moved(d, i, x);
   }
 };
 
@@ -421,6 +429,28 @@ struct EndCycle : RunningBody<R> {
     ++run.cycles_done;
     ++run.cycle;
     if (run.bad_node != std::numeric_limits<std::uint32_t>::max()) run.stopped = 1;
+  }
+};
+
+// A fixed node placed, with the velocity it moves with from the next cycle.
+template <class R>
+struct Move {
+  std::uint32_t node;
+  Vec3<R> x, v;
+};
+
+// Between runs: move m of `moves` applied to the current positions.
+template <class R>
+struct ApplyMoves {
+  CycleData<R> d;
+  int parity = 0;
+  const Move<R>* moves = nullptr;
+  TSG_HD bool active() const { return true; }
+  TSG_HD void operator()(std::uint32_t m) const {
+    const Move<R> move = moves[m];
+    d.x[parity][move.node] = move.x;
+    d.v[move.node] = move.v;
+    if (d.is_particle[move.node]) check_moved(d, move.node, move.x);
   }
 };
 

@@ -4,7 +4,8 @@
 // and once per run (its counters); never inside the cycle loop.
 //
 // A Device provides Buffer<T> (data, size), upload / zero / download (which size the buffer),
-// run_cycles(data, parity, cycles), refill(data), scan_scratch(n), name() and step_times(). A device that records
+// run_cycles(data, parity, cycles), refill(data), apply(n, body) (one launch, outside any
+// recording), scan_scratch(n), name() and step_times(). A device that records
 // launch sequences compares the CycleData it gets with the one it recorded for.
 #pragma once
 
@@ -49,12 +50,18 @@ class ResidentBackend final : public Backend {
     std::vector<Vec3<R>> x(count), v(count);
     std::vector<R> radius(count);
     std::vector<std::uint8_t> is_particle(count, 0);
-    std::vector<std::uint32_t> particles;
+    std::vector<std::uint32_t> particles, fixed_slot(count, 0);
+    std::vector<R> scale(count);
+    bool scaled = false;
+    fixed_count_ = 0;
     max_radius_ = 0;
     for (std::uint32_t i = 0; i < count; ++i) {
       x[i] = convert<R>(n.position[i]);
       v[i] = convert<R>(n.velocity[i]);
       radius[i] = R(n.radius[i]);
+      scale[i] = R(n.contact_scale[i]);
+      scaled = scaled || n.contact_scale[i] != 1.0;
+      if (n.fixed[i]) fixed_slot[i] = fixed_count_++;
       if (n.kind[i] == NodeKind::particle) {
         particles.push_back(i);
         is_particle[i] = 1;
@@ -71,6 +78,9 @@ class ResidentBackend final : public Backend {
     dev_.upload(fixed_, n.fixed);
     dev_.upload(is_particle_, is_particle);
     dev_.upload(particles_, particles);
+    dev_.upload(scale_, scaled ? scale : std::vector<R>{});
+    dev_.upload(fixed_slot_, fixed_slot);
+    dev_.zero(reaction_, fixed_count_);
     dev_.zero(contact_, count);
     dev_.zero(trap_, count);
     dev_.zero(x_build_, count);
@@ -154,6 +164,31 @@ class ResidentBackend final : public Backend {
     return s;
   }
 
+  void move_fixed(const std::vector<KinematicMove>& moves) override {
+    std::vector<Move<R>> last;  // one per node, the last given, as if applied in order
+    for (auto m = moves.rbegin(); m != moves.rend(); ++m)
+      if (std::none_of(last.begin(), last.end(), [&](const Move<R>& l) { return l.node == m->node; }))
+        last.push_back({m->node, convert<R>(m->position), convert<R>(m->velocity)});
+    if (last.empty()) return;
+    dev_.upload(moves_, last);
+    dev_.apply(last.size(), ApplyMoves<R>{data(), parity_, moves_.data()});
+  }
+
+  std::vector<Vec3d> fixed_reactions() const override {
+    std::vector<Vec3<R>> r;
+    dev_.download(r, reaction_, fixed_count_);
+    std::vector<Vec3d> out(r.size());
+    for (std::size_t i = 0; i < r.size(); ++i) out[i] = convert<double>(r[i]);
+    return out;
+  }
+
+  // Same sizes, so the buffers stay where they are (and recorded launches stay valid).
+  void update_springs(const std::vector<Spring>& springs) override {
+    const SpringAdjacency<R> a = SpringAdjacency<R>::build(springs, nodes_);
+    dev_.upload(spring_rest_, a.rest);
+    dev_.upload(spring_k_, a.k);
+  }
+
   RunStatus run(const Environment& env, std::uint64_t first_cycle,
                 std::uint64_t cycles) override {
     CycleParams<R> p;
@@ -173,6 +208,7 @@ class ResidentBackend final : public Backend {
     }
     dev_.upload(params_, std::vector<CycleParams<R>>{p});
     dev_.upload(run_, std::vector<RunCounters>{counters});
+    dev_.zero(reaction_, fixed_count_);
     dev_.run_cycles(data(), parity_, cycles);
     std::vector<RunCounters> done;
     dev_.download(done, run_, 1);
@@ -218,6 +254,9 @@ class ResidentBackend final : public Backend {
     d.fixed = fixed_.data();
     d.is_particle = is_particle_.data();
     d.particles = particles_.data();
+    d.scale = scale_.size() ? scale_.data() : nullptr;
+    d.fixed_slot = fixed_slot_.data();
+    d.reaction = reaction_.data();
     d.contact = contact_.data();
     d.trap = trap_.data();
     d.external = external_host_.empty() ? nullptr : external_.data();
@@ -251,16 +290,17 @@ class ResidentBackend final : public Backend {
   R skin_;
   std::uint32_t row_capacity_;
   std::uint32_t nodes_ = 0, members_ = 0, cell_capacity_ = 0, trap_groups_ = 0,
-                spring_entries_ = 0;
+                spring_entries_ = 0, fixed_count_ = 0;
   R max_radius_ = 0;
   int parity_ = 0;  // x_[parity_] holds the current positions
   bool built_ = false, list_excludes_ = false;
   std::vector<Vec3<R>> external_host_;     // what external_ holds, to upload only changes
   std::vector<std::uint32_t> trap_layout_;  // group starts and nodes of the uploaded traps
-  Buffer<Vec3<R>> x_[2], v_, contact_, trap_, external_, trap_target_, x_build_;
-  Buffer<R> radius_, spring_rest_, spring_k_, trap_k_, row_touch_;
+  Buffer<Vec3<R>> x_[2], v_, contact_, trap_, external_, trap_target_, x_build_, reaction_;
+  Buffer<Move<R>> moves_;
+  Buffer<R> radius_, scale_, spring_rest_, spring_k_, trap_k_, row_touch_;
   Buffer<std::uint8_t> fixed_, is_particle_;
-  Buffer<std::uint32_t> particles_, spring_offset_, spring_other_, trap_start_, trap_node_,
+  Buffer<std::uint32_t> particles_, fixed_slot_, spring_offset_, spring_other_, trap_start_, trap_node_,
       cell_start_, cell_fill_, member_cell_, sorted_member_, sorted_node_, row_count_, row_node_,
       scan_partial_;
   Buffer<SortedParticle<R>> sorted_;
