@@ -1,5 +1,6 @@
 // tsg bench: engine throughput on chain swarms and the thesis's swarm scenes, as JSON.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -17,6 +18,9 @@
 #include "model/chain_swarm.h"
 #include "molecule/molecule_model.h"
 #include "scene/scene.h"
+#if defined(TSG_HAVE_CUDA)
+#include "backends/cuda.h"
+#endif
 
 namespace tsg {
 namespace {
@@ -34,12 +38,13 @@ struct BenchCase {
 
 // Chains of 100 particles: three densities at 10^5 nodes (the cost per cycle should not depend
 // on how many contacts occur), and 10^4 ... 10^6 nodes at one density (how cost grows); then the
-// thesis's swarm scenes (Table 13) from examples/.
-std::vector<BenchCase> bench_cases(bool quick) {
+// thesis's swarm scenes (Table 13) from examples/; then generated swarms of the asked sizes
+// (--swarm-nodes, the GPU's scale: none by default).
+std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_nodes) {
   const std::uint32_t len = quick ? 10 : 100;
   const std::uint32_t base = quick ? 100 : 1000;
   std::vector<BenchCase> cases;
-  auto chains = [&](const char* name, std::uint32_t n, double density) {
+  auto chains = [&](const std::string& name, std::uint32_t n, double density) {
     ChainSwarmParams p;
     p.chains = n;
     p.length = len;
@@ -82,9 +87,35 @@ std::vector<BenchCase> bench_cases(bool quick) {
     cases.push_back({"molecule_1jff_atomic", std::move(system), env,
                      {{"file", pdb}, {"load_s", load_s}, {"goal_cycles_per_s", 900}}});
   }
+  for (double n : swarm_nodes) {
+    const std::uint32_t count = std::uint32_t(std::llround(n / len));
+    chains("swarm_" + std::to_string(std::uint64_t(count) * len), count, 0.1);
+  }
   return cases;
 }
 
+
+// Per-step times of a backend that measures them (cuda with TSG_CUDA_PROFILE=1), with the
+// achieved bandwidth of the modelled steps: compulsory bytes per launch / mean time per launch.
+nlohmann::json step_times(const Backend& backend) {
+  double peak = 0;
+#if defined(TSG_HAVE_CUDA)
+  if (backend.name() == "cuda") peak = cuda_peak_bandwidth();
+#endif
+  nlohmann::json steps = nlohmann::json::array();
+  for (const StepTime& t : backend.step_times()) {
+    const double mean = t.launches ? t.seconds / double(t.launches) : 0;
+    nlohmann::json j = {{"step", t.step}, {"launches", t.launches}, {"seconds", t.seconds},
+                        {"mean_us", 1e6 * mean}};
+    if (t.bytes_per_launch > 0 && mean > 0) {
+      j["bytes_per_launch"] = t.bytes_per_launch;
+      j["gb_per_s"] = t.bytes_per_launch / mean / 1e9;
+      if (peak > 0) j["fraction_of_peak_bandwidth"] = t.bytes_per_launch / mean / peak;
+    }
+    steps.push_back(std::move(j));
+  }
+  return steps;
+}
 
 nlohmann::json run_case(const BenchCase& c, const std::string& backend, int threads,
                         double min_seconds) {
@@ -116,7 +147,12 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
           {"cycles", cycles},
           {"wall_s", wall},
           {"cycles_per_s", cps},
-          {"node_cycles_per_s", cps * double(nodes)}};
+          {"node_cycles_per_s", cps * double(nodes)},
+          {"device", sim.backend().device()}};
+  if (const nlohmann::json steps = step_times(sim.backend()); !steps.empty()) {
+    r["step_times"] = steps;  // measured without graphs: cycles_per_s is not the graph rate
+    r["profiled"] = true;
+  }
   r.update(c.about);
   return r;
 }
@@ -158,6 +194,7 @@ void add_bench_command(CLI::App& app) {
     int threads = 0;
     bool quick = false;
     double min_seconds = 1.0;
+    std::vector<double> swarm_nodes;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("bench", "Measure engine throughput on chain swarms and the swarm scenes");
@@ -168,12 +205,16 @@ void add_bench_command(CLI::App& app) {
   cmd->add_flag("--quick", opt->quick, "Tiny sizes and short runs (for tests)");
   cmd->add_option("--min-time", opt->min_seconds, "Seconds to time each case")
       ->capture_default_str();
+  cmd->add_option("--swarm-nodes", opt->swarm_nodes,
+                  "Also generated chain swarms of about these many nodes (e.g. 1e6,1e7)")
+      ->delimiter(',')
+      ->check(CLI::Range(100.0, 4.0e9));
   cmd->callback([opt] {
     const double min_seconds = opt->quick ? 0.01 : opt->min_seconds;
     nlohmann::json results = nlohmann::json::array();
     std::fprintf(stderr, "%-14s %9s %14s %18s %12s\n", "case", "nodes", "cycles/s",
                  "node-cycles/s", "contacts");
-    for (const BenchCase& c : bench_cases(opt->quick)) {
+    for (const BenchCase& c : bench_cases(opt->quick, opt->swarm_nodes)) {
       nlohmann::json r = run_case(c, opt->backend, opt->threads, min_seconds);
       std::fprintf(stderr, "%-14s %9zu %14.1f %18.3e %12.0f\n", c.name.c_str(),
                    r["nodes"].get<std::size_t>(), r["cycles_per_s"].get<double>(),
@@ -181,7 +222,9 @@ void add_bench_command(CLI::App& app) {
       results.push_back(std::move(r));
     }
     if (!opt->quick) results.push_back(bend_case(opt->backend));
-    const nlohmann::json doc = {{"machine", machine_description()}, {"results", results}};
+    nlohmann::json machine = machine_description();
+    machine["device"] = make_backend(opt->backend, {opt->threads})->device();
+    const nlohmann::json doc = {{"machine", machine}, {"results", results}};
     if (!opt->json.empty()) {
       write_file_atomically(opt->json, doc.dump(2) + "\n");
       std::fprintf(stderr, "wrote %s\n", opt->json.c_str());

@@ -1,12 +1,17 @@
 // The cuda backend's kernel bodies on the host (cuda_host_device.h). The closed-form and parity
 // suites run them too (backend_cases.h); here what is particular to them: they reproduce the
-// cpu backend bit for bit, long neighbour rows are exact, bounds keys keep the order.
+// cpu backend bit for bit, long neighbour rows are exact, bounds keys keep the order. Then the
+// real backend: on a device it should give the same bits (no fused multiply-adds, IEEE sqrt and
+// division); without one it refuses clearly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "backends/cuda_host_device.h"
 #include "backends/random_scene.h"
+#include "backends/registry.h"
+#include "core/error.h"
 #include "model/chain_swarm.h"
 
 namespace tsg::test {
@@ -96,6 +101,36 @@ TEST(CudaBodies, OrderedKeysKeepTheOrderOfFloats) {
   }
   EXPECT_LT(cuda::ordered_key(-1.5), cuda::ordered_key(-1.25));
   EXPECT_EQ(cuda::from_ordered_key<double>(cuda::ordered_key(-1.5)), -1.5);
+}
+
+bool cuda_built() {
+  const std::vector<std::string> names = backend_names();
+  return std::find(names.begin(), names.end(), "cuda") != names.end();
+}
+
+TEST(CudaDevice, GivesTheBitsOfItsBodiesOnTheHost) {
+  if (!cuda_built()) GTEST_SKIP() << "this build has no cuda backend (no CUDA compiler found)";
+  if (const std::string why = backend_unavailable("cuda"); !why.empty()) GTEST_SKIP() << why;
+  for (bool exclude : {false, true}) {
+    const Outcome host = run_swarm(make_cuda_bodies_on_host<float>(), exclude);
+    const Outcome device = run_swarm(make_backend("cuda"), exclude);
+    EXPECT_EQ(host.report.contacts, device.report.contacts);
+    EXPECT_EQ(host.report.neighbour_list_builds, device.report.neighbour_list_builds);
+    EXPECT_TRUE(bitwise_equal(host.state, device.state)) << "exclude bonded " << exclude;
+  }
+}
+
+TEST(CudaDevice, WithoutADeviceTheBackendIsRefusedClearly) {
+  if (!cuda_built()) GTEST_SKIP() << "this build has no cuda backend (no CUDA compiler found)";
+  if (backend_unavailable("cuda").empty()) GTEST_SKIP() << "a CUDA device is present";
+  try {
+    make_backend("cuda");
+    ADD_FAILURE() << "make_backend(\"cuda\") should throw without a device";
+  } catch (const ParameterError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no CUDA device"), std::string::npos) << what;
+    EXPECT_NE(what.find("use --backend cpu"), std::string::npos) << what;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,9 @@
 // bending profile follows the cantilever equation (Eq. 28).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "backends/registry.h"
 #include "core/error.h"
 #include "measure/bend.h"
 
@@ -23,6 +26,22 @@ TEST(Bend, StaticAndDynamicAgreeWithinOnePercent) {
     EXPECT_NEAR(d.ei_sim / s.ei_sim, 1.0, 0.01) << "k " << k;
     EXPECT_NEAR(s.deflection_end / c.length, 0.01, 1e-9);
   }
+}
+
+// The cuda issue's bound: the dynamic bend on cuda agrees with cpu within 0.5 % (both in float;
+// they differ in nothing but the device). Skips where cuda is not built or has no device.
+TEST(Bend, CudaAgreesWithCpuWithinHalfAPercent) {
+  const std::vector<std::string> names = backend_names();
+  if (std::find(names.begin(), names.end(), "cuda") == names.end())
+    GTEST_SKIP() << "this build has no cuda backend (no CUDA compiler was found)";
+  if (const std::string why = backend_unavailable("cuda"); !why.empty()) GTEST_SKIP() << why;
+  const Cantilever c = make_small_deflection_cantilever(TensegrityParams{});
+  const BendResult cpu = bend_dynamic(c, "cpu"), gpu = bend_dynamic(c, "cuda");
+  std::printf("EI_sim: cpu %.6g (%llu cycles), cuda %.6g (%llu cycles)\n", cpu.ei_sim,
+              (unsigned long long)cpu.cycles, gpu.ei_sim, (unsigned long long)gpu.cycles);
+  EXPECT_TRUE(gpu.converged);
+  EXPECT_NEAR(gpu.ei_sim / cpu.ei_sim, 1.0, 0.005);
+  EXPECT_NEAR(gpu.deflection_end / cpu.deflection_end, 1.0, 0.005);
 }
 
 // Eq. 28 within 2 % of y(L) (the bound) for a flexible, a default and a rigid object.
