@@ -338,9 +338,11 @@ class CudaDevice {
              double(d.members) * v3 + double(d.spring_entries) * (u32 + 2 * f32 + v3);
     if (step == "contacts") {
       std::vector<std::uint32_t> rows(d.members);
-      if (d.members)
-        check(cudaMemcpy(rows.data(), d.row_count, d.members * u32, cudaMemcpyDeviceToHost),
-              "row lengths");
+      if (d.members) {
+        check(cudaMemcpyAsync(rows.data(), d.row_count, d.members * u32, cudaMemcpyDeviceToHost,
+                              stream_), "row lengths");
+        check(cudaStreamSynchronize(stream_), "row lengths");
+      }
       double entries = 0;
       for (std::uint32_t r : rows) entries += r;
       return double(d.members) * (2 * u32 + 2 * v3) + entries * (u32 + f32 + v3);

@@ -29,9 +29,13 @@ TSG_HD std::uint32_t atomic_add(std::uint32_t* p, std::uint32_t v) {
   return old;
 #endif
 }
-TSG_HD void atomic_add(unsigned long long* p, unsigned long long v) {
+// Adds every calling thread's v to *p: on the device summed over the warp first, one atomic per
+// warp (all threads of the warp that are still running must call it).
+TSG_HD void warp_add(unsigned long long* p, std::uint32_t v) {
 #if defined(__CUDA_ARCH__)
-  atomicAdd(p, v);
+  const unsigned mask = __activemask();
+  const unsigned sum = __reduce_add_sync(mask, v);
+  if (sum && int(threadIdx.x & 31u) == __ffs(int(mask)) - 1) atomicAdd(p, (unsigned long long)sum);
 #else
   *p += v;
 #endif
@@ -96,7 +100,7 @@ struct RunCounters {
   std::uint32_t bad_node = std::numeric_limits<std::uint32_t>::max();
   std::uint32_t stopped = 0;        // a cycle left a bad node: the rest of the run does nothing
   std::uint32_t force_rebuild = 0;  // rebuild at the first cycle (the exclusion changed)
-  std::uint32_t max_row = 0;        // longest neighbour row of this run's builds
+  std::uint32_t max_row = 0;        // longest row of this run's builds, if over the capacity
 };
 
 // The neighbour-list state that persists between runs.
@@ -329,7 +333,7 @@ struct ListRow {
       ++count;
     });
     d.row_count[k] = count;
-    atomic_max(&d.run->max_row, count);
+    if (count > d.row_capacity) atomic_max(&d.run->max_row, count);
   }
 };
 
@@ -367,8 +371,8 @@ struct Contacts : RunningBody<R> {
       for_each_listed(d, k, add);
     }
     d.contact[i] = f;
-    if (touching_pairs) atomic_add(&d.run->contacts, touching_pairs);
-    if (capped_pairs) atomic_add(&d.run->capped, capped_pairs);
+    warp_add(&d.run->contacts, touching_pairs);
+    warp_add(&d.run->capped, capped_pairs);
   }
 };
 
