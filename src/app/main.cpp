@@ -19,7 +19,10 @@ int main(int argc, char** argv) {
   tsg::add_report_command(app);
   tsg::add_pdb_command(app);
   app.add_subcommand("backends", "List the backends in this build")->callback([] {
-    for (const std::string& name : tsg::backend_names()) std::printf("%s\n", name.c_str());
+    for (const std::string& name : tsg::backend_names()) {
+      const std::string why = tsg::backend_unavailable(name);
+      std::printf("%s%s\n", name.c_str(), why.empty() ? "" : (" (unavailable: " + why + ")").c_str());
+    }
   });
   try {
     app.parse(argc, argv);

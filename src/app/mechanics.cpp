@@ -98,7 +98,7 @@ void add_calibrate(CLI::App& app) {
   struct Options {
     CalibrateRequest q;
     double ei = 3.7e-24;
-    std::string units = "microtubule", json;
+    std::string units = "microtubule", json, backend = "cpu";
     bool verify = false;
   };
   auto opt = std::make_shared<Options>();
@@ -114,6 +114,7 @@ void add_calibrate(CLI::App& app) {
                 "Keep --sections x --section-length; otherwise longer sections are taken when "
                 "the target is above what this length reaches");
   cmd->add_flag("--verify", opt->verify, "Also measure the result with a dynamic bend");
+  cmd->add_option("--backend", opt->backend, "Backend for --verify")->capture_default_str();
   cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
   cmd->callback([opt] {
     const Units u = units_named(opt->units);
@@ -131,7 +132,7 @@ void add_calibrate(CLI::App& app) {
                           {"reachable_ei", {u.flexural_rigidity_si(r.ei_min),
                                             u.flexural_rigidity_si(r.ei_max)}}};
     if (opt->verify) {
-      const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params), "cpu");
+      const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params), opt->backend);
       const double err = d.ei_sim / opt->q.ei_sim - 1;
       std::printf("dynamic bend: EI_sim %.6g (%+.3f %%) after %llu cycles\n", d.ei_sim, 100 * err,
                   (unsigned long long)d.cycles);

@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
@@ -196,7 +197,11 @@ TEST(Cli, UnwritableOutputNamesTheFile) {
 TEST(Cli, ListsBackends) {
   const Result r = run("backends");
   EXPECT_EQ(r.status, 0);
-  EXPECT_EQ(r.output, "reference\ncpu\n");
+  // Then cuda where it was built, saying why it cannot run when there is no device.
+  EXPECT_EQ(r.output.substr(0, 14), "reference\ncpu\n") << r.output;
+  const std::string cuda = r.output.substr(std::min<std::size_t>(14, r.output.size()));
+  EXPECT_TRUE(cuda.empty() || cuda == "cuda\n" || cuda.rfind("cuda (unavailable: no CUDA device", 0) == 0)
+      << r.output;
 }
 
 }  // namespace

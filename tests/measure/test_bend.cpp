@@ -7,6 +7,8 @@
 #include "backends/registry.h"
 #include "core/error.h"
 #include "measure/bend.h"
+#include "measure/calibrate.h"
+#include "model/units.h"
 
 namespace tsg::test {
 namespace {
@@ -29,19 +31,25 @@ TEST(Bend, StaticAndDynamicAgreeWithinOnePercent) {
 }
 
 // The cuda issue's bound: the dynamic bend on cuda agrees with cpu within 0.5 % (both in float;
-// they differ in nothing but the device). Skips where cuda is not built or has no device.
+// they differ in nothing but the device), for the default filament and for one calibrated to
+// 1e-25 N m^2 (the calibration's dynamic check, `tsg calibrate --verify --backend cuda`).
+// Skips where cuda is not built or has no device.
 TEST(Bend, CudaAgreesWithCpuWithinHalfAPercent) {
   const std::vector<std::string> names = backend_names();
   if (std::find(names.begin(), names.end(), "cuda") == names.end())
     GTEST_SKIP() << "this build has no cuda backend (no CUDA compiler was found)";
   if (const std::string why = backend_unavailable("cuda"); !why.empty()) GTEST_SKIP() << why;
-  const Cantilever c = make_small_deflection_cantilever(TensegrityParams{});
-  const BendResult cpu = bend_dynamic(c, "cpu"), gpu = bend_dynamic(c, "cuda");
-  std::printf("EI_sim: cpu %.6g (%llu cycles), cuda %.6g (%llu cycles)\n", cpu.ei_sim,
-              (unsigned long long)cpu.cycles, gpu.ei_sim, (unsigned long long)gpu.cycles);
-  EXPECT_TRUE(gpu.converged);
-  EXPECT_NEAR(gpu.ei_sim / cpu.ei_sim, 1.0, 0.005);
-  EXPECT_NEAR(gpu.deflection_end / cpu.deflection_end, 1.0, 0.005);
+  CalibrateRequest q;
+  q.ei_sim = 1e-25 / microtubule_units().flexural_rigidity_si(1.0);
+  for (const TensegrityParams& p : {TensegrityParams{}, calibrate(q).params}) {
+    const Cantilever c = make_small_deflection_cantilever(p);
+    const BendResult cpu = bend_dynamic(c, "cpu"), gpu = bend_dynamic(c, "cuda");
+    std::printf("EI_sim: cpu %.6g (%llu cycles), cuda %.6g (%llu cycles)\n", cpu.ei_sim,
+                (unsigned long long)cpu.cycles, gpu.ei_sim, (unsigned long long)gpu.cycles);
+    EXPECT_TRUE(gpu.converged);
+    EXPECT_NEAR(gpu.ei_sim / cpu.ei_sim, 1.0, 0.005);
+    EXPECT_NEAR(gpu.deflection_end / cpu.deflection_end, 1.0, 0.005);
+  }
 }
 
 // Eq. 28 within 2 % of y(L) (the bound) for a flexible, a default and a rigid object.
