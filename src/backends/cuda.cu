@@ -12,6 +12,7 @@
 #include <cub/block/block_scan.cuh>
 #include <cub/block/block_store.cuh>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -62,30 +63,35 @@ unsigned blocks(std::size_t n, std::size_t per_block = block) {
   return unsigned((n + per_block - 1) / per_block);
 }
 
+// Grid-stride loops: a launch has at most a few blocks per multiprocessor, so the steps that
+// are switched off (the list build in most cycles) cost little more than the launch.
 template <class Body>
 __global__ void for_each_kernel(Body body, std::uint32_t n) {
   if (!body.active()) return;
-  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) body(i);
+  for (std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x; i < n; i += gridDim.x * blockDim.x)
+    body(i);
 }
 
-// Bounds of body(i): a block reduction per coordinate, then one integer atomic per block.
+// Bounds of body(i): each thread folds its points, then a block reduction per coordinate and
+// one integer atomic per block.
 template <class R, class Body>
 __global__ void bounds_kernel(Body body, std::uint32_t n, cuda::BuildState<R>* build) {
   if (!body.active()) return;
   using Key = typename cuda::OrderedKey<R>::type;
   using Reduce = cub::BlockReduce<Key, block>;
   __shared__ typename Reduce::TempStorage tmp;
-  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   Key lo[3], hi[3];
-  if (i < n) {
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = cuda::ordered_key(std::numeric_limits<R>::max());
+    hi[a] = cuda::ordered_key(std::numeric_limits<R>::lowest());
+  }
+  for (std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x; i < n; i += gridDim.x * blockDim.x) {
     const Vec3<R> p = body(i);
     const R c[3] = {p.x, p.y, p.z};
-    for (int a = 0; a < 3; ++a) lo[a] = hi[a] = cuda::ordered_key(c[a]);
-  } else {
     for (int a = 0; a < 3; ++a) {
-      lo[a] = cuda::ordered_key(std::numeric_limits<R>::max());
-      hi[a] = cuda::ordered_key(std::numeric_limits<R>::lowest());
+      const Key k = cuda::ordered_key(c[a]);
+      lo[a] = k < lo[a] ? k : lo[a];
+      hi[a] = k > hi[a] ? k : hi[a];
     }
   }
   for (int a = 0; a < 3; ++a) {
@@ -211,7 +217,10 @@ class StepTimer {
 // cycle.h's executor: each step a kernel launch into one stream (timed when a timer is given).
 struct CudaExec {
   cudaStream_t stream;
+  unsigned max_blocks;  // per grid-stride launch
   StepTimer* timer = nullptr;
+
+  unsigned grid(std::size_t n) const { return std::min(blocks(n), max_blocks); }
 
   template <class Launch>
   void launch(const char* step, Launch&& l) {
@@ -224,13 +233,13 @@ struct CudaExec {
   template <class Body>
   void for_each(const char* step, std::size_t n, const Body& body) {
     if (n == 0) return;
-    launch(step, [&] { for_each_kernel<<<blocks(n), block, 0, stream>>>(body, std::uint32_t(n)); });
+    launch(step, [&] { for_each_kernel<<<grid(n), block, 0, stream>>>(body, std::uint32_t(n)); });
   }
   template <class Body, class R>
   void bounds(const char* step, std::size_t n, const Body& body, cuda::BuildState<R>* build) {
     if (n == 0) return;
     launch(step, [&] {
-      bounds_kernel<R><<<blocks(n), block, 0, stream>>>(body, std::uint32_t(n), build);
+      bounds_kernel<R><<<grid(n), block, 0, stream>>>(body, std::uint32_t(n), build);
     });
   }
   template <class Body>
@@ -253,11 +262,16 @@ class CudaDevice {
 
   CudaDevice() {
     check(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking), "cudaStreamCreate");
+    int dev = 0, sms = 0;
+    check(cudaGetDevice(&dev), "cudaGetDevice");
+    check(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, dev), "multiprocessors");
+    max_blocks_ = unsigned(8 * sms);  // 2048 threads per multiprocessor at 256 per block
     const char* profile = std::getenv("TSG_CUDA_PROFILE");
     if (profile && std::string(profile) == "1") timer_ = std::make_unique<StepTimer>();
   }
   CudaDevice(CudaDevice&& o) noexcept
-      : stream_(std::exchange(o.stream_, nullptr)), timer_(std::move(o.timer_)) {}
+      : stream_(std::exchange(o.stream_, nullptr)), max_blocks_(o.max_blocks_),
+        timer_(std::move(o.timer_)) {}
   CudaDevice(const CudaDevice&) = delete;
   ~CudaDevice() {
     forget_graphs();
@@ -289,7 +303,7 @@ class CudaDevice {
 
   void run_cycles(const cuda::CycleData<float>& d, int parity, std::uint64_t cycles) {
     if (timer_) {
-      CudaExec exec{stream_, timer_.get()};
+      CudaExec exec{stream_, max_blocks_, timer_.get()};
       for (std::uint64_t c = 0; c < cycles; ++c, parity ^= 1) {
         cuda::record_cycle(exec, d, parity);
         timer_->collect();
@@ -308,14 +322,14 @@ class CudaDevice {
   }
 
   void refill(const cuda::CycleData<float>& d) {
-    CudaExec exec{stream_};
+    CudaExec exec{stream_, max_blocks_};
     cuda::record_refill(exec, d);
     check(cudaGetLastError(), "neighbour list refill");
   }
 
   template <class Body>
   void apply(std::size_t n, const Body& body) {
-    CudaExec{stream_}.for_each("apply", n, body);
+    CudaExec{stream_, max_blocks_}.for_each("apply", n, body);
     check(cudaGetLastError(), "apply");
   }
 
@@ -354,7 +368,7 @@ class CudaDevice {
     if (!graph) {
       cudaGraph_t g;
       check(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal), "capture");
-      CudaExec exec{stream_};
+      CudaExec exec{stream_, max_blocks_};
       for (int c = 0; c < cycles; ++c) cuda::record_cycle(exec, d, (parity + c) & 1);
       check(cudaStreamEndCapture(stream_, &g), "capture");
       const cudaError_t e = cudaGraphInstantiate(&graph, g, 0);
@@ -373,6 +387,7 @@ class CudaDevice {
   }
 
   cudaStream_t stream_ = nullptr;
+  unsigned max_blocks_ = 0;
   std::unique_ptr<StepTimer> timer_;
   cuda::CycleData<float> recorded_for_, profiled_;
   cudaGraphExec_t block_[2] = {}, single_[2] = {};  // by the parity they start at
