@@ -8,7 +8,8 @@
 #   run(command="bash tools/gpu_check.sh", timeout_s=480)
 # It needs about 6 minutes on an H100 (build about 4 on 16 cores, bench about 2); that leaves
 # room for one rerun in a 15-minute lease. Results: $OUT/bench.json (graph replay),
-# $OUT/bench_profile.json (per-kernel times, bandwidth), $OUT/tests.log, $OUT/gpu.txt.
+# $OUT/bench_cpu.json (cpu on the same machine), $OUT/bench_profile.json (per-kernel times,
+# bandwidth), $OUT/tests.log, $OUT/gpu.txt.
 set -euo pipefail
 OUT="${OUT:-/tmp/tsg_gpu_check}"
 mkdir -p "$OUT"
@@ -29,9 +30,13 @@ export OMP_WAIT_POLICY=passive
   "$build/tests/tsg_measure_tests" --gtest_filter='Bend.CudaAgreesWithCpuWithinHalfAPercent'
 } 2>&1 | tee "$OUT/tests.log" | grep -E "^\[  (PASSED|FAILED|SKIPPED)|OK \]|FAILED|max deviation|EI_sim" || true
 
-bench=(--backend cuda --swarm-nodes 1e6,1e7 --min-time 2)
-"$build/src/app/tsg" bench "${bench[@]}" --json "$OUT/bench.json"
-TSG_CUDA_PROFILE=1 "$build/src/app/tsg" bench "${bench[@]}" --min-time 0.5 \
+"$build/src/app/tsg" bench --backend cuda --swarm-nodes 1e6,1e7 --min-time 2 \
+  --json "$OUT/bench.json"
+# The cpu figures of the same cases on this machine's 16 cores, for the ratio.
+"$build/src/app/tsg" bench --backend cpu --cases mt_swarm_128,mt_swarm_512,chains_1e6 \
+  --json "$OUT/bench_cpu.json"
+TSG_CUDA_PROFILE=1 "$build/src/app/tsg" bench --backend cuda --swarm-nodes 1e6,1e7 \
+  --cases mt_swarm_128,mt_swarm_512,swarm_1000000,swarm_10000000 --min-time 0.5 \
   --json "$OUT/bench_profile.json"
 grep -q '\[  FAILED  \]' "$OUT/tests.log" && { echo "some GPU tests failed: $OUT/tests.log" >&2; exit 1; }
 echo "done: $OUT"
