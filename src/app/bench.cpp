@@ -1,10 +1,8 @@
 // tsg bench: engine throughput on chain swarms and the thesis's swarm scenes, as JSON.
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,14 +39,12 @@ struct BenchCase {
 // Chains of 100 particles: three densities at 10^5 nodes (the cost per cycle should not depend
 // on how many contacts occur), and 10^4 ... 10^6 nodes at one density (how cost grows); then the
 // thesis's swarm scenes (Table 13) from examples/; then generated swarms of the asked sizes
-// (--swarm-nodes, the GPU's scale: none by default). Only the cases `wanted` names are built.
-std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_nodes,
-                                   const std::function<bool(const std::string&)>& wanted) {
+// (--swarm-nodes, the GPU's scale: none by default).
+std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_nodes) {
   const std::uint32_t len = quick ? 10 : 100;
   const std::uint32_t base = quick ? 100 : 1000;
   std::vector<BenchCase> cases;
   auto chains = [&](const std::string& name, std::uint32_t n, double density) {
-    if (!wanted(name)) return;
     ChainSwarmParams p;
     p.chains = n;
     p.length = len;
@@ -71,7 +67,6 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
     double thesis_hz, goal;
   } swarms[] = {{"mt_swarm_128", 90, 2500}, {"mt_swarm_512", 55, 520}};
   for (const auto& sw : swarms) {
-    if (!wanted(sw.name)) continue;
     const std::string file = std::string(TSG_EXAMPLES_DIR) + "/" + sw.name + ".toml";
     Scene scene = load_scene(file);
     cases.push_back({sw.name, std::move(scene.system), scene.environment,
@@ -81,7 +76,7 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
   }
   // The tubulin dimer 1JFF as an atomic model (6702 particles), when the shared data is here.
   const std::string pdb = std::string(TSG_EXAMPLES_DIR) + "/../../shared/data/1jff.pdb";
-  if (!quick && wanted("molecule_1jff_atomic") && std::filesystem::exists(pdb)) {
+  if (!quick && std::filesystem::exists(pdb)) {
     const auto t0 = std::chrono::steady_clock::now();
     const Molecule m = read_molecule(pdb);
     const double load_s = seconds_since(t0);
@@ -200,7 +195,6 @@ void add_bench_command(CLI::App& app) {
     bool quick = false;
     double min_seconds = 1.0;
     std::vector<double> swarm_nodes;
-    std::vector<std::string> cases;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("bench", "Measure engine throughput on chain swarms and the swarm scenes");
@@ -215,26 +209,19 @@ void add_bench_command(CLI::App& app) {
                   "Also generated chain swarms of about these many nodes (e.g. 1e6,1e7)")
       ->delimiter(',')
       ->check(CLI::Range(100.0, 4.0e9));
-  cmd->add_option("--cases", opt->cases,
-                  "Only these cases, by name (e.g. mt_swarm_512,swarm_10000000,bend_default)")
-      ->delimiter(',');
   cmd->callback([opt] {
     const double min_seconds = opt->quick ? 0.01 : opt->min_seconds;
     nlohmann::json results = nlohmann::json::array();
     std::fprintf(stderr, "%-14s %9s %14s %18s %12s\n", "case", "nodes", "cycles/s",
                  "node-cycles/s", "contacts");
-    const auto wanted = [&](const std::string& name) {
-      return opt->cases.empty() ||
-             std::find(opt->cases.begin(), opt->cases.end(), name) != opt->cases.end();
-    };
-    for (const BenchCase& c : bench_cases(opt->quick, opt->swarm_nodes, wanted)) {
+    for (const BenchCase& c : bench_cases(opt->quick, opt->swarm_nodes)) {
       nlohmann::json r = run_case(c, opt->backend, opt->threads, min_seconds);
       std::fprintf(stderr, "%-14s %9zu %14.1f %18.3e %12.0f\n", c.name.c_str(),
                    r["nodes"].get<std::size_t>(), r["cycles_per_s"].get<double>(),
                    r["node_cycles_per_s"].get<double>(), r["contacts_per_cycle"].get<double>());
       results.push_back(std::move(r));
     }
-    if (!opt->quick && wanted("bend_default")) results.push_back(bend_case(opt->backend));
+    if (!opt->quick) results.push_back(bend_case(opt->backend));
     nlohmann::json machine = machine_description();
     machine["device"] = make_backend(opt->backend, {opt->threads})->device();
     const nlohmann::json doc = {{"machine", machine}, {"results", results}};
