@@ -40,9 +40,10 @@ add_library(tsg_interact
 target_link_libraries(tsg_interact PUBLIC tsg_io tsg_core)
 
 add_library(tsg_scene
+  scene/hands_run.cpp
   scene/scene.cpp
   scene/scene_run.cpp)
-target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core PRIVATE tsg_measure tsg_molecule
+target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core tsg_interact PRIVATE tsg_measure tsg_molecule
                       tomlplusplus::tomlplusplus)
 
 add_library(tsg_measure

@@ -31,6 +31,7 @@ tsg_test(tsg_model_tests
   model/test_tensegrity.cpp)
 
 tsg_test(tsg_scene_tests
+  scene/test_hands_run.cpp
   scene/test_scene.cpp)
 target_compile_definitions(tsg_scene_tests PRIVATE
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

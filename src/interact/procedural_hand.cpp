@@ -86,17 +86,18 @@ GestureScript gesture_script(const std::string& name) {
   throw ParameterError("unknown gesture '" + name + "'; known:" + known);
 }
 
-ProceduralSource::ProceduralSource(GestureScript script, Hand side)
-    : script_(std::move(script)), side_(side) {
-  last_ = sample(side_, 0).skeleton;
+ProceduralSource::ProceduralSource(GestureScript script, Hand side, bool both)
+    : script_(std::move(script)), side_(side), both_(both) {
+  for (Hand h : {Hand::left, Hand::right})
+    if (present(h)) last_[std::size_t(h)] = sample(h, 0).skeleton;
 }
 
 TrackedHand ProceduralSource::sample(Hand hand, double t) {
   TrackedHand out;
-  if (hand != side_) return out;
+  if (!present(hand)) return out;
   const bool lost = script_.lost_from_s >= 0 && t >= script_.lost_from_s && t < script_.lost_to_s;
   if (lost) {
-    out.skeleton = last_;
+    out.skeleton = last_[std::size_t(hand)];
     return out;
   }
   Vec3d at{};  // where the gesture's reference point goes
@@ -114,10 +115,11 @@ TrackedHand ProceduralSource::sample(Hand hand, double t) {
     at.z = -0.1 + 0.2 * smooth(0.8, 3.6, t);
   }
   if (hand == Hand::left) reference.z = -reference.z;
-  const Vec3d wrist = at - reference;
+  Vec3d wrist = at - reference;
+  if (both_ && hand == Hand::left) wrist.z += 0.12;
   out.skeleton = procedural_hand(hand, wrist, pinch, 0);
   out.tracked = true;
-  last_ = out.skeleton;
+  last_[std::size_t(hand)] = out.skeleton;
   return out;
 }
 

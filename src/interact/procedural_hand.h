@@ -31,15 +31,17 @@ GestureScript gesture_script(const std::string& name);
 
 class ProceduralSource final : public TrackingSource {
  public:
-  explicit ProceduralSource(GestureScript script, Hand side = Hand::right);
+  // One hand, or both (the left one mirrored and 12 cm further along +z).
+  explicit ProceduralSource(GestureScript script, Hand side = Hand::right, bool both = false);
   TrackedHand sample(Hand hand, double time_s) override;
-  bool present(Hand hand) const override { return hand == side_; }
+  bool present(Hand hand) const override { return both_ || hand == side_; }
   double duration_s() const override { return script_.duration_s; }
 
  private:
   GestureScript script_;
   Hand side_;
-  HandSkeleton last_{};
+  bool both_;
+  std::array<HandSkeleton, 2> last_{};
 };
 
 // A recording of a source: one frame per hand every 1/rate_hz seconds.

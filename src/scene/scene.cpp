@@ -327,7 +327,8 @@ class SceneReader {
 
   Scene read(const toml::table& root) {
     Table top{root, "", file_};
-    top.allow({"units", "environment", "run", "output", "object", "joint", "trigger", "trap"});
+    top.allow({"units", "environment", "run", "output", "object", "joint", "trigger", "trap",
+               "hands", "haptics"});
     Scene s;
     s.file = file_;
     if (top.has("units")) s.units = read_units(top.sub("units"));
@@ -350,6 +351,8 @@ class SceneReader {
       if (s.output.trajectory_every == 0) out.fail_key("trajectory_every", "must be >= 1");
       if (s.output.observables_every == 0) out.fail_key("observables_every", "must be >= 1");
     }
+    if (top.has("hands")) read_hands(top.sub("hands"), s.hands);
+    if (top.has("haptics")) read_haptics(top.sub("haptics"), s.hands);
     const std::vector<Table> objects = tables(root, "object", file_);
     if (objects.empty())
       top.fail(root.source(), "the scene has no objects; add an [[object]] table");
@@ -364,12 +367,75 @@ class SceneReader {
   }
 
  private:
+  static void read_hands(const Table& t, HandsSetup& h) {
+    t.allow({"scale", "origin", "size", "contact_scale", "spacing", "frame_rate", "cycles_per_frame",
+             "grab"});
+    h.hand.scale = t.number("scale", h.hand.scale);
+    h.hand.origin = t.vec("origin", h.hand.origin);
+    h.hand.size = t.number("size", h.hand.size);
+    h.hand.contact_scale = t.number("contact_scale", h.hand.contact_scale);
+    h.hand.spacing = t.number("spacing", h.hand.spacing);
+    h.frame_rate_hz = t.number("frame_rate", h.frame_rate_hz);
+    h.cycles_per_frame = t.count("cycles_per_frame", h.cycles_per_frame);
+    if (!(h.frame_rate_hz > 0)) t.fail_key("frame_rate", "must be > 0 (frames per second)");
+    if (h.cycles_per_frame == 0) t.fail_key("cycles_per_frame", "must be >= 1");
+    t.checked([&] { validate(h.hand); });
+    if (t.has("grab")) {
+      const Table g = t.sub("grab");
+      g.allow({"pinch_close_m", "pinch_open_m", "fist_close_m", "fist_open_m", "radius", "stiffness"});
+      h.grab.pinch_close_m = g.number("pinch_close_m", h.grab.pinch_close_m);
+      h.grab.pinch_open_m = g.number("pinch_open_m", h.grab.pinch_open_m);
+      h.grab.fist_close_m = g.number("fist_close_m", h.grab.fist_close_m);
+      h.grab.fist_open_m = g.number("fist_open_m", h.grab.fist_open_m);
+      h.grab.radius = g.number("radius", h.grab.radius);
+      h.grab.stiffness = g.number("stiffness", h.grab.stiffness);
+      g.checked([&] { validate(h.grab); });
+    }
+  }
+
+  static void read_haptics(const Table& t, HandsSetup& h) {
+    t.allow({"force_full", "speed_full", "b_low", "b_high", "five_levels", "servo_interval_s",
+             "servo_hysteresis", "hold_frames", "parts_left", "parts_right"});
+    HapticMapping& m = h.haptic;
+    m.force_full = t.number("force_full", m.force_full);
+    m.speed_full = t.number("speed_full", m.speed_full);
+    m.b_low = t.number("b_low", m.b_low);
+    m.b_high = t.number("b_high", m.b_high);
+    m.five_levels = t.boolean("five_levels", m.five_levels);
+    m.servo_interval_s = t.number("servo_interval_s", m.servo_interval_s);
+    m.servo_hysteresis = int(t.count32("servo_hysteresis", std::uint32_t(m.servo_hysteresis)));
+    m.hold_frames = int(t.count32("hold_frames", std::uint32_t(m.hold_frames)));
+    if (!(m.force_full > 0)) t.fail_key("force_full", "must be > 0");
+    if (!(m.speed_full > 0)) t.fail_key("speed_full", "must be > 0");
+    if (!(m.b_high > m.b_low)) t.fail_key("b_high", "must be greater than b_low");
+    if (!(m.servo_interval_s >= 0)) t.fail_key("servo_interval_s", "must be >= 0");
+    if (m.servo_hysteresis > 255) t.fail_key("servo_hysteresis", "must be at most 255");
+    read_parts(t, "parts_left", h.parts_left);
+    read_parts(t, "parts_right", h.parts_right);
+  }
+
+  static void read_parts(const Table& t, std::string_view key,
+                         std::array<std::uint8_t, haptic_site_count>& parts) {
+    const toml::node* n = t.t.get(key);
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != haptic_site_count)
+      t.fail_key(key, "must be 6 part IDs (thumb, index, middle, ring, little, wrist), like "
+                      "[0x10, 0x11, 0x12, 0x13, 0x14, 0x15]");
+    for (std::size_t i = 0; i < haptic_site_count; ++i) {
+      const toml::node& e = *a->get(i);
+      if (!e.is_integer() || e.as_integer()->get() < 0 || e.as_integer()->get() > 255)
+        t.fail(e.source(), t.name(key) + " must hold part IDs from 0 to 255 (0x00 to 0xFF)");
+      parts[i] = std::uint8_t(e.as_integer()->get());
+    }
+  }
+
   void read_object(const Table& t, Scene& s) {
     t.allow({"name", "type", "k_pp", "k_aa", "k_ap", "anchor_distance", "n_sections",
              "section_length", "bridge", "twist_brace", "bridge_all_corners", "ei", "radius", "size", "spacing", "cutoff", "k", "placement",
              "origin", "direction", "path", "smooth", "count", "box_min", "box_max", "seed",
              "fix_anchor_sets", "fix_particles", "load", "shape", "file", "model", "hydrogens",
-             "waters", "angstrom_per_unit", "k_spring", "b_weight"});
+             "waters", "angstrom_per_unit", "k_spring", "b_weight", "b_factor"});
     if (!t.has("name")) t.fail(t.t.source(), "[" + t.where + "] needs a 'name'");
     const std::string name = t.string("name", "");
     for (const SceneObject& o : s.objects)
@@ -397,6 +463,10 @@ class SceneReader {
     if (b.type != "tensegrity" && t.has("path"))
       t.fail_key("path", "only tensegrity filaments follow a path");
 
+    const double b_factor = t.number("b_factor", 0);
+    if (!(b_factor >= 0)) t.fail_key("b_factor", "must be >= 0 (Angstrom^2)");
+    if (b.type == "molecule" && t.has("b_factor"))
+      t.fail_key("b_factor", "a molecule's particles carry their own B-factors");
     std::vector<ObjectNodes> built;
     const auto next_id = [&] { return std::uint32_t(s.objects.size() + built.size()); };
     t.checked([&] {
@@ -469,6 +539,7 @@ class SceneReader {
           s.loads[obj.particles[k]] = load->second;
       }
       SceneObject so{name, b.type, obj, shapes, b.tensegrity};
+      so.b_factor = b_factor;
       so.shapes["initial"] = rest_lengths(s.system, obj);
       s.objects.push_back(std::move(so));
     }

@@ -10,6 +10,9 @@
 #include "core/environment.h"
 #include "core/error.h"
 #include "core/system.h"
+#include "interact/grab.h"
+#include "interact/haptic_rendering.h"
+#include "interact/particle_hand.h"
 #include "model/object.h"
 #include "model/tensegrity.h"
 #include "model/units.h"
@@ -28,6 +31,19 @@ struct SceneObject {
   // Rest lengths of the object's springs for each named shape; "initial" is the built one.
   std::map<std::string, std::vector<double>> shapes;
   TensegrityParams params;  // tensegrity objects: what they were built from (ei calibrated)
+  double b_factor = 0;  // objects without atoms: the B-factor a haptic finger feels (Angstrom^2)
+};
+
+// Tracked hands in the scene ([hands], [hands.grab], [haptics]; docs/haptics.md).
+struct HandsSetup {
+  HandConfig hand;
+  GrabConfig grab;
+  HapticMapping haptic;
+  double frame_rate_hz = 90;            // tracking samples and haptic frames per second
+  std::uint64_t cycles_per_frame = 100;
+  // Glove part IDs of each hand's sites (thumb, index, middle, ring, little, wrist).
+  std::array<std::uint8_t, haptic_site_count> parts_left{0x20, 0x21, 0x22, 0x23, 0x24, 0x25};
+  std::array<std::uint8_t, haptic_site_count> parts_right{0x10, 0x11, 0x12, 0x13, 0x14, 0x15};
 };
 
 // At `cycle`, every object named `object` takes the rest lengths of `shape`.
@@ -61,6 +77,7 @@ struct Scene {
   std::vector<ShapeTrigger> triggers;  // sorted by cycle
   std::vector<SceneTrap> traps;
   SceneOutput output;
+  HandsSetup hands;
   std::uint64_t cycles = 1000;
   std::string backend = "cpu";
   int threads = 0;

@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "interact/tracking.h"
+
 namespace {
 
 struct Result {
@@ -191,6 +193,43 @@ TEST(Cli, UnwritableOutputNamesTheFile) {
   const Result r = run("bench --quick --json /nonexistent-dir/out.json");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("/nonexistent-dir/out.json"), std::string::npos) << r.output;
+}
+
+TEST(Cli, HapticsReplayDrivesTheDeviceAndSummarises) {
+  const auto dir = temp_dir();
+  const std::string ex = TSG_EXAMPLES_DIR;
+  const Result r = run("haptics replay " + ex + "/recordings/hand_push.hands " + ex +
+                       "/hands_push.toml --device log:" + (dir / "glove.csv").string() +
+                       " --json " + (dir / "replay.json").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("tracking lost, the hand is frozen at 2.20 s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Latency from tracking sample"), std::string::npos) << r.output;
+  std::ifstream json(dir / "replay.json");
+  const nlohmann::json j = nlohmann::json::parse(json);
+  EXPECT_EQ(j["frames"], 360);
+  EXPECT_EQ(j["commands_sent"], 2160);
+  EXPECT_GT(j["hands"]["right"]["peak_feedback"]["index"]["pressure"].get<int>(), 0);
+  std::ifstream csv(dir / "glove.csv");
+  std::size_t rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 2161u) << "a header and every command";
+
+  const Result gen = run("haptics generate sweep --rate 10 --out " + (dir / "s.hands").string());
+  ASSERT_EQ(gen.status, 0) << gen.output;
+  EXPECT_EQ(tsg::read_recording((dir / "s.hands").string()).size(), 41u);
+  const Result bad_gesture = run("haptics generate wave --out " + (dir / "w.hands").string());
+  EXPECT_EQ(bad_gesture.status, 2);
+  EXPECT_NE(bad_gesture.output.find("known: push pinch sweep"), std::string::npos) << bad_gesture.output;
+  std::ofstream(dir / "broken.hands") << "tsg-hands 1\nframe 0 right tracked\n1 2 3\n";
+  const Result broken = run("haptics replay " + (dir / "broken.hands").string() + " " + ex +
+                            "/hands_push.toml");
+  EXPECT_EQ(broken.status, 2);
+  EXPECT_NE(broken.output.find("broken.hands:3"), std::string::npos) << broken.output;
+  const Result no_port = run("haptics replay procedural:push " + ex +
+                             "/hands_push.toml --device /dev/ttyUSB-not-here");
+  EXPECT_EQ(no_port.status, 2);
+  EXPECT_NE(no_port.output.find("/dev/ttyUSB-not-here"), std::string::npos) << no_port.output;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, ListsBackends) {

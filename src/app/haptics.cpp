@@ -1,0 +1,172 @@
+// tsg haptics replay | generate: a scene touched by recorded or procedural hands, driving the
+// glove (or a log, or a simulated stick); and the procedural recordings.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <unistd.h>
+
+#include "app/jobs.h"
+#include "backends/registry.h"
+#include "core/error.h"
+#include "interact/procedural_hand.h"
+#include "io/atomic_file.h"
+#include "scene/hands_run.h"
+
+namespace tsg {
+namespace {
+
+std::unique_ptr<TrackingSource> open_source(const std::string& recording) {
+  const std::string procedural = "procedural:";
+  if (recording.rfind(procedural, 0) == 0)
+    return std::make_unique<ProceduralSource>(gesture_script(recording.substr(procedural.size())));
+  return std::make_unique<ReplaySource>(read_recording(recording));
+}
+
+std::unique_ptr<HapticDevice> open_device(const std::string& device) {
+  if (device.empty()) return nullptr;
+  if (device == "sim") return open_simulated_device();
+  if (device.rfind("log:", 0) == 0) return open_log_device(device.substr(4));
+  return open_serial_device(device);
+}
+
+void add_replay(CLI::App& parent) {
+  struct Options {
+    std::string recording, scene, device, backend, json;
+    std::uint64_t frames = 0;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = parent.add_subcommand(
+      "replay", "Run a scene touched by recorded hands, headless, and drive a haptic device");
+  cmd->add_option("recording", opt->recording,
+                  "Hand recording (docs/haptics.md), or procedural:push|pinch|sweep")
+      ->required();
+  cmd->add_option("scene", opt->scene, "Scene file with a [hands] table (docs/haptics.md)")
+      ->required();
+  cmd->add_option("--device", opt->device,
+                  "Serial port of the glove's stick (/dev/ttyUSB0), log:FILE.csv, or sim");
+  cmd->add_option("--backend", opt->backend, "Backend instead of the scene's");
+  cmd->add_option("--frames", opt->frames, "Stop after this many frames (default: the recording)");
+  cmd->add_option("--json", opt->json, "Write a JSON summary to this file");
+  cmd->callback([opt] {
+    const Scene scene = load_scene(opt->scene);
+    const std::unique_ptr<TrackingSource> source = open_source(opt->recording);
+    const std::unique_ptr<HapticDevice> device = open_device(opt->device);
+    const std::string backend = opt->backend.empty() ? scene.backend : opt->backend;
+    HandsRun run(scene, *source, make_backend(backend, {scene.threads}), device.get());
+    const bool terminal = ::isatty(2);
+    std::uint64_t frames = 0, cycles = 0, sent = 0, dropped = 0;
+    double latency_sum = 0, latency_max = 0, simulate_sum = 0;
+    nlohmann::json hands = nlohmann::json::object(), events = nlohmann::json::array();
+    std::array<std::array<int, 3>, 12> peak{};  // per hand site: frequency, amplitude, pressure
+    while (!run.done() && (opt->frames == 0 || frames < opt->frames)) {
+      const HandsFrame f = run.frame();
+      ++frames;
+      cycles += f.run.cycles;
+      sent += f.commands_sent;
+      dropped += f.commands_dropped;
+      latency_sum += f.latency_s;
+      latency_max = std::max(latency_max, f.latency_s);
+      simulate_sum += f.simulate_s;
+      for (std::size_t h = 0; h < 2; ++h)
+        if (f.hands[h])
+          for (std::size_t s = 0; s < haptic_site_count; ++s) {
+            const HapticCommand& c = f.hands[h]->sites[s].command;
+            auto& p = peak[h * haptic_site_count + s];
+            p = {std::max(p[0], int(c.frequency)), std::max(p[1], int(c.amplitude)),
+                 std::max(p[2], int(c.pressure))};
+          }
+      for (const std::string& e : run.events()) {
+        std::fprintf(stderr, "%s%s\n", terminal ? "\r\033[K" : "", e.c_str());
+        events.push_back(e);
+      }
+      run.events().clear();
+      if (terminal && frames % 30 == 0)
+        std::fprintf(stderr, "\r\033[Kframe %llu, %.2f s of tracking", (unsigned long long)frames,
+                     f.time_s);
+    }
+    if (terminal) std::fprintf(stderr, "\r\033[K");
+    for (Hand h : {Hand::left, Hand::right}) {
+      if (!run.hand(h)) continue;
+      nlohmann::json sites = nlohmann::json::object();
+      for (std::size_t s = 0; s < haptic_site_count; ++s) {
+        const auto& p = peak[std::size_t(h) * haptic_site_count + s];
+        sites[to_string(HapticSite(s))] = {{"frequency", p[0]}, {"amplitude", p[1]}, {"pressure", p[2]}};
+      }
+      hands[h == Hand::left ? "left" : "right"] = {{"particles", run.hand(h)->nodes.size()},
+                                                   {"peak_feedback", sites}};
+    }
+    const double mean_latency = frames ? latency_sum / double(frames) : 0;
+    const nlohmann::json summary = {
+        {"scene", opt->scene},
+        {"recording", opt->recording},
+        {"backend", backend},
+        {"frames", frames},
+        {"tracking_s", run.time_s()},
+        {"cycles", cycles},
+        {"frame_rate_hz", scene.hands.frame_rate_hz},
+        {"hands", hands},
+        {"device", device ? device->name() : "none"},
+        {"device_summary", device ? device->summary() : ""},
+        {"commands_sent", sent},
+        {"commands_dropped", dropped},
+        {"latency_mean_s", mean_latency},
+        {"latency_max_s", latency_max},
+        {"simulate_mean_s", frames ? simulate_sum / double(frames) : 0},
+        {"events", events}};
+    std::printf("Replayed %s on %s: %llu frames (%.2f s of tracking), %llu cycles.\n",
+                opt->recording.c_str(), opt->scene.c_str(), (unsigned long long)frames,
+                run.time_s(), (unsigned long long)cycles);
+    for (auto& [side, h] : hands.items()) {
+      std::printf("%s hand, %zu particles; peak feedback (frequency/amplitude/pressure):", side.c_str(),
+                  h["particles"].get<std::size_t>());
+      for (auto& [site, p] : h["peak_feedback"].items())
+        std::printf(" %s %d/%d/%d", site.c_str(), p["frequency"].get<int>(),
+                    p["amplitude"].get<int>(), p["pressure"].get<int>());
+      std::printf("\n");
+    }
+    const double frame_budget = 1.0 / scene.hands.frame_rate_hz;
+    std::printf("Latency from tracking sample to the last haptic command: mean %.2f ms, max %.2f ms "
+                "(a frame is %.2f ms)%s.\n",
+                mean_latency * 1e3, latency_max * 1e3, frame_budget * 1e3,
+                latency_max <= frame_budget ? "" : "; slower than real time");
+    if (device)
+      std::printf("Device %s: %llu commands sent, %llu dropped. %s\n", device->name().c_str(),
+                  (unsigned long long)sent, (unsigned long long)dropped, device->summary().c_str());
+    if (!opt->json.empty()) write_file_atomically(opt->json, summary.dump(2) + "\n");
+  });
+}
+
+void add_generate(CLI::App& parent) {
+  struct Options {
+    std::string gesture, out;
+    double rate = 30;
+    bool both = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = parent.add_subcommand("generate", "Write a hand recording of a procedural gesture");
+  cmd->add_option("gesture", opt->gesture, "push, pinch or sweep")->required();
+  cmd->add_option("--out", opt->out, "Recording file to write")->required();
+  cmd->add_option("--rate", opt->rate, "Frames per second")->capture_default_str();
+  cmd->add_flag("--both", opt->both, "Both hands (the left mirrored beside the right)");
+  cmd->callback([opt] {
+    ProceduralSource source(gesture_script(opt->gesture), Hand::right, opt->both);
+    const std::vector<RecordedFrame> frames = record(source, opt->rate);
+    write_recording(opt->out, frames);
+    std::printf("Wrote %s: %zu frames of %s over %.1f s.\n", opt->out.c_str(), frames.size(),
+                opt->gesture.c_str(), source.duration_s());
+  });
+}
+
+}  // namespace
+
+void add_haptics_command(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("haptics", "Hands and haptic feedback without the hardware");
+  cmd->require_subcommand(1);
+  add_replay(*cmd);
+  add_generate(*cmd);
+}
+
+}  // namespace tsg

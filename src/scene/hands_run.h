@@ -1,0 +1,76 @@
+// A scene touched by tracked hands (SPEC section 5): each frame the hands follow the tracking
+// source, grab and let go, the scene advances the frame's cycles, and each haptic site's
+// feedback goes to the haptic device. Used by `tsg haptics replay` and the viewer.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "interact/grab.h"
+#include "interact/hand_haptics.h"
+#include "interact/haptic_device.h"
+#include "interact/particle_hand.h"
+#include "interact/tracking.h"
+#include "scene/scene_run.h"
+
+namespace tsg {
+
+struct HandFrame {
+  bool tracked = false;
+  Gesture gesture = Gesture::open;
+  std::size_t held = 0;  // particles held by the grab
+  std::array<HapticSiteFrame, haptic_site_count> sites{};
+};
+
+struct HandsFrame {
+  std::uint64_t frame = 0;
+  double time_s = 0;                          // tracking time at the frame's end
+  RunReport run;                              // the frame's cycles
+  std::array<std::optional<HandFrame>, 2> hands;  // left, right; empty: not in the source
+  std::size_t commands_sent = 0, commands_dropped = 0;
+  double latency_s = 0;  // from taking the tracking sample to the last command leaving
+  double simulate_s = 0;  // of which advancing the scene
+};
+
+class HandsRun {
+ public:
+  // Adds the source's hands to (a copy of) the scene as particle hands and starts it on the
+  // backend; `device` may be null (no glove). Throws ParameterError when the source tracks no
+  // hand, or a hand is not tracked at the start.
+  HandsRun(Scene scene, TrackingSource& source, std::unique_ptr<Backend> backend,
+           HapticDevice* device);
+  HandsRun(const HandsRun&) = delete;  // the scene run refers to the scene held here
+  HandsRun& operator=(const HandsRun&) = delete;
+
+  // One frame: 1 / frame_rate seconds of tracking and cycles_per_frame cycles.
+  HandsFrame frame();
+  bool done() const;
+  double time_s() const { return time_s_; }
+  SceneRun& scene_run() { return *run_; }
+  const Scene& scene() const { return scene_; }
+  const std::optional<ParticleHand>& hand(Hand h) const { return hands_[std::size_t(h)]; }
+  // What happened that a user should hear about (tracking lost or found, the device gone),
+  // each once, with its time; cleared by the caller.
+  std::vector<std::string>& events() { return events_; }
+
+ private:
+  Scene scene_;
+  TrackingSource& source_;
+  HapticDevice* device_;
+  std::unique_ptr<SceneRun> run_;
+  std::array<std::optional<ParticleHand>, 2> hands_;
+  std::array<std::optional<HandHaptics>, 2> haptics_;
+  std::array<Grabber, 2> grabbers_;
+  std::array<bool, 2> tracked_{true, true};
+  std::vector<std::uint32_t> hand_objects_;
+  std::vector<double> b_factor_;  // per node
+  std::vector<std::string> events_;
+  std::uint64_t frame_ = 0;
+  double time_s_ = 0;
+  bool device_lost_reported_ = false;
+};
+
+}  // namespace tsg
