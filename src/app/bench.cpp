@@ -16,6 +16,9 @@
 #include "measure/calibrate.h"
 #include "model/chain_swarm.h"
 #include "molecule/molecule_model.h"
+#include "interact/haptic_device.h"
+#include "interact/procedural_hand.h"
+#include "scene/hands_run.h"
 #include "scene/scene.h"
 
 namespace tsg {
@@ -150,6 +153,55 @@ nlohmann::json bend_case(const std::string& backend) {
           {"ei_sim_static", s.ei_sim}, {"ei_sim_dynamic", d.ei_sim}};
 }
 
+// What two particle hands and their twelve haptic sites add: a scene replayed with both hands
+// pushing (procedural, haptic commands to a simulated stick) against the same scene and cycles
+// without hands; and the latency from each tracking sample to the frame's last haptic command.
+nlohmann::json hands_case(const std::string& name, Scene scene, std::uint64_t cycles_per_frame,
+                          const std::string& backend, int threads, std::uint64_t frames) {
+  scene.hands.cycles_per_frame = cycles_per_frame;
+  ProceduralSource source(gesture_script("push"), Hand::right, true);
+  const std::unique_ptr<HapticDevice> stick = open_simulated_device();
+  HandsRun with(scene, source, make_backend(backend, {threads}), stick.get());
+  double latency_sum = 0, latency_max = 0;
+  std::size_t touching = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::uint64_t f = 0; f < frames; ++f) {
+    const HandsFrame r = with.frame();
+    latency_sum += r.latency_s;
+    latency_max = std::max(latency_max, r.latency_s);
+    for (const auto& h : r.hands)
+      for (const HapticSiteFrame& site : h->sites) touching += site.contact.touching;
+  }
+  const double with_s = seconds_since(t0);
+  SceneRun without(scene, make_backend(backend, {threads}));
+  const auto t1 = std::chrono::steady_clock::now();
+  for (std::uint64_t f = 0; f < frames; ++f) without.advance(cycles_per_frame);
+  const double without_s = seconds_since(t1);
+  const double cycles = double(frames * cycles_per_frame);
+  const double frame_s = 1.0 / scene.hands.frame_rate_hz;
+  std::fprintf(stderr, "%-14s hands add %.2f us per cycle (%+.0f %%); latency mean %.2f ms, "
+               "max %.2f ms (frame %.2f ms)\n", name.c_str(), (with_s - without_s) / cycles * 1e6,
+               100 * (with_s / without_s - 1), latency_sum / double(frames) * 1e3,
+               latency_max * 1e3, frame_s * 1e3);
+  return {{"name", name},
+          {"backend", backend},
+          {"hands", 2},
+          {"haptic_sites", 12},
+          {"hand_particles", with.hand(Hand::left)->nodes.size() + with.hand(Hand::right)->nodes.size()},
+          {"nodes_without_hands", scene.system.nodes.size()},
+          {"frames", frames},
+          {"cycles_per_frame", cycles_per_frame},
+          {"touching_site_frames", touching},
+          {"wall_with_hands_s", with_s},
+          {"wall_without_hands_s", without_s},
+          {"added_per_cycle_s", (with_s - without_s) / cycles},
+          {"added_fraction", with_s / without_s - 1},
+          {"latency_mean_s", latency_sum / double(frames)},
+          {"latency_max_s", latency_max},
+          {"frame_budget_s", frame_s},
+          {"stick", stick->summary()}};
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -181,6 +233,18 @@ void add_bench_command(CLI::App& app) {
       results.push_back(std::move(r));
     }
     if (!opt->quick) results.push_back(bend_case(opt->backend));
+    const std::string examples = TSG_EXAMPLES_DIR;
+    const std::uint64_t hand_frames = opt->quick ? 5 : 360;
+    results.push_back(hands_case("hands_push", load_scene(examples + "/hands_push.toml"), 100,
+                                 opt->backend, opt->threads == 0 ? 1 : opt->threads, hand_frames));
+    if (!opt->quick) {
+      // The 128-filament swarm with two hands in its middle, at the cycles per frame a 90 Hz
+      // frame leaves on this machine's cpu backend.
+      Scene swarm = load_scene(examples + "/mt_swarm_128.toml");
+      swarm.hands.hand.origin = {75, 75, 75};
+      results.push_back(hands_case("hands_mt_swarm_128", std::move(swarm), 10, opt->backend,
+                                   opt->threads, 180));
+    }
     const nlohmann::json doc = {{"machine", machine_description()}, {"results", results}};
     if (!opt->json.empty()) {
       write_file_atomically(opt->json, doc.dump(2) + "\n");

@@ -123,6 +123,16 @@ TrackedHand ProceduralSource::sample(Hand hand, double t) {
   return out;
 }
 
+TrackedHand PointerSource::sample(Hand hand, double) {
+  TrackedHand out;
+  if (hand != side_) return out;
+  Vec3d reference = pressed_ ? pinch_point : index_touch;
+  if (hand == Hand::left) reference.z = -reference.z;
+  out.skeleton = procedural_hand(hand, position_ - reference, pressed_ ? 1.0 : 0.0);
+  out.tracked = true;
+  return out;
+}
+
 std::vector<RecordedFrame> record(TrackingSource& source, double rate_hz) {
   require_positive("recording rate", rate_hz);
   std::vector<RecordedFrame> frames;

@@ -44,6 +44,26 @@ class ProceduralSource final : public TrackingSource {
   std::array<HandSkeleton, 2> last_{};
 };
 
+// A stand-in hand moved by a pointer (the viewer's mouse): the procedural hand with its index
+// tip's touch point where the pointer is, pinching while the button is held.
+class PointerSource final : public TrackingSource {
+ public:
+  explicit PointerSource(Hand side = Hand::right) : side_(side) {}
+  // Where the pointer is (tracking space, metres) and whether its button is held.
+  void set(Vec3d position_m, bool pressed) {
+    position_ = position_m;
+    pressed_ = pressed;
+  }
+  TrackedHand sample(Hand hand, double time_s) override;
+  bool present(Hand hand) const override { return hand == side_; }
+  double duration_s() const override { return 1e300; }  // as long as the user likes
+
+ private:
+  Hand side_;
+  Vec3d position_{};
+  bool pressed_ = false;
+};
+
 // A recording of a source: one frame per hand every 1/rate_hz seconds.
 std::vector<RecordedFrame> record(TrackingSource& source, double rate_hz);
 

@@ -233,6 +233,20 @@ HapticSiteFrame feel(double depth, double slide, double b) {
   return out;
 }
 
+TEST(PointerSource, TheMouseHandTouchesWhereThePointerIsAndPinchesOnTheButton) {
+  PointerSource mouse;
+  mouse.set({0.1, 0.2, 0.3}, false);
+  TrackedHand h = mouse.sample(Hand::right, 0);
+  EXPECT_TRUE(h.tracked);
+  EXPECT_LT(norm(h.skeleton[index_tip].position - Vec3d{0.1, 0.2 + 0.007, 0.3}), 1e-12);
+  EXPECT_EQ(classify(h.skeleton, GrabConfig{}, Gesture::open), Gesture::open);
+  mouse.set({0.1, 0.2, 0.3}, true);
+  h = mouse.sample(Hand::right, 0);
+  EXPECT_EQ(classify(h.skeleton, GrabConfig{}, Gesture::open), Gesture::pinch);
+  EXPECT_LT(norm(grab_point(h.skeleton, Gesture::pinch) - Vec3d{0.1, 0.2, 0.3}), 1e-12);
+  EXPECT_FALSE(mouse.sample(Hand::left, 0).tracked);
+}
+
 TEST(HandHaptics, HarderPressFasterSlideAndHigherBAreFelt) {
   const HapticSiteFrame light = feel(0.1, 0, 40), hard = feel(0.3, 0, 40);
   ASSERT_TRUE(light.contact.touching);
