@@ -59,9 +59,17 @@ TEST(Cli, BenchWritesTheDocumentedJson) {
   std::ifstream in(file);
   const nlohmann::json doc = nlohmann::json::parse(in);
   EXPECT_TRUE(doc["machine"].contains("cpu"));
-  ASSERT_EQ(doc["results"].size(), 6u);  // 5 chain swarms, then the 128-filament scene
+  // 5 chain swarms, the 128-filament scene, then the cost of two hands
+  ASSERT_EQ(doc["results"].size(), 7u);
   EXPECT_EQ(doc["results"][5]["name"], "mt_swarm_128");
-  for (const auto& res : doc["results"]) {
+  const nlohmann::json& hands = doc["results"][6];
+  EXPECT_EQ(hands["name"], "hands_push");
+  for (const char* key : {"added_per_cycle_s", "latency_mean_s", "latency_max_s", "frame_budget_s"})
+    EXPECT_TRUE(hands.contains(key)) << key;
+  EXPECT_NE(hands["stick"].get<std::string>().find("decoded 60 of 60"), std::string::npos)
+      << "5 frames x 12 sites";
+  for (std::size_t i = 0; i < 6; ++i) {
+    const nlohmann::json& res = doc["results"][i];
     for (const char* key : {"name", "backend", "nodes", "springs", "cycles", "cycles_per_s",
                             "node_cycles_per_s"})
       EXPECT_TRUE(res.contains(key)) << key;
