@@ -162,26 +162,30 @@ nlohmann::json hands_case(const std::string& name, Scene scene, std::uint64_t cy
   ProceduralSource source(gesture_script("push"), Hand::right, true);
   const std::unique_ptr<HapticDevice> stick = open_simulated_device();
   HandsRun with(scene, source, make_backend(backend, {threads}), stick.get());
-  double latency_sum = 0, latency_max = 0;
+  SceneRun without(scene, make_backend(backend, {threads}));
+  // Frames with and without hands alternate, so that a change in the machine's load while
+  // the case runs falls on both alike.
+  double latency_sum = 0, latency_max = 0, with_s = 0, without_s = 0, engine_s = 0;
   std::size_t touching = 0;
-  const auto t0 = std::chrono::steady_clock::now();
   for (std::uint64_t f = 0; f < frames; ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
     const HandsFrame r = with.frame();
+    with_s += seconds_since(t0);
+    engine_s += r.simulate_s;
     latency_sum += r.latency_s;
     latency_max = std::max(latency_max, r.latency_s);
     for (const auto& h : r.hands)
       for (const HapticSiteFrame& site : h->sites) touching += site.contact.touching;
+    const auto t1 = std::chrono::steady_clock::now();
+    without.advance(cycles_per_frame);
+    without_s += seconds_since(t1);
   }
-  const double with_s = seconds_since(t0);
-  SceneRun without(scene, make_backend(backend, {threads}));
-  const auto t1 = std::chrono::steady_clock::now();
-  for (std::uint64_t f = 0; f < frames; ++f) without.advance(cycles_per_frame);
-  const double without_s = seconds_since(t1);
   const double cycles = double(frames * cycles_per_frame);
   const double frame_s = 1.0 / scene.hands.frame_rate_hz;
-  std::fprintf(stderr, "%-14s hands add %.2f us per cycle (%+.0f %%); latency mean %.2f ms, "
-               "max %.2f ms (frame %.2f ms)\n", name.c_str(), (with_s - without_s) / cycles * 1e6,
-               100 * (with_s / without_s - 1), latency_sum / double(frames) * 1e3,
+  std::fprintf(stderr, "%-14s hands add %.2f us per cycle (%+.0f %%; %.3f ms per frame outside "
+               "the engine); latency mean %.2f ms, max %.2f ms (frame %.2f ms)\n", name.c_str(),
+               (with_s - without_s) / cycles * 1e6, 100 * (with_s / without_s - 1),
+               (with_s - engine_s) / double(frames) * 1e3, latency_sum / double(frames) * 1e3,
                latency_max * 1e3, frame_s * 1e3);
   return {{"name", name},
           {"backend", backend},
@@ -196,6 +200,7 @@ nlohmann::json hands_case(const std::string& name, Scene scene, std::uint64_t cy
           {"wall_without_hands_s", without_s},
           {"added_per_cycle_s", (with_s - without_s) / cycles},
           {"added_fraction", with_s / without_s - 1},
+          {"outside_engine_per_frame_s", (with_s - engine_s) / double(frames)},
           {"latency_mean_s", latency_sum / double(frames)},
           {"latency_max_s", latency_max},
           {"frame_budget_s", frame_s},
@@ -210,6 +215,7 @@ void add_bench_command(CLI::App& app) {
     int threads = 0;
     bool quick = false;
     double min_seconds = 1.0;
+    std::string only;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("bench", "Measure engine throughput on chain swarms and the swarm scenes");
@@ -218,6 +224,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--threads", opt->threads, "OpenMP threads (0: all cores)")
       ->capture_default_str();
   cmd->add_flag("--quick", opt->quick, "Tiny sizes and short runs (for tests)");
+  cmd->add_option("--case", opt->only, "Only the cases whose name starts with this (e.g. hands)");
   cmd->add_option("--min-time", opt->min_seconds, "Seconds to time each case")
       ->capture_default_str();
   cmd->callback([opt] {
@@ -225,19 +232,22 @@ void add_bench_command(CLI::App& app) {
     nlohmann::json results = nlohmann::json::array();
     std::fprintf(stderr, "%-14s %9s %14s %18s %12s\n", "case", "nodes", "cycles/s",
                  "node-cycles/s", "contacts");
+    const auto wanted = [&](const std::string& name) { return name.rfind(opt->only, 0) == 0; };
     for (const BenchCase& c : bench_cases(opt->quick)) {
+      if (!wanted(c.name)) continue;
       nlohmann::json r = run_case(c, opt->backend, opt->threads, min_seconds);
       std::fprintf(stderr, "%-14s %9zu %14.1f %18.3e %12.0f\n", c.name.c_str(),
                    r["nodes"].get<std::size_t>(), r["cycles_per_s"].get<double>(),
                    r["node_cycles_per_s"].get<double>(), r["contacts_per_cycle"].get<double>());
       results.push_back(std::move(r));
     }
-    if (!opt->quick) results.push_back(bend_case(opt->backend));
+    if (!opt->quick && wanted("bend_default")) results.push_back(bend_case(opt->backend));
     const std::string examples = TSG_EXAMPLES_DIR;
     const std::uint64_t hand_frames = opt->quick ? 5 : 360;
-    results.push_back(hands_case("hands_push", load_scene(examples + "/hands_push.toml"), 100,
+    if (wanted("hands_push"))
+      results.push_back(hands_case("hands_push", load_scene(examples + "/hands_push.toml"), 100,
                                  opt->backend, opt->threads == 0 ? 1 : opt->threads, hand_frames));
-    if (!opt->quick) {
+    if (!opt->quick && wanted("hands_mt_swarm_128")) {
       // The 128-filament swarm with two hands in its middle, at the cycles per frame a 90 Hz
       // frame leaves on this machine's cpu backend.
       Scene swarm = load_scene(examples + "/mt_swarm_128.toml");

@@ -17,6 +17,7 @@ HandHaptics::HandHaptics(const Simulation& sim, const ParticleHand& hand,
     slot_.push_back(std::size_t(it - fixed.begin()));
   }
   for (std::size_t s = 0; s < haptic_site_count; ++s) renderers_.emplace_back(parts[s], mapping);
+  for (double r : sim.system().nodes.radius) max_radius_ = std::max(max_radius_, r);
 }
 
 std::array<HapticSiteFrame, haptic_site_count> HandHaptics::frame(
@@ -45,8 +46,23 @@ std::array<HapticSiteFrame, haptic_site_count> HandHaptics::frame(
       // The touched particle: the free particle nearest the site's centre among those within
       // touching distance of one of its particles.
       const NodeState& st = state();
+      // A box around the site's particles, as far out as any touch reaches, rejects most
+      // nodes with three comparisons.
+      Vec3d lo = hand.position[members[0]], hi = lo;
+      double reach = 0;
+      for (std::size_t m : members) {
+        const Vec3d p = hand.position[m];
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+        reach = std::max(reach, nodes.radius[hand.nodes[m]]);
+      }
+      reach += max_radius_ + 0.5;
       double best = 1e300;
       for (std::uint32_t i = 0; i < nodes.size(); ++i) {
+        const Vec3d p = st.position[i];
+        if (p.x < lo.x - reach || p.x > hi.x + reach || p.y < lo.y - reach ||
+            p.y > hi.y + reach || p.z < lo.z - reach || p.z > hi.z + reach)
+          continue;
         if (nodes.kind[i] != NodeKind::particle || nodes.fixed[i]) continue;
         bool near = false;
         for (std::size_t m : members)

@@ -38,6 +38,7 @@ class HandHaptics {
  private:
   std::vector<std::size_t> slot_;  // per hand particle: its index among the fixed nodes
   std::vector<HapticRenderer> renderers_;
+  double max_radius_ = 0;  // of any node: how far a touch can reach
 };
 
 }  // namespace tsg
