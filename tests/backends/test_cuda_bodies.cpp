@@ -120,6 +120,23 @@ TEST(CudaDevice, GivesTheBitsOfItsBodiesOnTheHost) {
   }
 }
 
+// Run to run, and a run split into pieces (single-cycle and 16-cycle graphs mixed) against whole.
+TEST(CudaDevice, IsDeterministicRunToRunAndAcrossPieces) {
+  if (!cuda_built()) GTEST_SKIP() << "this build has no cuda backend (no CUDA compiler found)";
+  if (const std::string why = backend_unavailable("cuda"); !why.empty()) GTEST_SKIP() << why;
+  EXPECT_TRUE(bitwise_equal(run_swarm(make_backend("cuda"), false).state,
+                            run_swarm(make_backend("cuda"), false).state));
+  const RandomScene scene = random_scene(9);
+  const Environment env = random_scene_environment();
+  Simulation whole(scene.system, make_backend("cuda"), env);
+  Simulation pieces(scene.system, make_backend("cuda"), env);
+  whole.run(150);
+  pieces.run(50);
+  pieces.run(1);
+  pieces.run(99);
+  EXPECT_TRUE(bitwise_equal(whole.state(), pieces.state()));
+}
+
 TEST(CudaDevice, WithoutADeviceTheBackendIsRefusedClearly) {
   if (!cuda_built()) GTEST_SKIP() << "this build has no cuda backend (no CUDA compiler found)";
   if (backend_unavailable("cuda").empty()) GTEST_SKIP() << "a CUDA device is present";
