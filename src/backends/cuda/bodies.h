@@ -9,163 +9,16 @@
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 #include <limits>
 
+#include "backends/cuda/atomics.h"
+#include "backends/cuda/cycle_data.h"
 #include "core/adjacency.h"
 #include "core/cell_grid.h"
 #include "core/hd.h"
 #include "core/physics.h"
 
 namespace tsg::cuda {
-
-// Atomics: the hardware's on the device; plain on the host, where the launch grid is a serial loop.
-TSG_HD std::uint32_t atomic_add(std::uint32_t* p, std::uint32_t v) {
-#if defined(__CUDA_ARCH__)
-  return atomicAdd(p, v);
-#else
-  const std::uint32_t old = *p;
-  *p += v;
-  return old;
-#endif
-}
-// Adds every calling thread's v to *p: on the device summed over the warp first, one atomic per
-// warp (all threads of the warp that are still running must call it).
-TSG_HD void warp_add(unsigned long long* p, std::uint32_t v) {
-#if defined(__CUDA_ARCH__)
-  const unsigned mask = __activemask();
-  const unsigned sum = __reduce_add_sync(mask, v);
-  if (sum && int(threadIdx.x & 31u) == __ffs(int(mask)) - 1) atomicAdd(p, (unsigned long long)sum);
-#else
-  *p += v;
-#endif
-}
-TSG_HD void atomic_min(std::uint32_t* p, std::uint32_t v) {
-#if defined(__CUDA_ARCH__)
-  atomicMin(p, v);
-#else
-  *p = v < *p ? v : *p;
-#endif
-}
-TSG_HD void atomic_max(std::uint32_t* p, std::uint32_t v) {
-#if defined(__CUDA_ARCH__)
-  atomicMax(p, v);
-#else
-  *p = v > *p ? v : *p;
-#endif
-}
-
-// A float (double) as a signed integer of the same order, so that bounds reduce with integer
-// atomic min / max (exact, order-independent). The map is its own inverse.
-template <class R>
-struct OrderedKey;
-template <>
-struct OrderedKey<float> {
-  using type = int;
-  static constexpr int flip = 0x7fffffff;
-};
-template <>
-struct OrderedKey<double> {
-  using type = long long;
-  static constexpr long long flip = 0x7fffffffffffffffll;
-};
-template <class R>
-TSG_HD typename OrderedKey<R>::type ordered_key(R value) {
-  typename OrderedKey<R>::type i;
-  std::memcpy(&i, &value, sizeof i);
-  return i >= 0 ? i : i ^ OrderedKey<R>::flip;
-}
-template <class R>
-TSG_HD R from_ordered_key(typename OrderedKey<R>::type key) {
-  const typename OrderedKey<R>::type i = key >= 0 ? key : key ^ OrderedKey<R>::flip;
-  R value;
-  std::memcpy(&value, &i, sizeof value);
-  return value;
-}
-
-// The environment as the kernels read it (uploaded before each run, never inside it).
-template <class R>
-struct CycleParams {
-  R keep = 1, kick = 0, strength = 0, cap = 0;
-  Vec3<R> gravity{};
-  std::uint64_t seed = 0;
-  std::uint32_t exclude_bonded = 0;
-};
-
-// Counters of one run, uploaded zeroed at its start and read back at its end.
-struct RunCounters {
-  unsigned long long cycle = 0;        // number of the next cycle (keys the Brownian kicks)
-  unsigned long long cycles_done = 0;
-  unsigned long long contacts = 0, capped = 0, builds = 0;
-  std::uint32_t bad_node = std::numeric_limits<std::uint32_t>::max();
-  std::uint32_t stopped = 0;        // a cycle left a bad node: the rest of the run does nothing
-  std::uint32_t force_rebuild = 0;  // rebuild at the first cycle (the exclusion changed)
-  std::uint32_t max_row = 0;        // longest row of this run's builds, if over the capacity
-};
-
-// The neighbour-list state that persists between runs.
-template <class R>
-struct BuildState {
-  typename OrderedKey<R>::type lo[3], hi[3];  // particle bounds, as ordered keys
-  GridGeometry<R> grid;
-  std::uint32_t rebuild = 1;   // a particle moved 0.45 skin since the build (or nothing built)
-  std::uint32_t building = 0;  // this cycle rebuilds
-  std::uint32_t excludes_bonded = 0;  // the exclusion the list was built with
-};
-
-template <class R>
-struct SortedParticle {
-  Vec3<R> x;
-  R r;
-};
-
-// Every array of the resident state, as raw pointers (device or host memory alike).
-template <class R>
-struct CycleData {
-  std::uint32_t nodes = 0, members = 0;  // members: the particles (the contact search's rows)
-  std::uint32_t cell_capacity = 0;       // most cells a grid may have
-  std::uint32_t row_capacity = 0;        // neighbour entries stored per row; longer rows are
-                                         // enumerated again from the cell list when used
-  std::uint32_t trap_groups = 0;         // nodes with traps
-  std::uint32_t spring_entries = 0;      // of the CSR (two per spring)
-  R max_radius = 0, skin = 0;
-  Vec3<R>* x[2] = {};  // positions: x[p] is current at parity p, the cycle writes x[1 - p]
-  Vec3<R>* v = nullptr;
-  const R* radius = nullptr;
-  const std::uint8_t* fixed = nullptr;
-  const std::uint8_t* is_particle = nullptr;
-  const std::uint32_t* particles = nullptr;  // member -> node
-  const R* scale = nullptr;                  // per node contact scale, or null when all are 1
-  const std::uint32_t* fixed_slot = nullptr; // per node: a fixed node's index into reaction
-  Vec3<R>* reaction = nullptr;               // per fixed node: its forces, summed over the run
-  Vec3<R>* contact = nullptr;                // per node, written by the contact step
-  Vec3<R>* trap = nullptr;                   // per node, the traps' sum during a cycle
-  const Vec3<R>* external = nullptr;         // per node, or null for none
-  const std::uint32_t* spring_offset = nullptr;  // CSR of core/adjacency.h
-  const std::uint32_t* spring_other = nullptr;
-  const R* spring_rest = nullptr;
-  const R* spring_k = nullptr;
-  const std::uint32_t* trap_start = nullptr;  // group g: traps [trap_start[g], trap_start[g+1])
-  const std::uint32_t* trap_node = nullptr;   // group -> node
-  const Vec3<R>* trap_target = nullptr;
-  const R* trap_k = nullptr;
-  std::uint32_t* cell_start = nullptr;     // cell_capacity + 1: counts, then (scanned) starts
-  std::uint32_t* cell_fill = nullptr;      // cell_capacity: fill pointers of the scatter
-  std::uint32_t* member_cell = nullptr;    // members
-  std::uint32_t* sorted_member = nullptr;  // members, sorted by cell, by member within a cell
-  std::uint32_t* sorted_node = nullptr;
-  SortedParticle<R>* sorted = nullptr;     // positions and radii at the build
-  Vec3<R>* x_build = nullptr;              // per node: position at the build (particles)
-  std::uint32_t* row_count = nullptr;      // members: full length of each neighbour row
-  std::uint32_t* row_node = nullptr;       // row_capacity x members, entry-major (coalesced)
-  R* row_touch = nullptr;
-  std::uint32_t* scan_partial = nullptr;   // scratch of the exclusive scan
-  RunCounters* run = nullptr;
-  BuildState<R>* build = nullptr;
-  const CycleParams<R>* params = nullptr;
-
-  bool operator==(const CycleData&) const = default;
-};
 
 // Marks the neighbour list for a rebuild when particle i at x has moved 0.45 skin since it.
 template <class R>
