@@ -38,10 +38,10 @@ grep -E "^\[  (PASSED|FAILED|SKIPPED) |max deviation|EI_sim" "$OUT/tests.log" ||
 
 "$tsg" bench --backend cuda --swarm-nodes 1e6,1e7 --min-time 2 --json "$OUT/bench.json"
 "$tsg" bench --backend cpu --case mt_swarm --json "$OUT/bench_cpu.json"
-for prefix in mt_swarm swarm_; do
-  TSG_CUDA_PROFILE=1 "$tsg" bench --backend cuda --swarm-nodes 1e6,1e7 --case "$prefix" \
-    --min-time 0.5 --json "$OUT/bench_profile_$prefix.json"
-done
+TSG_CUDA_PROFILE=1 "$tsg" bench --backend cuda --case mt_swarm --min-time 0.5 \
+  --json "$OUT/bench_profile_mt_swarm.json"
+TSG_CUDA_PROFILE=1 "$tsg" bench --backend cuda --case swarm_ --swarm-nodes 1e6,1e7 --min-time 0.5 \
+  --json "$OUT/bench_profile_swarm_.json"
 
 if grep -q '^\[  FAILED  \]' "$OUT/tests.log"; then
   echo "some GPU tests failed: see $OUT/tests.log" >&2

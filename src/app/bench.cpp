@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -42,12 +43,14 @@ struct BenchCase {
 // Chains of 100 particles: three densities at 10^5 nodes (the cost per cycle should not depend
 // on how many contacts occur), and 10^4 ... 10^6 nodes at one density (how cost grows); then the
 // thesis's swarm scenes (Table 13) from examples/; then generated swarms of the asked sizes
-// (--swarm-nodes, the GPU's scale: none by default).
-std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_nodes) {
+// (--swarm-nodes, the GPU's scale: none by default). Only the cases `wanted` names are built.
+std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_nodes,
+                                   const std::function<bool(const std::string&)>& wanted) {
   const std::uint32_t len = quick ? 10 : 100;
   const std::uint32_t base = quick ? 100 : 1000;
   std::vector<BenchCase> cases;
   auto chains = [&](const std::string& name, std::uint32_t n, double density) {
+    if (!wanted(name)) return;
     ChainSwarmParams p;
     p.chains = n;
     p.length = len;
@@ -70,6 +73,7 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
     double thesis_hz, goal;
   } swarms[] = {{"mt_swarm_128", 90, 2500}, {"mt_swarm_512", 55, 520}};
   for (const auto& sw : swarms) {
+    if (!wanted(sw.name)) continue;
     const std::string file = std::string(TSG_EXAMPLES_DIR) + "/" + sw.name + ".toml";
     Scene scene = load_scene(file);
     cases.push_back({sw.name, std::move(scene.system), scene.environment,
@@ -79,7 +83,7 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
   }
   // The tubulin dimer 1JFF as an atomic model (6702 particles), when the shared data is here.
   const std::string pdb = std::string(TSG_EXAMPLES_DIR) + "/../../shared/data/1jff.pdb";
-  if (!quick && std::filesystem::exists(pdb)) {
+  if (!quick && wanted("molecule_1jff_atomic") && std::filesystem::exists(pdb)) {
     const auto t0 = std::chrono::steady_clock::now();
     const Molecule m = read_molecule(pdb);
     const double load_s = seconds_since(t0);
@@ -274,8 +278,7 @@ void add_bench_command(CLI::App& app) {
     std::fprintf(stderr, "%-14s %9s %14s %18s %12s\n", "case", "nodes", "cycles/s",
                  "node-cycles/s", "contacts");
     const auto wanted = [&](const std::string& name) { return name.rfind(opt->only, 0) == 0; };
-    for (const BenchCase& c : bench_cases(opt->quick, opt->swarm_nodes)) {
-      if (!wanted(c.name)) continue;
+    for (const BenchCase& c : bench_cases(opt->quick, opt->swarm_nodes, wanted)) {
       nlohmann::json r = run_case(c, opt->backend, opt->threads, min_seconds);
       std::fprintf(stderr, "%-14s %9zu %14.1f %18.3e %12.0f\n", c.name.c_str(),
                    r["nodes"].get<std::size_t>(), r["cycles_per_s"].get<double>(),
