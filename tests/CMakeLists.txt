@@ -19,6 +19,8 @@ tsg_test(tsg_backend_tests
   backends/test_determinism.cpp
   backends/test_cuda_bodies.cpp
   backends/test_parity.cpp)
+target_compile_definitions(tsg_backend_tests PRIVATE
+                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 tsg_test(tsg_app_tests
   app/test_cli.cpp)

@@ -1,6 +1,7 @@
 // The cuda backend's kernel bodies on the host (cuda_host_device.h). The closed-form and parity
 // suites run them too (backend_cases.h); here what is particular to them: they reproduce the
-// cpu backend bit for bit, long neighbour rows are exact, bounds keys keep the order. Then the
+// cpu backend bit for bit (a swarm with every runtime change, the recorded hand scenes), long
+// neighbour rows are exact, bounds keys keep the order. Then the
 // real backend: on a device it should give the same bits (no fused multiply-adds, IEEE sqrt and
 // division); without one it refuses clearly.
 #include <gtest/gtest.h>
@@ -12,7 +13,9 @@
 #include "backends/random_scene.h"
 #include "backends/registry.h"
 #include "core/error.h"
+#include "interact/haptic_device.h"
 #include "model/chain_swarm.h"
+#include "scene/hands_run.h"
 
 namespace tsg::test {
 namespace {
@@ -69,6 +72,38 @@ TEST(CudaBodies, ReproduceTheCpuBackendBitForBit) {
     ASSERT_EQ(cpu.reactions.size(), 3u);
     ASSERT_EQ(bodies.reactions.size(), 3u);
     EXPECT_EQ(std::memcmp(cpu.reactions.data(), bodies.reactions.data(), 3 * sizeof(Vec3d)), 0);
+  }
+}
+
+// A recorded hand pushing and one pinching (kinematic hand particles moved every frame, their
+// reactions driving the glove, grabs): the same state at the end and the same glove pressure at
+// every site in every frame.
+struct HandsOutcome {
+  NodeState state;
+  std::vector<double> pressures;
+};
+
+HandsOutcome run_hands(const std::string& name, std::unique_ptr<Backend> backend) {
+  const std::string examples = TSG_EXAMPLES_DIR;
+  ReplaySource source(read_recording(examples + "/recordings/hand_" + name + ".hands"));
+  HandsRun run(load_scene(examples + "/hands_" + name + ".toml"), source, std::move(backend),
+               nullptr);
+  HandsOutcome o;
+  while (!run.done())
+    for (const auto& hand : run.frame().hands)
+      if (hand)
+        for (const HapticSiteFrame& site : hand->sites) o.pressures.push_back(site.command.pressure);
+  o.state = run.scene_run().simulation().state();
+  return o;
+}
+
+TEST(CudaBodies, RecordedHandsGiveTheCpuBits) {
+  for (const char* name : {"push", "pinch"}) {
+    const HandsOutcome cpu = run_hands(name, make_cpu_backend<float>(1));
+    const HandsOutcome bodies = run_hands(name, make_cuda_bodies_on_host<float>());
+    EXPECT_TRUE(bitwise_equal(cpu.state, bodies.state)) << name;
+    EXPECT_EQ(cpu.pressures, bodies.pressures) << name;
+    EXPECT_GT(*std::max_element(cpu.pressures.begin(), cpu.pressures.end()), 0.0) << name;
   }
 }
 
@@ -135,6 +170,17 @@ TEST(CudaDevice, IsDeterministicRunToRunAndAcrossPieces) {
   pieces.run(1);
   pieces.run(99);
   EXPECT_TRUE(bitwise_equal(whole.state(), pieces.state()));
+}
+
+TEST(CudaDevice, RecordedHandsGiveTheBitsOfTheBodiesOnTheHost) {
+  if (!cuda_built()) GTEST_SKIP() << "this build has no cuda backend (no CUDA compiler found)";
+  if (const std::string why = backend_unavailable("cuda"); !why.empty()) GTEST_SKIP() << why;
+  for (const char* name : {"push", "pinch"}) {
+    const HandsOutcome host = run_hands(name, make_cuda_bodies_on_host<float>());
+    const HandsOutcome device = run_hands(name, make_backend("cuda"));
+    EXPECT_TRUE(bitwise_equal(host.state, device.state)) << name;
+    EXPECT_EQ(host.pressures, device.pressures) << name;
+  }
 }
 
 TEST(CudaDevice, WithoutADeviceTheBackendIsRefusedClearly) {
