@@ -85,7 +85,8 @@ __global__ void bounds_kernel(Body body, std::uint32_t n, cuda::BuildState<R>* b
     lo[a] = cuda::ordered_key(std::numeric_limits<R>::max());
     hi[a] = cuda::ordered_key(std::numeric_limits<R>::lowest());
   }
-  for (std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x; i < n; i += gridDim.x * blockDim.x) {
+  const std::uint32_t stride = gridDim.x * blockDim.x;
+  for (std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x; i < n; i += stride) {
     const Vec3<R> p = body(i);
     const R c[3] = {p.x, p.y, p.z};
     for (int a = 0; a < 3; ++a) {

@@ -62,7 +62,8 @@ struct GridGeometry {
 // A grid covering [lo, hi] with cells of edge >= `cell`, and at most about `max_cells` cells
 // (dimensions are halved, never below 3, until the budget holds).
 template <class R>
-TSG_HD GridGeometry<R> make_grid_geometry(Vec3<R> lo, Vec3<R> hi, R cell, std::uint64_t max_cells) {
+TSG_HD GridGeometry<R> make_grid_geometry(Vec3<R> lo, Vec3<R> hi, R cell,
+                                          std::uint64_t max_cells) {
   GridGeometry<R> g;
   g.origin = lo;
   g.inv_cell = R(1) / cell;

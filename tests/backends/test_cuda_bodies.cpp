@@ -92,7 +92,8 @@ HandsOutcome run_hands(const std::string& name, std::unique_ptr<Backend> backend
   while (!run.done())
     for (const auto& hand : run.frame().hands)
       if (hand)
-        for (const HapticSiteFrame& site : hand->sites) o.pressures.push_back(site.command.pressure);
+        for (const HapticSiteFrame& site : hand->sites)
+          o.pressures.push_back(site.command.pressure);
   o.state = run.scene_run().simulation().state();
   return o;
 }

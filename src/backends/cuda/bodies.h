@@ -218,8 +218,10 @@ struct Contacts : RunningBody<R> {
     };
     const std::uint32_t count = d.row_count[k];
     if (count <= d.row_capacity) {
-      for (std::uint32_t e = 0; e < count; ++e)
-        add(d.row_node[std::size_t(e) * d.members + k], d.row_touch[std::size_t(e) * d.members + k]);
+      for (std::uint32_t e = 0; e < count; ++e) {
+        const std::size_t at = std::size_t(e) * d.members + k;
+        add(d.row_node[at], d.row_touch[at]);
+      }
     } else {
       for_each_listed(d, k, add);
     }

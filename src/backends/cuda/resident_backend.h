@@ -167,7 +167,8 @@ class ResidentBackend final : public Backend {
   void move_fixed(const std::vector<KinematicMove>& moves) override {
     std::vector<Move<R>> last;  // one per node, the last given, as if applied in order
     for (auto m = moves.rbegin(); m != moves.rend(); ++m)
-      if (std::none_of(last.begin(), last.end(), [&](const Move<R>& l) { return l.node == m->node; }))
+      if (std::none_of(last.begin(), last.end(),
+                       [&](const Move<R>& l) { return l.node == m->node; }))
         last.push_back({m->node, convert<R>(m->position), convert<R>(m->velocity)});
     if (last.empty()) return;
     dev_.upload(moves_, last);
@@ -300,9 +301,9 @@ class ResidentBackend final : public Backend {
   Buffer<Move<R>> moves_;
   Buffer<R> radius_, scale_, spring_rest_, spring_k_, trap_k_, row_touch_;
   Buffer<std::uint8_t> fixed_, is_particle_;
-  Buffer<std::uint32_t> particles_, fixed_slot_, spring_offset_, spring_other_, trap_start_, trap_node_,
-      cell_start_, cell_fill_, member_cell_, sorted_member_, sorted_node_, row_count_, row_node_,
-      scan_partial_;
+  Buffer<std::uint32_t> particles_, fixed_slot_, spring_offset_, spring_other_, trap_start_,
+      trap_node_, cell_start_, cell_fill_, member_cell_, sorted_member_, sorted_node_, row_count_,
+      row_node_, scan_partial_;
   Buffer<SortedParticle<R>> sorted_;
   Buffer<RunCounters> run_;
   Buffer<BuildState<R>> build_;
