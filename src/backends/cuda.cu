@@ -107,21 +107,25 @@ __global__ void bounds_kernel(Body body, std::uint32_t n, cuda::BuildState<R>* b
   }
 }
 
-// Exclusive scan in three passes: tile sums, their scan (one block), each tile's scan.
+// Exclusive scan in three passes: tile sums, their scan (one block), each tile's scan. The
+// first and last loop over tiles (grid-stride), like the other kernels.
 template <class Body>
 __global__ void tile_sums_kernel(Body body, const std::uint32_t* data, std::uint32_t n,
-                                 std::uint32_t* partial) {
+                                 std::uint32_t* partial, std::uint32_t tiles) {
   if (!body.active()) return;
   using Reduce = cub::BlockReduce<std::uint32_t, block>;
   __shared__ typename Reduce::TempStorage tmp;
-  const std::size_t base = std::size_t(blockIdx.x) * scan_tile;
-  std::uint32_t sum = 0;
-  for (int j = 0; j < scan_items; ++j) {
-    const std::size_t idx = base + std::size_t(j) * block + threadIdx.x;
-    if (idx < n) sum += data[idx];
+  for (std::uint32_t t = blockIdx.x; t < tiles; t += gridDim.x) {
+    const std::size_t base = std::size_t(t) * scan_tile;
+    std::uint32_t sum = 0;
+    for (int j = 0; j < scan_items; ++j) {
+      const std::size_t idx = base + std::size_t(j) * block + threadIdx.x;
+      if (idx < n) sum += data[idx];
+    }
+    const std::uint32_t total = Reduce(tmp).Sum(sum);
+    if (threadIdx.x == 0) partial[t] = total;
+    __syncthreads();
   }
-  const std::uint32_t total = Reduce(tmp).Sum(sum);
-  if (threadIdx.x == 0) partial[blockIdx.x] = total;
 }
 
 template <class Body>
@@ -143,7 +147,7 @@ __global__ void scan_partials_kernel(Body body, std::uint32_t* partial, std::uin
 
 template <class Body>
 __global__ void scan_tiles_kernel(Body body, std::uint32_t* data, std::uint32_t n,
-                                  const std::uint32_t* partial) {
+                                  const std::uint32_t* partial, std::uint32_t tiles) {
   if (!body.active()) return;
   using Load = cub::BlockLoad<std::uint32_t, block, scan_items, cub::BLOCK_LOAD_WARP_TRANSPOSE>;
   using Store = cub::BlockStore<std::uint32_t, block, scan_items, cub::BLOCK_STORE_WARP_TRANSPOSE>;
@@ -153,16 +157,19 @@ __global__ void scan_tiles_kernel(Body body, std::uint32_t* data, std::uint32_t 
     typename Store::TempStorage store;
     typename Scan::TempStorage scan;
   } tmp;
-  const std::size_t base = std::size_t(blockIdx.x) * scan_tile;
-  const int valid = int(n - base < scan_tile ? n - base : scan_tile);
-  std::uint32_t items[scan_items];
-  Load(tmp.load).Load(data + base, items, valid, 0u);
-  __syncthreads();
-  Scan(tmp.scan).ExclusiveSum(items, items);
-  __syncthreads();
-  const std::uint32_t prefix = partial[blockIdx.x];
-  for (std::uint32_t& x : items) x += prefix;
-  Store(tmp.store).Store(data + base, items, valid);
+  for (std::uint32_t t = blockIdx.x; t < tiles; t += gridDim.x) {
+    const std::size_t base = std::size_t(t) * scan_tile;
+    const int valid = int(n - base < scan_tile ? n - base : scan_tile);
+    std::uint32_t items[scan_items];
+    Load(tmp.load).Load(data + base, items, valid, 0u);
+    __syncthreads();
+    Scan(tmp.scan).ExclusiveSum(items, items);
+    __syncthreads();
+    const std::uint32_t prefix = partial[t];
+    for (std::uint32_t& x : items) x += prefix;
+    Store(tmp.store).Store(data + base, items, valid);
+    __syncthreads();
+  }
 }
 
 // Launch timing by events, per step name (TSG_CUDA_PROFILE=1).
@@ -246,11 +253,11 @@ struct CudaExec {
   template <class Body>
   void exclusive_scan(const char* step, std::uint32_t* data, std::size_t n,
                       std::uint32_t* partial, const Body& body) {
-    const unsigned tiles = blocks(n, scan_tile);
+    const unsigned tiles = blocks(n, scan_tile), g = std::min(tiles, max_blocks);
     launch(step, [&] {
-      tile_sums_kernel<<<tiles, block, 0, stream>>>(body, data, std::uint32_t(n), partial);
+      tile_sums_kernel<<<g, block, 0, stream>>>(body, data, std::uint32_t(n), partial, tiles);
       scan_partials_kernel<<<1, block, 0, stream>>>(body, partial, tiles);
-      scan_tiles_kernel<<<tiles, block, 0, stream>>>(body, data, std::uint32_t(n), partial);
+      scan_tiles_kernel<<<g, block, 0, stream>>>(body, data, std::uint32_t(n), partial, tiles);
     });
   }
 };
