@@ -17,6 +17,14 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)  # gemmi reads gzipped PDB / mmCIF through it
+# The viewer: GLFW windows, libepoxy for OpenGL and EGL entry points, Dear ImGui (Debian's
+# static library with its GLFW and OpenGL 3 backends), libpng for pictures.
+find_package(glfw3 3.3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(epoxy REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(imgui REQUIRED IMPORTED_TARGET imgui)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

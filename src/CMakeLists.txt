@@ -59,3 +59,23 @@ add_library(tsg_io
 target_link_libraries(tsg_io PUBLIC tsg_core)
 
 add_subdirectory(app)
+
+# The viewer (docs/viewer.md): renderer, camera, panel, window and headless rendering. Nothing
+# below depends on it.
+add_library(tsg_view
+  view/appearance.cpp
+  view/camera.cpp
+  view/controls.cpp
+  view/events.cpp
+  view/headless.cpp
+  view/image.cpp
+  view/live_run.cpp
+  view/panel.cpp
+  view/render.cpp
+  view/renderer.cpp
+  view/scale_bar.cpp
+  view/view_session.cpp
+  view/viewer.cpp)
+target_link_libraries(tsg_view PUBLIC tsg_scene tsg_measure tsg_io tsg_core
+                      PRIVATE tsg_backends PkgConfig::epoxy glfw PkgConfig::imgui PNG::PNG
+                      Threads::Threads)

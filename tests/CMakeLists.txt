@@ -53,3 +53,9 @@ tsg_test(tsg_interact_tests
   interact/test_haptic_rendering.cpp
   interact/test_tracking.cpp
   interact/test_twelite.cpp)
+
+tsg_test(tsg_view_tests
+  view/test_view.cpp)
+target_link_libraries(tsg_view_tests PRIVATE tsg_view)
+target_compile_definitions(tsg_view_tests PRIVATE
+                           TSG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")

@@ -7,8 +7,9 @@ add_executable(tsg
   mechanics.cpp
   pdb.cpp
   report.cpp
-  run.cpp)
-target_link_libraries(tsg PRIVATE tsg_backends tsg_model tsg_scene tsg_measure tsg_molecule tsg_io CLI11::CLI11
+  run.cpp
+  view.cpp)
+target_link_libraries(tsg PRIVATE tsg_backends tsg_model tsg_scene tsg_measure tsg_molecule tsg_io tsg_view CLI11::CLI11
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(tsg PRIVATE TSG_VERSION="${PROJECT_VERSION}"
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"

@@ -9,6 +9,8 @@
 #include "backends/registry.h"
 #include "core/simulation.h"
 #include "model/chain_swarm.h"
+#include "view/render.h"
+#include "view/viewer.h"
 
 namespace tsg {
 namespace {
@@ -61,6 +63,7 @@ void add_demo_command(CLI::App& app) {
     RunSettings settings;
     std::uint64_t swarm_cycles = 1000;
     std::optional<std::uint64_t> bend_cycles;
+    std::optional<std::uint64_t> view_frames;
   };
   auto opt = std::make_shared<Options>();
   opt->settings.out_dir = "out/demo";
@@ -70,6 +73,8 @@ void add_demo_command(CLI::App& app) {
   cmd->add_option("--out", opt->settings.out_dir, "Folder for the outputs")->capture_default_str();
   cmd->add_option("--swarm-cycles", opt->swarm_cycles, "Cycles of the swarm")->capture_default_str();
   cmd->add_option("--bend-cycles", opt->bend_cycles, "Cycles of the bend (default: the scene's)");
+  cmd->add_option("--view-frames", opt->view_frames,
+                  "Close the viewer after this many frames (default: when you close it)");
   cmd->callback([opt] {
     std::printf("== The thesis's performance scene: 128 Brownian microtubules ==\n");
     RunSettings swarm = opt->settings;
@@ -104,6 +109,32 @@ void add_demo_command(CLI::App& app) {
                 max_distance(fast.state(), reference.state()));
     std::printf("\nOpen the trajectories in OVITO or VMD; run your own scene with "
                 "./tsg run SCENE.toml (see docs/scenes.md).\n");
+
+    std::printf("\n== The swarm in the viewer (docs/viewer.md) ==\n");
+    const std::string scene_file = std::string(TSG_EXAMPLES_DIR) + "/mt_swarm_128.toml";
+    const Scene scene = load_scene(scene_file);
+    try {
+      ViewerOptions view;
+      view.settings.backend = opt->settings.backend;
+      view.settings.out_dir = opt->settings.out_dir;
+      view.frames = opt->view_frames;
+      std::printf("Drag a filament with the left mouse button, orbit on empty space, pan with "
+                  "the right button, zoom with the wheel; the panel changes parameters live.\n");
+      std::fflush(stdout);
+      const ViewerResult r = run_viewer(scene, view);
+      std::printf("The viewer showed %llu frames (%llu cycles).\n", (unsigned long long)r.frames,
+                  (unsigned long long)r.cycle);
+    } catch (const DisplayError& e) {
+      RenderOptions render;
+      render.settings.backend = opt->settings.backend;
+      render.out = opt->settings.out_dir + "/mt_swarm_128.png";
+      render.frames = 10;
+      const RenderResult r = render_scene(scene, render);
+      std::printf("No viewer: %s.\nRendered the swarm without a display instead: %s (%dx%d, "
+                  "%s).\nOn a machine with a display, open the viewer with: ./tsg view %s\n",
+                  e.what(), r.pictures.front().c_str(), render.width, render.height,
+                  r.gl.c_str(), scene_file.c_str());
+    }
   });
 }
 

@@ -12,5 +12,6 @@ void add_bend_command(CLI::App& app);
 void add_pdb_command(CLI::App& app);  // pdb info, pdb coarse-grain
 void add_report_command(CLI::App& app);  // report validation
 void add_mechanics_commands(CLI::App& app);  // creep, calibrate, stability, sweep, fit
+void add_view_commands(CLI::App& app);  // view, render
 
 }  // namespace tsg

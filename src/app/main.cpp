@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   tsg::add_mechanics_commands(app);
   tsg::add_report_command(app);
   tsg::add_pdb_command(app);
+  tsg::add_view_commands(app);
   app.add_subcommand("backends", "List the backends in this build")->callback([] {
     for (const std::string& name : tsg::backend_names()) std::printf("%s\n", name.c_str());
   });

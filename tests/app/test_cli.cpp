@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -37,7 +38,7 @@ std::filesystem::path temp_dir() {
 
 TEST(Cli, DemoSaysWhatItDidAndWhereTheOutputsAre) {
   const auto dir = temp_dir() / "demo";
-  const Result r = run("demo --swarm-cycles 100 --bend-cycles 2000 --out " + dir.string());
+  const Result r = run("demo --swarm-cycles 100 --bend-cycles 2000 --view-frames 3 --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("128 objects, 12800 particles, 5632 anchors"), std::string::npos)
       << r.output;
@@ -47,6 +48,10 @@ TEST(Cli, DemoSaysWhatItDidAndWhereTheOutputsAre) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
     EXPECT_NE(r.output.find((dir / f).string()), std::string::npos) << f;
   }
+  if (std::getenv("DISPLAY"))
+    EXPECT_NE(r.output.find("The viewer showed 3 frames"), std::string::npos) << r.output;
+  else
+    EXPECT_TRUE(std::filesystem::exists(dir / "mt_swarm_128.png")) << r.output;
   std::filesystem::remove_all(dir);
 }
 
@@ -200,3 +205,33 @@ TEST(Cli, ListsBackends) {
 }
 
 }  // namespace
+
+TEST(Cli, ViewAndRenderSayWhatIsWrong) {
+  EXPECT_EQ(run("view /no/such/scene.toml --frames 1").output,
+            "tsg: error: /no/such/scene.toml: cannot read the scene file (does it exist?)\n");
+  const std::string scene = std::string(TSG_EXAMPLES_DIR) + "/cantilever.toml";
+  Result r = run("render " + scene + " --out x.png --size 12by3");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("expected WIDTHxHEIGHT"), std::string::npos) << r.output;
+  r = run("view " + scene + " --screenshot x.png");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--screenshot needs --frames"), std::string::npos) << r.output;
+  if (std::getenv("DISPLAY")) {  // an OpenGL that is too old, as Mesa can pretend
+    ::setenv("MESA_GL_VERSION_OVERRIDE", "3.3", 1);
+    r = run("view " + scene + " --frames 1");
+    ::unsetenv("MESA_GL_VERSION_OVERRIDE");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("no OpenGL 4.1 core context"), std::string::npos) << r.output;
+  }
+}
+
+TEST(Cli, RenderWritesThePicture) {
+  const auto dir = temp_dir();
+  const std::string out = (dir / "swarm.png").string();
+  const Result r = run("render " + std::string(TSG_EXAMPLES_DIR) +
+                       "/mt_swarm_128.toml --frames 2 --size 64x36 --out " + out);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("1 picture: " + out), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out));
+  std::filesystem::remove_all(dir);
+}

@@ -1,0 +1,96 @@
+// tsg view (the desktop viewer) and tsg render (the same pictures without a window).
+#include <cstdio>
+#include <memory>
+#include <regex>
+#include <stdexcept>
+
+#include "app/jobs.h"
+#include "scene/scene.h"
+#include "view/render.h"
+#include "view/viewer.h"
+
+namespace tsg {
+namespace {
+
+// "WxH" -> width, height.
+void parse_size(const std::string& text, int& width, int& height) {
+  std::smatch m;
+  if (!std::regex_match(text, m, std::regex(R"((\d{1,5})x(\d{1,5}))")))
+    throw std::runtime_error("--size " + text + ": expected WIDTHxHEIGHT, e.g. 1280x720");
+  width = std::stoi(m[1]), height = std::stoi(m[2]);
+  if (width < 1 || height < 1) throw std::runtime_error("--size " + text + ": must be at least 1x1");
+}
+
+void add_common(CLI::App* cmd, ViewSettings& s, std::string& size) {
+  cmd->add_option("--backend", s.backend, "Backend instead of the scene's");
+  cmd->add_option("--cycles-per-frame", s.cycles_per_frame, "Simulation cycles per frame")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--size", size, "Picture size WIDTHxHEIGHT")->capture_default_str();
+}
+
+}  // namespace
+
+void add_view_commands(CLI::App& app) {
+  struct ViewOpts {
+    std::string scene, size = "1280x720", events;
+    ViewerOptions viewer;
+  };
+  auto v = std::make_shared<ViewOpts>();
+  CLI::App* view = app.add_subcommand("view", "Open a scene in the interactive viewer (docs/viewer.md)");
+  view->add_option("scene", v->scene, "Scene file (TOML, see docs/scenes.md)")->required();
+  add_common(view, v->viewer.settings, v->size);
+  view->add_option("--frames", v->viewer.frames, "Close after this many frames");
+  view->add_option("--screenshot", v->viewer.screenshot, "PNG of the last frame (with --frames)");
+  view->add_option("--events", v->events, "Replay input events from this file (docs/viewer.md)");
+  view->add_option("--out", v->viewer.settings.out_dir,
+                   "Folder for screenshots and recordings")->capture_default_str();
+  view->callback([v] {
+    const Scene scene = load_scene(v->scene);
+    parse_size(v->size, v->viewer.width, v->viewer.height);
+    if (!v->viewer.screenshot.empty() && !v->viewer.frames)
+      throw std::runtime_error("--screenshot needs --frames (the picture is of the last frame)");
+    if (!v->events.empty()) v->viewer.events = read_events(v->events);
+    const ViewerResult r = run_viewer(scene, v->viewer);
+    std::printf("%llu frames, %llu cycles in %.2f s (%.1f frames/s)%s%s\n",
+                (unsigned long long)r.frames, (unsigned long long)r.cycle, r.seconds,
+                r.seconds > 0 ? double(r.frames) / r.seconds : 0.0,
+                v->viewer.screenshot.empty() ? "" : "; screenshot ",
+                v->viewer.screenshot.c_str());
+  });
+
+  struct RenderOpts {
+    std::string scene, size = "1280x720", colour = "object";
+    RenderOptions render;
+  };
+  auto r = std::make_shared<RenderOpts>();
+  CLI::App* render = app.add_subcommand(
+      "render", "Render a scene to PNG pictures without a window or display (EGL)");
+  render->add_option("scene", r->scene, "Scene file (TOML, see docs/scenes.md)")->required();
+  render->add_option("--out", r->render.out, "PNG file (numbered FILE_0001.png ... when several)")
+      ->required();
+  render->add_option("--frames", r->render.frames, "Frames to run")->capture_default_str();
+  render->add_option("--every", r->render.every,
+                     "A picture every K frames, numbered (default: one of the last frame)");
+  add_common(render, r->render.settings, r->size);
+  render->add_flag("--structure", r->render.structure, "Show anchors and springs");
+  render->add_option("--colour", r->colour, "Colour by object, strain, speed or b-factor")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"object", "strain", "speed", "b-factor"}));
+  render->callback([r] {
+    const Scene scene = load_scene(r->scene);
+    parse_size(r->size, r->render.width, r->render.height);
+    for (ColourBy c : {ColourBy::object, ColourBy::strain, ColourBy::speed, ColourBy::b_factor})
+      if (r->colour == (c == ColourBy::b_factor ? "b-factor" : to_string(c))) r->render.colour = c;
+    const RenderResult out = render_scene(scene, r->render);
+    std::printf("%zu picture%s: %s%s (%llu frames, %llu cycles in %.2f s; drawing %.2f s, "
+                "simulating %.2f s; %s)\n",
+                out.pictures.size(), out.pictures.size() == 1 ? "" : "s",
+                out.pictures.front().c_str(), out.pictures.size() > 1 ? " ..." : "",
+                (unsigned long long)out.frames, (unsigned long long)out.cycles, out.wall_s,
+                out.draw_s, out.simulate_s, out.gl.c_str());
+    if (!out.video.empty()) std::printf("video: %s\n", out.video.c_str());
+  });
+}
+
+}  // namespace tsg

@@ -1,0 +1,42 @@
+#include "view/controls.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "measure/bend.h"
+#include "measure/linear.h"
+
+namespace tsg {
+
+const std::vector<ObjectParameter>& object_parameters() {
+  static const std::vector<ObjectParameter> parameters = {
+      {"k_pp", &TensegrityParams::k_pp, {SpringRole::particle_particle}},
+      {"k_aa", &TensegrityParams::k_aa,
+       {SpringRole::anchor_anchor, SpringRole::bridge, SpringRole::brace}},
+      {"k_ap", &TensegrityParams::k_ap, {SpringRole::anchor_particle}},
+  };
+  return parameters;
+}
+
+ObjectPrediction predict(const TensegrityParams& p, const Units& units) {
+  ObjectPrediction r;
+  r.ei_sim = bend_static(make_small_deflection_cantilever(p)).ei_sim;
+  r.ei_si = units.flexural_rigidity_si(r.ei_sim);
+  r.stiffest_mode = stiffest_mode(make_cantilever(p, 0, 1e-4).system);
+  return r;
+}
+
+bool is_stable(const ObjectPrediction& p, double drag) {
+  return p.stiffest_mode < stability_limit(drag);
+}
+
+void set_object_parameter(Simulation& sim, std::uint32_t object, const ObjectParameter& parameter,
+                          double value) {
+  if (!std::isfinite(value) || value <= 0)
+    throw ParameterError(std::string(parameter.name) + " must be finite and > 0, not " +
+                         std::to_string(value));
+  for (SpringRole role : parameter.roles) sim.set_spring_constants(object, role, value);
+}
+
+}  // namespace tsg

@@ -1,0 +1,39 @@
+// What the panel changes while the simulation runs, as plain functions on an idle Simulation so
+// that the panel and the tests take the same path: a tensegrity object's spring constants
+// (Simulation::set_spring_constants, between two cycles, no restart) and what a set of
+// parameters implies: EI from the static solve (measure/bend.h) and the stiffest mode against
+// the stability limit of the update (measure/linear.h).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/simulation.h"
+#include "model/tensegrity.h"
+#include "model/units.h"
+
+namespace tsg {
+
+// An object parameter and the spring-end roles that take its value (model/tensegrity.cpp).
+struct ObjectParameter {
+  const char* name;
+  double TensegrityParams::*field;
+  std::vector<SpringRole> roles;
+};
+// k_pp, k_aa (sets, bridges, braces) and k_ap.
+const std::vector<ObjectParameter>& object_parameters();
+
+struct ObjectPrediction {
+  double ei_sim = 0, ei_si = 0;  // flexural rigidity, simulation units and N m^2
+  double stiffest_mode = 0;      // of the filament clamped at one end
+};
+ObjectPrediction predict(const TensegrityParams& p, const Units& units);
+// Whether the update is stable for these parameters at this drag (stiffest mode below the limit).
+bool is_stable(const ObjectPrediction& p, double drag);
+
+// Gives `value` to parameter `parameter` of object `object` in the running simulation, from the
+// next cycle on. Throws ParameterError for a value that is not finite and > 0.
+void set_object_parameter(Simulation& sim, std::uint32_t object, const ObjectParameter& parameter,
+                          double value);
+
+}  // namespace tsg

@@ -1,0 +1,75 @@
+#include "view/events.h"
+
+#include <cctype>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace tsg {
+
+std::vector<InputEvent> parse_events(const std::string& text, const std::string& name) {
+  std::vector<InputEvent> events;
+  std::istringstream lines(text);
+  std::string line;
+  for (int number = 1; std::getline(lines, line); ++number) {
+    auto fail = [&](const std::string& what) {
+      throw std::runtime_error(name + ":" + std::to_string(number) + ": " + what);
+    };
+    line = line.substr(0, line.find('#'));
+    std::istringstream words(line);
+    std::string type;
+    InputEvent e;
+    if (!(words >> e.frame)) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      fail("expected a frame number first");
+    }
+    if (!(words >> type)) fail("expected an event after the frame number");
+    auto pixel = [&] {
+      if (!(words >> e.x >> e.y)) fail("'" + type + "' needs two pixel coordinates");
+    };
+    if (type == "press") {
+      e.type = InputType::press;
+      pixel();
+      std::string button;
+      if (words >> button) {
+        if (button == "right") e.button = MouseButton::right;
+        else if (button != "left") fail("unknown button '" + button + "' (left or right)");
+      }
+    } else if (type == "move") {
+      e.type = InputType::move;
+      pixel();
+    } else if (type == "release") {
+      e.type = InputType::release;
+    } else if (type == "scroll") {
+      e.type = InputType::scroll;
+      if (!(words >> e.x)) fail("'scroll' needs a number of steps");
+    } else if (type == "key") {
+      e.type = InputType::key;
+      std::string key;
+      if (!(words >> key)) fail("'key' needs a key");
+      if (key == "space") e.key = ' ';
+      else if (key.size() == 1 && std::isalnum(static_cast<unsigned char>(key[0])))
+        e.key = char(std::tolower(static_cast<unsigned char>(key[0])));
+      else fail("unknown key '" + key + "' (a letter, a digit or space)");
+    } else {
+      fail("unknown event '" + type + "' (press, move, release, scroll, key)");
+    }
+    std::string extra;
+    if (words >> extra) fail("unexpected '" + extra + "' after the event");
+    if (!events.empty() && e.frame < events.back().frame)
+      fail("frame " + std::to_string(e.frame) + " comes after frame " +
+           std::to_string(events.back().frame));
+    events.push_back(e);
+  }
+  return events;
+}
+
+std::vector<InputEvent> read_events(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read the event file " + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_events(text.str(), path);
+}
+
+}  // namespace tsg

@@ -1,0 +1,70 @@
+#include "view/live_run.h"
+
+#include <chrono>
+#include <utility>
+
+#include "backends/registry.h"
+
+namespace tsg {
+
+LiveRun::LiveRun(const Scene& scene, std::string backend)
+    : scene_(scene), backend_(backend.empty() ? scene.backend : std::move(backend)) {
+  reset();
+  worker_ = std::thread([this] { work(); });
+}
+
+LiveRun::~LiveRun() {
+  {
+    std::lock_guard lock(mutex_);
+    quit_ = true;
+  }
+  wake_.notify_one();
+  worker_.join();
+}
+
+void LiveRun::reset() {
+  BackendOptions options;
+  options.threads = scene_.threads;
+  run_ = std::make_unique<SceneRun>(scene_, make_backend(backend_, options));
+}
+
+void LiveRun::start(std::uint64_t cycles) {
+  {
+    std::lock_guard lock(mutex_);
+    pending_ = cycles;
+    busy_ = true;
+  }
+  wake_.notify_one();
+}
+
+void LiveRun::finish() {
+  std::unique_lock lock(mutex_);
+  done_.wait(lock, [this] { return !busy_; });
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void LiveRun::work() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [this] { return busy_ || quit_; });
+    if (quit_) return;
+    const std::uint64_t cycles = pending_;
+    lock.unlock();
+    const auto t0 = std::chrono::steady_clock::now();
+    std::exception_ptr error;
+    try {
+      if (cycles) run_->advance(cycles);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    lock.lock();
+    batch_seconds_ = seconds;
+    error_ = error;
+    busy_ = false;
+    done_.notify_all();
+  }
+}
+
+}  // namespace tsg

@@ -1,0 +1,180 @@
+#include "view/panel.h"
+
+#include <imgui.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "measure/linear.h"
+#include "view/scale_bar.h"
+
+namespace tsg {
+
+void Panel::draw(ViewSession& session) {
+  ImGui::SetNextWindowPos(ImVec2(10, 130), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(340, 560), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Tensegrity");
+  ImGui::Text("cycle %llu", (unsigned long long)session.cycle());
+  ImGui::Checkbox("pause (space)", &session.paused);
+  ImGui::SameLine();
+  if (ImGui::Button("step (s)")) session.step();
+  ImGui::SameLine();
+  if (ImGui::Button("reset (x)")) {
+    session.reset_simulation();
+    predictions_.clear();
+    pending_.reset();
+  }
+  int cycles = int(session.settings().cycles_per_frame);
+  if (ImGui::SliderInt("cycles/frame", &cycles, 1, 1000, "%d", ImGuiSliderFlags_Logarithmic))
+    session.settings().cycles_per_frame = std::uint64_t(cycles);
+
+  if (ImGui::CollapsingHeader("Environment", ImGuiTreeNodeFlags_DefaultOpen)) environment(session);
+  if (ImGui::CollapsingHeader("Object", ImGuiTreeNodeFlags_DefaultOpen)) object(session);
+
+  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::Checkbox("anchors and springs (a)", &session.structure);
+    int colour = int(session.colour);
+    const char* names[] = {to_string(ColourBy::object), to_string(ColourBy::strain),
+                           to_string(ColourBy::speed), to_string(ColourBy::b_factor)};
+    if (ImGui::Combo("colour by (c)", &colour, names, 4)) session.colour = ColourBy(colour);
+    if (ImGui::Button("reset view (r)")) session.reset_view();
+    double k = session.settings().trap_stiffness;
+    const double lo = 1e-4, hi = 1;
+    if (ImGui::SliderScalar("grab stiffness", ImGuiDataType_Double, &k, &lo, &hi, "%.4g",
+                            ImGuiSliderFlags_Logarithmic))
+      session.settings().trap_stiffness = k;
+  }
+  if (ImGui::CollapsingHeader("Output", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (session.recording()) {
+      if (ImGui::Button("stop recording (t)")) session.stop_recording();
+    } else if (ImGui::Button("record trajectory (t)")) {
+      message = "recording to " + session.start_recording();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("screenshot (p)")) screenshot_requested = true;
+  }
+  if (!message.empty()) ImGui::TextWrapped("%s", message.c_str());
+  ImGui::End();
+}
+
+void Panel::environment(ViewSession& session) {
+  Environment env = session.simulation().environment();
+  bool changed = false;
+  const double zero = 0, drag_max = 0.99;
+  changed |= ImGui::SliderScalar("drag", ImGuiDataType_Double, &env.drag, &zero, &drag_max, "%.3f");
+  double g[3] = {env.gravity.x, env.gravity.y, env.gravity.z};
+  if (ImGui::InputScalarN("gravity", ImGuiDataType_Double, g, 3, nullptr, nullptr, "%.2e",
+                          ImGuiInputTextFlags_EnterReturnsTrue)) {
+    env.gravity = {g[0], g[1], g[2]};
+    changed = true;
+  }
+  changed |= ImGui::InputDouble("collision", &env.collision_strength, 0, 0, "%.4g",
+                                ImGuiInputTextFlags_EnterReturnsTrue);
+  changed |= ImGui::InputDouble("temperature", &env.temperature, 0, 0, "%.3e",
+                                ImGuiInputTextFlags_EnterReturnsTrue);
+  if (!changed) return;
+  try {
+    session.simulation().set_environment(env);
+  } catch (const std::exception& e) {
+    message = e.what();
+  }
+}
+
+const ObjectPrediction& Panel::prediction(const ViewSession& session, std::size_t object) {
+  auto it = predictions_.find(object);
+  if (it == predictions_.end())
+    it = predictions_.emplace(object, predict(session.params[object], session.scene().units)).first;
+  return it->second;
+}
+
+void Panel::apply(ViewSession& session, std::size_t object, const ObjectParameter& parameter,
+                  double value) {
+  try {
+    set_object_parameter(session.simulation(), session.scene().objects[object].nodes.id,
+                         parameter, value);
+    session.params[object].*parameter.field = value;
+    predictions_.erase(object);
+  } catch (const std::exception& e) {
+    message = e.what();
+  }
+}
+
+void Panel::object(ViewSession& session) {
+  const auto& objects = session.scene().objects;
+  if (objects.empty()) return;
+  std::size_t k = session.selected.value_or(0);
+  char label[96];
+  std::snprintf(label, sizeof label, "%s #%u", objects[k].name.c_str(), objects[k].nodes.id);
+  if (ImGui::BeginCombo("object", label)) {
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      std::snprintf(label, sizeof label, "%s #%u", objects[i].name.c_str(), objects[i].nodes.id);
+      if (ImGui::Selectable(label, i == k)) k = i;
+    }
+    ImGui::EndCombo();
+  }
+  session.selected = k;
+  if (objects[k].type != "tensegrity") {
+    ImGui::TextWrapped("A %s object: no live parameters.", objects[k].type.c_str());
+    return;
+  }
+  const double drag = session.simulation().environment().drag;
+  for (const ObjectParameter& parameter : object_parameters()) {
+    double value = session.params[k].*parameter.field;
+    if (!ImGui::InputDouble(parameter.name, &value, 0, 0, "%.5g",
+                            ImGuiInputTextFlags_EnterReturnsTrue))
+      continue;
+    TensegrityParams proposed = session.params[k];
+    proposed.*parameter.field = value;
+    const ObjectPrediction next = predict(proposed, session.scene().units);
+    if (is_stable(prediction(session, k), drag) && !is_stable(next, drag))
+      pending_ = Pending{k, &parameter, value, next};
+    else
+      apply(session, k, parameter, value);
+  }
+  const ObjectPrediction& now = prediction(session, k);
+  ImGui::Text("EI = %.3g N m^2 (%.4g sim.)", now.ei_si, now.ei_sim);
+  ImGui::Text("stiffest mode %.3g, limit %.3g", now.stiffest_mode, stability_limit(drag));
+  if (!is_stable(now, drag))
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "Beyond the stability limit: expect vibration.");
+  if (pending_ && pending_->object == k) {
+    ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1),
+                       "%s = %.4g makes the stiffest mode %.3g cross the limit %.3g: the "
+                       "filament would vibrate or break.",
+                       pending_->parameter->name, pending_->value,
+                       pending_->prediction.stiffest_mode, stability_limit(drag));
+    if (ImGui::Button("apply anyway")) {
+      apply(session, k, *pending_->parameter, pending_->value);
+      pending_.reset();
+    }
+    ImGui::SameLine();
+    if (pending_ && ImGui::Button("cancel")) pending_.reset();
+  }
+}
+
+void Panel::draw_overlay(ViewSession& session, double frame_seconds, int width, int height) {
+  const System& system = session.scene().system;
+  ImGui::SetNextWindowPos(ImVec2(10, 10));
+  ImGui::Begin("overlay", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::Text("frame %.1f ms (%.0f /s)", 1e3 * frame_seconds,
+              frame_seconds > 0 ? 1 / frame_seconds : 0.0);
+  ImGui::Text("%.3g cycles/s, %llu per frame%s", session.cycles_per_second(),
+              (unsigned long long)session.settings().cycles_per_frame,
+              session.paused ? " (paused)" : "");
+  ImGui::Text("%zu nodes (%zu particles), %zu springs", system.nodes.size(),
+              system.particle_count(), system.springs.size());
+  if (session.scene().units.real_time)
+    ImGui::Text("t = %.3g s", session.scene().units.time_s(double(session.cycle())));
+  ImGui::End();
+
+  const double metres_per_pixel =
+      session.scene().units.length_m(session.camera.pixel_size(height));
+  const ScaleBar bar = scale_bar(metres_per_pixel, 0.25 * width);
+  ImDrawList* draw = ImGui::GetBackgroundDrawList();
+  const float x0 = 20, y0 = float(height) - 30;
+  draw->AddLine(ImVec2(x0, y0), ImVec2(x0 + float(bar.pixels), y0), IM_COL32_WHITE, 3);
+  draw->AddText(ImVec2(x0, y0 - 20), IM_COL32_WHITE, bar.label.c_str());
+}
+
+}  // namespace tsg

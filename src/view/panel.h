@@ -1,0 +1,41 @@
+// The Dear ImGui panel and overlay of the viewer window. The panel's widgets change the idle
+// simulation through ViewSession and controls.h, so a change lands between two cycles.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+
+#include "view/controls.h"
+#include "view/view_session.h"
+
+namespace tsg {
+
+class Panel {
+ public:
+  // Between ViewSession::begin_frame and end_frame, inside an ImGui frame.
+  void draw(ViewSession& session);
+  // Frame time, cycles per second, counts, and the scale bar in real units.
+  void draw_overlay(ViewSession& session, double frame_seconds, int width, int height);
+  // Set by the screenshot button; the window takes the picture and clears it.
+  bool screenshot_requested = false;
+  std::string message;  // the last error or output file, shown in the panel
+
+ private:
+  struct Pending {  // a change that would cross the stability limit, awaiting confirmation
+    std::size_t object;
+    const ObjectParameter* parameter;
+    double value;
+    ObjectPrediction prediction;
+  };
+  void environment(ViewSession& session);
+  void object(ViewSession& session);
+  const ObjectPrediction& prediction(const ViewSession& session, std::size_t object);
+  void apply(ViewSession& session, std::size_t object, const ObjectParameter& parameter,
+             double value);
+
+  std::map<std::size_t, ObjectPrediction> predictions_;  // per object, for its current params
+  std::optional<Pending> pending_;
+};
+
+}  // namespace tsg

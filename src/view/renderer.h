@@ -1,0 +1,41 @@
+// Draws a DrawList with OpenGL 4.1 core into the bound framebuffer: particles as ray-cast sphere
+// impostors (one instanced quad each; the fragment shader intersects the eye ray with the sphere
+// and writes its true depth, so spheres cut each other correctly), springs as lines. Needs a
+// current context; throws std::runtime_error with the compiler's log if a shader fails.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "view/appearance.h"
+#include "view/camera.h"
+
+namespace tsg {
+
+struct Image;
+
+inline constexpr Rgb background_colour{0.08f, 0.09f, 0.11f};
+
+class Renderer {
+ public:
+  Renderer();
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Clears the viewport (0, 0, width, height) and draws.
+  void draw(const DrawList& list, const Camera& camera, int width, int height);
+
+ private:
+  unsigned sphere_program_ = 0, line_program_ = 0;
+  unsigned sphere_vao_ = 0, line_vao_ = 0;
+  unsigned sphere_buffer_ = 0, colour_buffer_ = 0, line_buffer_ = 0;
+};
+
+// The bound framebuffer's pixels, top row first.
+Image read_pixels(int width, int height);
+
+// "OpenGL 4.1 (Mesa ...)" style description of the current context.
+std::string gl_description();
+
+}  // namespace tsg

@@ -1,0 +1,155 @@
+#include "view/view_session.h"
+
+#include <filesystem>
+#include <limits>
+
+namespace tsg {
+
+ViewSession::ViewSession(const Scene& scene, ViewSettings settings)
+    : scene_(scene), settings_(std::move(settings)), live_(scene, settings_.backend) {
+  for (const SceneObject& o : scene.objects) params.push_back(o.params);
+  state_ = live_.simulation().state();
+  reset_view();
+}
+
+void ViewSession::reset_view() { camera = frame_points(scene_.system.nodes.position); }
+
+void ViewSession::reset_simulation() {
+  live_.finish();
+  stop_recording();
+  grab_.reset();
+  live_.reset();
+  params.clear();
+  for (const SceneObject& o : scene_.objects) params.push_back(o.params);
+  state_ = live_.simulation().state();
+  cycle_ = 0;
+}
+
+void ViewSession::begin_frame() {
+  live_.finish();
+  if (cycles_in_flight_ && live_.last_batch_seconds() > 0) {
+    cycles_per_second_ = double(cycles_in_flight_) / live_.last_batch_seconds();
+    simulation_seconds_ += live_.last_batch_seconds();
+  }
+  cycles_in_flight_ = 0;
+  Simulation& sim = live_.simulation();
+  if (sim.cycle() != cycle_ || frame_ == 0) {
+    state_ = sim.state();
+    cycle_ = sim.cycle();
+    if (recording_)
+      recording_->frame(scene_.system, state_, cycle_, scene_.units.time_s(double(cycle_)));
+  }
+}
+
+void ViewSession::end_frame() {
+  ++frame_;
+  if (!paused || step_) cycles_in_flight_ = settings_.cycles_per_frame;
+  step_ = false;
+  live_.start(cycles_in_flight_);
+}
+
+DrawList ViewSession::draw_list() const {
+  return make_draw_list(scene_.system, state_, node_colours(scene_, state_, colour), structure);
+}
+
+std::optional<std::uint32_t> ViewSession::grabbed_node() const {
+  if (!grab_) return std::nullopt;
+  return grab_->node;
+}
+
+std::optional<std::uint32_t> ViewSession::pick(double x, double y, int width, int height) const {
+  const Ray ray = pixel_ray(camera, x, y, width, height);
+  const Nodes& nodes = scene_.system.nodes;
+  double best = std::numeric_limits<double>::infinity();
+  std::optional<std::uint32_t> hit;
+  for (std::uint32_t i = 0; i < nodes.size(); ++i) {
+    if (nodes.kind[i] != NodeKind::particle) continue;
+    const Vec3d c = state_.position[i] - ray.origin;
+    const double b = dot(c, ray.direction);
+    const double disc = b * b - dot(c, c) + nodes.radius[i] * nodes.radius[i];
+    if (disc < 0) continue;
+    const double t = b - std::sqrt(disc);
+    if (t > 0 && t < best) best = t, hit = i;
+  }
+  return hit;
+}
+
+// Moves the grab's trap to the point under the mouse in the plane through the grabbed node
+// that faces the camera.
+void ViewSession::pull(double x, double y, int width, int height) {
+  const Ray ray = pixel_ray(camera, x, y, width, height);
+  const Vec3d f = camera.forward();
+  const double t = dot(state_.position[grab_->node] - ray.origin, f) / dot(ray.direction, f);
+  live_.simulation().move_trap(grab_->trap, ray.origin + ray.direction * t);
+}
+
+void ViewSession::handle(const InputEvent& e, int width, int height) {
+  switch (e.type) {
+    case InputType::press:
+      mouse_x_ = e.x, mouse_y_ = e.y;
+      if (e.button == MouseButton::left) {
+        if (const auto node = pick(e.x, e.y, width, height)) {
+          const std::uint32_t id = scene_.system.nodes.object[*node];
+          for (std::size_t k = 0; k < scene_.objects.size(); ++k)
+            if (scene_.objects[k].nodes.id == id) selected = k;
+          grab_ = Grab{*node, live_.simulation().add_trap(*node, state_.position[*node],
+                                                          settings_.trap_stiffness)};
+          return;
+        }
+      }
+      dragging_ = e.button;
+      return;
+    case InputType::move:
+      if (grab_) pull(e.x, e.y, width, height);
+      else if (dragging_ == MouseButton::left) camera.orbit(e.x - mouse_x_, e.y - mouse_y_);
+      else if (dragging_ == MouseButton::right) camera.pan(e.x - mouse_x_, e.y - mouse_y_, height);
+      mouse_x_ = e.x, mouse_y_ = e.y;
+      return;
+    case InputType::release:
+      if (grab_) live_.simulation().remove_trap(grab_->trap);
+      grab_.reset();
+      dragging_.reset();
+      return;
+    case InputType::scroll:
+      camera.zoom(e.x);
+      return;
+    case InputType::key:
+      switch (e.key) {
+        case 'a': structure = !structure; break;
+        case 'c': colour = next(colour); break;
+        case ' ': paused = !paused; break;
+        case 's': step(); break;
+        case 'r': reset_view(); break;
+        case 'x': reset_simulation(); break;
+        case 't': recording() ? stop_recording() : (void)start_recording(); break;
+        default: break;
+      }
+      return;
+  }
+}
+
+std::string ViewSession::output_path(const std::string& what, const std::string& extension) {
+  std::filesystem::create_directories(settings_.out_dir);
+  const std::string stem = scene_.file.stem().string();
+  for (;;) {
+    const std::filesystem::path p = std::filesystem::path(settings_.out_dir) /
+                                    (stem + "_" + what + "_" + std::to_string(++outputs_) +
+                                     extension);
+    if (!std::filesystem::exists(p)) return p.string();
+  }
+}
+
+std::string ViewSession::start_recording() {
+  if (!recording_)
+    recording_ = std::make_unique<XyzTrajectory>(output_path("recording", ".xyz"),
+                                                 scene_.units.diameter_m);
+  return recording_->path();
+}
+
+void ViewSession::stop_recording() {
+  if (!recording_) return;
+  recording_->commit();
+  recording_.reset();
+}
+
+}  // namespace tsg

@@ -1,0 +1,91 @@
+// Everything the viewer does apart from the window and the panel's widgets: the live run, the
+// camera, what is shown, mouse and key input (orbit, pan, zoom, grab-and-pull through a trap
+// spring), pause / step / reset and trajectory recording. The window (viewer.h), the headless
+// renderer (render.h) and the tests drive it the same way, one frame at a time:
+//   begin_frame()  wait for the batch in flight, read the state (the snapshot that is drawn)
+//   handle(...)    input; the panel changes the idle simulation here as well
+//   end_frame()    start the next batch of cycles_per_frame cycles, then draw the snapshot
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/xyz_trajectory.h"
+#include "scene/scene.h"
+#include "view/appearance.h"
+#include "view/camera.h"
+#include "view/events.h"
+#include "view/live_run.h"
+
+namespace tsg {
+
+struct ViewSettings {
+  std::string backend;                // empty: the scene's
+  std::uint64_t cycles_per_frame = 10;
+  double trap_stiffness = 0.05;       // of the grab spring, simulation units
+  std::string out_dir = ".";          // screenshots and recordings
+};
+
+class ViewSession {
+ public:
+  ViewSession(const Scene& scene, ViewSettings settings);
+
+  void begin_frame();
+  void handle(const InputEvent& event, int width, int height);
+  void end_frame();
+
+  const Scene& scene() const { return scene_; }
+  Simulation& simulation() { return live_.simulation(); }  // only between begin and end
+  ViewSettings& settings() { return settings_; }
+  const NodeState& state() const { return state_; }
+  std::uint64_t cycle() const { return cycle_; }
+  std::uint64_t frame() const { return frame_; }
+  double cycles_per_second() const { return cycles_per_second_; }
+  double simulation_seconds() const { return simulation_seconds_; }  // worker, all batches
+  DrawList draw_list() const;
+
+  Camera camera;
+  bool structure = false;  // anchors and springs shown
+  ColourBy colour = ColourBy::object;
+  bool paused = false;
+  void step() { step_ = true; }  // one batch while paused
+  void reset_view();
+  void reset_simulation();
+
+  // The object under the last grab or chosen in the panel: index into scene().objects.
+  std::optional<std::size_t> selected;
+  // Current parameters of each object (tensegrity objects; changed through the panel).
+  std::vector<TensegrityParams> params;
+  std::optional<std::uint32_t> grabbed_node() const;
+
+  bool recording() const { return recording_ != nullptr; }
+  std::string start_recording();  // returns the file it writes
+  void stop_recording();          // the file appears now (atomic)
+  std::string output_path(const std::string& what, const std::string& extension);
+
+ private:
+  struct Grab {
+    std::uint32_t node;
+    std::size_t trap;
+  };
+  std::optional<std::uint32_t> pick(double x, double y, int width, int height) const;
+  void pull(double x, double y, int width, int height);
+
+  const Scene& scene_;
+  ViewSettings settings_;
+  LiveRun live_;
+  NodeState state_;
+  std::uint64_t cycle_ = 0, frame_ = 0, cycles_in_flight_ = 0;
+  double cycles_per_second_ = 0, simulation_seconds_ = 0;
+  bool step_ = false;
+  std::optional<Grab> grab_;
+  std::optional<MouseButton> dragging_;  // orbit (left) or pan (right) in progress
+  double mouse_x_ = 0, mouse_y_ = 0;
+  std::unique_ptr<XyzTrajectory> recording_;
+  int outputs_ = 0;
+};
+
+}  // namespace tsg

@@ -1,0 +1,317 @@
+// The viewer as a person uses it (under Xvfb: ./tsg test starts one when there is no display),
+// the headless renderer against a stored picture, and the panel's code path for live changes.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "backends/registry.h"
+#include "scene/scene_run.h"
+#include "view/controls.h"
+#include "view/events.h"
+#include "view/image.h"
+#include "view/render.h"
+#include "view/renderer.h"
+#include "view/scale_bar.h"
+#include "view/viewer.h"
+
+namespace tsg {
+namespace {
+
+// A short free filament (3 sections of 5), no load, no temperature: it stays where it is
+// unless pulled.
+const char* filament_scene = R"(
+[environment]
+drag = 0.05
+temperature = 0
+
+[[object]]
+name = "filament"
+type = "tensegrity"
+n_sections = 3
+section_length = 5
+bridge = 1
+origin = [0, 0, 0]
+direction = [1, 0, 0]
+)";
+
+std::filesystem::path temp_dir() {
+  auto dir = std::filesystem::temp_directory_path() / ("tsg_view_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+bool is_background(const Image& image, int x, int y) {
+  const std::uint8_t* p = image.pixel(x, y);
+  for (int c = 0; c < 3; ++c)
+    if (std::abs(int(p[c]) - int(std::lround(255 * background_colour[c]))) > 1) return false;
+  return true;
+}
+
+bool have_display() {
+  const char* d = std::getenv("DISPLAY");
+  return d && *d;
+}
+
+constexpr int width = 480, height = 270;
+
+ViewerResult view(const Scene& scene, std::uint64_t frames, const std::string& events,
+                  const std::string& screenshot = "") {
+  ViewerOptions o;
+  o.width = width, o.height = height;
+  o.frames = frames;
+  o.screenshot = screenshot;
+  o.events = parse_events(events, "events");
+  return run_viewer(scene, o);
+}
+
+// Pixel distance from q to the nearest projected particle centre, less that particle's radius
+// on screen.
+double gap_to_particles(const Scene& scene, const ViewerResult& r, std::array<double, 2> q) {
+  double gap = 1e300;
+  const double px = r.camera.pixel_size(r.height);
+  for (std::uint32_t i = 0; i < scene.system.nodes.size(); ++i) {
+    if (scene.system.nodes.kind[i] != NodeKind::particle) continue;
+    const auto p = project(r.camera, r.state.position[i], r.width, r.height);
+    gap = std::min(gap, std::hypot(p->at(0) - q[0], p->at(1) - q[1]) -
+                            scene.system.nodes.radius[i] / px);
+  }
+  return gap;
+}
+
+TEST(Events, ParseTheDocumentedFormat) {
+  const auto e = parse_events(
+      "# a drag\n2 press 10 20\n3 move 15.5 20   # half a pixel\n\n4 release\n5 key A\n"
+      "5 key space\n6 scroll -2\n7 press 1 2 right\n",
+      "e.txt");
+  ASSERT_EQ(e.size(), 7u);
+  EXPECT_EQ(e[0].type, InputType::press);
+  EXPECT_EQ(e[0].frame, 2u);
+  EXPECT_EQ(e[1].x, 15.5);
+  EXPECT_EQ(e[3].key, 'a');
+  EXPECT_EQ(e[4].key, ' ');
+  EXPECT_EQ(e[5].x, -2);
+  EXPECT_EQ(e[6].button, MouseButton::right);
+  auto message = [](const std::string& text) {
+    try {
+      parse_events(text, "e.txt");
+    } catch (const std::runtime_error& err) {
+      return std::string(err.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("1 press 10\n"), "e.txt:1: 'press' needs two pixel coordinates");
+  EXPECT_EQ(message("1 key a\n2 jump\n"), "e.txt:2: unknown event 'jump' (press, move, release, "
+                                          "scroll, key)");
+  EXPECT_EQ(message("5 release\n4 release\n"), "e.txt:2: frame 4 comes after frame 5");
+  EXPECT_EQ(message("1 key F1\n"), "e.txt:1: unknown key 'F1' (a letter, a digit or space)");
+}
+
+TEST(Camera, ProjectionAndPixelRayAgree) {
+  Camera c = frame_points({{0, 0, 0}, {10, 4, -3}});
+  c.orbit(40, -25);
+  c.pan(12, 7, 300);
+  const Vec3d p{3, 1, -1};
+  const auto q = project(c, p, 400, 300);
+  ASSERT_TRUE(q);
+  const Ray ray = pixel_ray(c, q->at(0), q->at(1), 400, 300);
+  const Vec3d d = p - ray.origin;
+  EXPECT_LT(norm(d - ray.direction * dot(d, ray.direction)), 1e-9);  // p lies on the ray
+  EXPECT_FALSE(project(c, c.eye() - c.forward(), 400, 300));          // behind the eye
+}
+
+TEST(ScaleBar, RoundLengthsWithPrefixes) {
+  const ScaleBar b = scale_bar(24e-9, 100);  // 24 nm per pixel, at most 100 pixels: 2 um
+  EXPECT_EQ(b.label, "2 um");
+  EXPECT_NEAR(b.pixels, 2e-6 / 24e-9, 1e-9);
+  EXPECT_EQ(scale_bar(1, 120).label, "100 m");
+  EXPECT_EQ(scale_bar(1e-3, 60).label, "50 mm");
+}
+
+// The panel applies a change through set_object_parameter on the idle simulation: the constant
+// is the new one from the next cycle, the cycle count and the state carry on.
+TEST(Controls, ParameterChangeLandsBetweenTwoCycles) {
+  const Scene scene = parse_scene(std::string(filament_scene) +
+                                      "[object.load]\nend_particles = 5\nforce = [0, 1e-3, 0]\n",
+                                  "filament.toml");
+  SceneRun changed(scene, make_backend("cpu")), same(scene, make_backend("cpu"));
+  changed.advance(50);
+  same.advance(50);
+  const NodeState before = changed.simulation().state();
+  const ObjectParameter& k_ap = object_parameters()[2];
+  ASSERT_STREQ(k_ap.name, "k_ap");
+  set_object_parameter(changed.simulation(), scene.objects[0].nodes.id, k_ap, 0.4);
+  EXPECT_EQ(changed.simulation().cycle(), 50u);  // no restart
+  EXPECT_EQ(changed.simulation().state().position, before.position);
+  std::size_t ends = 0;
+  for (const Spring& s : changed.simulation().system().springs)
+    if (s.role_a == SpringRole::anchor_particle) {
+      EXPECT_EQ(s.k_a, 0.4);
+      ++ends;
+    }
+  EXPECT_EQ(ends, tensegrity_counts(scene.objects[0].params).anchor_particle);
+
+  changed.advance(1);
+  same.advance(1);
+  EXPECT_NE(changed.simulation().state().position, same.simulation().state().position);
+  EXPECT_THROW(set_object_parameter(changed.simulation(), 0, k_ap, -1), ParameterError);
+}
+
+TEST(Controls, StiffnessRaisesRigidityAndCanCrossTheStabilityLimit) {
+  TensegrityParams p;
+  p.n_sections = 4;
+  p.section_length = 5;
+  const Units units = microtubule_units();
+  const ObjectPrediction soft = predict(p, units);
+  p.k_ap = 0.4;
+  const ObjectPrediction stiff = predict(p, units);
+  EXPECT_GT(stiff.ei_sim, 1.5 * soft.ei_sim);
+  EXPECT_NEAR(stiff.ei_si, units.flexural_rigidity_si(stiff.ei_sim), 1e-12 * stiff.ei_si);
+  EXPECT_TRUE(is_stable(soft, 0.05));
+  p.k_ap = p.k_aa = 10;
+  EXPECT_FALSE(is_stable(predict(p, units), 0.05));
+}
+
+TEST(Viewer, ScreenshotShowsParticlesWhereTheCameraProjectsThem) {
+  if (!have_display()) GTEST_SKIP() << "no display (DISPLAY unset); ./tsg test starts Xvfb";
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  const auto dir = temp_dir();
+  const std::string hidden = (dir / "hidden.png").string(), shown = (dir / "shown.png").string();
+  const ViewerResult r = view(scene, 3, "", hidden);
+  const ViewerResult s = view(scene, 3, "0 key a\n", shown);  // anchors and springs on
+  const Image a = read_png(hidden), b = read_png(shown);
+  ASSERT_EQ(a.width, width);
+  ASSERT_EQ(a.height, height);
+
+  int particles = 0;
+  for (std::uint32_t i = 0; i < scene.system.nodes.size(); ++i) {
+    if (scene.system.nodes.kind[i] != NodeKind::particle) continue;
+    const auto p = project(r.camera, r.state.position[i], width, height);
+    ASSERT_TRUE(p);
+    EXPECT_FALSE(is_background(a, int(p->at(0)), int(p->at(1)))) << "particle " << i;
+    ++particles;
+  }
+  EXPECT_EQ(particles, 15);
+  // Away from every particle the picture is background.
+  int empty = 0;
+  for (int y = 2; y < height; y += 8)
+    for (int x = 2; x < width; x += 8)
+      if (gap_to_particles(scene, r, {x + 0.5, y + 0.5}) > 2) {
+        EXPECT_TRUE(is_background(a, x, y)) << x << "," << y;
+        ++empty;
+      }
+  EXPECT_GT(empty, 1000);
+  // Anchors clear of the particles: background until shown.
+  int anchors = 0, seen = 0;
+  for (std::uint32_t i = 0; i < scene.system.nodes.size(); ++i) {
+    if (scene.system.nodes.kind[i] != NodeKind::anchor) continue;
+    const auto p = project(s.camera, s.state.position[i], width, height);
+    if (gap_to_particles(scene, r, *p) < 4) continue;
+    ++anchors;
+    EXPECT_TRUE(is_background(a, int(p->at(0)), int(p->at(1)))) << "anchor " << i;
+    seen += !is_background(b, int(p->at(0)), int(p->at(1)));
+  }
+  EXPECT_GE(anchors, 4);
+  EXPECT_EQ(seen, anchors);
+  std::filesystem::remove_all(dir);
+}
+
+// Press on the middle particle, drag 100 pixels to the right over 20 frames and hold: the
+// particle follows through the trap spring, to the camera's right.
+TEST(Viewer, ReplayedDragPullsTheParticleInTheDragDirection) {
+  if (!have_display()) GTEST_SKIP() << "no display (DISPLAY unset); ./tsg test starts Xvfb";
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  const std::uint32_t node = scene.objects[0].nodes.particles[7];
+  const Camera camera = frame_points(scene.system.nodes.position);  // the viewer's reset view
+  const auto p = project(camera, scene.system.nodes.position[node], width, height);
+  std::string events = "1 press " + std::to_string(p->at(0)) + " " + std::to_string(p->at(1)) + "\n";
+  for (int k = 1; k <= 20; ++k)
+    events += std::to_string(1 + k) + " move " + std::to_string(p->at(0) + 5 * k) + " " +
+              std::to_string(p->at(1)) + "\n";
+  const ViewerResult pulled = view(scene, 60, events);
+  const ViewerResult idle = view(scene, 60, "");
+  const Vec3d moved = pulled.state.position[node] - scene.system.nodes.position[node];
+  const Vec3d still = idle.state.position[node] - scene.system.nodes.position[node];
+  EXPECT_EQ(pulled.cycle, idle.cycle);
+  EXPECT_LT(norm(still), 1e-6);
+  EXPECT_GT(dot(moved, camera.right()), 1.0) << "moved " << moved.x << " " << moved.y << " "
+                                             << moved.z;
+  EXPECT_LT(std::abs(dot(moved, camera.up())), 0.3 * dot(moved, camera.right()));
+}
+
+TEST(Viewer, NoDisplayIsAClearError) {
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  const char* display = std::getenv("DISPLAY");
+  const std::string saved = display ? display : "";
+  ::unsetenv("DISPLAY");
+  try {
+    view(scene, 1, "");
+    ADD_FAILURE() << "no error";
+  } catch (const DisplayError& e) {
+    EXPECT_NE(std::string(e.what()).find("no display"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tsg render"), std::string::npos) << e.what();
+  }
+  if (!saved.empty()) ::setenv("DISPLAY", saved.c_str(), 1);
+}
+
+// The headless renderer against tests/fixtures/view_filament.png (made by this test with
+// TSG_UPDATE_REFERENCE=1). llvmpipe rasterises deterministically; what may change between
+// Mesa versions is the rounding of shader arithmetic, which moves sphere edges by a pixel and
+// shading by a level or two. So: a pixel differs when a channel differs by more than 24 of
+// 255, and at most 1 % of the pixels may differ (a wrong camera, a missing sphere, wrong
+// colours or lost depth order all change far more: the filament covers about 10 %).
+TEST(Render, HeadlessPictureMatchesTheReference) {
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  const auto dir = temp_dir();
+  RenderOptions o;
+  o.out = (dir / "filament.png").string();
+  o.width = 240, o.height = 135;
+  o.frames = 2;
+  o.structure = true;
+  const RenderResult r = render_scene(scene, o);
+  ASSERT_EQ(r.pictures, std::vector<std::string>{o.out});
+  const std::string reference = std::string(TSG_FIXTURES_DIR) + "/view_filament.png";
+  if (std::getenv("TSG_UPDATE_REFERENCE")) std::filesystem::copy_file(
+      o.out, reference, std::filesystem::copy_options::overwrite_existing);
+  const Image got = read_png(o.out), want = read_png(reference);
+  ASSERT_EQ(got.width, want.width);
+  ASSERT_EQ(got.height, want.height);
+  int differ = 0, covered = 0;
+  for (int y = 0; y < got.height; ++y)
+    for (int x = 0; x < got.width; ++x) {
+      bool d = false;
+      for (int c = 0; c < 3; ++c) d |= std::abs(got.pixel(x, y)[c] - want.pixel(x, y)[c]) > 24;
+      differ += d;
+      covered += !is_background(want, x, y);
+    }
+  const int pixels = got.width * got.height;
+  EXPECT_LE(differ, pixels / 100) << differ << " of " << pixels << " pixels differ";
+  EXPECT_GT(covered, pixels / 20);  // the reference shows the filament
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Render, NumberedPicturesAndClearErrors) {
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  const auto dir = temp_dir();
+  RenderOptions o;
+  o.out = (dir / "f.png").string();
+  o.width = 32, o.height = 32;
+  o.frames = 4;
+  o.every = 2;
+  const RenderResult r = render_scene(scene, o);
+  EXPECT_EQ(r.pictures, (std::vector<std::string>{(dir / "f_0001.png").string(),
+                                                  (dir / "f_0002.png").string()}));
+  for (const auto& p : r.pictures) EXPECT_TRUE(std::filesystem::exists(p));
+  o.every = 5;
+  EXPECT_THROW(render_scene(scene, o), std::runtime_error);  // no picture would be made
+  o.every = 1;
+  o.width = 0;
+  EXPECT_THROW(render_scene(scene, o), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tsg
