@@ -1,4 +1,6 @@
 // tsg bench: engine throughput on chain swarms and the thesis's swarm scenes, as JSON.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +19,8 @@
 #include "model/chain_swarm.h"
 #include "molecule/molecule_model.h"
 #include "scene/scene.h"
+#include "scene/scene_run.h"
+#include "view/render.h"
 
 namespace tsg {
 namespace {
@@ -150,13 +154,61 @@ nlohmann::json bend_case(const std::string& backend) {
           {"ei_sim_static", s.ei_sim}, {"ei_sim_dynamic", d.ei_sim}};
 }
 
+// The viewer's renderer on the swarm scenes, headless at 1280x720 (Mesa's llvmpipe without a
+// GPU): frames per second with one cycle per frame (the thesis's setting; drawing and
+// simulating overlap), and what each costs alone: frames with the simulation paused, and cycles
+// without drawing.
+nlohmann::json view_case(const std::string& scene_name, const std::string& backend, bool quick) {
+  const Scene scene = load_scene(std::string(TSG_EXAMPLES_DIR) + "/" + scene_name + ".toml");
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("tsg_bench_view_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  RenderOptions o;
+  o.settings.backend = backend;
+  o.frames = quick ? 2 : 40;
+  o.width = quick ? 64 : 1280;
+  o.height = quick ? 36 : 720;
+  o.out = (dir / "frame.png").string();
+  o.video = false;
+  o.settings.cycles_per_frame = 1;
+  const RenderResult live = render_scene(scene, o);
+  o.settings.cycles_per_frame = 0;  // paused: drawing alone
+  const RenderResult drawing = render_scene(scene, o);
+  std::filesystem::remove_all(dir);
+
+  SceneRun run(scene, make_backend(backend.empty() ? scene.backend : backend, {scene.threads}));
+  run.advance(1);  // the first neighbour list
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::uint64_t f = 0; f < o.frames; ++f) {
+    run.advance(1);
+    [[maybe_unused]] const NodeState snapshot = run.simulation().state();  // as the viewer does
+  }
+  const double simulating = seconds_since(t0);
+
+  const double frames = double(o.frames);
+  return {{"case", "view_" + scene_name},
+          {"nodes", scene.system.nodes.size()},
+          {"particles", scene.system.particle_count()},
+          {"width", o.width},
+          {"height", o.height},
+          {"frames", o.frames},
+          {"cycles_per_frame", 1},
+          {"frames_per_s", frames / live.wall_s},
+          {"draw_ms_per_frame", 1e3 * live.draw_s / frames},
+          {"simulate_ms_per_frame", 1e3 * live.simulate_s / frames},
+          {"paused_frames_per_s", frames / drawing.wall_s},
+          {"draw_alone_ms_per_frame", 1e3 * drawing.draw_s / frames},
+          {"simulate_alone_ms_per_cycle", 1e3 * simulating / frames},
+          {"gl", live.gl}};
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
   struct Options {
     std::string json, backend = "cpu";
     int threads = 0;
-    bool quick = false;
+    bool quick = false, view = false;
     double min_seconds = 1.0;
   };
   auto opt = std::make_shared<Options>();
@@ -168,19 +220,34 @@ void add_bench_command(CLI::App& app) {
   cmd->add_flag("--quick", opt->quick, "Tiny sizes and short runs (for tests)");
   cmd->add_option("--min-time", opt->min_seconds, "Seconds to time each case")
       ->capture_default_str();
+  cmd->add_flag("--view", opt->view,
+                "Measure the viewer's renderer (headless, 1280x720) on the swarm scenes instead");
   cmd->callback([opt] {
     const double min_seconds = opt->quick ? 0.01 : opt->min_seconds;
     nlohmann::json results = nlohmann::json::array();
-    std::fprintf(stderr, "%-14s %9s %14s %18s %12s\n", "case", "nodes", "cycles/s",
-                 "node-cycles/s", "contacts");
-    for (const BenchCase& c : bench_cases(opt->quick)) {
+    if (opt->view) {
+      std::fprintf(stderr, "%-18s %8s %9s %8s %8s | %9s %8s | %8s\n", "case", "nodes",
+                   "frames/s", "draw ms", "sim ms", "paused/s", "draw ms", "sim ms");
+      for (const char* name : {"mt_swarm_128", "mt_swarm_512"}) {
+        nlohmann::json r = view_case(name, opt->backend, opt->quick);
+        std::fprintf(stderr, "%-18s %8zu %9.1f %8.1f %8.1f | %9.1f %8.1f | %8.1f\n",
+                     r["case"].get<std::string>().c_str(), r["nodes"].get<std::size_t>(),
+                     r["frames_per_s"].get<double>(), r["draw_ms_per_frame"].get<double>(),
+                     r["simulate_ms_per_frame"].get<double>(),
+                     r["paused_frames_per_s"].get<double>(),
+                     r["draw_alone_ms_per_frame"].get<double>(),
+                     r["simulate_alone_ms_per_cycle"].get<double>());
+        results.push_back(std::move(r));
+      }
+    }
+    for (const BenchCase& c : opt->view ? std::vector<BenchCase>{} : bench_cases(opt->quick)) {
       nlohmann::json r = run_case(c, opt->backend, opt->threads, min_seconds);
       std::fprintf(stderr, "%-14s %9zu %14.1f %18.3e %12.0f\n", c.name.c_str(),
                    r["nodes"].get<std::size_t>(), r["cycles_per_s"].get<double>(),
                    r["node_cycles_per_s"].get<double>(), r["contacts_per_cycle"].get<double>());
       results.push_back(std::move(r));
     }
-    if (!opt->quick) results.push_back(bend_case(opt->backend));
+    if (!opt->quick && !opt->view) results.push_back(bend_case(opt->backend));
     const nlohmann::json doc = {{"machine", machine_description()}, {"results", results}};
     if (!opt->json.empty()) {
       write_file_atomically(opt->json, doc.dump(2) + "\n");
