@@ -3,6 +3,7 @@
 // against the reference.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "app/jobs.h"
 #include "app/run_scene.h"
@@ -118,9 +119,11 @@ void add_demo_command(CLI::App& app) {
       view.settings.backend = opt->settings.backend;
       view.settings.out_dir = opt->settings.out_dir;
       view.frames = opt->view_frames;
-      std::printf("Drag a filament with the left mouse button, orbit on empty space, pan with "
-                  "the right button, zoom with the wheel; the panel changes parameters live.\n");
-      std::fflush(stdout);
+      if (std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY")) {
+        std::printf("Drag a filament with the left mouse button, orbit on empty space, pan with "
+                    "the right button, zoom with the wheel; the panel changes parameters live.\n");
+        std::fflush(stdout);
+      }
       const ViewerResult r = run_viewer(scene, view);
       std::printf("The viewer showed %llu frames (%llu cycles).\n", (unsigned long long)r.frames,
                   (unsigned long long)r.cycle);

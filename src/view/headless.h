@@ -14,8 +14,6 @@ class HeadlessContext {
   HeadlessContext(const HeadlessContext&) = delete;
   HeadlessContext& operator=(const HeadlessContext&) = delete;
 
-  int width() const { return width_; }
-  int height() const { return height_; }
   Image read() const;  // what was drawn into the framebuffer
   void finish() const;  // waits until drawing is done (for timing)
 

@@ -29,7 +29,6 @@ class LiveRun {
   // simulation is idle until the next start.
   void finish();
   // Only between finish() and start().
-  SceneRun& scene_run() { return *run_; }
   Simulation& simulation() { return run_->simulation(); }
   // Rebuilds the simulation from the scene (cycle 0, traps and changes gone).
   void reset();

@@ -11,7 +11,8 @@
 namespace tsg {
 
 void Panel::draw(ViewSession& session) {
-  ImGui::SetNextWindowPos(ImVec2(10, 130), ImGuiCond_FirstUseEver);
+  // At the right edge, clear of the overlay and the scale bar.
+  ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 350, 10), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(340, 560), ImGuiCond_FirstUseEver);
   ImGui::Begin("Tensegrity");
   ImGui::Text("cycle %llu", (unsigned long long)session.cycle());

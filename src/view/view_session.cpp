@@ -52,11 +52,6 @@ DrawList ViewSession::draw_list() const {
   return make_draw_list(scene_.system, state_, node_colours(scene_, state_, colour), structure);
 }
 
-std::optional<std::uint32_t> ViewSession::grabbed_node() const {
-  if (!grab_) return std::nullopt;
-  return grab_->node;
-}
-
 std::optional<std::uint32_t> ViewSession::pick(double x, double y, int width, int height) const {
   const Ray ray = pixel_ray(camera, x, y, width, height);
   const Nodes& nodes = scene_.system.nodes;

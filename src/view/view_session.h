@@ -59,7 +59,6 @@ class ViewSession {
   std::optional<std::size_t> selected;
   // Current parameters of each object (tensegrity objects; changed through the panel).
   std::vector<TensegrityParams> params;
-  std::optional<std::uint32_t> grabbed_node() const;
 
   bool recording() const { return recording_ != nullptr; }
   std::string start_recording();  // returns the file it writes

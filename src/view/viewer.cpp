@@ -118,7 +118,7 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
     throw DisplayError("no OpenGL 4.1 core context on this display (" + glfw_error() +
                        "); the viewer needs OpenGL 4.1 or newer (Mesa's llvmpipe has it)");
   glfwMakeContextCurrent(w.window);
-  glfwSwapInterval(options.frames || !options.vsync ? 0 : 1);
+  glfwSwapInterval(options.frames ? 0 : 1);  // scripted runs as fast as they can
 
   Input input;
   glfwSetWindowUserPointer(w.window, &input);

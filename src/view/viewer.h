@@ -24,7 +24,6 @@ struct ViewerOptions {
   std::string screenshot;               // PNG of the last frame (the scene, without the panel)
   std::vector<InputEvent> events;       // replayed at their frames
   int width = 1280, height = 720;
-  bool vsync = true;                    // ignored with `frames`
 };
 
 struct ViewerResult {
