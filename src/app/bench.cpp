@@ -186,7 +186,7 @@ nlohmann::json view_case(const std::string& scene_name, const std::string& backe
   const double simulating = seconds_since(t0);
 
   const double frames = double(o.frames);
-  return {{"case", "view_" + scene_name},
+  return {{"name", "view_" + scene_name},
           {"nodes", scene.system.nodes.size()},
           {"particles", scene.system.particle_count()},
           {"width", o.width},
@@ -231,7 +231,7 @@ void add_bench_command(CLI::App& app) {
       for (const char* name : {"mt_swarm_128", "mt_swarm_512"}) {
         nlohmann::json r = view_case(name, opt->backend, opt->quick);
         std::fprintf(stderr, "%-18s %8zu %9.1f %8.1f %8.1f | %9.1f %8.1f | %8.1f\n",
-                     r["case"].get<std::string>().c_str(), r["nodes"].get<std::size_t>(),
+                     r["name"].get<std::string>().c_str(), r["nodes"].get<std::size_t>(),
                      r["frames_per_s"].get<double>(), r["draw_ms_per_frame"].get<double>(),
                      r["simulate_ms_per_frame"].get<double>(),
                      r["paused_frames_per_s"].get<double>(),

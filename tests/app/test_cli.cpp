@@ -235,3 +235,20 @@ TEST(Cli, RenderWritesThePicture) {
   EXPECT_TRUE(std::filesystem::exists(out));
   std::filesystem::remove_all(dir);
 }
+
+TEST(Cli, BenchViewMeasuresTheRendererOnBothSwarms) {
+  const auto file = temp_dir() / "bench_view.json";
+  const Result r = run("bench --view --quick --json " + file.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(file);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  ASSERT_EQ(doc["results"].size(), 2u);
+  EXPECT_EQ(doc["results"][0]["name"], "view_mt_swarm_128");
+  EXPECT_EQ(doc["results"][1]["name"], "view_mt_swarm_512");
+  for (const auto& res : doc["results"])
+    for (const char* key : {"frames_per_s", "draw_ms_per_frame", "simulate_ms_per_frame",
+                            "paused_frames_per_s", "draw_alone_ms_per_frame",
+                            "simulate_alone_ms_per_cycle", "gl"})
+      EXPECT_TRUE(res.contains(key)) << key;
+  std::filesystem::remove(file);
+}
