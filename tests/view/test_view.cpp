@@ -110,6 +110,30 @@ TEST(Events, ParseTheDocumentedFormat) {
   EXPECT_EQ(message("1 key F1\n"), "e.txt:1: unknown key 'F1' (a letter, a digit or space)");
 }
 
+TEST(Appearance, ColoursAndWhatIsDrawn) {
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  NodeState state{scene.system.nodes.position, scene.system.nodes.velocity};
+  // At rest: no strain (the middle of the map), no speed (its low end).
+  for (const Rgb& c : node_colours(scene, state, ColourBy::strain)) EXPECT_EQ(c, diverging(0.5));
+  for (const Rgb& c : node_colours(scene, state, ColourBy::speed)) EXPECT_EQ(c, diverging(0));
+  // A node pulled 0.1 diameters along the axis: its springs are strained, it turns red.
+  const std::uint32_t end = scene.objects[0].nodes.particles.back();
+  state.position[end] = state.position[end] + Vec3d{0.1, 0, 0};
+  state.velocity[end] = {0, 0.01, 0};
+  const Rgb strained = node_colours(scene, state, ColourBy::strain)[end];
+  EXPECT_LT(strained[1], 0.6f);               // away from white (0.87) ...
+  EXPECT_GT(strained[0], strained[1] + 0.2f);  // ... towards red
+  EXPECT_EQ(node_colours(scene, state, ColourBy::speed)[end], diverging(1));
+
+  const auto colours = node_colours(scene, state, ColourBy::object);
+  const DrawList particles = make_draw_list(scene.system, state, colours, false);
+  const DrawList all = make_draw_list(scene.system, state, colours, true);
+  EXPECT_EQ(particles.spheres.size(), 15u);
+  EXPECT_TRUE(particles.line_ends.empty());
+  EXPECT_EQ(all.spheres.size(), scene.system.nodes.size());
+  EXPECT_EQ(all.line_ends.size(), 2 * scene.system.springs.size());
+}
+
 TEST(Camera, ProjectionAndPixelRayAgree) {
   Camera c = frame_points({{0, 0, 0}, {10, 4, -3}});
   c.orbit(40, -25);
@@ -240,6 +264,26 @@ TEST(Viewer, ReplayedDragPullsTheParticleInTheDragDirection) {
   EXPECT_GT(dot(moved, camera.right()), 1.0) << "moved " << moved.x << " " << moved.y << " "
                                              << moved.z;
   EXPECT_LT(std::abs(dot(moved, camera.up())), 0.3 * dot(moved, camera.right()));
+}
+
+// Key t starts a recording and stops it: one XYZ frame per frame drawn in between, and the
+// file appears only when the recording stops.
+TEST(Viewer, KeyTRecordsATrajectory) {
+  if (!have_display()) GTEST_SKIP() << "no display (DISPLAY unset); ./tsg test starts Xvfb";
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  const auto dir = temp_dir() / "recording";
+  ViewerOptions o;
+  o.width = width, o.height = height;
+  o.frames = 6;
+  o.settings.out_dir = dir.string();
+  o.events = parse_events("0 key t\n4 key t\n", "events");
+  run_viewer(scene, o);
+  std::ifstream in(dir / "filament_recording_1.xyz");
+  ASSERT_TRUE(in) << "no recording";
+  std::size_t lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  EXPECT_EQ(lines, 4 * (scene.system.nodes.size() + 2));  // frames 1 ... 4
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Viewer, NoDisplayIsAClearError) {
