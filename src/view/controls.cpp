@@ -1,8 +1,5 @@
 #include "view/controls.h"
 
-#include <cmath>
-#include <string>
-
 #include "core/error.h"
 #include "measure/bend.h"
 #include "measure/linear.h"
@@ -33,9 +30,7 @@ bool is_stable(const ObjectPrediction& p, double drag) {
 
 void set_object_parameter(Simulation& sim, std::uint32_t object, const ObjectParameter& parameter,
                           double value) {
-  if (!std::isfinite(value) || value <= 0)
-    throw ParameterError(std::string(parameter.name) + " must be finite and > 0, not " +
-                         std::to_string(value));
+  require_positive(parameter.name, value);
   for (SpringRole role : parameter.roles) sim.set_spring_constants(object, role, value);
 }
 

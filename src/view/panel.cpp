@@ -54,6 +54,9 @@ void Panel::draw(ViewSession& session) {
     ImGui::SameLine();
     if (ImGui::Button("screenshot (p)")) screenshot_requested = true;
   }
+  if (!session.failure.empty())
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "The simulation failed: %s. Reset (x) to start "
+                       "again.", session.failure.c_str());
   if (!message.empty()) ImGui::TextWrapped("%s", message.c_str());
   ImGui::End();
 }

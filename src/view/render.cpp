@@ -65,6 +65,7 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   for (std::uint64_t f = 1; f <= options.frames; ++f) {
     session.begin_frame();
+    if (!session.failure.empty()) throw std::runtime_error(session.failure);
     const std::uint64_t cycle = session.cycle();
     session.end_frame();
     const auto d0 = std::chrono::steady_clock::now();
@@ -78,6 +79,7 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
     r.cycles = cycle;
   }
   session.begin_frame();  // the last batch
+  if (!session.failure.empty()) throw std::runtime_error(session.failure);
   r.frames = options.frames;
   r.wall_s = seconds_since(t0);
   r.simulate_s = session.simulation_seconds();

@@ -1,6 +1,8 @@
 #include "view/view_session.h"
 
 #include <filesystem>
+
+#include "core/error.h"
 #include <limits>
 
 namespace tsg {
@@ -23,10 +25,17 @@ void ViewSession::reset_simulation() {
   for (const SceneObject& o : scene_.objects) params.push_back(o.params);
   state_ = live_.simulation().state();
   cycle_ = 0;
+  failure.clear();
 }
 
 void ViewSession::begin_frame() {
-  live_.finish();
+  try {
+    live_.finish();
+  } catch (const NumericalError& e) {
+    failure = e.what();
+    paused = true;
+  }
+  if (!failure.empty()) return;
   if (cycles_in_flight_ && live_.last_batch_seconds() > 0) {
     cycles_per_second_ = double(cycles_in_flight_) / live_.last_batch_seconds();
     simulation_seconds_ += live_.last_batch_seconds();
@@ -43,7 +52,7 @@ void ViewSession::begin_frame() {
 
 void ViewSession::end_frame() {
   ++frame_;
-  if (!paused || step_) cycles_in_flight_ = settings_.cycles_per_frame;
+  cycles_in_flight_ = failure.empty() && (!paused || step_) ? settings_.cycles_per_frame : 0;
   step_ = false;
   live_.start(cycles_in_flight_);
 }

@@ -33,6 +33,8 @@ class ViewSession {
  public:
   ViewSession(const Scene& scene, ViewSettings settings);
 
+  // A NumericalError of the batch (e.g. constants past the stability limit) is kept in
+  // `failure`: the session pauses, shows the last good state and runs nothing until reset.
   void begin_frame();
   void handle(const InputEvent& event, int width, int height);
   void end_frame();
@@ -51,6 +53,7 @@ class ViewSession {
   bool structure = false;  // anchors and springs shown
   ColourBy colour = ColourBy::object;
   bool paused = false;
+  std::string failure;
   void step() { step_ = true; }  // one batch while paused
   void reset_view();
   void reset_simulation();

@@ -8,6 +8,7 @@
 #include <backends/imgui_impl_opengl3.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <deque>
 
@@ -142,7 +143,10 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
   auto last = t0;
   double frame_seconds = 0;
   for (;;) {
+    const bool failed = !session.failure.empty();
     session.begin_frame();
+    if (!failed && !session.failure.empty())
+      std::fprintf(stderr, "tsg view: the simulation failed: %s\n", session.failure.c_str());
     if (glfwWindowShouldClose(w.window) || (options.frames && session.frame() >= *options.frames))
       break;
     glfwPollEvents();

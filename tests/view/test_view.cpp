@@ -286,6 +286,19 @@ TEST(Viewer, KeyTRecordsATrajectory) {
   std::filesystem::remove_all(dir);
 }
 
+// Constants far past the stability limit blow the filament up: the viewer pauses on the last
+// good state instead of closing.
+TEST(Viewer, ANumericalFailurePausesOnTheLastGoodState) {
+  if (!have_display()) GTEST_SKIP() << "no display (DISPLAY unset); ./tsg test starts Xvfb";
+  std::string text = filament_scene;
+  text += "k_pp = 20\nk_aa = 20\nk_ap = 20\n[object.load]\nend_particles = 5\nforce = [0, 1e-3, 0]\n";
+  const Scene scene = parse_scene(text, "unstable.toml");
+  const ViewerResult r = view(scene, 200, "");
+  EXPECT_EQ(r.frames, 200u);
+  EXPECT_LT(r.cycle, 1990u);  // it stopped early
+  for (const Vec3d& x : r.state.position) EXPECT_TRUE(is_finite(x));
+}
+
 TEST(Viewer, NoDisplayIsAClearError) {
   const Scene scene = parse_scene(filament_scene, "filament.toml");
   const char* display = std::getenv("DISPLAY");
