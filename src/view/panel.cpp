@@ -22,7 +22,6 @@ void Panel::draw(ViewSession& session) {
   ImGui::SameLine();
   if (ImGui::Button("reset (x)")) {
     session.reset_simulation();
-    predictions_.clear();
     pending_.reset();
   }
   int cycles = int(session.settings().cycles_per_frame);
@@ -84,11 +83,18 @@ void Panel::environment(ViewSession& session) {
   }
 }
 
+// The prediction for the object's current parameters, solved again only when they changed (by
+// the panel or a reset).
 const ObjectPrediction& Panel::prediction(const ViewSession& session, std::size_t object) {
+  const TensegrityParams& now = session.params[object];
   auto it = predictions_.find(object);
-  if (it == predictions_.end())
-    it = predictions_.emplace(object, predict(session.params[object], session.scene().units)).first;
-  return it->second;
+  bool current = it != predictions_.end();
+  for (const ObjectParameter& p : object_parameters())
+    current = current && it->second.params.*p.field == now.*p.field;
+  if (!current)
+    it = predictions_.insert_or_assign(object, Cached{now, predict(now, session.scene().units)})
+             .first;
+  return it->second.prediction;
 }
 
 void Panel::apply(ViewSession& session, std::size_t object, const ObjectParameter& parameter,
@@ -97,7 +103,6 @@ void Panel::apply(ViewSession& session, std::size_t object, const ObjectParamete
     set_object_parameter(session.simulation(), session.scene().objects[object].nodes.id,
                          parameter, value);
     session.params[object].*parameter.field = value;
-    predictions_.erase(object);
   } catch (const std::exception& e) {
     message = e.what();
   }

@@ -34,7 +34,11 @@ class Panel {
   void apply(ViewSession& session, std::size_t object, const ObjectParameter& parameter,
              double value);
 
-  std::map<std::size_t, ObjectPrediction> predictions_;  // per object, for its current params
+  struct Cached {
+    TensegrityParams params;  // what the prediction is for
+    ObjectPrediction prediction;
+  };
+  std::map<std::size_t, Cached> predictions_;  // per object
   std::optional<Pending> pending_;
 };
 

@@ -1,15 +1,27 @@
 #include "view/view_session.h"
 
+#include <cmath>
 #include <filesystem>
-
-#include "core/error.h"
 #include <limits>
 
+#include "core/error.h"
+
 namespace tsg {
+namespace {
+
+std::vector<TensegrityParams> scene_params(const Scene& scene) {
+  std::vector<TensegrityParams> p;
+  for (const SceneObject& o : scene.objects) p.push_back(o.params);
+  return p;
+}
+
+}  // namespace
 
 ViewSession::ViewSession(const Scene& scene, ViewSettings settings)
-    : scene_(scene), settings_(std::move(settings)), live_(scene, settings_.backend) {
-  for (const SceneObject& o : scene.objects) params.push_back(o.params);
+    : params(scene_params(scene)),
+      scene_(scene),
+      settings_(std::move(settings)),
+      live_(scene, settings_.backend) {
   state_ = live_.simulation().state();
   reset_view();
 }
@@ -21,8 +33,7 @@ void ViewSession::reset_simulation() {
   stop_recording();
   grab_.reset();
   live_.reset();
-  params.clear();
-  for (const SceneObject& o : scene_.objects) params.push_back(o.params);
+  params = scene_params(scene_);
   state_ = live_.simulation().state();
   cycle_ = 0;
   failure.clear();
