@@ -155,15 +155,15 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
     glfwGetWindowSize(w.window, &ww, &wh);
     input.scale_x = ww > 0 ? double(fw) / ww : 1;
     input.scale_y = wh > 0 ? double(fh) / wh : 1;
+    auto handle = [&](const InputEvent& e) {
+      if (e.type == InputType::key && e.key == 'p') panel.screenshot_requested = true;
+      else session.handle(e, fw, fh);
+    };
     for (; next_event < options.events.size() &&
            options.events[next_event].frame <= session.frame();
          ++next_event)
-      session.handle(options.events[next_event], fw, fh);
-    for (; !input.queue.empty(); input.queue.pop_front()) {
-      const InputEvent& e = input.queue.front();
-      if (e.type == InputType::key && e.key == 'p') panel.screenshot_requested = true;
-      else session.handle(e, fw, fh);
-    }
+      handle(options.events[next_event]);
+    for (; !input.queue.empty(); input.queue.pop_front()) handle(input.queue.front());
 
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
@@ -173,18 +173,20 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
     ImGui::Render();
 
     const DrawList list = session.draw_list();
-    result.state = session.state();
-    result.cycle = session.cycle();
-    result.camera = session.camera;
-    result.width = fw, result.height = fh;
+    const bool last_frame = options.frames && session.frame() + 1 >= *options.frames;
+    if (last_frame) {
+      result.state = session.state();
+      result.cycle = session.cycle();
+      result.camera = session.camera;
+      result.width = fw, result.height = fh;
+    }
     session.end_frame();  // the simulation runs on while this frame is drawn
 
     renderer.draw(list, session.camera, fw, fh);
-    const bool last_frame = options.frames && session.frame() >= *options.frames;
     if (panel.screenshot_requested || (last_frame && !options.screenshot.empty())) {
-      const std::string path = panel.screenshot_requested && !last_frame
-                                   ? session.output_path("screenshot", ".png")
-                                   : options.screenshot;
+      const std::string path = last_frame && !options.screenshot.empty()
+                                   ? options.screenshot
+                                   : session.output_path("screenshot", ".png");
       write_png(path, read_pixels(fw, fh));
       panel.message = "screenshot " + path;
       panel.screenshot_requested = false;

@@ -27,10 +27,12 @@ struct ViewerOptions {
 };
 
 struct ViewerResult {
-  std::uint64_t frames = 0, cycle = 0;  // frames shown; cycle of the last frame's snapshot
-  NodeState state;                      // the last frame's snapshot
-  Camera camera;                        // the last frame's camera
-  int width = 0, height = 0;            // of the framebuffer
+  std::uint64_t frames = 0;
+  // With `frames`: the last frame's snapshot, its cycle, camera and framebuffer size.
+  std::uint64_t cycle = 0;
+  NodeState state;
+  Camera camera;
+  int width = 0, height = 0;
   double seconds = 0;                   // wall time of the frame loop
 };
 
