@@ -31,15 +31,37 @@ GestureScript gesture_script(const std::string& name);
 
 class ProceduralSource final : public TrackingSource {
  public:
-  explicit ProceduralSource(GestureScript script, Hand side = Hand::right);
+  // One hand, or both (the left one mirrored and 12 cm further along +z).
+  explicit ProceduralSource(GestureScript script, Hand side = Hand::right, bool both = false);
   TrackedHand sample(Hand hand, double time_s) override;
-  bool present(Hand hand) const override { return hand == side_; }
+  bool present(Hand hand) const override { return both_ || hand == side_; }
   double duration_s() const override { return script_.duration_s; }
 
  private:
   GestureScript script_;
   Hand side_;
-  HandSkeleton last_{};
+  bool both_;
+  std::array<HandSkeleton, 2> last_{};
+};
+
+// A stand-in hand moved by a pointer (the viewer's mouse): the procedural hand with its index
+// tip's touch point where the pointer is, pinching while the button is held.
+class PointerSource final : public TrackingSource {
+ public:
+  explicit PointerSource(Hand side = Hand::right) : side_(side) {}
+  // Where the pointer is (tracking space, metres) and whether its button is held.
+  void set(Vec3d position_m, bool pressed) {
+    position_ = position_m;
+    pressed_ = pressed;
+  }
+  TrackedHand sample(Hand hand, double time_s) override;
+  bool present(Hand hand) const override { return hand == side_; }
+  double duration_s() const override { return 1e300; }  // as long as the user likes
+
+ private:
+  Hand side_;
+  Vec3d position_{};
+  bool pressed_ = false;
 };
 
 // A recording of a source: one frame per hand every 1/rate_hz seconds.
