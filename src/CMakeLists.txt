@@ -63,8 +63,6 @@ add_library(tsg_io
   io/xyz_trajectory.cpp)
 target_link_libraries(tsg_io PUBLIC tsg_core)
 
-add_subdirectory(app)
-
 # The viewer (docs/viewer.md): renderer, camera, panel, window and headless rendering. Nothing
 # below depends on it.
 add_library(tsg_view
@@ -84,3 +82,5 @@ add_library(tsg_view
 target_link_libraries(tsg_view PUBLIC tsg_scene tsg_measure tsg_io tsg_core
                       PRIVATE tsg_backends PkgConfig::epoxy glfw PkgConfig::imgui PNG::PNG
                       Threads::Threads)
+
+add_subdirectory(app)
