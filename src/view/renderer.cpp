@@ -26,8 +26,10 @@ void main() {
   vec2 corner = vec2((gl_VertexID & 1) == 0 ? -1.0 : 1.0, (gl_VertexID & 2) == 0 ? -1.0 : 1.0);
   vec3 c = (view * vec4(sphere.xyz, 1.0)).xyz;
   float d = length(c);
-  // The silhouette's half-width at the centre's depth is r d / sqrt(d^2 - r^2).
-  float s = sphere.w * d / sqrt(max(d * d - sphere.w * sphere.w, 1e-6)) * 1.05;
+  // The silhouette's half-width at the centre's depth is r d / sqrt(d^2 - r^2) on the axis;
+  // off the axis it stretches outwards by up to d / |z|. The ray-cast trims the quad exactly.
+  float s = sphere.w * d / sqrt(max(d * d - sphere.w * sphere.w, 1e-6)) *
+            d / max(-c.z, 0.2 * d) * 1.02;
   vec3 p = c + vec3(corner * s, 0.0);
   v_centre = c;
   v_radius = sphere.w;
