@@ -12,6 +12,7 @@
 #include "scene/scene_run.h"
 #include "view/controls.h"
 #include "view/events.h"
+#include "view/headless.h"
 #include "view/image.h"
 #include "view/render.h"
 #include "view/renderer.h"
@@ -348,6 +349,50 @@ TEST(Render, HeadlessPictureMatchesTheReference) {
   EXPECT_LE(differ, pixels / 100) << differ << " of " << pixels << " pixels differ";
   EXPECT_GT(covered, pixels / 20);  // the reference shows the filament
   std::filesystem::remove_all(dir);
+}
+
+// Each sphere covers exactly the pixels whose eye ray hits it (the ray-cast in the fragment
+// shader against pixel_ray here), also off the axis where its silhouette stretches, and the
+// nearer of two overlapping spheres wins by its true depth.
+TEST(Render, SpheresCoverThePixelsTheirRaysHit) {
+  constexpr int w = 640, h = 480;
+  HeadlessContext context(w, h);
+  Renderer renderer;
+  Camera camera;
+  camera.distance = 20;
+  camera.scene_radius = 10;
+  // Far off the axis (near the right edge), on the axis, and a nearer one across it.
+  const std::vector<std::array<double, 4>> spheres = {
+      {8, 2, 0, 1.2}, {0, 0, 0, 1.5}, {-1.2, 0, 3, 1.0}};
+  DrawList list;
+  for (const auto& s : spheres) {
+    list.spheres.push_back({float(s[0]), float(s[1]), float(s[2]), float(s[3])});
+    list.sphere_colours.push_back({1, 1, 1});
+  }
+  list.sphere_colours[2] = {1, 0, 0};
+  renderer.draw(list, camera, w, h);
+  const Image image = context.read();
+  int hit = 0, wrong = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Ray ray = pixel_ray(camera, x + 0.5, y + 0.5, w, h);
+      double nearest = 1e300;
+      int which = -1;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3d c = Vec3d{spheres[k][0], spheres[k][1], spheres[k][2]} - ray.origin;
+        const double b = dot(c, ray.direction), disc = b * b - dot(c, c) + spheres[k][3] * spheres[k][3];
+        if (disc > 0 && b - std::sqrt(disc) < nearest) nearest = b - std::sqrt(disc), which = k;
+      }
+      const std::uint8_t* p = image.pixel(x, y);
+      const int seen = is_background(image, x, y) ? -1 : p[1] < 40 && p[0] > 60 ? 2 : 0;
+      hit += which >= 0;
+      wrong += (which == 2 ? 2 : which >= 0 ? 0 : -1) != seen;
+    }
+  // Only edge pixels may disagree (the shader's float arithmetic against the double ray here):
+  // 0.23 % of the covered pixels on llvmpipe. Quads too small for the off-axis silhouette (as
+  // before the fix of d / |z|) clip it: 0.56 %.
+  EXPECT_GT(hit, 10000);
+  EXPECT_LE(wrong, hit / 250) << wrong << " of " << hit << " covered pixels wrong";
 }
 
 TEST(Render, NumberedPicturesAndClearErrors) {
