@@ -97,12 +97,16 @@ const ObjectPrediction& Panel::prediction(const ViewSession& session, std::size_
   return it->second.prediction;
 }
 
+// The selected object, or with `all_copies_` every object of its name (a swarm's filaments).
 void Panel::apply(ViewSession& session, std::size_t object, const ObjectParameter& parameter,
                   double value) {
+  const auto& objects = session.scene().objects;
   try {
-    set_object_parameter(session.simulation(), session.scene().objects[object].nodes.id,
-                         parameter, value);
-    session.params[object].*parameter.field = value;
+    for (std::size_t k = 0; k < objects.size(); ++k) {
+      if (k != object && !(all_copies_ && objects[k].name == objects[object].name)) continue;
+      set_object_parameter(session.simulation(), objects[k].nodes.id, parameter, value);
+      session.params[k].*parameter.field = value;
+    }
   } catch (const std::exception& e) {
     message = e.what();
   }
@@ -126,6 +130,7 @@ void Panel::object(ViewSession& session) {
     ImGui::TextWrapped("A %s object: no live parameters.", objects[k].type.c_str());
     return;
   }
+  ImGui::Checkbox(("every " + objects[k].name).c_str(), &all_copies_);
   const double drag = session.simulation().environment().drag;
   for (const ObjectParameter& parameter : object_parameters()) {
     double value = session.params[k].*parameter.field;
