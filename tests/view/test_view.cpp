@@ -272,7 +272,7 @@ TEST(Viewer, ReplayedDragPullsTheParticleInTheDragDirection) {
 TEST(Viewer, KeyTRecordsATrajectory) {
   if (!have_display()) GTEST_SKIP() << "no display (DISPLAY unset); ./tsg test starts Xvfb";
   const Scene scene = parse_scene(filament_scene, "filament.toml");
-  const auto dir = temp_dir() / "recording";
+  const auto dir = temp_dir();
   ViewerOptions o;
   o.width = width, o.height = height;
   o.frames = 6;
