@@ -1,4 +1,6 @@
 // tsg bench: engine throughput on chain swarms and the thesis's swarm scenes, as JSON.
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +24,8 @@
 #include "interact/procedural_hand.h"
 #include "scene/hands_run.h"
 #include "scene/scene.h"
+#include "scene/scene_run.h"
+#include "view/render.h"
 #if defined(TSG_HAVE_CUDA)
 #include "backends/cuda.h"
 #endif
@@ -193,6 +197,54 @@ nlohmann::json bend_case(const std::string& backend) {
           {"ei_sim_static", s.ei_sim}, {"ei_sim_dynamic", d.ei_sim}};
 }
 
+// The viewer's renderer on the swarm scenes, headless at 1280x720 (Mesa's llvmpipe without a
+// GPU): frames per second with one cycle per frame (the thesis's setting; drawing and
+// simulating overlap), and what each costs alone: frames with the simulation paused, and cycles
+// without drawing.
+nlohmann::json view_case(const std::string& scene_name, const std::string& backend, bool quick) {
+  const Scene scene = load_scene(std::string(TSG_EXAMPLES_DIR) + "/" + scene_name + ".toml");
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("tsg_bench_view_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  RenderOptions o;
+  o.settings.backend = backend;
+  o.frames = quick ? 2 : 40;
+  o.width = quick ? 64 : 1280;
+  o.height = quick ? 36 : 720;
+  o.out = (dir / "frame.png").string();
+  o.video = false;
+  o.settings.cycles_per_frame = 1;
+  const RenderResult live = render_scene(scene, o);
+  o.settings.cycles_per_frame = 0;  // paused: drawing alone
+  const RenderResult drawing = render_scene(scene, o);
+  std::filesystem::remove_all(dir);
+
+  SceneRun run(scene, make_backend(backend.empty() ? scene.backend : backend, {scene.threads}));
+  run.advance(1);  // the first neighbour list
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::uint64_t f = 0; f < o.frames; ++f) {
+    run.advance(1);
+    [[maybe_unused]] const NodeState snapshot = run.simulation().state();  // as the viewer does
+  }
+  const double simulating = seconds_since(t0);
+
+  const double frames = double(o.frames);
+  return {{"name", "view_" + scene_name},
+          {"nodes", scene.system.nodes.size()},
+          {"particles", scene.system.particle_count()},
+          {"width", o.width},
+          {"height", o.height},
+          {"frames", o.frames},
+          {"cycles_per_frame", 1},
+          {"frames_per_s", frames / live.wall_s},
+          {"draw_ms_per_frame", 1e3 * live.draw_s / frames},
+          {"simulate_ms_per_frame", 1e3 * live.simulate_s / frames},
+          {"paused_frames_per_s", frames / drawing.wall_s},
+          {"draw_alone_ms_per_frame", 1e3 * drawing.draw_s / frames},
+          {"simulate_alone_ms_per_cycle", 1e3 * simulating / frames},
+          {"gl", live.gl}};
+}
+
 // What two particle hands and their twelve haptic sites add: a scene replayed with both hands
 // pushing (procedural, haptic commands to a simulated stick) against the same scene and cycles
 // without hands; and the latency from each tracking sample to the frame's last haptic command.
@@ -253,7 +305,7 @@ void add_bench_command(CLI::App& app) {
   struct Options {
     std::string json, backend = "cpu";
     int threads = 0;
-    bool quick = false;
+    bool quick = false, view = false;
     double min_seconds = 1.0;
     std::vector<double> swarm_nodes;
     std::string only;
@@ -272,32 +324,50 @@ void add_bench_command(CLI::App& app) {
                   "Also generated chain swarms of about these many nodes (e.g. 1e6,1e7)")
       ->delimiter(',')
       ->check(CLI::Range(100.0, 4.0e9));
+  cmd->add_flag("--view", opt->view,
+                "Measure the viewer's renderer (headless, 1280x720) on the swarm scenes instead");
   cmd->callback([opt] {
     const double min_seconds = opt->quick ? 0.01 : opt->min_seconds;
     nlohmann::json results = nlohmann::json::array();
-    std::fprintf(stderr, "%-14s %9s %14s %18s %12s\n", "case", "nodes", "cycles/s",
-                 "node-cycles/s", "contacts");
-    const auto wanted = [&](const std::string& name) { return name.rfind(opt->only, 0) == 0; };
-    for (const BenchCase& c : bench_cases(opt->quick, opt->swarm_nodes, wanted)) {
-      nlohmann::json r = run_case(c, opt->backend, opt->threads, min_seconds);
-      std::fprintf(stderr, "%-14s %9zu %14.1f %18.3e %12.0f\n", c.name.c_str(),
-                   r["nodes"].get<std::size_t>(), r["cycles_per_s"].get<double>(),
-                   r["node_cycles_per_s"].get<double>(), r["contacts_per_cycle"].get<double>());
-      results.push_back(std::move(r));
-    }
-    if (!opt->quick && wanted("bend_default")) results.push_back(bend_case(opt->backend));
-    const std::string examples = TSG_EXAMPLES_DIR;
-    const std::uint64_t hand_frames = opt->quick ? 5 : 360;
-    if (wanted("hands_push"))
-      results.push_back(hands_case("hands_push", load_scene(examples + "/hands_push.toml"), 100,
-                                 opt->backend, opt->threads == 0 ? 1 : opt->threads, hand_frames));
-    if (!opt->quick && wanted("hands_mt_swarm_128")) {
-      // The 128-filament swarm with two hands in its middle, at the cycles per frame a 90 Hz
-      // frame leaves on this machine's cpu backend.
-      Scene swarm = load_scene(examples + "/mt_swarm_128.toml");
-      swarm.hands.hand.origin = {75, 75, 75};
-      results.push_back(hands_case("hands_mt_swarm_128", std::move(swarm), 10, opt->backend,
-                                   opt->threads, 180));
+    if (opt->view) {
+      std::fprintf(stderr, "%-18s %8s %9s %8s %8s | %9s %8s | %8s\n", "case", "nodes",
+                   "frames/s", "draw ms", "sim ms", "paused/s", "draw ms", "sim ms");
+      for (const char* name : {"mt_swarm_128", "mt_swarm_512"}) {
+        nlohmann::json r = view_case(name, opt->backend, opt->quick);
+        std::fprintf(stderr, "%-18s %8zu %9.1f %8.1f %8.1f | %9.1f %8.1f | %8.1f\n",
+                     r["name"].get<std::string>().c_str(), r["nodes"].get<std::size_t>(),
+                     r["frames_per_s"].get<double>(), r["draw_ms_per_frame"].get<double>(),
+                     r["simulate_ms_per_frame"].get<double>(),
+                     r["paused_frames_per_s"].get<double>(),
+                     r["draw_alone_ms_per_frame"].get<double>(),
+                     r["simulate_alone_ms_per_cycle"].get<double>());
+        results.push_back(std::move(r));
+      }
+    } else {
+      const auto wanted = [&](const std::string& name) { return name.rfind(opt->only, 0) == 0; };
+      std::fprintf(stderr, "%-14s %9s %14s %18s %12s\n", "case", "nodes", "cycles/s",
+                   "node-cycles/s", "contacts");
+      for (const BenchCase& c : bench_cases(opt->quick, opt->swarm_nodes, wanted)) {
+        nlohmann::json r = run_case(c, opt->backend, opt->threads, min_seconds);
+        std::fprintf(stderr, "%-14s %9zu %14.1f %18.3e %12.0f\n", c.name.c_str(),
+                     r["nodes"].get<std::size_t>(), r["cycles_per_s"].get<double>(),
+                     r["node_cycles_per_s"].get<double>(), r["contacts_per_cycle"].get<double>());
+        results.push_back(std::move(r));
+      }
+      if (!opt->quick && wanted("bend_default")) results.push_back(bend_case(opt->backend));
+      const std::string examples = TSG_EXAMPLES_DIR;
+      const std::uint64_t hand_frames = opt->quick ? 5 : 360;
+      if (wanted("hands_push"))
+        results.push_back(hands_case("hands_push", load_scene(examples + "/hands_push.toml"), 100,
+                                   opt->backend, opt->threads == 0 ? 1 : opt->threads, hand_frames));
+      if (!opt->quick && wanted("hands_mt_swarm_128")) {
+        // The 128-filament swarm with two hands in its middle, at the cycles per frame a 90 Hz
+        // frame leaves on this machine's cpu backend.
+        Scene swarm = load_scene(examples + "/mt_swarm_128.toml");
+        swarm.hands.hand.origin = {75, 75, 75};
+        results.push_back(hands_case("hands_mt_swarm_128", std::move(swarm), 10, opt->backend,
+                                     opt->threads, 180));
+      }
     }
     nlohmann::json machine = machine_description();
     machine["device"] = make_backend(opt->backend, {opt->threads})->device();
