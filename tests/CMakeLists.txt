@@ -63,4 +63,5 @@ tsg_test(tsg_view_tests
   view/test_view.cpp)
 target_link_libraries(tsg_view_tests PRIVATE tsg_view)
 target_compile_definitions(tsg_view_tests PRIVATE
-                           TSG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+                           TSG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

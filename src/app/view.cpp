@@ -27,6 +27,11 @@ void add_common(CLI::App* cmd, ViewSettings& s, std::string& size) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--size", size, "Picture size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--hands", s.hands,
+                  "Particle hands: a recording, procedural:push|pinch|sweep, or mouse "
+                  "(docs/haptics.md)");
+  cmd->add_option("--haptic-device", s.haptic_device,
+                  "Where the hands' feedback goes: a serial port, log:FILE.csv, or sim");
 }
 
 }  // namespace

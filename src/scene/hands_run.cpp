@@ -55,16 +55,22 @@ HandsRun::HandsRun(Scene scene, TrackingSource& source, std::unique_ptr<Backend>
 bool HandsRun::done() const { return time_s_ >= source_.duration_s(); }
 
 HandsFrame HandsRun::frame() {
-  using clock = std::chrono::steady_clock;
-  const HandsSetup& setup = scene_.hands;
-  const std::uint64_t cycles = setup.cycles_per_frame;
-  Simulation& sim = run_->simulation();
-  HandsFrame out;
-  out.frame = ++frame_;
-  time_s_ = double(frame_) / setup.frame_rate_hz;
-  out.time_s = time_s_;
+  begin_frame(scene_.hands.cycles_per_frame);
+  const auto started = std::chrono::steady_clock::now();
+  const RunReport run = run_->advance(scene_.hands.cycles_per_frame);
+  pending_.simulate_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return end_frame(run);
+}
 
-  const auto sampled = clock::now();
+void HandsRun::begin_frame(std::uint64_t cycles) {
+  const HandsSetup& setup = scene_.hands;
+  Simulation& sim = run_->simulation();
+  pending_ = HandsFrame{};
+  pending_.frame = ++frame_;
+  time_s_ = double(frame_) / setup.frame_rate_hz;
+  pending_.time_s = time_s_;
+  sampled_ = std::chrono::steady_clock::now();
   for (Hand h : {Hand::left, Hand::right}) {
     const std::size_t k = std::size_t(h);
     if (!hands_[k]) continue;
@@ -84,13 +90,14 @@ HandsFrame HandsRun::frame() {
                                                     " particles") +
                         at_time(time_s_));
     follow(sim, *hands_[k], next.skeleton, setup.hand, cycles);
-    out.hands[k] = HandFrame{next.tracked, grabbers_[k].gesture(), grabbers_[k].held().size(), {}};
+    pending_.hands[k] = HandFrame{next.tracked, now, grabbers_[k].held().size(), {}};
   }
+}
 
-  const auto started = clock::now();
-  out.run = run_->advance(cycles);
-  out.simulate_s = std::chrono::duration<double>(clock::now() - started).count();
-
+HandsFrame HandsRun::end_frame(const RunReport& run) {
+  Simulation& sim = run_->simulation();
+  HandsFrame out = pending_;
+  out.run = run;
   const std::vector<Vec3d> reactions = sim.fixed_reactions();
   std::optional<NodeState> state;
   const auto get_state = [&]() -> const NodeState& {
@@ -101,14 +108,14 @@ HandsFrame HandsRun::frame() {
     const std::size_t k = std::size_t(h);
     if (!hands_[k]) continue;
     out.hands[k]->sites = haptics_[k]->frame(sim, *hands_[k], reactions, get_state, b_factor_,
-                                             cycles, time_s_);
+                                             std::max<std::uint64_t>(run.cycles, 1), time_s_);
     if (!device_) continue;
     for (const HapticSiteFrame& site : out.hands[k]->sites) {
       if (device_->send(site.command, time_s_)) ++out.commands_sent;
       else ++out.commands_dropped;
     }
   }
-  out.latency_s = std::chrono::duration<double>(clock::now() - sampled).count();
+  out.latency_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sampled_).count();
   if (device_ && device_->lost() && !device_lost_reported_) {
     events_.push_back(device_->lost_reason() + "; the simulation goes on" + at_time(time_s_));
     device_lost_reported_ = true;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -45,8 +46,15 @@ class HandsRun {
   HandsRun(const HandsRun&) = delete;  // the scene run refers to the scene held here
   HandsRun& operator=(const HandsRun&) = delete;
 
-  // One frame: 1 / frame_rate seconds of tracking and cycles_per_frame cycles.
+  // One frame: 1 / frame_rate seconds of tracking and cycles_per_frame cycles. It is
+  // begin_frame(), scene_run().advance(cycles_per_frame) and end_frame(), which a caller that
+  // advances on a thread of its own (the viewer) calls separately.
   HandsFrame frame();
+  // Samples the tracking at the frame's end, grabs or lets go, and sets the hands moving so
+  // that they arrive there after `cycles` cycles.
+  void begin_frame(std::uint64_t cycles);
+  // After the frame's cycles: each site's feedback, sent to the device.
+  HandsFrame end_frame(const RunReport& run);
   bool done() const;
   double time_s() const { return time_s_; }
   SceneRun& scene_run() { return *run_; }
@@ -70,6 +78,8 @@ class HandsRun {
   std::vector<std::string> events_;
   std::uint64_t frame_ = 0;
   double time_s_ = 0;
+  HandsFrame pending_;  // begun, not yet ended
+  std::chrono::steady_clock::time_point sampled_;
   bool device_lost_reported_ = false;
 };
 

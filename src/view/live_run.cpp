@@ -7,8 +7,12 @@
 
 namespace tsg {
 
-LiveRun::LiveRun(const Scene& scene, std::string backend)
-    : scene_(scene), backend_(backend.empty() ? scene.backend : std::move(backend)) {
+LiveRun::LiveRun(const Scene& scene, std::string backend, TrackingSource* hands,
+                 HapticDevice* device)
+    : scene_(scene),
+      backend_(backend.empty() ? scene.backend : std::move(backend)),
+      source_(hands),
+      device_(device) {
   reset();
   worker_ = std::thread([this] { work(); });
 }
@@ -25,10 +29,19 @@ LiveRun::~LiveRun() {
 void LiveRun::reset() {
   BackendOptions options;
   options.threads = scene_.threads;
-  run_ = std::make_unique<SceneRun>(scene_, make_backend(backend_, options));
+  hands_frame_.reset();
+  hands_in_flight_ = false;
+  if (source_) {
+    hands_.reset();  // the scene run refers to its scene
+    hands_ = std::make_unique<HandsRun>(scene_, *source_, make_backend(backend_, options), device_);
+  } else {
+    run_ = std::make_unique<SceneRun>(scene_, make_backend(backend_, options));
+  }
 }
 
 void LiveRun::start(std::uint64_t cycles) {
+  hands_in_flight_ = hands_ && cycles > 0;
+  if (hands_in_flight_) hands_->begin_frame(cycles);
   {
     std::lock_guard lock(mutex_);
     pending_ = cycles;
@@ -40,7 +53,9 @@ void LiveRun::start(std::uint64_t cycles) {
 void LiveRun::finish() {
   std::unique_lock lock(mutex_);
   done_.wait(lock, [this] { return !busy_; });
+  const bool hands_ended = std::exchange(hands_in_flight_, false);
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  if (hands_ended) hands_frame_ = hands_->end_frame(last_report_);
 }
 
 void LiveRun::work() {
@@ -53,7 +68,7 @@ void LiveRun::work() {
     const auto t0 = std::chrono::steady_clock::now();
     std::exception_ptr error;
     try {
-      if (cycles) run_->advance(cycles);
+      last_report_ = cycles ? scene_run().advance(cycles) : RunReport{};
     } catch (...) {
       error = std::current_exception();
     }

@@ -9,16 +9,21 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
+#include "scene/hands_run.h"
 #include "scene/scene_run.h"
 
 namespace tsg {
 
 class LiveRun {
  public:
-  LiveRun(const Scene& scene, std::string backend);  // backend empty: the scene's
+  // backend empty: the scene's. With a tracking source the scene runs with its particle hands
+  // (HandsRun): each batch is one hands frame, its feedback sent to `device` (may be null).
+  LiveRun(const Scene& scene, std::string backend, TrackingSource* hands = nullptr,
+          HapticDevice* device = nullptr);
   ~LiveRun();
   LiveRun(const LiveRun&) = delete;
   LiveRun& operator=(const LiveRun&) = delete;
@@ -29,7 +34,12 @@ class LiveRun {
   // simulation is idle until the next start.
   void finish();
   // Only between finish() and start().
-  Simulation& simulation() { return run_->simulation(); }
+  Simulation& simulation() { return scene_run().simulation(); }
+  // The scene that runs: with hands, the scene and the hands' particles.
+  const Scene& scene() const { return hands_ ? hands_->scene() : scene_; }
+  // With hands: the last finished frame's tracking, grabs and feedback; and their events.
+  const std::optional<HandsFrame>& hands_frame() const { return hands_frame_; }
+  HandsRun* hands() { return hands_.get(); }
   // Rebuilds the simulation from the scene (cycle 0, traps and changes gone).
   void reset();
 
@@ -37,10 +47,17 @@ class LiveRun {
 
  private:
   void work();
+  SceneRun& scene_run() { return hands_ ? hands_->scene_run() : *run_; }
 
   const Scene& scene_;
   std::string backend_;
-  std::unique_ptr<SceneRun> run_;
+  TrackingSource* source_;
+  HapticDevice* device_;
+  std::unique_ptr<SceneRun> run_;   // without hands
+  std::unique_ptr<HandsRun> hands_;  // with
+  std::optional<HandsFrame> hands_frame_;
+  bool hands_in_flight_ = false;
+  RunReport last_report_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   std::uint64_t pending_ = 0;

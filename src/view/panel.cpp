@@ -30,6 +30,8 @@ void Panel::draw(ViewSession& session) {
 
   if (ImGui::CollapsingHeader("Environment", ImGuiTreeNodeFlags_DefaultOpen)) environment(session);
   if (ImGui::CollapsingHeader("Object", ImGuiTreeNodeFlags_DefaultOpen)) object(session);
+  if (session.hands_frame() && ImGui::CollapsingHeader("Hands", ImGuiTreeNodeFlags_DefaultOpen))
+    hands(session);
 
   if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::Checkbox("anchors and springs (a)", &session.structure);
@@ -58,6 +60,32 @@ void Panel::draw(ViewSession& session) {
                        "again.", session.failure.c_str());
   if (!message.empty()) ImGui::TextWrapped("%s", message.c_str());
   ImGui::End();
+}
+
+// Each hand's tracking and grip, and each haptic site's feedback as three bars (vibration
+// frequency, vibration amplitude, pressure; 0-255 as sent to the glove).
+void Panel::hands(ViewSession& session) {
+  if (session.has_mouse_hand()) ImGui::Checkbox("hand mode: the mouse moves the hand (h)", &session.hand_mode);
+  const HandsFrame& f = *session.hands_frame();
+  for (std::size_t h = 0; h < 2; ++h) {
+    if (!f.hands[h]) continue;
+    const HandFrame& hand = *f.hands[h];
+    ImGui::Text("%s hand: %s, %s%s", h == 0 ? "left" : "right",
+                hand.tracked ? "tracked" : "tracking lost (frozen)", to_string(hand.gesture),
+                hand.held ? (", holding " + std::to_string(hand.held)).c_str() : "");
+    for (std::size_t s = 0; s < haptic_site_count; ++s) {
+      const HapticCommand& c = hand.sites[s].command;
+      ImGui::Text("%-6s", to_string(HapticSite(s)));
+      for (const std::uint8_t v : {c.frequency, c.amplitude, c.pressure}) {
+        ImGui::SameLine();
+        ImGui::ProgressBar(float(v) / 255.0f, ImVec2(70, 0), std::to_string(v).c_str());
+      }
+    }
+  }
+  ImGui::TextDisabled("bars: frequency, amplitude, pressure");
+  const std::size_t n = session.hand_events.size();
+  for (std::size_t i = n > 3 ? n - 3 : 0; i < n; ++i)
+    ImGui::TextWrapped("%s", session.hand_events[i].c_str());
 }
 
 void Panel::environment(ViewSession& session) {

@@ -29,6 +29,7 @@ class Panel {
     ObjectPrediction prediction;
   };
   void environment(ViewSession& session);
+  void hands(ViewSession& session);
   void object(ViewSession& session);
   const ObjectPrediction& prediction(const ViewSession& session, std::size_t object);
   void apply(ViewSession& session, std::size_t object, const ObjectParameter& parameter,

@@ -15,25 +15,46 @@ std::vector<TensegrityParams> scene_params(const Scene& scene) {
   return p;
 }
 
+std::unique_ptr<TrackingSource> open_hands(const std::string& hands, PointerSource*& mouse) {
+  if (hands.empty()) return nullptr;
+  if (hands == "mouse") {
+    auto pointer = std::make_unique<PointerSource>();
+    mouse = pointer.get();
+    return pointer;
+  }
+  const std::string procedural = "procedural:";
+  if (hands.rfind(procedural, 0) == 0)
+    return std::make_unique<ProceduralSource>(gesture_script(hands.substr(procedural.size())));
+  return std::make_unique<ReplaySource>(read_recording(hands));
+}
+
+std::unique_ptr<HapticDevice> open_device(const std::string& device) {
+  if (device.empty()) return nullptr;
+  if (device == "sim") return open_simulated_device();
+  if (device.rfind("log:", 0) == 0) return open_log_device(device.substr(4));
+  return open_serial_device(device);
+}
+
 }  // namespace
 
 ViewSession::ViewSession(const Scene& scene, ViewSettings settings)
     : params(scene_params(scene)),
-      scene_(scene),
       settings_(std::move(settings)),
-      live_(scene, settings_.backend) {
+      hands_(open_hands(settings_.hands, mouse_hand_)),
+      device_(open_device(settings_.haptic_device)),
+      live_(scene, settings_.backend, hands_.get(), device_.get()) {
   state_ = live_.simulation().state();
   reset_view();
 }
 
-void ViewSession::reset_view() { camera = frame_points(scene_.system.nodes.position); }
+void ViewSession::reset_view() { camera = frame_points(scene().system.nodes.position); }
 
 void ViewSession::reset_simulation() {
   live_.finish();
   stop_recording();
   grab_.reset();
   live_.reset();
-  params = scene_params(scene_);
+  params = scene_params(scene());
   state_ = live_.simulation().state();
   cycle_ = 0;
   failure.clear();
@@ -53,11 +74,15 @@ void ViewSession::begin_frame() {
   }
   cycles_in_flight_ = 0;
   Simulation& sim = live_.simulation();
+  if (HandsRun* hands = live_.hands()) {
+    for (std::string& e : hands->events()) hand_events.push_back(std::move(e));
+    hands->events().clear();
+  }
   if (sim.cycle() != cycle_ || frame_ == 0) {
     state_ = sim.state();
     cycle_ = sim.cycle();
     if (recording_)
-      recording_->frame(scene_.system, state_, cycle_, scene_.units.time_s(double(cycle_)));
+      recording_->frame(scene().system, state_, cycle_, scene().units.time_s(double(cycle_)));
   }
 }
 
@@ -69,12 +94,12 @@ void ViewSession::end_frame() {
 }
 
 DrawList ViewSession::draw_list() const {
-  return make_draw_list(scene_.system, state_, node_colours(scene_, state_, colour), structure);
+  return make_draw_list(scene().system, state_, node_colours(scene(), state_, colour), structure);
 }
 
 std::optional<std::uint32_t> ViewSession::pick(double x, double y, int width, int height) const {
   const Ray ray = pixel_ray(camera, x, y, width, height);
-  const Nodes& nodes = scene_.system.nodes;
+  const Nodes& nodes = scene().system.nodes;
   double best = std::numeric_limits<double>::infinity();
   std::optional<std::uint32_t> hit;
   for (std::uint32_t i = 0; i < nodes.size(); ++i) {
@@ -98,15 +123,32 @@ void ViewSession::pull(double x, double y, int width, int height) {
   live_.simulation().move_trap(grab_->trap, ray.origin + ray.direction * t);
 }
 
+// The mouse hand's index tip (or pinch point) goes to the point under the mouse in the plane
+// through the camera's target that faces the camera.
+void ViewSession::move_mouse_hand(double x, double y, int width, int height, bool pressed) {
+  const Ray ray = pixel_ray(camera, x, y, width, height);
+  const Vec3d f = camera.forward();
+  const double t = dot(camera.target - ray.origin, f) / dot(ray.direction, f);
+  const HandConfig& c = scene().hands.hand;
+  mouse_hand_->set((ray.origin + ray.direction * t - c.origin) * (1.0 / c.scale), pressed);
+}
+
 void ViewSession::handle(const InputEvent& e, int width, int height) {
+  if (hand_mode && mouse_hand_ && e.type != InputType::scroll && e.type != InputType::key) {
+    if (e.type == InputType::press && e.button == MouseButton::left) hand_pressed_ = true;
+    if (e.type == InputType::release) hand_pressed_ = false;
+    if (e.type != InputType::release) mouse_x_ = e.x, mouse_y_ = e.y;
+    move_mouse_hand(mouse_x_, mouse_y_, width, height, hand_pressed_);
+    return;
+  }
   switch (e.type) {
     case InputType::press:
       mouse_x_ = e.x, mouse_y_ = e.y;
       if (e.button == MouseButton::left) {
         if (const auto node = pick(e.x, e.y, width, height)) {
-          const std::uint32_t id = scene_.system.nodes.object[*node];
-          for (std::size_t k = 0; k < scene_.objects.size(); ++k)
-            if (scene_.objects[k].nodes.id == id) selected = k;
+          const std::uint32_t id = scene().system.nodes.object[*node];
+          for (std::size_t k = 0; k < scene().objects.size(); ++k)
+            if (scene().objects[k].nodes.id == id) selected = k;
           grab_ = Grab{*node, live_.simulation().add_trap(*node, state_.position[*node],
                                                           settings_.trap_stiffness)};
           return;
@@ -137,6 +179,7 @@ void ViewSession::handle(const InputEvent& e, int width, int height) {
         case 'r': reset_view(); break;
         case 'x': reset_simulation(); break;
         case 't': recording() ? stop_recording() : (void)start_recording(); break;
+        case 'h': hand_mode = mouse_hand_ && !hand_mode; break;
         default: break;
       }
       return;
@@ -145,7 +188,7 @@ void ViewSession::handle(const InputEvent& e, int width, int height) {
 
 std::string ViewSession::output_path(const std::string& what, const std::string& extension) {
   std::filesystem::create_directories(settings_.out_dir);
-  const std::string stem = scene_.file.stem().string();
+  const std::string stem = scene().file.stem().string();
   for (;;) {
     const std::filesystem::path p = std::filesystem::path(settings_.out_dir) /
                                     (stem + "_" + what + "_" + std::to_string(++outputs_) +
@@ -157,7 +200,7 @@ std::string ViewSession::output_path(const std::string& what, const std::string&
 std::string ViewSession::start_recording() {
   if (!recording_)
     recording_ = std::make_unique<XyzTrajectory>(output_path("recording", ".xyz"),
-                                                 scene_.units.diameter_m);
+                                                 scene().units.diameter_m);
   return recording_->path();
 }
 

@@ -18,6 +18,7 @@
 #include "view/appearance.h"
 #include "view/camera.h"
 #include "view/events.h"
+#include "interact/procedural_hand.h"
 #include "view/live_run.h"
 
 namespace tsg {
@@ -27,6 +28,10 @@ struct ViewSettings {
   std::uint64_t cycles_per_frame = 10;
   double trap_stiffness = 0.05;       // of the grab spring, simulation units
   std::string out_dir = ".";          // screenshots and recordings
+  // Particle hands (docs/haptics.md): a recording, procedural:push|pinch|sweep, or "mouse" (a
+  // stand-in hand under the mouse in hand mode, key h); empty: none. The device their feedback
+  // goes to: a serial port, log:FILE, sim, or empty for none.
+  std::string hands, haptic_device;
 };
 
 class ViewSession {
@@ -39,7 +44,14 @@ class ViewSession {
   void handle(const InputEvent& event, int width, int height);
   void end_frame();
 
-  const Scene& scene() const { return scene_; }
+  // The scene that runs: with hands, its hand particles added after the objects.
+  const Scene& scene() const { return live_.scene(); }
+  // With hands: the last frame's tracking, grabs and feedback per site; hand mode (the mouse
+  // moves the stand-in hand, its left button pinches) and where the mouse hand is.
+  const std::optional<HandsFrame>& hands_frame() const { return live_.hands_frame(); }
+  bool has_mouse_hand() const { return mouse_hand_ != nullptr; }
+  bool hand_mode = false;
+  std::vector<std::string> hand_events;  // tracking and grab events, newest last
   Simulation& simulation() { return live_.simulation(); }  // only between begin and end
   ViewSettings& settings() { return settings_; }
   const NodeState& state() const { return state_; }
@@ -76,8 +88,12 @@ class ViewSession {
   std::optional<std::uint32_t> pick(double x, double y, int width, int height) const;
   void pull(double x, double y, int width, int height);
 
-  const Scene& scene_;
+  void move_mouse_hand(double x, double y, int width, int height, bool pressed);
+
   ViewSettings settings_;
+  PointerSource* mouse_hand_ = nullptr;  // hands_, when it is the mouse (set as hands_ opens)
+  std::unique_ptr<TrackingSource> hands_;
+  std::unique_ptr<HapticDevice> device_;
   LiveRun live_;
   NodeState state_;
   std::uint64_t cycle_ = 0, frame_ = 0, cycles_in_flight_ = 0;
@@ -86,6 +102,7 @@ class ViewSession {
   std::optional<Grab> grab_;
   std::optional<MouseButton> dragging_;  // orbit (left) or pan (right) in progress
   double mouse_x_ = 0, mouse_y_ = 0;
+  bool hand_pressed_ = false;  // the mouse hand pinches
   std::unique_ptr<XyzTrajectory> recording_;
   int outputs_ = 0;
 };

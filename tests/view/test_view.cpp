@@ -185,6 +185,63 @@ TEST(Controls, ParameterChangeLandsBetweenTwoCycles) {
   EXPECT_THROW(set_object_parameter(changed.simulation(), 0, k_ap, -1), ParameterError);
 }
 
+// The viewer with particle hands (no window needed: the session is what the window drives):
+// a procedural push is drawn as particles, presses the filament and reports its lost tracking.
+TEST(ViewSession, HandsAreDrawnAndFeelWhatTheyPress) {
+  const Scene scene = load_scene(std::string(TSG_EXAMPLES_DIR) + "/hands_push.toml");
+  ViewSettings settings;
+  settings.hands = "procedural:push";
+  settings.haptic_device = "sim";
+  settings.cycles_per_frame = 100;
+  ViewSession session(scene, settings);
+  const std::size_t hand_nodes = session.scene().system.nodes.size() - scene.system.nodes.size();
+  EXPECT_GT(hand_nodes, 50u);
+  EXPECT_EQ(session.draw_list().spheres.size(), session.scene().system.particle_count());
+  int pressed = 0;
+  for (int frame = 0; frame < 300; ++frame) {
+    session.begin_frame();
+    if (session.hands_frame())
+      pressed += session.hands_frame()->hands[1]->sites[index_site].command.pressure > 0;
+    session.end_frame();
+  }
+  session.begin_frame();
+  EXPECT_GT(pressed, 30);
+  ASSERT_FALSE(session.hand_events.empty());
+  EXPECT_NE(session.hand_events[0].find("tracking lost"), std::string::npos) << session.hand_events[0];
+  EXPECT_EQ(session.hands_frame()->commands_sent, 6u);
+}
+
+// The mouse as a stand-in hand: in hand mode (key h) the index tip goes where the mouse points,
+// in the plane through the camera's target.
+TEST(ViewSession, MouseHandGoesWhereTheMousePoints) {
+  const Scene scene = parse_scene(std::string(filament_scene) + "[hands]\nscale = 100\n",
+                                  "filament.toml");
+  ViewSettings settings;
+  settings.hands = "mouse";
+  ViewSession session(scene, settings);
+  ASSERT_TRUE(session.has_mouse_hand());
+  session.begin_frame();
+  session.handle({0, InputType::key, 0, 0, MouseButton::left, 'h'}, width, height);
+  EXPECT_TRUE(session.hand_mode);
+  const double x = 0.5 * width + 60, y = 0.5 * height - 40;
+  session.handle({0, InputType::move, x, y, MouseButton::left, 0}, width, height);
+  const Ray ray = pixel_ray(session.camera, x, y, width, height);
+  const Vec3d f = session.camera.forward();
+  const Vec3d point = ray.origin + ray.direction * (dot(session.camera.target - ray.origin, f) /
+                                                    dot(ray.direction, f));
+  for (int frame = 0; frame < 3; ++frame) {
+    session.end_frame();
+    session.begin_frame();
+  }
+  const Nodes& n = session.scene().system.nodes;
+  double nearest = 1e300;
+  for (std::uint32_t i = std::uint32_t(scene.system.nodes.size()); i < n.size(); ++i)
+    nearest = std::min(nearest, norm(session.state().position[i] - point));
+  // The index tip's lowest point is at the pointer: its centre is one tip radius (0.7) above.
+  EXPECT_LT(nearest, 0.75);
+  EXPECT_GT(norm(point), 5.0) << "the pointer moved the hand away from the origin";
+}
+
 TEST(Controls, StiffnessRaisesRigidityAndCanCrossTheStabilityLimit) {
   TensegrityParams p;
   p.n_sections = 4;
