@@ -81,14 +81,30 @@ void Simulation::set_rest_lengths(std::size_t first, const std::vector<double>& 
 }
 
 std::size_t Simulation::set_spring_constants(std::uint32_t object, SpringRole role, double k) {
+  return set_spring_constants(std::vector<std::uint32_t>{object}, {role}, k);
+}
+
+std::size_t Simulation::set_spring_constants(const std::vector<std::uint32_t>& objects,
+                                             const std::vector<SpringRole>& roles, double k) {
   if (!std::isfinite(k) || k < 0)
-    throw ParameterError(std::string("spring constant (") + to_string(role) +
+    throw ParameterError(std::string("spring constant (") +
+                         (roles.empty() ? "no role" : to_string(roles[0])) +
                          ") must be finite and >= 0, got " + number(k));
+  std::vector<std::uint8_t> chosen_object, chosen_role(256, 0);
+  for (std::uint32_t o : objects) {
+    if (o >= chosen_object.size()) chosen_object.resize(std::size_t(o) + 1, 0);
+    chosen_object[o] = 1;
+  }
+  for (SpringRole r : roles) chosen_role[std::size_t(r)] = 1;
   const std::vector<std::uint32_t>& owner = system_.nodes.object;
+  const auto takes = [&](std::uint32_t node, SpringRole role) {
+    return chosen_role[std::size_t(role)] && owner[node] < chosen_object.size() &&
+           chosen_object[owner[node]];
+  };
   std::size_t changed = 0;
   for (Spring& s : system_.springs) {
-    if (s.role_a == role && owner[s.a] == object) s.k_a = k, ++changed;
-    if (s.role_b == role && owner[s.b] == object) s.k_b = k, ++changed;
+    if (takes(s.a, s.role_a)) s.k_a = k, ++changed;
+    if (takes(s.b, s.role_b)) s.k_b = k, ++changed;
   }
   if (changed) backend_->update_springs(system_.springs);
   return changed;

@@ -45,6 +45,10 @@ class Simulation {
   // (e.g. one filament's k_aa). Returns how many ends changed; throws ParameterError for k < 0
   // or non-finite.
   std::size_t set_spring_constants(std::uint32_t object, SpringRole role, double k);
+  // The same for several objects and roles at once, in one pass over the springs (every
+  // filament of a swarm).
+  std::size_t set_spring_constants(const std::vector<std::uint32_t>& objects,
+                                   const std::vector<SpringRole>& roles, double k);
 
   // Kinematic nodes (Nodes::fixed): where they are now and the velocity they move with each
   // cycle until the next call. Throws ParameterError for a node that is not fixed or a

@@ -28,10 +28,10 @@ bool is_stable(const ObjectPrediction& p, double drag) {
   return p.stiffest_mode < stability_limit(drag);
 }
 
-void set_object_parameter(Simulation& sim, std::uint32_t object, const ObjectParameter& parameter,
-                          double value) {
+void set_object_parameter(Simulation& sim, const std::vector<std::uint32_t>& objects,
+                          const ObjectParameter& parameter, double value) {
   require_positive(parameter.name, value);
-  for (SpringRole role : parameter.roles) sim.set_spring_constants(object, role, value);
+  sim.set_spring_constants(objects, parameter.roles, value);
 }
 
 }  // namespace tsg

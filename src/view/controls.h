@@ -31,9 +31,9 @@ ObjectPrediction predict(const TensegrityParams& p, const Units& units);
 // Whether the update is stable for these parameters at this drag (stiffest mode below the limit).
 bool is_stable(const ObjectPrediction& p, double drag);
 
-// Gives `value` to parameter `parameter` of object `object` in the running simulation, from the
-// next cycle on. Throws ParameterError for a value that is not finite and > 0.
-void set_object_parameter(Simulation& sim, std::uint32_t object, const ObjectParameter& parameter,
-                          double value);
+// Gives `value` to parameter `parameter` of the objects (ids) in the running simulation, from
+// the next cycle on, in one pass. Throws ParameterError for a value that is not finite and > 0.
+void set_object_parameter(Simulation& sim, const std::vector<std::uint32_t>& objects,
+                          const ObjectParameter& parameter, double value);
 
 }  // namespace tsg

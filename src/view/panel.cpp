@@ -130,11 +130,15 @@ void Panel::apply(ViewSession& session, std::size_t object, const ObjectParamete
                   double value) {
   const auto& objects = session.scene().objects;
   try {
+    std::vector<std::uint32_t> ids;
+    std::vector<std::size_t> changed;
     for (std::size_t k = 0; k < objects.size(); ++k) {
       if (k != object && !(all_copies_ && objects[k].name == objects[object].name)) continue;
-      set_object_parameter(session.simulation(), objects[k].nodes.id, parameter, value);
-      session.params[k].*parameter.field = value;
+      ids.push_back(objects[k].nodes.id);
+      changed.push_back(k);
     }
+    set_object_parameter(session.simulation(), ids, parameter, value);
+    for (std::size_t k : changed) session.params[k].*parameter.field = value;
   } catch (const std::exception& e) {
     message = e.what();
   }

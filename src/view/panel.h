@@ -41,8 +41,7 @@ class Panel {
   };
   std::map<std::size_t, Cached> predictions_;  // per object
   std::optional<Pending> pending_;
-  // A change applies to every object of the selected one's name (off by default: each object is
-  // one Simulation::set_spring_constants, 8 s for k_aa of all 512 swarm filaments here).
+  // A change applies to every object of the selected one's name (off by default).
   bool all_copies_ = false;
 };
 

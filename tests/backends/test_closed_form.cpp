@@ -279,6 +279,10 @@ TEST_P(ClosedForm, SpringConstantsChangeBetweenCyclesForOneObjectAndRole) {
   EXPECT_NEAR(r[2].x, 0.4 * 0.5, 8 * eps()) << "object 1 stiffer";
   EXPECT_NEAR(r[3].x, -0.4 * 0.5, 8 * eps());
   EXPECT_THROW(sim.set_spring_constants(0, SpringRole::anchor_anchor, -1), ParameterError);
+  // Both objects and two roles in one pass (only anchor_anchor ends exist here).
+  EXPECT_EQ(sim.set_spring_constants({0, 1}, {SpringRole::anchor_anchor, SpringRole::bridge}, 0.2), 4u);
+  sim.run(1);
+  for (const Vec3d& f : sim.fixed_reactions()) EXPECT_NEAR(std::abs(f.x), 0.2 * 0.5, 8 * eps());
 }
 
 // Anchors never collide.

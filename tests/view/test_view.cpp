@@ -168,7 +168,7 @@ TEST(Controls, ParameterChangeLandsBetweenTwoCycles) {
   const NodeState before = changed.simulation().state();
   const ObjectParameter& k_ap = object_parameters()[2];
   ASSERT_STREQ(k_ap.name, "k_ap");
-  set_object_parameter(changed.simulation(), scene.objects[0].nodes.id, k_ap, 0.4);
+  set_object_parameter(changed.simulation(), {scene.objects[0].nodes.id}, k_ap, 0.4);
   EXPECT_EQ(changed.simulation().cycle(), 50u);  // no restart
   EXPECT_EQ(changed.simulation().state().position, before.position);
   std::size_t ends = 0;
@@ -182,7 +182,7 @@ TEST(Controls, ParameterChangeLandsBetweenTwoCycles) {
   changed.advance(1);
   same.advance(1);
   EXPECT_NE(changed.simulation().state().position, same.simulation().state().position);
-  EXPECT_THROW(set_object_parameter(changed.simulation(), 0, k_ap, -1), ParameterError);
+  EXPECT_THROW(set_object_parameter(changed.simulation(), {0}, k_ap, -1), ParameterError);
 }
 
 // The viewer with particle hands (no window needed: the session is what the window drives):
