@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <vector>
@@ -41,11 +42,21 @@ void brownian_kicks(Vec3d* out, std::size_t count, std::uint64_t seed, std::uint
   brownian_kicks_body(out, count, seed, cycle, half_width, threads);
 }
 
+// Threads for `threads` = 0: all cores, except for small systems, where waking the other
+// threads costs more than they save. Where the cost crosses over depends on how waiting
+// threads wait (measured on 2 cores, docs/performance.md): spinning (OpenMP's default) pays
+// from about 1,000 nodes, sleeping (OMP_WAIT_POLICY=passive, which the tests and the viewer
+// use) only from about 10,000.
+int automatic_threads(std::size_t nodes) {
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  const bool passive = policy && (policy[0] == 'p' || policy[0] == 'P');
+  return nodes < (passive ? 10000u : 1000u) ? 1 : omp_get_max_threads();
+}
+
 template <class R>
 class CpuBackend final : public Backend {
  public:
-  CpuBackend(int threads, double skin)
-      : threads_(threads > 0 ? threads : omp_get_max_threads()), skin_(R(skin)) {}
+  CpuBackend(int threads, double skin) : requested_threads_(threads), skin_(R(skin)) {}
 
   std::string name() const override {
     return std::is_same_v<R, float> ? "cpu" : "cpu (double)";
@@ -55,6 +66,7 @@ class CpuBackend final : public Backend {
   void load(const System& system) override {
     const Nodes& n = system.nodes;
     const std::size_t count = n.size();
+    threads_ = requested_threads_ > 0 ? requested_threads_ : automatic_threads(count);
     x_.resize(count);
     v_.resize(count);
     radius_.resize(count);
@@ -324,7 +336,7 @@ class CpuBackend final : public Backend {
     return bad;
   }
 
-  int threads_;
+  int requested_threads_, threads_ = 1;
   R skin_;
   std::vector<Vec3<R>> x_, x_next_, v_, contact_, trap_, external_, kick_;
   std::vector<R> radius_;

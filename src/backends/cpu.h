@@ -12,7 +12,8 @@ namespace tsg {
 
 // R = float is the "cpu" backend; R = double is the same code in double precision, which the
 // tests compare with the reference backend to separate algorithm errors from float rounding.
-// threads = 0 uses all available cores. Contacts come from a Verlet neighbour list with the
+// threads = 0 uses all available cores, or one for systems too small to gain from more
+// (automatic_threads in cpu.cpp). Contacts come from a Verlet neighbour list with the
 // given skin (diameters), rebuilt from the sorted cell list when a particle has moved 0.45 skin.
 inline constexpr double default_skin = 0.8;
 template <class R>
