@@ -18,20 +18,6 @@
 namespace tsg {
 namespace {
 
-std::unique_ptr<TrackingSource> open_source(const std::string& recording) {
-  const std::string procedural = "procedural:";
-  if (recording.rfind(procedural, 0) == 0)
-    return std::make_unique<ProceduralSource>(gesture_script(recording.substr(procedural.size())));
-  return std::make_unique<ReplaySource>(read_recording(recording));
-}
-
-std::unique_ptr<HapticDevice> open_device(const std::string& device) {
-  if (device.empty()) return nullptr;
-  if (device == "sim") return open_simulated_device();
-  if (device.rfind("log:", 0) == 0) return open_log_device(device.substr(4));
-  return open_serial_device(device);
-}
-
 void add_replay(CLI::App& parent) {
   struct Options {
     std::string recording, scene, device, backend, json;
@@ -52,8 +38,8 @@ void add_replay(CLI::App& parent) {
   cmd->add_option("--json", opt->json, "Write a JSON summary to this file");
   cmd->callback([opt] {
     const Scene scene = load_scene(opt->scene);
-    const std::unique_ptr<TrackingSource> source = open_source(opt->recording);
-    const std::unique_ptr<HapticDevice> device = open_device(opt->device);
+    const std::unique_ptr<TrackingSource> source = open_tracking_source(opt->recording);
+    const std::unique_ptr<HapticDevice> device = open_haptic_device(opt->device);
     const std::string backend = opt->backend.empty() ? scene.backend : opt->backend;
     HandsRun run(scene, *source, make_backend(backend, {scene.threads}), device.get());
     const bool terminal = ::isatty(2);

@@ -142,6 +142,13 @@ const std::vector<HapticCommand>& SimulatedStick::receive(std::size_t expected, 
   return received_;
 }
 
+std::unique_ptr<HapticDevice> open_haptic_device(const std::string& spec) {
+  if (spec.empty()) return nullptr;
+  if (spec == "sim") return open_simulated_device();
+  if (spec.rfind("log:", 0) == 0) return open_log_device(spec.substr(4));
+  return open_serial_device(spec);
+}
+
 std::unique_ptr<HapticDevice> open_simulated_device() {
   return std::make_unique<SimulatedDevice>();
 }

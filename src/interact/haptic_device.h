@@ -56,6 +56,10 @@ class SimulatedStick {
   std::size_t bad_frames_ = 0;
 };
 
+// A device by how users name it: a serial port (/dev/ttyUSB0), log:FILE.csv, or sim; empty
+// gives none (null).
+std::unique_ptr<HapticDevice> open_haptic_device(const std::string& spec);
+
 // `sim`: a serial device talking to a SimulatedStick, for runs without the glove; its summary
 // says how many commands the stick decoded.
 std::unique_ptr<HapticDevice> open_simulated_device();

@@ -133,6 +133,15 @@ TrackedHand PointerSource::sample(Hand hand, double) {
   return out;
 }
 
+std::unique_ptr<TrackingSource> open_tracking_source(const std::string& spec) {
+  if (spec.empty()) return nullptr;
+  if (spec == "mouse") return std::make_unique<PointerSource>();
+  const std::string procedural = "procedural:";
+  if (spec.rfind(procedural, 0) == 0)
+    return std::make_unique<ProceduralSource>(gesture_script(spec.substr(procedural.size())));
+  return std::make_unique<ReplaySource>(read_recording(spec));
+}
+
 std::vector<RecordedFrame> record(TrackingSource& source, double rate_hz) {
   require_positive("recording rate", rate_hz);
   std::vector<RecordedFrame> frames;

@@ -3,6 +3,7 @@
 // scripted gestures built from it — the source of the shipped recordings and of tests.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,10 @@ class PointerSource final : public TrackingSource {
   Vec3d position_{};
   bool pressed_ = false;
 };
+
+// A source by how users name it: a recording file, procedural:push|pinch|sweep, or mouse (a
+// PointerSource); empty gives none (null). Throws ParameterError for a bad recording or name.
+std::unique_ptr<TrackingSource> open_tracking_source(const std::string& spec);
 
 // A recording of a source: one frame per hand every 1/rate_hz seconds.
 std::vector<RecordedFrame> record(TrackingSource& source, double rate_hz);

@@ -15,33 +15,14 @@ std::vector<TensegrityParams> scene_params(const Scene& scene) {
   return p;
 }
 
-std::unique_ptr<TrackingSource> open_hands(const std::string& hands, PointerSource*& mouse) {
-  if (hands.empty()) return nullptr;
-  if (hands == "mouse") {
-    auto pointer = std::make_unique<PointerSource>();
-    mouse = pointer.get();
-    return pointer;
-  }
-  const std::string procedural = "procedural:";
-  if (hands.rfind(procedural, 0) == 0)
-    return std::make_unique<ProceduralSource>(gesture_script(hands.substr(procedural.size())));
-  return std::make_unique<ReplaySource>(read_recording(hands));
-}
-
-std::unique_ptr<HapticDevice> open_device(const std::string& device) {
-  if (device.empty()) return nullptr;
-  if (device == "sim") return open_simulated_device();
-  if (device.rfind("log:", 0) == 0) return open_log_device(device.substr(4));
-  return open_serial_device(device);
-}
-
 }  // namespace
 
 ViewSession::ViewSession(const Scene& scene, ViewSettings settings)
     : params(scene_params(scene)),
       settings_(std::move(settings)),
-      hands_(open_hands(settings_.hands, mouse_hand_)),
-      device_(open_device(settings_.haptic_device)),
+      hands_(open_tracking_source(settings_.hands)),
+      mouse_hand_(dynamic_cast<PointerSource*>(hands_.get())),
+      device_(open_haptic_device(settings_.haptic_device)),
       live_(scene, settings_.backend, hands_.get(), device_.get()) {
   state_ = live_.simulation().state();
   reset_view();

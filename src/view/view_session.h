@@ -91,8 +91,8 @@ class ViewSession {
   void move_mouse_hand(double x, double y, int width, int height, bool pressed);
 
   ViewSettings settings_;
-  PointerSource* mouse_hand_ = nullptr;  // hands_, when it is the mouse (set as hands_ opens)
   std::unique_ptr<TrackingSource> hands_;
+  PointerSource* mouse_hand_;  // hands_, when it is the mouse
   std::unique_ptr<HapticDevice> device_;
   LiveRun live_;
   NodeState state_;

@@ -14,18 +14,12 @@
 #include "backends/registry.h"
 #include "core/error.h"
 #include "interact/haptic_device.h"
+#include "backends/bitwise.h"
 #include "model/chain_swarm.h"
 #include "scene/hands_run.h"
 
 namespace tsg::test {
 namespace {
-
-bool bitwise_equal(const NodeState& a, const NodeState& b) {
-  return a.position.size() == b.position.size() &&
-         std::memcmp(a.position.data(), b.position.data(), a.position.size() * sizeof(Vec3d)) ==
-             0 &&
-         std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(Vec3d)) == 0;
-}
 
 struct Outcome {
   NodeState state;

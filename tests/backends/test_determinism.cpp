@@ -1,21 +1,14 @@
 // Same backend + same seed -> bitwise the same result, whatever the thread count.
 #include <gtest/gtest.h>
 
-#include <cstring>
 
 #include "backends/cpu.h"
 #include "backends/random_scene.h"
+#include "backends/bitwise.h"
 #include "model/chain_swarm.h"
 
 namespace tsg::test {
 namespace {
-
-bool bitwise_equal(const NodeState& a, const NodeState& b) {
-  return a.position.size() == b.position.size() &&
-         std::memcmp(a.position.data(), b.position.data(), a.position.size() * sizeof(Vec3d)) ==
-             0 &&
-         std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(Vec3d)) == 0;
-}
 
 NodeState run_swarm(int threads, std::uint64_t seed) {
   ChainSwarmParams p;
