@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "app/jobs.h"
+#include "app/replay_hands.h"
 #include "app/run_scene.h"
 #include "backends/registry.h"
 #include "core/simulation.h"
@@ -110,6 +111,15 @@ void add_demo_command(CLI::App& app) {
                 max_distance(fast.state(), reference.state()));
     std::printf("\nOpen the trajectories in OVITO or VMD; run your own scene with "
                 "./tsg run SCENE.toml (see docs/scenes.md).\n");
+
+    std::printf("\n== A recorded hand pushes a microtubule; the glove's commands go to a "
+                "simulated stick (docs/haptics.md) ==\n");
+    const std::string hands_scene = std::string(TSG_EXAMPLES_DIR) + "/hands_push.toml";
+    print_replay_summary(replay_hands(load_scene(hands_scene), hands_scene,
+                                      std::string(TSG_EXAMPLES_DIR) + "/recordings/hand_push.hands",
+                                      "sim", opt->settings.backend, 0));
+    std::printf("With the glove's MONOSTICK plugged in: ./tsg haptics replay RECORDING SCENE "
+                "--device /dev/ttyUSB0\n");
 
     std::printf("\n== The swarm in the viewer (docs/viewer.md) ==\n");
     const std::string scene_file = std::string(TSG_EXAMPLES_DIR) + "/mt_swarm_128.toml";

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "app/jobs.h"
+#include "app/replay_hands.h"
 #include "backends/registry.h"
 #include "core/error.h"
 #include "interact/procedural_hand.h"
@@ -37,17 +38,49 @@ void add_replay(CLI::App& parent) {
   cmd->add_option("--frames", opt->frames, "Stop after this many frames (default: the recording)");
   cmd->add_option("--json", opt->json, "Write a JSON summary to this file");
   cmd->callback([opt] {
-    const Scene scene = load_scene(opt->scene);
-    const std::unique_ptr<TrackingSource> source = open_tracking_source(opt->recording);
-    const std::unique_ptr<HapticDevice> device = open_haptic_device(opt->device);
-    const std::string backend = opt->backend.empty() ? scene.backend : opt->backend;
-    HandsRun run(scene, *source, make_backend(backend, {scene.threads}), device.get());
+    const nlohmann::json summary = replay_hands(load_scene(opt->scene), opt->scene, opt->recording,
+                                                opt->device, opt->backend, opt->frames);
+    print_replay_summary(summary);
+    if (!opt->json.empty()) write_file_atomically(opt->json, summary.dump(2) + "\n");
+  });
+}
+
+void add_generate(CLI::App& parent) {
+  struct Options {
+    std::string gesture, out;
+    double rate = 30;
+    bool both = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = parent.add_subcommand("generate", "Write a hand recording of a procedural gesture");
+  cmd->add_option("gesture", opt->gesture, "push, pinch or sweep")->required();
+  cmd->add_option("--out", opt->out, "Recording file to write")->required();
+  cmd->add_option("--rate", opt->rate, "Frames per second")->capture_default_str();
+  cmd->add_flag("--both", opt->both, "Both hands (the left mirrored beside the right)");
+  cmd->callback([opt] {
+    ProceduralSource source(gesture_script(opt->gesture), Hand::right, opt->both);
+    const std::vector<RecordedFrame> frames = record(source, opt->rate);
+    write_recording(opt->out, frames);
+    std::printf("Wrote %s: %zu frames of %s over %.1f s.\n", opt->out.c_str(), frames.size(),
+                opt->gesture.c_str(), source.duration_s());
+  });
+}
+
+}  // namespace
+
+nlohmann::json replay_hands(const Scene& scene, const std::string& scene_file,
+                            const std::string& recording, const std::string& device_spec,
+                            const std::string& backend_name, std::uint64_t max_frames) {
+  const std::unique_ptr<TrackingSource> source = open_tracking_source(recording);
+  const std::unique_ptr<HapticDevice> device = open_haptic_device(device_spec);
+  const std::string backend = backend_name.empty() ? scene.backend : backend_name;
+  HandsRun run(scene, *source, make_backend(backend, {scene.threads}), device.get());
     const bool terminal = ::isatty(2);
     std::uint64_t frames = 0, cycles = 0, sent = 0, dropped = 0;
     double latency_sum = 0, latency_max = 0, simulate_sum = 0;
     nlohmann::json hands = nlohmann::json::object(), events = nlohmann::json::array();
     std::array<std::array<int, 3>, 12> peak{};  // per hand site: frequency, amplitude, pressure
-    while (!run.done() && (opt->frames == 0 || frames < opt->frames)) {
+    while (!run.done() && (max_frames == 0 || frames < max_frames)) {
       const HandsFrame f = run.frame();
       ++frames;
       cycles += f.run.cycles;
@@ -86,8 +119,8 @@ void add_replay(CLI::App& parent) {
     }
     const double mean_latency = frames ? latency_sum / double(frames) : 0;
     const nlohmann::json summary = {
-        {"scene", opt->scene},
-        {"recording", opt->recording},
+        {"scene", scene_file},
+        {"recording", recording},
         {"backend", backend},
         {"frames", frames},
         {"tracking_s", run.time_s()},
@@ -102,51 +135,34 @@ void add_replay(CLI::App& parent) {
         {"latency_max_s", latency_max},
         {"simulate_mean_s", frames ? simulate_sum / double(frames) : 0},
         {"events", events}};
-    std::printf("Replayed %s on %s: %llu frames (%.2f s of tracking), %llu cycles.\n",
-                opt->recording.c_str(), opt->scene.c_str(), (unsigned long long)frames,
-                run.time_s(), (unsigned long long)cycles);
-    for (auto& [side, h] : hands.items()) {
-      std::printf("%s hand, %zu particles; peak feedback (frequency/amplitude/pressure):", side.c_str(),
-                  h["particles"].get<std::size_t>());
-      for (auto& [site, p] : h["peak_feedback"].items())
-        std::printf(" %s %d/%d/%d", site.c_str(), p["frequency"].get<int>(),
-                    p["amplitude"].get<int>(), p["pressure"].get<int>());
-      std::printf("\n");
-    }
-    const double frame_budget = 1.0 / scene.hands.frame_rate_hz;
-    std::printf("Latency from tracking sample to the last haptic command: mean %.2f ms, max %.2f ms "
-                "(a frame is %.2f ms)%s.\n",
-                mean_latency * 1e3, latency_max * 1e3, frame_budget * 1e3,
-                latency_max <= frame_budget ? "" : "; slower than real time");
-    if (device)
-      std::printf("Device %s: %llu commands sent, %llu dropped. %s\n", device->name().c_str(),
-                  (unsigned long long)sent, (unsigned long long)dropped, device->summary().c_str());
-    if (!opt->json.empty()) write_file_atomically(opt->json, summary.dump(2) + "\n");
-  });
+  return summary;
 }
 
-void add_generate(CLI::App& parent) {
-  struct Options {
-    std::string gesture, out;
-    double rate = 30;
-    bool both = false;
-  };
-  auto opt = std::make_shared<Options>();
-  CLI::App* cmd = parent.add_subcommand("generate", "Write a hand recording of a procedural gesture");
-  cmd->add_option("gesture", opt->gesture, "push, pinch or sweep")->required();
-  cmd->add_option("--out", opt->out, "Recording file to write")->required();
-  cmd->add_option("--rate", opt->rate, "Frames per second")->capture_default_str();
-  cmd->add_flag("--both", opt->both, "Both hands (the left mirrored beside the right)");
-  cmd->callback([opt] {
-    ProceduralSource source(gesture_script(opt->gesture), Hand::right, opt->both);
-    const std::vector<RecordedFrame> frames = record(source, opt->rate);
-    write_recording(opt->out, frames);
-    std::printf("Wrote %s: %zu frames of %s over %.1f s.\n", opt->out.c_str(), frames.size(),
-                opt->gesture.c_str(), source.duration_s());
-  });
+void print_replay_summary(const nlohmann::json& s) {
+  std::printf("Replayed %s on %s: %llu frames (%.2f s of tracking), %llu cycles.\n",
+              s["recording"].get<std::string>().c_str(), s["scene"].get<std::string>().c_str(),
+              s["frames"].get<unsigned long long>(), s["tracking_s"].get<double>(),
+              s["cycles"].get<unsigned long long>());
+  for (auto& [side, h] : s["hands"].items()) {
+    std::printf("%s hand, %zu particles; peak feedback (frequency/amplitude/pressure):", side.c_str(),
+                h["particles"].get<std::size_t>());
+    for (auto& [site, p] : h["peak_feedback"].items())
+      std::printf(" %s %d/%d/%d", site.c_str(), p["frequency"].get<int>(),
+                  p["amplitude"].get<int>(), p["pressure"].get<int>());
+    std::printf("\n");
+  }
+  const double frame_budget = 1.0 / s["frame_rate_hz"].get<double>();
+  const double latency_max = s["latency_max_s"].get<double>();
+  std::printf("Latency from tracking sample to the last haptic command: mean %.2f ms, max %.2f ms "
+              "(a frame is %.2f ms)%s.\n",
+              s["latency_mean_s"].get<double>() * 1e3, latency_max * 1e3, frame_budget * 1e3,
+              latency_max <= frame_budget ? "" : "; slower than real time");
+  if (s["device"] != "none")
+    std::printf("Device %s: %llu commands sent, %llu dropped. %s\n",
+                s["device"].get<std::string>().c_str(), s["commands_sent"].get<unsigned long long>(),
+                s["commands_dropped"].get<unsigned long long>(),
+                s["device_summary"].get<std::string>().c_str());
 }
-
-}  // namespace
 
 void add_haptics_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("haptics", "Hands and haptic feedback without the hardware");

@@ -97,7 +97,7 @@ class SimulatedDevice final : public HapticDevice {
   std::string summary() const override {
     auto& stick = const_cast<SimulatedStick&>(stick_);
     const std::size_t got = stick.receive(sent_, 1000).size();
-    return "the simulated stick decoded " + std::to_string(got) + " of " +
+    return "The simulated stick decoded " + std::to_string(got) + " of " +
            std::to_string(sent_) + " commands sent, " + std::to_string(stick.bad_frames()) +
            " bad frames";
   }

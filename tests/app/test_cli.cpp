@@ -47,6 +47,8 @@ TEST(Cli, DemoSaysWhatItDidAndWhereTheOutputsAre) {
       << r.output;
   EXPECT_NE(r.output.find("EI_sim = "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("and reference differ by at most"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("The simulated stick decoded 2160 of 2160 commands"), std::string::npos)
+      << r.output;
   for (const char* f : {"mt_swarm_128.xyz", "mt_swarm_128.csv", "cantilever.xyz", "cantilever.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
     EXPECT_NE(r.output.find((dir / f).string()), std::string::npos) << f;
