@@ -70,7 +70,8 @@ void add_demo_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   opt->settings.out_dir = "out/demo";
   CLI::App* cmd = app.add_subcommand(
-      "demo", "Run the 128-microtubule swarm and a cantilever bend, and say what happened");
+      "demo", "Run the 128-microtubule swarm, a cantilever bend and a hand push, say what happened, "
+              "and open the viewer");
   cmd->add_option("--backend", opt->settings.backend, "Backend to run on (default: cpu)");
   cmd->add_option("--out", opt->settings.out_dir, "Folder for the outputs")->capture_default_str();
   cmd->add_option("--swarm-cycles", opt->swarm_cycles, "Cycles of the swarm")->capture_default_str();

@@ -30,7 +30,7 @@ void add_replay(CLI::App& parent) {
   cmd->add_option("recording", opt->recording,
                   "Hand recording (docs/haptics.md), or procedural:push|pinch|sweep")
       ->required();
-  cmd->add_option("scene", opt->scene, "Scene file with a [hands] table (docs/haptics.md)")
+  cmd->add_option("scene", opt->scene, "Scene file; its [hands] and [haptics] tables, or their defaults (docs/haptics.md)")
       ->required();
   cmd->add_option("--device", opt->device,
                   "Serial port of the glove's stick (/dev/ttyUSB0), log:FILE.csv, or sim");
