@@ -310,19 +310,16 @@ class CpuBackend final : public Backend {
     for (std::size_t n = 0; n < count; ++n) {
       const std::uint32_t i = std::uint32_t(n);
       const Vec3<R> xi = x_[i];
-      Vec3<R> f = contact_[i];
-      for (std::uint32_t e = springs_.offset[i]; e < springs_.offset[i + 1]; ++e)
-        f += spring_force(xi, x_[springs_.other[e]], springs_.rest[e], springs_.k[e]);
+      const Vec3<R> f = add_springs(contact_[i], xi, x_.data(), springs_.other.data(),
+                                    springs_.rest.data(), springs_.k.data(), springs_.offset[i],
+                                    springs_.offset[i + 1]);
       Vec3<R> x = xi, v = v_[i];
-      if (fixed_[i]) {
-        reaction_[fixed_slot_[i]] += f;
-        x += v;
-      } else {
-        f += trap_[i] + gravity;
-        if (has_external) f += external_[i];
-        if (kick > 0) f += kick_[i];
-        integrate(x, v, f, keep);
-      }
+      step_node(x, v, f, fixed_[i] ? &reaction_[fixed_slot_[i]] : nullptr, keep,
+                [&](Vec3<R>& g) {
+                  g += trap_[i] + gravity;
+                  if (has_external) g += external_[i];
+                  if (kick > 0) g += kick_[i];
+                });
       x_next_[i] = x;
       v_[i] = v;
       if (!(is_finite(x) && is_finite(v))) bad = std::min(bad, i);

@@ -20,6 +20,7 @@ class ReferenceBackend final : public Backend {
   void load(const System& system) override {
     system_ = system;
     force_.assign(system.nodes.size(), {});
+    trap_.assign(system.nodes.size(), {});
     external_ = {};
     bonded_.clear();
     for (const Spring& s : system.springs) bonded_.push_back(ordered(s.a, s.b));
@@ -89,24 +90,20 @@ class ReferenceBackend final : public Backend {
       }
     }
 
-    std::size_t f = 0;
-    for (std::uint32_t i = 0; i < count; ++i)
-      if (n.fixed[i]) reactions_[f++] += force_[i];
-
+    std::fill(trap_.begin(), trap_.end(), Vec3d{});
     for (const Trap& t : external_.traps)
-      force_[t.node] += trap_force(n.position[t.node], t.target, t.stiffness);
+      trap_[t.node] += trap_force(n.position[t.node], t.target, t.stiffness);
 
     const double keep = 1.0 - env.drag;
     const double kick = brownian_half_width(env.temperature, env.drag);
+    std::size_t fixed_slot = 0;
     for (std::uint32_t i = 0; i < count; ++i) {
-      if (n.fixed[i]) {
-        n.position[i] += n.velocity[i];
-        continue;
-      }
-      Vec3d f = force_[i] + env.gravity;
-      if (!external_.force.empty()) f += external_.force[i];
-      if (kick > 0) f += brownian_kick(env.seed, i, cycle, kick);
-      integrate(n.position[i], n.velocity[i], f, keep);
+      step_node(n.position[i], n.velocity[i], force_[i],
+                n.fixed[i] ? &reactions_[fixed_slot++] : nullptr, keep, [&](Vec3d& f) {
+                  f += trap_[i] + env.gravity;
+                  if (!external_.force.empty()) f += external_.force[i];
+                  if (kick > 0) f += brownian_kick(env.seed, i, cycle, kick);
+                });
       if (status.bad_node == RunStatus::no_node &&
           !(is_finite(n.position[i]) && is_finite(n.velocity[i])))
         status.bad_node = i;
@@ -115,7 +112,7 @@ class ReferenceBackend final : public Backend {
 
   System system_;
   ExternalForces external_;
-  std::vector<Vec3d> force_;
+  std::vector<Vec3d> force_, trap_;  // per node: other nodes' forces; traps
   std::vector<NodePair> bonded_;
   std::size_t fixed_count_ = 0;
   std::vector<Vec3d> reactions_;  // per fixed node, over the last run

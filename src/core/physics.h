@@ -103,12 +103,36 @@ TSG_HD Vec3<R> brownian_kick(std::uint64_t seed, std::uint32_t node, std::uint64
                  symmetric_unit<R>(w.v[2])} * half_width;
 }
 
-// The thesis's update (Eq. 4-5): v <- (v + F)(1 - drag), x <- x + v. A fixed (kinematic) node
-// skips it and moves by its own velocity: x <- x + v.
+// The thesis's update (Eq. 4-5): v <- (v + F)(1 - drag), x <- x + v.
 template <class R>
 TSG_HD void integrate(Vec3<R>& x, Vec3<R>& v, Vec3<R> force, R keep) {
   v = (v + force) * keep;
   x += v;
+}
+
+// Adds to f the springs node i feels from its CSR entries [begin, end) (core/adjacency.h), in
+// entry order (a backend's sums do not depend on its threads).
+template <class R>
+TSG_HD Vec3<R> add_springs(Vec3<R> f, Vec3<R> xi, const Vec3<R>* x, const std::uint32_t* other,
+                           const R* rest, const R* k, std::uint32_t begin, std::uint32_t end) {
+  for (std::uint32_t e = begin; e < end; ++e) f += spring_force(xi, x[other[e]], rest[e], k[e]);
+  return f;
+}
+
+// One node's cycle once `f`, what it feels from other nodes (contacts and springs), is summed.
+// A free node adds the forces from outside (`outside(f)`: traps, gravity, constant forces,
+// Brownian kicks) and takes the update. A fixed node (`reaction` not null) is kinematic: f goes
+// to its reaction and it moves by its own velocity, x <- x + v.
+template <class R, class Outside>
+TSG_HD void step_node(Vec3<R>& x, Vec3<R>& v, Vec3<R> f, Vec3<R>* reaction, R keep,
+                      Outside outside) {
+  if (reaction) {
+    *reaction += f;
+    x += v;
+    return;
+  }
+  outside(f);
+  integrate(x, v, f, keep);
 }
 
 }  // namespace tsg

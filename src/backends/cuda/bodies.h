@@ -261,19 +261,15 @@ struct Integrate : RunningBody<R> {
     const CycleParams<R>& p = *d.params;
     const Vec3<R>* x_in = d.x[parity];
     const Vec3<R> xi = x_in[i];
-    Vec3<R> f = d.contact[i];
-    for (std::uint32_t e = d.spring_offset[i]; e < d.spring_offset[i + 1]; ++e)
-      f += spring_force(xi, x_in[d.spring_other[e]], d.spring_rest[e], d.spring_k[e]);
+    const Vec3<R> f = add_springs(d.contact[i], xi, x_in, d.spring_other, d.spring_rest,
+                                  d.spring_k, d.spring_offset[i], d.spring_offset[i + 1]);
     Vec3<R> x = xi, v = d.v[i];
-    if (d.fixed[i]) {
-      d.reaction[d.fixed_slot[i]] += f;
-      x += v;
-    } else {
-      f += (d.trap_groups ? d.trap[i] : Vec3<R>{}) + p.gravity;
-      if (d.external) f += d.external[i];
-      if (p.kick > 0) f += brownian_kick(p.seed, i, d.run->cycle, p.kick);
-      integrate(x, v, f, p.keep);
-    }
+    step_node(x, v, f, d.fixed[i] ? &d.reaction[d.fixed_slot[i]] : nullptr, p.keep,
+              [&](Vec3<R>& g) {
+                g += (d.trap_groups ? d.trap[i] : Vec3<R>{}) + p.gravity;
+                if (d.external) g += d.external[i];
+                if (p.kick > 0) g += brownian_kick(p.seed, i, d.run->cycle, p.kick);
+              });
     d.x[1 - parity][i] = x;
     d.v[i] = v;
     if (!(is_finite(x) && is_finite(v))) atomic_min(&d.run->bad_node, i);
