@@ -114,7 +114,7 @@ nlohmann::json replay_hands(const Scene& scene, const std::string& scene_file,
         const auto& p = peak[std::size_t(h) * haptic_site_count + s];
         sites[to_string(HapticSite(s))] = {{"frequency", p[0]}, {"amplitude", p[1]}, {"pressure", p[2]}};
       }
-      hands[h == Hand::left ? "left" : "right"] = {{"particles", run.hand(h)->nodes.size()},
+      hands[to_string(h)] = {{"particles", run.hand(h)->nodes.size()},
                                                    {"peak_feedback", sites}};
     }
     const double mean_latency = frames ? latency_sum / double(frames) : 0;

@@ -3,8 +3,27 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <string>
+
+#include "core/error.h"
 
 namespace tsg {
+
+void validate(const HapticMapping& m) {
+  require_positive("haptics force_full", m.force_full);
+  require_positive("haptics speed_full", m.speed_full);
+  if (!(m.b_high > m.b_low))
+    throw ParameterError("haptics b_high must be greater than b_low, got " + number(m.b_high) +
+                         " and " + number(m.b_low));
+  if (!(m.servo_interval_s >= 0) || !std::isfinite(m.servo_interval_s))
+    throw ParameterError("haptics servo_interval_s must be finite and >= 0, got " +
+                         number(m.servo_interval_s));
+  if (m.servo_hysteresis < 0 || m.servo_hysteresis > 255)
+    throw ParameterError("haptics servo_hysteresis must be within 0 to 255, got " +
+                         std::to_string(m.servo_hysteresis));
+  if (m.hold_frames < 0)
+    throw ParameterError("haptics hold_frames must be >= 0, got " + std::to_string(m.hold_frames));
+}
 
 std::uint8_t HapticRenderer::level(double fraction) const {
   fraction = std::clamp(fraction, 0.0, 1.0);

@@ -29,10 +29,16 @@ struct HapticMapping {
                         // keep the last feedback: the thesis's enter/exit counter
 };
 
+// ParameterError naming the first bad value (force_full, speed_full > 0; b_high > b_low; a
+// servo interval >= 0; hysteresis within 0..255; hold_frames >= 0).
+void validate(const HapticMapping& m);
+
 class HapticRenderer {
  public:
-  HapticRenderer(std::uint8_t part, HapticMapping mapping)
-      : part_(part), map_(mapping), last_{part, 0, 0, 0} {}
+  HapticRenderer(std::uint8_t part, HapticMapping mapping)  // validates the mapping
+      : part_(part), map_(mapping), last_{part, 0, 0, 0} {
+    validate(map_);
+  }
   // The command for this frame at time_s.
   HapticCommand frame(const HapticContact& contact, double time_s);
 

@@ -81,7 +81,7 @@ ParticleHand add_particle_hand(System& system, Hand side, const HandSkeleton& sk
                      config.size;
     if (!(r > 0))
       throw ParameterError(std::string("hand skeleton: joint radius of the ") +
-                           (side == Hand::left ? "left" : "right") +
+                           to_string(side) +
                            " hand must be > 0 (is the hand tracked at the start?)");
     const int n = std::max(1, int(std::ceil(length / (config.spacing * r))));
     const int last = is_tip(b.to) ? n : n - 1;  // a tip ends its finger; other joints start the next bone

@@ -9,6 +9,8 @@
 
 namespace tsg {
 
+const char* to_string(Hand hand) { return hand == Hand::left ? "left" : "right"; }
+
 std::vector<RecordedFrame> read_recording(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw ParameterError(file + ": cannot read the recording (does it exist?)");
@@ -60,7 +62,7 @@ void write_recording(const std::string& file, const std::vector<RecordedFrame>& 
   out << "tsg-hands 1\n# frame TIME_S HAND STATE, then 26 joints (OpenXR order): x y z qx qy qz "
          "qw radius, metres\n";
   for (const RecordedFrame& f : frames) {
-    out << "frame " << f.time_s << (f.hand == Hand::left ? " left " : " right ")
+    out << "frame " << f.time_s << " " << to_string(f.hand) << " "
         << (f.tracked ? "tracked" : "lost") << "\n";
     for (const JointPose& p : f.skeleton)
       out << p.position.x << " " << p.position.y << " " << p.position.z << " " << p.orientation[0]

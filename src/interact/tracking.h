@@ -12,6 +12,7 @@
 namespace tsg {
 
 enum class Hand { left, right };
+const char* to_string(Hand hand);  // "left", "right"
 
 struct TrackedHand {
   HandSkeleton skeleton{};

@@ -8,8 +8,6 @@
 namespace tsg {
 namespace {
 
-const char* hand_name(Hand h) { return h == Hand::left ? "left" : "right"; }
-
 std::string at_time(double t) {
   char buf[32];
   std::snprintf(buf, sizeof buf, " at %.2f s", t);
@@ -76,7 +74,7 @@ void HandsRun::begin_frame(std::uint64_t cycles) {
     if (!hands_[k]) continue;
     const TrackedHand next = source_.sample(h, time_s_);
     if (next.tracked != tracked_[k])
-      events_.push_back(std::string(hand_name(h)) + " hand: tracking " +
+      events_.push_back(std::string(to_string(h)) + " hand: tracking " +
                         (next.tracked ? "found again" : "lost, the hand is frozen") +
                         at_time(time_s_));
     tracked_[k] = next.tracked;
@@ -84,7 +82,7 @@ void HandsRun::begin_frame(std::uint64_t cycles) {
     grabbers_[k].update(sim, next.skeleton, setup.hand, setup.grab, hand_objects_);
     const Gesture now = grabbers_[k].gesture();
     if (now != before)
-      events_.push_back(std::string(hand_name(h)) + " hand: " + to_string(now) +
+      events_.push_back(std::string(to_string(h)) + " hand: " + to_string(now) +
                         (now == Gesture::open ? ", released"
                                               : " holds " + std::to_string(grabbers_[k].held().size()) +
                                                     " particles") +

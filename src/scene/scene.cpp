@@ -405,11 +405,7 @@ class SceneReader {
     m.servo_interval_s = t.number("servo_interval_s", m.servo_interval_s);
     m.servo_hysteresis = int(t.count32("servo_hysteresis", std::uint32_t(m.servo_hysteresis)));
     m.hold_frames = int(t.count32("hold_frames", std::uint32_t(m.hold_frames)));
-    if (!(m.force_full > 0)) t.fail_key("force_full", "must be > 0");
-    if (!(m.speed_full > 0)) t.fail_key("speed_full", "must be > 0");
-    if (!(m.b_high > m.b_low)) t.fail_key("b_high", "must be greater than b_low");
-    if (!(m.servo_interval_s >= 0)) t.fail_key("servo_interval_s", "must be >= 0");
-    if (m.servo_hysteresis > 255) t.fail_key("servo_hysteresis", "must be at most 255");
+    t.checked([&] { validate(m); });
     read_parts(t, "parts_left", h.parts_left);
     read_parts(t, "parts_right", h.parts_right);
   }

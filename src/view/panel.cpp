@@ -70,7 +70,7 @@ void Panel::hands(ViewSession& session) {
   for (std::size_t h = 0; h < 2; ++h) {
     if (!f.hands[h]) continue;
     const HandFrame& hand = *f.hands[h];
-    ImGui::Text("%s hand: %s, %s%s", h == 0 ? "left" : "right",
+    ImGui::Text("%s hand: %s, %s%s", to_string(Hand(h)),
                 hand.tracked ? "tracked" : "tracking lost (frozen)", to_string(hand.gesture),
                 hand.held ? (", holding " + std::to_string(hand.held)).c_str() : "");
     for (std::size_t s = 0; s < haptic_site_count; ++s) {
