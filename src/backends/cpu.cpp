@@ -7,8 +7,10 @@
 #include <cstdlib>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "backends/spring_slices.h"
 #include "core/adjacency.h"
 #include "core/cell_grid.h"
 #include "core/error.h"
@@ -17,29 +19,28 @@
 namespace tsg {
 namespace {
 
-// The Brownian kicks of all nodes for one cycle, in a loop of its own so that it vectorises
-// (Philox is integer multiplies). On x86-64 it is built twice, for AVX-512 and for any x86-64,
-// and the program picks one when it loads; both give the same numbers (integer arithmetic and
-// exact conversions).
+// The Brownian kicks of nodes [first, first + n) for one cycle, into out[0, n), in a loop of
+// its own so that it vectorises (Philox is integer multiplies). On x86-64 the float version is
+// built twice, for AVX-512 and for any x86-64, and the program picks one when it loads; both
+// give the same numbers (integer arithmetic and exact conversions).
 template <class R>
-inline void brownian_kicks_body(Vec3<R>* out, std::size_t count, std::uint64_t seed,
-                                std::uint64_t cycle, R half_width, int threads) {
-#pragma omp parallel for simd num_threads(threads) schedule(static)
-  for (std::size_t i = 0; i < count; ++i)
-    out[i] = brownian_kick(seed, std::uint32_t(i), cycle, half_width);
+inline void brownian_kicks_body(Vec3<R>* out, std::uint32_t first, std::uint32_t n,
+                                std::uint64_t seed, std::uint64_t cycle, R half_width) {
+#pragma omp simd
+  for (std::uint32_t j = 0; j < n; ++j) out[j] = brownian_kick(seed, first + j, cycle, half_width);
 }
 
 #if defined(__x86_64__)
 __attribute__((target_clones("arch=x86-64-v4", "default")))
 #endif
-void brownian_kicks(Vec3f* out, std::size_t count, std::uint64_t seed, std::uint64_t cycle,
-                    float half_width, int threads) {
-  brownian_kicks_body(out, count, seed, cycle, half_width, threads);
+void brownian_kicks(Vec3f* out, std::uint32_t first, std::uint32_t n, std::uint64_t seed,
+                    std::uint64_t cycle, float half_width) {
+  brownian_kicks_body(out, first, n, seed, cycle, half_width);
 }
 
-void brownian_kicks(Vec3d* out, std::size_t count, std::uint64_t seed, std::uint64_t cycle,
-                    double half_width, int threads) {
-  brownian_kicks_body(out, count, seed, cycle, half_width, threads);
+void brownian_kicks(Vec3d* out, std::uint32_t first, std::uint32_t n, std::uint64_t seed,
+                    std::uint64_t cycle, double half_width) {
+  brownian_kicks_body(out, first, n, seed, cycle, half_width);
 }
 
 // Threads for `threads` = 0: all cores, except for small systems, where waking the other
@@ -78,7 +79,6 @@ class CpuBackend final : public Backend {
     x_next_.assign(count, {});
     contact_.assign(count, {});
     trap_.assign(count, {});
-    kick_.assign(count, {});
     external_.clear();
     fixed_ = n.fixed;
     fixed_slot_.assign(count, 0);
@@ -103,7 +103,7 @@ class CpuBackend final : public Backend {
       }
     x_build_.assign(count, {});
     rebuild_ = true;
-    springs_ = SpringAdjacency<R>::build(system.springs, count);
+    set_springs(system.springs);
   }
 
   void set_external(const ExternalForces& e) override {
@@ -143,9 +143,7 @@ class CpuBackend final : public Backend {
     return r;
   }
 
-  void update_springs(const std::vector<Spring>& springs) override {
-    springs_ = SpringAdjacency<R>::build(springs, x_.size());
-  }
+  void update_springs(const std::vector<Spring>& springs) override { set_springs(springs); }
 
   RunStatus run(const Environment& env, std::uint64_t first_cycle,
                 std::uint64_t cycles) override {
@@ -295,47 +293,81 @@ class CpuBackend final : public Backend {
     list_excludes_bonded_ = exclude_bonded;
   }
 
+  // What the update of every node in a cycle shares.
+  struct CycleConstants {
+    R keep, kick;
+    Vec3<R> gravity;
+    bool has_external;
+  };
+
   // Forces on every node and the thesis's update, into x_next_; returns the first bad node.
+  // Nodes go in blocks of sixteen: their Brownian kicks, their springs (gathered for all
+  // sixteen at once where the processor can: float on AVX-512, backends/spring_slices.h; else
+  // by rows, in the same order), their updates.
   std::uint32_t integrate_all(const Environment& env, std::uint64_t cycle) {
-    const std::size_t count = x_.size();
-    const R keep = R(1) - R(env.drag);
-    const R kick = brownian_half_width(R(env.temperature), R(env.drag));
-    const Vec3<R> gravity(env.gravity);
-    const bool has_external = !external_.empty();
-    if (kick > 0) brownian_kicks(kick_.data(), count, env.seed, cycle, kick, threads_);
+    constexpr std::uint32_t lanes = SpringSlices::lanes;
+    const std::size_t count = x_.size(), blocks = (count + lanes - 1) / lanes;
+    const CycleConstants c{R(1) - R(env.drag), brownian_half_width(R(env.temperature), R(env.drag)),
+                           Vec3<R>(env.gravity), !external_.empty()};
+    bool sliced = false;
+    if constexpr (std::is_same_v<R, float>) sliced = !slices_.start.empty();
     std::uint32_t bad = RunStatus::no_node;
     R moved2 = 0;  // largest squared displacement of a particle since the list was built
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad) \
     reduction(max : moved2)
-    for (std::size_t n = 0; n < count; ++n) {
-      const std::uint32_t i = std::uint32_t(n);
-      const Vec3<R> xi = x_[i];
-      const Vec3<R> f = add_springs(contact_[i], xi, x_.data(), springs_.other.data(),
-                                    springs_.rest.data(), springs_.k.data(), springs_.offset[i],
-                                    springs_.offset[i + 1]);
-      Vec3<R> x = xi, v = v_[i];
-      step_node(x, v, f, fixed_[i] ? &reaction_[fixed_slot_[i]] : nullptr, keep,
-                [&](Vec3<R>& g) {
-                  g += trap_[i] + gravity;
-                  if (has_external) g += external_[i];
-                  if (kick > 0) g += kick_[i];
-                });
-      x_next_[i] = x;
-      v_[i] = v;
-      if (!(is_finite(x) && is_finite(v))) bad = std::min(bad, i);
-      if (is_particle_[i]) {
-        const Vec3<R> d = x - x_build_[i];
-        moved2 = std::max(moved2, dot(d, d));
-      }
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::uint32_t first = std::uint32_t(b * lanes);
+      const std::uint32_t n = std::uint32_t(std::min<std::size_t>(lanes, count - first));
+      Vec3<R> kick[lanes], f[lanes];
+      if (c.kick > 0) brownian_kicks(kick, first, n, env.seed, cycle, c.kick);
+      if constexpr (std::is_same_v<R, float>)
+        if (sliced) add_slice_springs(slices_, b, x_.data(), count, contact_.data(), f);
+      if (!sliced)
+        for (std::uint32_t j = 0, i = first; j < n; ++j, ++i)
+          f[j] = add_springs(contact_[i], x_[i], x_.data(), springs_.other.data(),
+                             springs_.rest.data(), springs_.k.data(), springs_.offset[i],
+                             springs_.offset[i + 1]);
+      for (std::uint32_t j = 0; j < n; ++j) step(first + j, f[j], kick[j], c, bad, moved2);
     }
+    return finish_cycle(moved2, bad);
+  }
+
+  // Node i's update once f, what it feels from other nodes, is summed; folds the node into the
+  // first bad node and the largest squared move since the list was built.
+  void step(std::uint32_t i, Vec3<R> f, Vec3<R> kick, const CycleConstants& c,
+            std::uint32_t& bad, R& moved2) {
+    Vec3<R> x = x_[i], v = v_[i];
+    step_node(x, v, f, fixed_[i] ? &reaction_[fixed_slot_[i]] : nullptr, c.keep,
+              [&](Vec3<R>& g) {
+                g += trap_[i] + c.gravity;
+                if (c.has_external) g += external_[i];
+                if (c.kick > 0) g += kick;
+              });
+    x_next_[i] = x;
+    v_[i] = v;
+    if (!(is_finite(x) && is_finite(v))) bad = std::min(bad, i);
+    if (is_particle_[i]) {
+      const Vec3<R> d = x - x_build_[i];
+      moved2 = std::max(moved2, dot(d, d));
+    }
+  }
+
+  std::uint32_t finish_cycle(R moved2, std::uint32_t bad) {
     const R trigger = R(0.45) * skin_;
     if (!(moved2 < trigger * trigger)) rebuild_ = true;
     return bad;
   }
 
+  void set_springs(const std::vector<Spring>& springs) {
+    springs_ = SpringAdjacency<R>::build(springs, x_.size());
+    if constexpr (std::is_same_v<R, float>)
+      slices_ = spring_slices_supported() ? SpringSlices::build(springs_, x_.size())
+                                          : SpringSlices{};
+  }
+
   int requested_threads_, threads_ = 1;
   R skin_;
-  std::vector<Vec3<R>> x_, x_next_, v_, contact_, trap_, external_, kick_;
+  std::vector<Vec3<R>> x_, x_next_, v_, contact_, trap_, external_;
   std::vector<R> radius_;
   std::vector<std::uint8_t> fixed_, is_particle_;
   std::vector<std::uint32_t> fixed_slot_;  // a fixed node's index into reaction_
@@ -345,6 +377,7 @@ class CpuBackend final : public Backend {
   std::vector<std::uint32_t> particles_;
   R max_radius_ = 0;
   SpringAdjacency<R> springs_;
+  SpringSlices slices_;  // float on AVX-512 only: the same springs sliced
   std::vector<TrapR> traps_;
   // Neighbour list: row k lists the neighbours of particle sorted_node_[k] in
   // [list_start_[k], list_start_[k+1]), with the sum of radii of each pair.

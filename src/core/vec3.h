@@ -31,8 +31,19 @@ using Vec3d = Vec3<double>;
 template <class R>
 TSG_HD R dot(Vec3<R> a, Vec3<R> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
+// sqrt found by argument-dependent lookup too, so that the physics also runs on SIMD lanes
+// (backends/spring_slices_avx512.cpp).
 template <class R>
-TSG_HD R norm(Vec3<R> a) { return std::sqrt(dot(a, a)); }
+TSG_HD R norm(Vec3<R> a) {
+  using std::sqrt;
+  return sqrt(dot(a, a));
+}
+
+// c ? a : b with both evaluated; SIMD lane types overload it with a mask for c.
+template <class T>
+TSG_HD T choose(bool c, T a, T b) {
+  return c ? a : b;
+}
 
 template <class R>
 TSG_HD Vec3<R> cross(Vec3<R> a, Vec3<R> b) {

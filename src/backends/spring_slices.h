@@ -1,0 +1,38 @@
+// The springs of a SpringAdjacency (core/adjacency.h) in slices of sixteen consecutive nodes,
+// for the cpu backend's spring gather on AVX-512: sixteen nodes at once, one lane each, each
+// lane taking its node's entries in their CSR order. A slice is as wide as its node with the
+// most entries; a shorter row is padded with springs from the node to itself, which give no
+// force (coincident ends), so every lane sums exactly what add_springs (core/physics.h) sums,
+// bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/adjacency.h"
+#include "core/vec3.h"
+
+namespace tsg {
+
+struct SpringSlices {
+  static constexpr std::uint32_t lanes = 16;
+  // Slice s holds nodes [lanes s, lanes (s + 1)) and its entries [start[s], start[s + 1]),
+  // entry j of lane l at start[s] + lanes j + l.
+  std::vector<std::uint32_t> start;
+  std::vector<std::uint32_t> other;
+  std::vector<float> rest, k;
+
+  std::size_t slices() const { return start.empty() ? 0 : start.size() - 1; }
+
+  static SpringSlices build(const SpringAdjacency<float>& a, std::size_t node_count);
+};
+
+// Whether this processor runs the sliced gather (AVX-512 Foundation, in x86-64 builds).
+bool spring_slices_supported();
+
+// The spring forces on the nodes of slice s added to `contact` (their contact forces), into
+// out[0, lanes); lanes past the last node give values to ignore.
+void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x,
+                       std::size_t node_count, const Vec3f* contact, Vec3f* out);
+
+}  // namespace tsg
