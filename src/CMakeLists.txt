@@ -9,17 +9,17 @@ add_library(tsg_backends
   backends/cpu.cpp
   backends/reference.cpp
   backends/registry.cpp
-  backends/spring_slices.cpp)
+  backends/cpu_lanes.cpp)
 target_link_libraries(tsg_backends PUBLIC tsg_core PRIVATE OpenMP::OpenMP_CXX)
-# The cpu backend's spring gather on AVX-512, chosen at run time (backends/spring_slices.h). No
+# The cpu backend's spring gather on AVX-512, chosen at run time (backends/cpu_lanes.h). No
 # fused multiply-adds there either, so that it rounds as the scalar code does. (GCC 12 warns of
 # uninitialised values inside its own AVX-512 headers, bug 105593: those warnings are off there.)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_sources(tsg_backends PRIVATE backends/spring_slices_avx512.cpp)
-  set_source_files_properties(backends/spring_slices_avx512.cpp PROPERTIES
+  target_sources(tsg_backends PRIVATE backends/cpu_lanes_avx512.cpp)
+  set_source_files_properties(backends/cpu_lanes_avx512.cpp PROPERTIES
                               COMPILE_OPTIONS "-mavx512f;-ffp-contract=off;-Wno-uninitialized;-Wno-maybe-uninitialized")
-  set_property(SOURCE backends/spring_slices.cpp APPEND PROPERTY
-               COMPILE_DEFINITIONS TSG_SPRING_SLICES_AVX512)
+  set_property(SOURCE backends/cpu_lanes.cpp APPEND PROPERTY
+               COMPILE_DEFINITIONS TSG_CPU_LANES_AVX512)
 endif()
 if(TSG_HAVE_CUDA)
   # --fmad=false: no fused multiply-adds, so the device rounds as the cpu backend does.

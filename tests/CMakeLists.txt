@@ -19,7 +19,7 @@ tsg_test(tsg_backend_tests
   backends/test_determinism.cpp
   backends/test_cuda_bodies.cpp
   backends/test_parity.cpp
-  backends/test_spring_slices.cpp)
+  backends/test_cpu_lanes.cpp)
 target_compile_definitions(tsg_backend_tests PRIVATE
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 

@@ -10,10 +10,11 @@
 #include <type_traits>
 #include <vector>
 
-#include "backends/spring_slices.h"
+#include "backends/cpu_lanes.h"
 #include "core/adjacency.h"
 #include "core/cell_grid.h"
 #include "core/error.h"
+#include "core/neighbour_list.h"
 #include "core/physics.h"
 
 namespace tsg {
@@ -57,7 +58,9 @@ int automatic_threads(std::size_t nodes) {
 template <class R>
 class CpuBackend final : public Backend {
  public:
-  CpuBackend(int threads, double skin) : requested_threads_(threads), skin_(R(skin)) {}
+  CpuBackend(int threads, double skin)
+      : requested_threads_(threads), skin_(R(skin)),
+        lanes_(std::is_same_v<R, float> && cpu_lanes_supported()) {}
 
   std::string name() const override {
     return std::is_same_v<R, float> ? "cpu" : "cpu (double)";
@@ -162,9 +165,9 @@ class CpuBackend final : public Backend {
   }
 
  private:
-  struct SortedParticle {
-    Vec3<R> x;
-    R r;
+  struct ThreadList {  // the rows one thread lists
+    std::vector<std::uint32_t> node;
+    std::vector<R> touch;
   };
   struct TrapR {
     std::uint32_t node;
@@ -242,8 +245,10 @@ class CpuBackend final : public Backend {
 
     // Each thread lists a contiguous block of rows into its own buffer; the buffers are then
     // joined in row order. A row's entries (and so every force sum) do not depend on the
-    // thread count.
-    const std::uint32_t* start = cells_.start.data();
+    // thread count, nor on whether the distances were tested sixteen at a time.
+    const ListSource<R> src{grid,           cells_.start.data(),   sorted_.data(),
+                            sorted_node_.data(), fixed_.data(),    springs_.offset.data(),
+                            springs_.other.data(), skin_,          exclude_bonded};
     const int threads = threads_;
     thread_lists_.resize(std::size_t(threads));
     list_start_.resize(members + 1);
@@ -257,22 +262,7 @@ class CpuBackend final : public Backend {
       out.touch.clear();
       for (std::size_t k = k0; k < k1; ++k) {
         list_start_[k] = std::uint32_t(out.node.size());  // local offset, made global below
-        const SortedParticle p = sorted_[k];
-        const std::uint32_t i = sorted_node_[k];
-        std::int32_t c[3];
-        grid.coords(p.x, c);
-        for_each_neighbour_range(grid, start, c, [&](std::uint32_t first, std::uint32_t last) {
-          for (std::uint32_t s = first; s < last; ++s) {
-            const SortedParticle q = sorted_[s];
-            const Vec3<R> d = p.x - q.x;
-            const R cutoff = p.r + q.r + skin_;
-            if (dot(d, d) >= cutoff * cutoff || s == k) continue;
-            if (fixed_[i] && fixed_[sorted_node_[s]]) continue;  // neither would move
-            if (exclude_bonded && springs_.joined(i, sorted_node_[s])) continue;
-            out.node.push_back(sorted_node_[s]);
-            out.touch.push_back(p.r + q.r);
-          }
-        });
+        list_row(src, std::uint32_t(k), out);
       }
 #pragma omp barrier
       std::size_t base = 0;
@@ -293,6 +283,34 @@ class CpuBackend final : public Backend {
     list_excludes_bonded_ = exclude_bonded;
   }
 
+  // Row k of the neighbour list, appended to `out`.
+  void list_row(const ListSource<R>& src, std::uint32_t k, ThreadList& out) const {
+    auto add = [&](std::uint32_t node, R touch) {
+      out.node.push_back(node);
+      out.touch.push_back(touch);
+    };
+    if constexpr (std::is_same_v<R, float>) {
+      if (lanes_) {  // the distances sixteen at a time, the rest of the rules one by one
+        const SortedParticle<R> p = src.sorted[k];
+        std::int32_t c[3];
+        src.grid.coords(p.x, c);
+        for_each_neighbour_range(src.grid, src.cell_start, c, [&](std::uint32_t first,
+                                                                  std::uint32_t last) {
+          for (std::uint32_t s = first; s < last; s += 16) {
+            std::uint32_t bits = within_reach_bits(src.sorted + s, std::min(16u, last - s), p,
+                                                   src.skin);
+            for (; bits; bits &= bits - 1) {
+              const std::uint32_t q = s + std::uint32_t(__builtin_ctz(bits));
+              if (src.listed(k, q)) add(src.sorted_node[q], p.r + src.sorted[q].r);
+            }
+          }
+        });
+        return;
+      }
+    }
+    for_each_listed(src, k, add);
+  }
+
   // What the update of every node in a cycle shares.
   struct CycleConstants {
     R keep, kick;
@@ -302,15 +320,13 @@ class CpuBackend final : public Backend {
 
   // Forces on every node and the thesis's update, into x_next_; returns the first bad node.
   // Nodes go in blocks of sixteen: their Brownian kicks, their springs (gathered for all
-  // sixteen at once where the processor can: float on AVX-512, backends/spring_slices.h; else
+  // sixteen at once where the processor can: float on AVX-512, backends/cpu_lanes.h; else
   // by rows, in the same order), their updates.
   std::uint32_t integrate_all(const Environment& env, std::uint64_t cycle) {
     constexpr std::uint32_t lanes = SpringSlices::lanes;
     const std::size_t count = x_.size(), blocks = (count + lanes - 1) / lanes;
     const CycleConstants c{R(1) - R(env.drag), brownian_half_width(R(env.temperature), R(env.drag)),
                            Vec3<R>(env.gravity), !external_.empty()};
-    bool sliced = false;
-    if constexpr (std::is_same_v<R, float>) sliced = !slices_.start.empty();
     std::uint32_t bad = RunStatus::no_node;
     R moved2 = 0;  // largest squared displacement of a particle since the list was built
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad) \
@@ -321,8 +337,8 @@ class CpuBackend final : public Backend {
       Vec3<R> kick[lanes], f[lanes];
       if (c.kick > 0) brownian_kicks(kick, first, n, env.seed, cycle, c.kick);
       if constexpr (std::is_same_v<R, float>)
-        if (sliced) add_slice_springs(slices_, b, x_.data(), count, contact_.data(), f);
-      if (!sliced)
+        if (lanes_) add_slice_springs(slices_, b, x_.data(), count, contact_.data(), f);
+      if (!lanes_)
         for (std::uint32_t j = 0, i = first; j < n; ++j, ++i)
           f[j] = add_springs(contact_[i], x_[i], x_.data(), springs_.other.data(),
                              springs_.rest.data(), springs_.k.data(), springs_.offset[i],
@@ -361,12 +377,12 @@ class CpuBackend final : public Backend {
   void set_springs(const std::vector<Spring>& springs) {
     springs_ = SpringAdjacency<R>::build(springs, x_.size());
     if constexpr (std::is_same_v<R, float>)
-      slices_ = spring_slices_supported() ? SpringSlices::build(springs_, x_.size())
-                                          : SpringSlices{};
+      slices_ = lanes_ ? SpringSlices::build(springs_, x_.size()) : SpringSlices{};
   }
 
   int requested_threads_, threads_ = 1;
   R skin_;
+  bool lanes_;  // float on AVX-512: springs and list distances sixteen at a time (cpu_lanes.h)
   std::vector<Vec3<R>> x_, x_next_, v_, contact_, trap_, external_;
   std::vector<R> radius_;
   std::vector<std::uint8_t> fixed_, is_particle_;
@@ -386,14 +402,10 @@ class CpuBackend final : public Backend {
   std::vector<Vec3<R>> x_build_;  // particle positions when the list was built
   bool rebuild_ = true, list_excludes_bonded_ = false;
   // Scratch of the build.
-  struct ThreadList {
-    std::vector<std::uint32_t> node;
-    std::vector<R> touch;
-  };
   std::vector<ThreadList> thread_lists_;
   std::vector<std::uint32_t> cell_of_;
   CellList cells_;
-  std::vector<SortedParticle> sorted_;
+  std::vector<SortedParticle<R>> sorted_;
 };
 
 }  // namespace

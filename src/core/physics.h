@@ -14,7 +14,7 @@ namespace tsg {
 
 // Hooke spring felt by node i from node j: k (|d| - rest) d/|d|, d = x_j - x_i.
 // Coincident ends have no direction and give no force. Written without a branch, so that R may
-// also be a SIMD lane type (backends/spring_slices_avx512.cpp: sixteen nodes at once).
+// also be a SIMD lane type (backends/cpu_lanes_avx512.cpp: sixteen nodes at once).
 template <class R>
 TSG_HD Vec3<R> spring_force(Vec3<R> xi, Vec3<R> xj, R rest, R k) {
   const Vec3<R> d = xj - xi;

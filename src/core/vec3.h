@@ -32,7 +32,7 @@ template <class R>
 TSG_HD R dot(Vec3<R> a, Vec3<R> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
 // sqrt found by argument-dependent lookup too, so that the physics also runs on SIMD lanes
-// (backends/spring_slices_avx512.cpp).
+// (backends/cpu_lanes_avx512.cpp).
 template <class R>
 TSG_HD R norm(Vec3<R> a) {
   using std::sqrt;

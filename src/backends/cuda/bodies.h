@@ -16,6 +16,7 @@
 #include "core/adjacency.h"
 #include "core/cell_grid.h"
 #include "core/hd.h"
+#include "core/neighbour_list.h"
 #include "core/physics.h"
 
 namespace tsg::cuda {
@@ -146,28 +147,12 @@ struct GatherSorted : BuildingBody<R> {
   }
 };
 
-// The neighbours of row k in the list's order: the particles of the 27 cells around it, in cell
-// order, closer than the sum of radii + skin at the build, less bonded ones if excluded; calls
-// f(node, sum of radii). The same traversal and test as the cpu backend's list build.
-template <class R, class F>
-TSG_HD void for_each_listed(const CycleData<R>& d, std::uint32_t k, F&& f) {
+// The neighbour list's rules (core/neighbour_list.h) over this state at the last build.
+template <class R>
+TSG_HD ListSource<R> list_source(const CycleData<R>& d) {
   const BuildState<R>& b = *d.build;
-  const SortedParticle<R> p = d.sorted[k];
-  const std::uint32_t i = d.sorted_node[k];
-  std::int32_t c[3];
-  b.grid.coords(p.x, c);
-  for_each_neighbour_range(b.grid, d.cell_start, c, [&](std::uint32_t first, std::uint32_t last) {
-    for (std::uint32_t s = first; s < last; ++s) {
-      const SortedParticle<R> q = d.sorted[s];
-      const Vec3<R> dx = p.x - q.x;
-      const R cutoff = p.r + q.r + d.skin;
-      if (dot(dx, dx) >= cutoff * cutoff || s == k) continue;
-      if (d.fixed[i] && d.fixed[d.sorted_node[s]]) continue;  // neither would move
-      if (b.excludes_bonded && joined(d.spring_offset, d.spring_other, i, d.sorted_node[s]))
-        continue;
-      f(d.sorted_node[s], p.r + q.r);
-    }
-  });
+  return {b.grid,          d.cell_start,   d.sorted, d.sorted_node, d.fixed,
+          d.spring_offset, d.spring_other, d.skin,   b.excludes_bonded != 0};
 }
 
 // Row k of the neighbour list: its first row_capacity entries and its full length.
@@ -178,7 +163,7 @@ struct ListRow {
   TSG_HD bool active() const { return always || d.build->building != 0; }
   TSG_HD void operator()(std::uint32_t k) const {
     std::uint32_t count = 0;
-    for_each_listed(d, k, [&](std::uint32_t node, R touch) {
+    for_each_listed(list_source(d), k, [&](std::uint32_t node, R touch) {
       if (count < d.row_capacity) {
         d.row_node[std::size_t(count) * d.members + k] = node;
         d.row_touch[std::size_t(count) * d.members + k] = touch;
@@ -223,7 +208,7 @@ struct Contacts : RunningBody<R> {
         add(d.row_node[at], d.row_touch[at]);
       }
     } else {
-      for_each_listed(d, k, add);
+      for_each_listed(list_source(d), k, add);
     }
     d.contact[i] = f;
     warp_add(&d.run->contacts, touching_pairs);

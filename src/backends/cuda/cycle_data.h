@@ -7,6 +7,7 @@
 
 #include "backends/cuda/atomics.h"
 #include "core/cell_grid.h"
+#include "core/neighbour_list.h"
 #include "core/vec3.h"
 
 namespace tsg::cuda {
@@ -39,12 +40,6 @@ struct BuildState {
   std::uint32_t rebuild = 1;   // a particle moved 0.45 skin since the build (or nothing built)
   std::uint32_t building = 0;  // this cycle rebuilds
   std::uint32_t excludes_bonded = 0;  // the exclusion the list was built with
-};
-
-template <class R>
-struct SortedParticle {
-  Vec3<R> x;
-  R r;
 };
 
 // Every array of the resident state, as raw pointers (device or host memory alike).

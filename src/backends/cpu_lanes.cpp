@@ -1,4 +1,4 @@
-#include "backends/spring_slices.h"
+#include "backends/cpu_lanes.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -38,11 +38,15 @@ SpringSlices SpringSlices::build(const SpringAdjacency<float>& a, std::size_t no
   return s;
 }
 
-#if !defined(TSG_SPRING_SLICES_AVX512)  // not an x86-64 build: the cpu backend gathers by rows
-bool spring_slices_supported() { return false; }
+#if !defined(TSG_CPU_LANES_AVX512)  // not an x86-64 build: the cpu backend gathers by rows
+bool cpu_lanes_supported() { return false; }
 void add_slice_springs(const SpringSlices&, std::size_t, const Vec3f*, std::size_t, const Vec3f*,
                        Vec3f*) {
-  throw std::logic_error("add_slice_springs: this build has no AVX-512 spring gather");
+  throw std::logic_error("add_slice_springs: this build has no AVX-512 lanes");
+}
+std::uint32_t within_reach_bits(const SortedParticle<float>*, std::uint32_t,
+                                SortedParticle<float>, float) {
+  throw std::logic_error("within_reach_bits: this build has no AVX-512 lanes");
 }
 #endif
 

@@ -1,15 +1,18 @@
-// The springs of a SpringAdjacency (core/adjacency.h) in slices of sixteen consecutive nodes,
-// for the cpu backend's spring gather on AVX-512: sixteen nodes at once, one lane each, each
-// lane taking its node's entries in their CSR order. A slice is as wide as its node with the
+// The cpu backend's work on sixteen SIMD lanes (AVX-512, chosen at run time): the spring gather
+// and the neighbour list's distance test, each the physics of core/ instantiated for a lane type
+// (cpu_lanes_avx512.cpp), each giving bit for bit what the scalar code gives.
+//
+// The springs go in slices of sixteen consecutive nodes, one lane each, each lane taking its
+// node's entries in their CSR order (core/adjacency.h). A slice is as wide as its node with the
 // most entries; a shorter row is padded with springs from the node to itself, which give no
-// force (coincident ends), so every lane sums exactly what add_springs (core/physics.h) sums,
-// bit for bit.
+// force (coincident ends), so every lane sums exactly what add_springs (core/physics.h) sums.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "core/adjacency.h"
+#include "core/neighbour_list.h"
 #include "core/vec3.h"
 
 namespace tsg {
@@ -27,12 +30,16 @@ struct SpringSlices {
   static SpringSlices build(const SpringAdjacency<float>& a, std::size_t node_count);
 };
 
-// Whether this processor runs the sliced gather (AVX-512 Foundation, in x86-64 builds).
-bool spring_slices_supported();
+// Whether this processor has the lanes (AVX-512 Foundation, in x86-64 builds).
+bool cpu_lanes_supported();
 
 // The spring forces on the nodes of slice s added to `contact` (their contact forces), into
 // out[0, lanes); lanes past the last node give values to ignore.
 void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x,
                        std::size_t node_count, const Vec3f* contact, Vec3f* out);
+
+// Bit t set when q[t] is within reach of p (core/neighbour_list.h), for t < n <= 16.
+std::uint32_t within_reach_bits(const SortedParticle<float>* q, std::uint32_t n,
+                                SortedParticle<float> p, float skin);
 
 }  // namespace tsg
