@@ -21,27 +21,12 @@ namespace tsg {
 namespace {
 
 // The Brownian kicks of nodes [first, first + n) for one cycle, into out[0, n), in a loop of
-// its own so that it vectorises (Philox is integer multiplies). On x86-64 the float version is
-// built twice, for AVX-512 and for any x86-64, and the program picks one when it loads; both
-// give the same numbers (integer arithmetic and exact conversions).
+// its own so that it vectorises (Philox is integer multiplies).
 template <class R>
-inline void brownian_kicks_body(Vec3<R>* out, std::uint32_t first, std::uint32_t n,
-                                std::uint64_t seed, std::uint64_t cycle, R half_width) {
+void brownian_kicks(Vec3<R>* out, std::uint32_t first, std::uint32_t n, std::uint64_t seed,
+                    std::uint64_t cycle, R half_width) {
 #pragma omp simd
   for (std::uint32_t j = 0; j < n; ++j) out[j] = brownian_kick(seed, first + j, cycle, half_width);
-}
-
-#if defined(__x86_64__)
-__attribute__((target_clones("arch=x86-64-v4", "default")))
-#endif
-void brownian_kicks(Vec3f* out, std::uint32_t first, std::uint32_t n, std::uint64_t seed,
-                    std::uint64_t cycle, float half_width) {
-  brownian_kicks_body(out, first, n, seed, cycle, half_width);
-}
-
-void brownian_kicks(Vec3d* out, std::uint32_t first, std::uint32_t n, std::uint64_t seed,
-                    std::uint64_t cycle, double half_width) {
-  brownian_kicks_body(out, first, n, seed, cycle, half_width);
 }
 
 // Threads for `threads` = 0: all cores, except for small systems, where waking the other
@@ -335,7 +320,16 @@ class CpuBackend final : public Backend {
       const std::uint32_t first = std::uint32_t(b * lanes);
       const std::uint32_t n = std::uint32_t(std::min<std::size_t>(lanes, count - first));
       Vec3<R> kick[lanes], f[lanes];
-      if (c.kick > 0) brownian_kicks(kick, first, n, env.seed, cycle, c.kick);
+      if (c.kick > 0) {
+        if (lanes_) {  // the random words sixteen at a time, their kicks one by one
+          std::uint32_t w[4][lanes];
+          random_words_lanes(env.seed, first, cycle, w);
+          for (std::uint32_t j = 0; j < n; ++j)
+            kick[j] = brownian_kick(Philox4{{w[0][j], w[1][j], w[2][j], w[3][j]}}, c.kick);
+        } else {
+          brownian_kicks(kick, first, n, env.seed, cycle, c.kick);
+        }
+      }
       if constexpr (std::is_same_v<R, float>)
         if (lanes_) add_slice_springs(slices_, b, x_.data(), count, contact_.data(), f);
       if (!lanes_)

@@ -1,6 +1,7 @@
-// The cpu backend's work on sixteen SIMD lanes (AVX-512, chosen at run time): the spring gather
-// and the neighbour list's distance test, each the physics of core/ instantiated for a lane type
-// (cpu_lanes_avx512.cpp), each giving bit for bit what the scalar code gives.
+// The cpu backend's work on sixteen SIMD lanes (AVX-512, chosen at run time): the spring gather,
+// the neighbour list's distance test and the random words of the Brownian kicks, each the code
+// of core/ instantiated for a lane type (cpu_lanes_avx512.cpp), each giving bit for bit what the
+// scalar code gives.
 //
 // The springs go in slices of sixteen consecutive nodes, one lane each, each lane taking its
 // node's entries in their CSR order (core/adjacency.h). A slice is as wide as its node with the
@@ -37,6 +38,11 @@ bool cpu_lanes_supported();
 // out[0, lanes); lanes past the last node give values to ignore.
 void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x,
                        std::size_t node_count, const Vec3f* contact, Vec3f* out);
+
+// The random words (core/philox.h) of nodes first + j, j < lanes, in cycle `step`: word c of
+// node first + j in out[c][j].
+void random_words_lanes(std::uint64_t seed, std::uint32_t first, std::uint64_t step,
+                        std::uint32_t out[4][SpringSlices::lanes]);
 
 // Bit t set when q[t] is within reach of p (core/neighbour_list.h), for t < n <= 16.
 std::uint32_t within_reach_bits(const SortedParticle<float>* q, std::uint32_t n,

@@ -1,5 +1,6 @@
-// The cpu backend's lanes (backends/cpu_lanes.h) on AVX-512: core/physics.h's spring_force and
-// core/neighbour_list.h's within_reach instantiated for a lane type of sixteen floats. This file alone is compiled with -mavx512f and
+// The cpu backend's lanes (backends/cpu_lanes.h) on AVX-512: core/physics.h's spring_force,
+// core/neighbour_list.h's within_reach and core/philox.h's generator instantiated for lane types
+// of sixteen floats and sixteen words. This file alone is compiled with -mavx512f and
 // -ffp-contract=off (src/CMakeLists.txt): every lane rounds as the scalar code does, so the sums
 // equal add_springs's bit for bit (tests/backends: cuda bodies on the host against cpu). The lane
 // types live in an anonymous namespace, so nothing compiled here for AVX-512 can stand in for
@@ -38,6 +39,25 @@ Vec3<F16> choose(Mask16 c, Vec3<F16> a, Vec3<F16> b) {
   return {F16(_mm512_mask_blend_ps(c.bits, b.x.v, a.x.v)),
           F16(_mm512_mask_blend_ps(c.bits, b.y.v, a.y.v)),
           F16(_mm512_mask_blend_ps(c.bits, b.z.v, a.z.v))};
+}
+
+// Sixteen 32-bit words with the operations the Philox generator uses.
+struct U16 {
+  __m512i v = _mm512_setzero_si512();
+  U16() = default;
+  U16(std::uint32_t s) : v(_mm512_set1_epi32(int(s))) {}
+  explicit U16(__m512i w) : v(w) {}
+  friend U16 operator^(U16 a, U16 b) { return U16(_mm512_xor_si512(a.v, b.v)); }
+};
+
+// The high and low words of a * b in each lane: the products of the even lanes and of the odd
+// lanes (32 x 32 -> 64 bits), their halves interleaved again.
+void mulhilo(std::uint32_t a, U16 b, U16& hi, U16& lo) {
+  const __m512i m = _mm512_set1_epi32(int(a));
+  const __m512i even = _mm512_mul_epu32(b.v, m);
+  const __m512i odd = _mm512_mul_epu32(_mm512_srli_epi64(b.v, 32), m);
+  hi = U16(_mm512_mask_blend_epi32(0xAAAA, _mm512_srli_epi64(even, 32), odd));
+  lo = U16(_mm512_mullo_epi32(b.v, m));
 }
 
 // Points p[index[l]] of an array of Vec3f.
@@ -95,6 +115,14 @@ void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x
   _mm512_store_ps(c[1], f.y.v);
   _mm512_store_ps(c[2], f.z.v);
   for (std::uint32_t l = 0; l < lanes; ++l) out[l] = {c[0][l], c[1][l], c[2][l]};
+}
+
+void random_words_lanes(std::uint64_t seed, std::uint32_t first, std::uint64_t step,
+                        std::uint32_t out[4][SpringSlices::lanes]) {
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const U16 index(_mm512_add_epi32(_mm512_set1_epi32(int(first)), lane));
+  const Philox4Of<U16> w = random_words_of(seed, index, step);
+  for (int c = 0; c < 4; ++c) _mm512_storeu_si512(out[c], w.v[c].v);
 }
 
 std::uint32_t within_reach_bits(const SortedParticle<float>* q, std::uint32_t n,

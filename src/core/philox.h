@@ -9,11 +9,23 @@
 
 namespace tsg {
 
-struct Philox4 {
-  std::uint32_t v[4];
+// Four words of the generator; W is std::uint32_t, or a SIMD lane type of such words
+// (backends/cpu_lanes_avx512.cpp: sixteen counters at once).
+template <class W>
+struct Philox4Of {
+  W v[4];
 };
+using Philox4 = Philox4Of<std::uint32_t>;
 
-TSG_HD Philox4 philox4x32_10(Philox4 ctr, std::uint32_t k0, std::uint32_t k1) {
+// The high and low words of a * b; lane types overload it.
+TSG_HD void mulhilo(std::uint32_t a, std::uint32_t b, std::uint32_t& hi, std::uint32_t& lo) {
+  const std::uint64_t p = std::uint64_t(a) * b;
+  hi = std::uint32_t(p >> 32);
+  lo = std::uint32_t(p);
+}
+
+template <class W>
+TSG_HD Philox4Of<W> philox4x32_10(Philox4Of<W> ctr, std::uint32_t k0, std::uint32_t k1) {
   constexpr std::uint32_t M0 = 0xD2511F53u, M1 = 0xCD9E8D57u;
   constexpr std::uint32_t W0 = 0x9E3779B9u, W1 = 0xBB67AE85u;
   for (int round = 0; round < 10; ++round) {
@@ -21,19 +33,25 @@ TSG_HD Philox4 philox4x32_10(Philox4 ctr, std::uint32_t k0, std::uint32_t k1) {
       k0 += W0;
       k1 += W1;
     }
-    const std::uint64_t p0 = std::uint64_t(M0) * ctr.v[0];
-    const std::uint64_t p1 = std::uint64_t(M1) * ctr.v[2];
-    ctr = {{std::uint32_t(p1 >> 32) ^ ctr.v[1] ^ k0, std::uint32_t(p1),
-            std::uint32_t(p0 >> 32) ^ ctr.v[3] ^ k1, std::uint32_t(p0)}};
+    W hi0, lo0, hi1, lo1;
+    mulhilo(M0, ctr.v[0], hi0, lo0);
+    mulhilo(M1, ctr.v[2], hi1, lo1);
+    ctr = {{hi1 ^ ctr.v[1] ^ k0, lo1, hi0 ^ ctr.v[3] ^ k1, lo0}};
   }
   return ctr;
 }
 
-// Four random words for (seed, index, step, stream).
+// Four random words for (seed, index, step, stream), for one index or a lane of them.
+template <class W>
+TSG_HD Philox4Of<W> random_words_of(std::uint64_t seed, W index, std::uint64_t step,
+                                    std::uint32_t stream = 0) {
+  return philox4x32_10<W>({{index, W(std::uint32_t(step)), W(std::uint32_t(step >> 32)), W(stream)}},
+                          std::uint32_t(seed), std::uint32_t(seed >> 32));
+}
+
 TSG_HD Philox4 random_words(std::uint64_t seed, std::uint32_t index, std::uint64_t step,
                             std::uint32_t stream = 0) {
-  return philox4x32_10({{index, std::uint32_t(step), std::uint32_t(step >> 32), stream}},
-                       std::uint32_t(seed), std::uint32_t(seed >> 32));
+  return random_words_of<std::uint32_t>(seed, index, step, stream);
 }
 
 // A word mapped to the open interval (-1, 1), symmetric about 0: mean 0, variance 1/3 (to

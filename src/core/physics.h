@@ -94,13 +94,18 @@ TSG_HD R brownian_half_width(R kT, R drag) {
   return std::sqrt(R(3) * kT * (R(1) - keep * keep)) / keep;
 }
 
+// The Brownian kick made of a node's random words in a cycle.
+template <class R>
+TSG_HD Vec3<R> brownian_kick(const Philox4& w, R half_width) {
+  return Vec3<R>{symmetric_unit<R>(w.v[0]), symmetric_unit<R>(w.v[1]),
+                 symmetric_unit<R>(w.v[2])} * half_width;
+}
+
 // The Brownian kick of one node in one cycle, addressed by (seed, node, cycle).
 template <class R>
 TSG_HD Vec3<R> brownian_kick(std::uint64_t seed, std::uint32_t node, std::uint64_t cycle,
                              R half_width) {
-  const Philox4 w = random_words(seed, node, cycle);
-  return Vec3<R>{symmetric_unit<R>(w.v[0]), symmetric_unit<R>(w.v[1]),
-                 symmetric_unit<R>(w.v[2])} * half_width;
+  return brownian_kick(random_words(seed, node, cycle), half_width);
 }
 
 // The thesis's update (Eq. 4-5): v <- (v + F)(1 - drag), x <- x + v.
