@@ -74,6 +74,9 @@ class CpuBackend final : public Backend {
     for (std::size_t i = 0; i < count; ++i)
       if (fixed_[i]) fixed_slot_[i] = fixed_count++;
     reaction_.assign(fixed_count, {});
+    fixed_in_slice_.assign((count + SpringSlices::lanes - 1) / SpringSlices::lanes, 0);
+    for (std::size_t i = 0; i < count; ++i)
+      if (fixed_[i]) fixed_in_slice_[i / SpringSlices::lanes] = 1;
     scale_.resize(count);
     scaled_contacts_ = false;
     for (std::size_t i = 0; i < count; ++i) {
@@ -304,9 +307,10 @@ class CpuBackend final : public Backend {
   };
 
   // Forces on every node and the thesis's update, into x_next_; returns the first bad node.
-  // Nodes go in blocks of sixteen: their Brownian kicks, their springs (gathered for all
-  // sixteen at once where the processor can: float on AVX-512, backends/cpu_lanes.h; else
-  // by rows, in the same order), their updates.
+  // Nodes go in blocks of sixteen. Where the processor can (float on AVX-512,
+  // backends/cpu_lanes.h) a block of free nodes is updated on sixteen lanes at once, and the
+  // springs of any block are gathered so; else node by node, springs by rows. Both sum in the
+  // same order and give the same bits.
   std::uint32_t integrate_all(const Environment& env, std::uint64_t cycle) {
     constexpr std::uint32_t lanes = SpringSlices::lanes;
     const std::size_t count = x_.size(), blocks = (count + lanes - 1) / lanes;
@@ -314,22 +318,26 @@ class CpuBackend final : public Backend {
                            Vec3<R>(env.gravity), !external_.empty()};
     std::uint32_t bad = RunStatus::no_node;
     R moved2 = 0;  // largest squared displacement of a particle since the list was built
+    LaneStep lane_step{};
+    if constexpr (std::is_same_v<R, float>)
+      lane_step = {x_.data(),       contact_.data(),     trap_.data(),
+                   c.has_external ? external_.data() : nullptr,
+                   x_build_.data(), is_particle_.data(), x_next_.data(),
+                   v_.data(),       c.keep,              c.gravity,
+                   c.kick,          env.seed,            cycle};
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad) \
     reduction(max : moved2)
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::uint32_t first = std::uint32_t(b * lanes);
       const std::uint32_t n = std::uint32_t(std::min<std::size_t>(lanes, count - first));
       Vec3<R> kick[lanes], f[lanes];
-      if (c.kick > 0) {
-        if (lanes_) {  // the random words sixteen at a time, their kicks one by one
-          std::uint32_t w[4][lanes];
-          random_words_lanes(env.seed, first, cycle, w);
-          for (std::uint32_t j = 0; j < n; ++j)
-            kick[j] = brownian_kick(Philox4{{w[0][j], w[1][j], w[2][j], w[3][j]}}, c.kick);
-        } else {
-          brownian_kicks(kick, first, n, env.seed, cycle, c.kick);
+      if constexpr (std::is_same_v<R, float>) {
+        if (lanes_ && n == lanes && !fixed_in_slice_[b]) {  // the whole update in lanes
+          step_free_slice(lane_step, slices_, b, bad, moved2);
+          continue;
         }
       }
+      if (c.kick > 0) brownian_kicks(kick, first, n, env.seed, cycle, c.kick);
       if constexpr (std::is_same_v<R, float>)
         if (lanes_) add_slice_springs(slices_, b, x_.data(), count, contact_.data(), f);
       if (!lanes_)
@@ -388,6 +396,7 @@ class CpuBackend final : public Backend {
   R max_radius_ = 0;
   SpringAdjacency<R> springs_;
   SpringSlices slices_;  // float on AVX-512 only: the same springs sliced
+  std::vector<std::uint8_t> fixed_in_slice_;  // whether slice s has a fixed node
   std::vector<TrapR> traps_;
   // Neighbour list: row k lists the neighbours of particle sorted_node_[k] in
   // [list_start_[k], list_start_[k+1]), with the sum of radii of each pair.

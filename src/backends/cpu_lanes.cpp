@@ -44,9 +44,9 @@ void add_slice_springs(const SpringSlices&, std::size_t, const Vec3f*, std::size
                        Vec3f*) {
   throw std::logic_error("add_slice_springs: this build has no AVX-512 lanes");
 }
-void random_words_lanes(std::uint64_t, std::uint32_t, std::uint64_t,
-                        std::uint32_t[4][SpringSlices::lanes]) {
-  throw std::logic_error("random_words_lanes: this build has no AVX-512 lanes");
+void step_free_slice(const LaneStep&, const SpringSlices&, std::size_t, std::uint32_t&,
+                     float&) {
+  throw std::logic_error("step_free_slice: this build has no AVX-512 lanes");
 }
 std::uint32_t within_reach_bits(const SortedParticle<float>*, std::uint32_t,
                                 SortedParticle<float>, float) {

@@ -1,6 +1,6 @@
-// The cpu backend's work on sixteen SIMD lanes (AVX-512, chosen at run time): the spring gather,
-// the neighbour list's distance test and the random words of the Brownian kicks, each the code
-// of core/ instantiated for a lane type (cpu_lanes_avx512.cpp), each giving bit for bit what the
+// The cpu backend's work on sixteen SIMD lanes (AVX-512, chosen at run time): the update of
+// sixteen free nodes (springs, Brownian kicks, step) and the neighbour list's distance test,
+// each the code of core/ instantiated for a lane type (cpu_lanes_avx512.cpp), each giving bit for bit what the
 // scalar code gives.
 //
 // The springs go in slices of sixteen consecutive nodes, one lane each, each lane taking its
@@ -39,10 +39,27 @@ bool cpu_lanes_supported();
 void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x,
                        std::size_t node_count, const Vec3f* contact, Vec3f* out);
 
-// The random words (core/philox.h) of nodes first + j, j < lanes, in cycle `step`: word c of
-// node first + j in out[c][j].
-void random_words_lanes(std::uint64_t seed, std::uint32_t first, std::uint64_t step,
-                        std::uint32_t out[4][SpringSlices::lanes]);
+// What the update of the nodes of a slice reads and writes: the cpu backend's arrays.
+struct LaneStep {
+  const Vec3f* x;
+  const Vec3f* contact;
+  const Vec3f* trap;
+  const Vec3f* external;  // null when there are no constant forces
+  const Vec3f* x_build;
+  const std::uint8_t* is_particle;
+  Vec3f* x_next;
+  Vec3f* v;
+  float keep;
+  Vec3f gravity;
+  float kick;  // half width of the Brownian kicks (brownian_half_width), 0 for none
+  std::uint64_t seed, cycle;
+};
+
+// The nodes of slice s, all of them free and present, summed and updated as the cpu backend
+// updates one node (step_node, core/physics.h; Brownian kicks included); folds them into the
+// first bad node and the largest squared move of a particle since the list was built.
+void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t s,
+                     std::uint32_t& bad, float& moved2);
 
 // Bit t set when q[t] is within reach of p (core/neighbour_list.h), for t < n <= 16.
 std::uint32_t within_reach_bits(const SortedParticle<float>* q, std::uint32_t n,

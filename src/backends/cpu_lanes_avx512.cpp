@@ -1,10 +1,10 @@
 // The cpu backend's lanes (backends/cpu_lanes.h) on AVX-512: core/physics.h's spring_force,
-// core/neighbour_list.h's within_reach and core/philox.h's generator instantiated for lane types
-// of sixteen floats and sixteen words. This file alone is compiled with -mavx512f and
+// core/neighbour_list.h's within_reach and physics.h's brownian_kick (with the Philox generator)
+// instantiated for lane types of sixteen floats and sixteen words. This file alone is compiled with -mavx512f and
 // -ffp-contract=off (src/CMakeLists.txt): every lane rounds as the scalar code does, so the sums
 // equal add_springs's bit for bit (tests/backends: cuda bodies on the host against cpu). The lane
 // types live in an anonymous namespace, so nothing compiled here for AVX-512 can stand in for
-// the scalar code of another file.
+// the scalar code of another file (nor does this file call the standard library's templates).
 #include <immintrin.h>
 
 #include "backends/cpu_lanes.h"
@@ -48,7 +48,16 @@ struct U16 {
   U16(std::uint32_t s) : v(_mm512_set1_epi32(int(s))) {}
   explicit U16(__m512i w) : v(w) {}
   friend U16 operator^(U16 a, U16 b) { return U16(_mm512_xor_si512(a.v, b.v)); }
+  friend U16 operator+(U16 a, U16 b) { return U16(_mm512_add_epi32(a.v, b.v)); }
+  friend U16 operator>>(U16 a, int n) { return U16(_mm512_srli_epi32(a.v, unsigned(n))); }
+  friend U16 operator<<(U16 a, int n) { return U16(_mm512_slli_epi32(a.v, unsigned(n))); }
 };
+
+// Each word read as a signed integer and converted (core/philox.h's symmetric_unit).
+template <class R>
+R signed_to_real(U16 w) {
+  return R(_mm512_cvtepi32_ps(w.v));
+}
 
 // The high and low words of a * b in each lane: the products of the even lanes and of the odd
 // lanes (32 x 32 -> 64 bits), their halves interleaved again.
@@ -97,19 +106,42 @@ void load_transposed(const SortedParticle<float>* q, std::uint32_t n, F16 out[4]
 
 bool cpu_lanes_supported() { return __builtin_cpu_supports("avx512f"); }
 
-void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x,
-                       std::size_t node_count, const Vec3f* contact, Vec3f* out) {
-  constexpr std::uint32_t lanes = SpringSlices::lanes;
-  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const __m512i node = _mm512_min_epu32(_mm512_add_epi32(_mm512_set1_epi32(int(s * lanes)), lane),
-                                        _mm512_set1_epi32(int(node_count - 1)));
-  const Vec3<F16> xi = gather(x, node);
-  Vec3<F16> f = gather(contact, node);
-  for (std::uint32_t e = slices.start[s]; e < slices.start[s + 1]; e += lanes) {
+namespace {
+
+const __m512i lane_index = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+
+// f plus the springs of slice s, whose nodes are at xi.
+Vec3<F16> add_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x, Vec3<F16> xi,
+                      Vec3<F16> f) {
+  for (std::uint32_t e = slices.start[s]; e < slices.start[s + 1]; e += SpringSlices::lanes) {
     const __m512i other = _mm512_loadu_si512(slices.other.data() + e);
     f += spring_force(xi, gather(x, other), F16(_mm512_loadu_ps(slices.rest.data() + e)),
                       F16(_mm512_loadu_ps(slices.k.data() + e)));
   }
+  return f;
+}
+
+void scatter(Vec3f* p, __m512i index, Vec3<F16> v) {
+  const __m512i at = _mm512_mullo_epi32(index, _mm512_set1_epi32(3));
+  float* base = &p->x;
+  _mm512_i32scatter_ps(base, at, v.x.v, 4);
+  _mm512_i32scatter_ps(base + 1, at, v.y.v, 4);
+  _mm512_i32scatter_ps(base + 2, at, v.z.v, 4);
+}
+
+__mmask16 finite(F16 a) {  // a - a is 0 exactly when a is finite
+  return _mm512_cmp_ps_mask(_mm512_sub_ps(a.v, a.v), _mm512_setzero_ps(), _CMP_EQ_OQ);
+}
+
+}  // namespace
+
+void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x,
+                       std::size_t node_count, const Vec3f* contact, Vec3f* out) {
+  constexpr std::uint32_t lanes = SpringSlices::lanes;
+  const __m512i node = _mm512_min_epu32(
+      _mm512_add_epi32(_mm512_set1_epi32(int(s * lanes)), lane_index),
+      _mm512_set1_epi32(int(node_count - 1)));
+  const Vec3<F16> f = add_springs(slices, s, x, gather(x, node), gather(contact, node));
   alignas(64) float c[3][lanes];
   _mm512_store_ps(c[0], f.x.v);
   _mm512_store_ps(c[1], f.y.v);
@@ -117,12 +149,36 @@ void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x
   for (std::uint32_t l = 0; l < lanes; ++l) out[l] = {c[0][l], c[1][l], c[2][l]};
 }
 
-void random_words_lanes(std::uint64_t seed, std::uint32_t first, std::uint64_t step,
-                        std::uint32_t out[4][SpringSlices::lanes]) {
-  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const U16 index(_mm512_add_epi32(_mm512_set1_epi32(int(first)), lane));
-  const Philox4Of<U16> w = random_words_of(seed, index, step);
-  for (int c = 0; c < 4; ++c) _mm512_storeu_si512(out[c], w.v[c].v);
+void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t s,
+                     std::uint32_t& bad, float& moved2) {
+  const std::uint32_t first = std::uint32_t(s * SpringSlices::lanes);
+  const __m512i node = _mm512_add_epi32(_mm512_set1_epi32(int(first)), lane_index);
+  Vec3<F16> x = gather(in.x, node), v = gather(in.v, node);
+  const Vec3<F16> f = add_springs(slices, s, in.x, x, gather(in.contact, node));
+  const Vec3<F16> gravity{in.gravity.x, in.gravity.y, in.gravity.z};
+  step_node(x, v, f, static_cast<Vec3<F16>*>(nullptr), F16(in.keep), [&](Vec3<F16>& g) {
+    g += gather(in.trap, node) + gravity;
+    if (in.external) g += gather(in.external, node);
+    if (in.kick > 0) g += brownian_kick(random_words_of(in.seed, U16(node), in.cycle), F16(in.kick));
+  });
+  scatter(in.x_next, node, x);
+  scatter(in.v, node, v);
+  const __mmask16 ok = finite(x.x) & finite(x.y) & finite(x.z) & finite(v.x) & finite(v.y) &
+                       finite(v.z);
+  if (ok != 0xFFFF) {
+    const std::uint32_t i = first + std::uint32_t(__builtin_ctz(~ok & 0xFFFFu));
+    bad = i < bad ? i : bad;
+  }
+  const Vec3<F16> d = x - gather(in.x_build, node);
+  const F16 d2 = dot(d, d);
+  const __mmask16 particle = _mm512_test_epi32_mask(
+      _mm512_cvtepu8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(in.is_particle + first))),
+      _mm512_set1_epi32(0xFF));
+  const __mmask16 counted = particle & _mm512_cmp_ps_mask(d2.v, d2.v, _CMP_EQ_OQ);  // not NaN
+  if (counted) {
+    const float m = _mm512_mask_reduce_max_ps(counted, d2.v);
+    moved2 = m > moved2 ? m : moved2;
+  }
 }
 
 std::uint32_t within_reach_bits(const SortedParticle<float>* q, std::uint32_t n,

@@ -56,11 +56,18 @@ TSG_HD Philox4 random_words(std::uint64_t seed, std::uint32_t index, std::uint64
 
 // A word mapped to the open interval (-1, 1), symmetric about 0: mean 0, variance 1/3 (to
 // 2^-48). Computed from the top 24 bits as (2k + 1 - 2^24) / 2^24, an odd integer that float
-// holds exactly, so float and double backends see exactly the same value.
+// holds exactly, so float and double backends see exactly the same value. The odd integer is
+// made in unsigned words (the same bits as in signed ones), so that a lane type of words may be
+// passed too, with its own signed_to_real.
 template <class R>
-TSG_HD R symmetric_unit(std::uint32_t word) {
-  const std::int32_t odd = std::int32_t((word >> 8) << 1) + 1 - (1 << 24);
-  return R(odd) * R(5.9604644775390625e-08);
+TSG_HD R signed_to_real(std::uint32_t word) {
+  return R(std::int32_t(word));
+}
+
+template <class R, class W>
+TSG_HD R symmetric_unit(W word) {
+  const W odd = ((word >> 8) << 1) + W(1u - (1u << 24));
+  return signed_to_real<R>(odd) * R(5.9604644775390625e-08);
 }
 
 // A word mapped to the open interval (0, 1): (2k + 1) / 2^24 from the top 23 bits, exact in

@@ -94,9 +94,9 @@ TSG_HD R brownian_half_width(R kT, R drag) {
   return std::sqrt(R(3) * kT * (R(1) - keep * keep)) / keep;
 }
 
-// The Brownian kick made of a node's random words in a cycle.
-template <class R>
-TSG_HD Vec3<R> brownian_kick(const Philox4& w, R half_width) {
+// The Brownian kick made of a node's random words in a cycle (or of a lane of nodes' words).
+template <class R, class W>
+TSG_HD Vec3<R> brownian_kick(const Philox4Of<W>& w, R half_width) {
   return Vec3<R>{symmetric_unit<R>(w.v[0]), symmetric_unit<R>(w.v[1]),
                  symmetric_unit<R>(w.v[2])} * half_width;
 }

@@ -81,22 +81,5 @@ TEST(CpuLanes, WithinReachBitsAreTheScalarTest) {
   EXPECT_GT(beyond, 200u);
 }
 
-// Sixteen counters at once give the generator's words, for seeds and cycles using both halves.
-TEST(CpuLanes, RandomWordsAreTheGenerators) {
-  if (!cpu_lanes_supported()) GTEST_SKIP() << "this processor has no AVX-512 Foundation";
-  for (const std::uint64_t seed : {0ull, 7ull, 0x123456789abcdefull})
-    for (const std::uint64_t step : {0ull, 1ull, 4097ull, (1ull << 33) + 5})
-      for (const std::uint32_t first : {0u, 16u, 4294967280u}) {
-        std::uint32_t w[4][SpringSlices::lanes];
-        random_words_lanes(seed, first, step, w);
-        for (std::uint32_t j = 0; j < SpringSlices::lanes; ++j) {
-          const Philox4 expected = random_words(seed, first + j, step);
-          for (int c = 0; c < 4; ++c)
-            ASSERT_EQ(w[c][j], expected.v[c]) << "seed " << seed << " step " << step << " node "
-                                              << first + j << " word " << c;
-        }
-      }
-}
-
 }  // namespace
 }  // namespace tsg
