@@ -43,14 +43,17 @@ int automatic_threads(std::size_t nodes) {
 template <class R>
 class CpuBackend final : public Backend {
  public:
-  CpuBackend(int threads, double skin)
+  CpuBackend(int threads, double skin, bool lanes)
       : requested_threads_(threads), skin_(R(skin)),
-        lanes_(std::is_same_v<R, float> && cpu_lanes_supported()) {}
+        lanes_(lanes && std::is_same_v<R, float> && cpu_lanes_supported()) {}
 
   std::string name() const override {
     return std::is_same_v<R, float> ? "cpu" : "cpu (double)";
   }
   double epsilon() const override { return std::numeric_limits<R>::epsilon(); }
+  std::string device() const override {
+    return lanes_ ? "host, AVX-512 lanes" : "host";
+  }
 
   void load(const System& system) override {
     const Nodes& n = system.nodes;
@@ -414,14 +417,14 @@ class CpuBackend final : public Backend {
 }  // namespace
 
 template <class R>
-std::unique_ptr<Backend> make_cpu_backend(int threads, double skin) {
+std::unique_ptr<Backend> make_cpu_backend(int threads, double skin, bool lanes) {
   if (!(skin > 0) || !std::isfinite(skin))
     throw ParameterError("cpu backend: neighbour-list skin must be > 0, got " +
                          number(skin));
-  return std::make_unique<CpuBackend<R>>(threads, skin);
+  return std::make_unique<CpuBackend<R>>(threads, skin, lanes);
 }
 
-template std::unique_ptr<Backend> make_cpu_backend<float>(int, double);
-template std::unique_ptr<Backend> make_cpu_backend<double>(int, double);
+template std::unique_ptr<Backend> make_cpu_backend<float>(int, double, bool);
+template std::unique_ptr<Backend> make_cpu_backend<double>(int, double, bool);
 
 }  // namespace tsg

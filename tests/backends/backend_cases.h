@@ -1,6 +1,7 @@
 // The backends every backend test body runs on: each one the registry has, plus the cpu code in
 // double precision (to separate algorithm errors from float rounding) and on one and on two
-// threads (the registry's "cpu" picks one thread for these small scenes by itself), and the
+// threads (the registry's "cpu" picks one thread for these small scenes by itself), without the
+// AVX-512 lanes (the code a processor without them runs), and the
 // cuda backend's kernel bodies run on the host (in float and double). A registered backend that
 // cannot run on this machine (cuda without a GPU) is listed with the reason, and its tests skip.
 #pragma once
@@ -29,6 +30,8 @@ inline std::vector<BackendCase> all_backends() {
   cases.push_back({"cpu_double", [] { return make_cpu_backend<double>(2); }, ""});
   cases.push_back({"cpu_1_thread", [] { return make_cpu_backend<float>(1); }, ""});
   cases.push_back({"cpu_2_threads", [] { return make_cpu_backend<float>(2); }, ""});
+  cases.push_back(
+      {"cpu_without_lanes", [] { return make_cpu_backend<float>(1, default_skin, false); }, ""});
   cases.push_back({"cuda_bodies_on_host", [] { return make_cuda_bodies_on_host<float>(); }, ""});
   cases.push_back(
       {"cuda_bodies_on_host_double", [] { return make_cuda_bodies_on_host<double>(); }, ""});

@@ -66,6 +66,9 @@ TEST(CudaBodies, ReproduceTheCpuBackendBitForBit) {
     ASSERT_EQ(cpu.reactions.size(), 3u);
     ASSERT_EQ(bodies.reactions.size(), 3u);
     EXPECT_EQ(std::memcmp(cpu.reactions.data(), bodies.reactions.data(), 3 * sizeof(Vec3d)), 0);
+    // and the cpu backend's node-by-node code (what a processor without AVX-512 runs) too
+    const Outcome rows = run_swarm(make_cpu_backend<float>(1, default_skin, false), exclude);
+    EXPECT_TRUE(bitwise_equal(rows.state, bodies.state)) << "exclude bonded " << exclude;
   }
 }
 
