@@ -144,9 +144,9 @@ class CpuBackend final : public Backend {
     RunStatus status;
     std::fill(reaction_.begin(), reaction_.end(), Vec3<R>{});
     for (std::uint64_t c = 0; c < cycles; ++c) {
-      if (max_radius_ > 0) refresh_list(env, status);
+      if (max_radius_ > 0) contacts(env, status);
       for (const TrapR& t : traps_) trap_[t.node] += trap_force(x_[t.node], t.target, t.k);
-      status.bad_node = integrate_all(env, first_cycle + c, status);
+      status.bad_node = integrate_all(env, first_cycle + c);
       for (const TrapR& t : traps_) trap_[t.node] = {};
       std::swap(x_, x_next_);
       ++status.cycles_done;
@@ -166,32 +166,36 @@ class CpuBackend final : public Backend {
     R k;
   };
 
-  // The neighbour list rebuilt when a particle has moved far enough that a pair outside it
-  // could touch, or when the bonded-pair exclusion changed.
-  void refresh_list(const Environment& env, RunStatus& status) {
+  // Contact forces from the neighbour list, rebuilt when a particle has moved far enough that
+  // a pair outside the list could touch, or when the bonded-pair exclusion changed.
+  void contacts(const Environment& env, RunStatus& status) {
     if (rebuild_ || env.exclude_bonded_contacts != list_excludes_bonded_) {
       build_neighbour_list(env.exclude_bonded_contacts);
       ++status.neighbour_list_builds;
     }
-  }
-
-  // Contact force on particle i (row k of the list) from its listed neighbours, in list order;
-  // counts each touching pair once (from its lower node).
-  Vec3<R> row_contacts(std::uint32_t k, std::uint32_t i, R strength, R cap,
-                       std::uint64_t& touching_pairs, std::uint64_t& capped_pairs) const {
-    const Vec3<R> xi = x_[i];
-    Vec3<R> f{};
-    for (std::uint32_t e = list_start_[k]; e < list_start_[k + 1]; ++e) {
-      const std::uint32_t j = list_node_[e];
-      bool touching, capped;
-      const R s = scaled_contacts_ ? pair_strength(strength, scale_[i], scale_[j]) : strength;
-      f += contact_force(xi, x_[j], i, j, list_touch_[e], s, cap, touching, capped);
-      if (touching && i < j) {
-        ++touching_pairs;
-        capped_pairs += capped;
+    const R strength = R(env.collision_strength), cap = R(env.contact_force_cap);
+    const std::size_t rows = sorted_node_.size();
+    std::uint64_t touching_pairs = 0, capped_pairs = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) \
+    reduction(+ : touching_pairs, capped_pairs)
+    for (std::size_t k = 0; k < rows; ++k) {
+      const std::uint32_t i = sorted_node_[k];
+      const Vec3<R> xi = x_[i];
+      Vec3<R> f{};
+      for (std::uint32_t e = list_start_[k]; e < list_start_[k + 1]; ++e) {
+        const std::uint32_t j = list_node_[e];
+        bool touching, capped;
+        const R s = scaled_contacts_ ? pair_strength(strength, scale_[i], scale_[j]) : strength;
+        f += contact_force(xi, x_[j], i, j, list_touch_[e], s, cap, touching, capped);
+        if (touching && i < j) {
+          ++touching_pairs;
+          capped_pairs += capped;
+        }
       }
+      contact_[i] = f;
     }
-    return f;
+    status.contacts += touching_pairs;
+    status.capped_contacts += capped_pairs;
   }
 
   // Verlet neighbour list from the sorted cell list: for every particle, in cell order, the
@@ -222,12 +226,10 @@ class CpuBackend final : public Backend {
 
     sorted_.resize(members);
     sorted_node_.resize(members);
-    row_of_.resize(x_.size());
 #pragma omp parallel for num_threads(threads_) schedule(static)
     for (std::size_t k = 0; k < members; ++k) {
       const std::uint32_t node = particles_[cells_.member[k]];
       sorted_node_[k] = node;
-      row_of_[node] = std::uint32_t(k);
       sorted_[k] = {x_[node], radius_[node]};
       x_build_[node] = x_[node];
     }
@@ -307,13 +309,12 @@ class CpuBackend final : public Backend {
     bool has_external;
   };
 
-  // Forces on every node (contacts from the list, springs, forces from outside) and the
-  // thesis's update, into x_next_, in one pass; returns the first bad node and counts the
-  // contacts into `status`. Nodes go in blocks of sixteen. Where the processor can (float on AVX-512,
+  // Forces on every node and the thesis's update, into x_next_; returns the first bad node.
+  // Nodes go in blocks of sixteen. Where the processor can (float on AVX-512,
   // backends/cpu_lanes.h) a block of free nodes is updated on sixteen lanes at once, and the
   // springs of any block are gathered so; else node by node, springs by rows. Both sum in the
   // same order and give the same bits.
-  std::uint32_t integrate_all(const Environment& env, std::uint64_t cycle, RunStatus& status) {
+  std::uint32_t integrate_all(const Environment& env, std::uint64_t cycle) {
     constexpr std::uint32_t lanes = SpringSlices::lanes;
     const std::size_t count = x_.size(), blocks = (count + lanes - 1) / lanes;
     const CycleConstants c{R(1) - R(env.drag), brownian_half_width(R(env.temperature), R(env.drag)),
@@ -327,18 +328,11 @@ class CpuBackend final : public Backend {
                    x_build_.data(), is_particle_.data(), x_next_.data(),
                    v_.data(),       c.keep,              c.gravity,
                    c.kick,          env.seed,            cycle};
-    const bool contacts = max_radius_ > 0;
-    const R strength = R(env.collision_strength), cap = R(env.contact_force_cap);
-    std::uint64_t touching = 0, capped = 0;
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad) \
-    reduction(max : moved2) reduction(+ : touching, capped)
+    reduction(max : moved2)
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::uint32_t first = std::uint32_t(b * lanes);
       const std::uint32_t n = std::uint32_t(std::min<std::size_t>(lanes, count - first));
-      if (contacts)  // a particle's contacts need only positions: summed here, with its springs
-        for (std::uint32_t i = first; i < first + n; ++i)
-          if (is_particle_[i])
-            contact_[i] = row_contacts(row_of_[i], i, strength, cap, touching, capped);
       Vec3<R> kick[lanes], f[lanes];
       if constexpr (std::is_same_v<R, float>) {
         if (lanes_ && n == lanes && !fixed_in_slice_[b]) {  // the whole update in lanes
@@ -356,8 +350,6 @@ class CpuBackend final : public Backend {
                              springs_.offset[i + 1]);
       for (std::uint32_t j = 0; j < n; ++j) step(first + j, f[j], kick[j], c, bad, moved2);
     }
-    status.contacts += touching;
-    status.capped_contacts += capped;
     return finish_cycle(moved2, bad);
   }
 
@@ -412,7 +404,6 @@ class CpuBackend final : public Backend {
   // Neighbour list: row k lists the neighbours of particle sorted_node_[k] in
   // [list_start_[k], list_start_[k+1]), with the sum of radii of each pair.
   std::vector<std::uint32_t> sorted_node_, list_start_, list_node_;
-  std::vector<std::uint32_t> row_of_;  // a particle's row
   std::vector<R> list_touch_;
   std::vector<Vec3<R>> x_build_;  // particle positions when the list was built
   bool rebuild_ = true, list_excludes_bonded_ = false;
