@@ -38,7 +38,10 @@ SpringSlices SpringSlices::build(const SpringAdjacency<float>& a, std::size_t no
   return s;
 }
 
-#if !defined(TSG_CPU_LANES_AVX512)  // not an x86-64 build: the cpu backend gathers by rows
+#if defined(TSG_CPU_LANES_AVX512)
+// Asked here, in code built for any x86-64: cpu_lanes_avx512.cpp may only run once it says yes.
+bool cpu_lanes_supported() { return __builtin_cpu_supports("avx512f"); }
+#else  // not an x86-64 build: the cpu backend gathers by rows
 bool cpu_lanes_supported() { return false; }
 void add_slice_springs(const SpringSlices&, std::size_t, const Vec3f*, std::size_t, const Vec3f*,
                        Vec3f*) {

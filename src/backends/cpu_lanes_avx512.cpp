@@ -104,11 +104,14 @@ void load_transposed(const SortedParticle<float>* q, std::uint32_t n, F16 out[4]
 
 }  // namespace
 
-bool cpu_lanes_supported() { return __builtin_cpu_supports("avx512f"); }
-
 namespace {
 
-const __m512i lane_index = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+// Node first + l in lane l. (A function, not a constant: nothing in this file may run before
+// the processor has been asked, as a static initialiser would.)
+__m512i nodes_from(std::uint32_t first) {
+  return _mm512_add_epi32(_mm512_set1_epi32(int(first)),
+                          _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+}
 
 // f plus the springs of slice s, whose nodes are at xi.
 Vec3<F16> add_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x, Vec3<F16> xi,
@@ -139,7 +142,7 @@ void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x
                        std::size_t node_count, const Vec3f* contact, Vec3f* out) {
   constexpr std::uint32_t lanes = SpringSlices::lanes;
   const __m512i node = _mm512_min_epu32(
-      _mm512_add_epi32(_mm512_set1_epi32(int(s * lanes)), lane_index),
+      nodes_from(std::uint32_t(s * lanes)),
       _mm512_set1_epi32(int(node_count - 1)));
   const Vec3<F16> f = add_springs(slices, s, x, gather(x, node), gather(contact, node));
   alignas(64) float c[3][lanes];
@@ -152,7 +155,7 @@ void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x
 void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t s,
                      std::uint32_t& bad, float& moved2) {
   const std::uint32_t first = std::uint32_t(s * SpringSlices::lanes);
-  const __m512i node = _mm512_add_epi32(_mm512_set1_epi32(int(first)), lane_index);
+  const __m512i node = nodes_from(first);
   Vec3<F16> x = gather(in.x, node), v = gather(in.v, node);
   const Vec3<F16> f = add_springs(slices, s, in.x, x, gather(in.contact, node));
   const Vec3<F16> gravity{in.gravity.x, in.gravity.y, in.gravity.z};
