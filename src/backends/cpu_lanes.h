@@ -1,7 +1,7 @@
 // The cpu backend's work on sixteen SIMD lanes (AVX-512, chosen at run time): the update of
 // sixteen free nodes (springs, Brownian kicks, step) and the neighbour list's distance test,
-// each the code of core/ instantiated for a lane type (cpu_lanes_avx512.cpp), each giving bit for bit what the
-// scalar code gives.
+// each the code of core/ instantiated for a lane type (cpu_lanes_avx512.cpp), each giving bit
+// for bit what the scalar code gives.
 //
 // The springs go in slices of sixteen consecutive nodes, one lane each, each lane taking its
 // node's entries in their CSR order (core/adjacency.h). A slice is as wide as its node with the

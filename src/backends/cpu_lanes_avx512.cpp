@@ -1,10 +1,12 @@
 // The cpu backend's lanes (backends/cpu_lanes.h) on AVX-512: core/physics.h's spring_force,
-// core/neighbour_list.h's within_reach and physics.h's brownian_kick (with the Philox generator)
-// instantiated for lane types of sixteen floats and sixteen words. This file alone is compiled with -mavx512f and
-// -ffp-contract=off (src/CMakeLists.txt): every lane rounds as the scalar code does, so the sums
-// equal add_springs's bit for bit (tests/backends: cuda bodies on the host against cpu). The lane
-// types live in an anonymous namespace, so nothing compiled here for AVX-512 can stand in for
-// the scalar code of another file (nor does this file call the standard library's templates).
+// brownian_kick (with core/philox.h's generator) and step_node, and core/neighbour_list.h's
+// within_reach, instantiated for lane types of sixteen floats and sixteen words. This file
+// alone is compiled with -mavx512f and -ffp-contract=off (src/CMakeLists.txt): every lane
+// rounds as the scalar code does, so the results equal the node-by-node code's bit for bit
+// (tests/backends/test_cpu_lanes.cpp, and the cuda bodies against cpu). The lane types live in
+// an anonymous namespace, so nothing compiled here for AVX-512 can stand in for the scalar code
+// of another file (nor does this file call the standard library's templates; `nm` shows no
+// weak symbol in its object), and it has no static initialiser.
 #include <immintrin.h>
 
 #include "backends/cpu_lanes.h"
@@ -88,10 +90,13 @@ void load_transposed(const SortedParticle<float>* q, std::uint32_t n, F16 out[4]
   }
   // v[j] holds particles 4j..4j+3 as x y z r x y z r ...: first pairs of components of eight
   // particles, then whole components.
-  const __m512i pick_xy = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
-  const __m512i pick_zr = _mm512_setr_epi32(2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
+  const __m512i pick_xy =
+      _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
+  const __m512i pick_zr =
+      _mm512_setr_epi32(2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
   const __m512i low = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
-  const __m512i high = _mm512_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+  const __m512i high =
+      _mm512_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
   const __m512 xy0 = _mm512_permutex2var_ps(v[0], pick_xy, v[1]);
   const __m512 zr0 = _mm512_permutex2var_ps(v[0], pick_zr, v[1]);
   const __m512 xy1 = _mm512_permutex2var_ps(v[2], pick_xy, v[3]);
@@ -162,7 +167,8 @@ void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t
   step_node(x, v, f, static_cast<Vec3<F16>*>(nullptr), F16(in.keep), [&](Vec3<F16>& g) {
     g += gather(in.trap, node) + gravity;
     if (in.external) g += gather(in.external, node);
-    if (in.kick > 0) g += brownian_kick(random_words_of(in.seed, U16(node), in.cycle), F16(in.kick));
+    if (in.kick > 0)
+      g += brownian_kick(random_words_of(in.seed, U16(node), in.cycle), F16(in.kick));
   });
   scatter(in.x_next, node, x);
   scatter(in.v, node, v);
@@ -174,9 +180,9 @@ void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t
   }
   const Vec3<F16> d = x - gather(in.x_build, node);
   const F16 d2 = dot(d, d);
-  const __mmask16 particle = _mm512_test_epi32_mask(
-      _mm512_cvtepu8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(in.is_particle + first))),
-      _mm512_set1_epi32(0xFF));
+  const __m128i flags = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in.is_particle + first));
+  const __mmask16 particle =
+      _mm512_test_epi32_mask(_mm512_cvtepu8_epi32(flags), _mm512_set1_epi32(0xFF));
   const __mmask16 counted = particle & _mm512_cmp_ps_mask(d2.v, d2.v, _CMP_EQ_OQ);  // not NaN
   if (counted) {
     const float m = _mm512_mask_reduce_max_ps(counted, d2.v);
