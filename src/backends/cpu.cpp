@@ -32,12 +32,12 @@ void brownian_kicks(Vec3<R>* out, std::uint32_t first, std::uint32_t n, std::uin
 // Threads for `threads` = 0: all cores, except for small systems, where waking the other
 // threads costs more than they save. Where the cost crosses over depends on how waiting
 // threads wait (measured on 2 cores, docs/performance.md): spinning (OpenMP's default) pays
-// from about 1,000 nodes, sleeping (OMP_WAIT_POLICY=passive, which the tests and the viewer
+// from about 250 nodes, sleeping (OMP_WAIT_POLICY=passive, which the tests and the viewer
 // use) only from about 10,000.
 int automatic_threads(std::size_t nodes) {
   const char* policy = std::getenv("OMP_WAIT_POLICY");
   const bool passive = policy && (policy[0] == 'p' || policy[0] == 'P');
-  return nodes < (passive ? 10000u : 1000u) ? 1 : omp_get_max_threads();
+  return nodes < (passive ? 10000u : 256u) ? 1 : omp_get_max_threads();
 }
 
 template <class R>
