@@ -236,7 +236,7 @@ class CpuBackend final : public Backend {
 
     // Each thread lists a contiguous block of rows into its own buffer; the buffers are then
     // joined in row order. A row's entries (and so every force sum) do not depend on the
-    // thread count, nor on whether the distances were tested sixteen at a time.
+    // thread count.
     const ListSource<R> src{grid,           cells_.start.data(),   sorted_.data(),
                             sorted_node_.data(), fixed_.data(),    springs_.offset.data(),
                             springs_.other.data(), skin_,          exclude_bonded};
@@ -253,7 +253,10 @@ class CpuBackend final : public Backend {
       out.touch.clear();
       for (std::size_t k = k0; k < k1; ++k) {
         list_start_[k] = std::uint32_t(out.node.size());  // local offset, made global below
-        list_row(src, std::uint32_t(k), out);
+        for_each_listed(src, std::uint32_t(k), [&](std::uint32_t node, R touch) {
+          out.node.push_back(node);
+          out.touch.push_back(touch);
+        });
       }
 #pragma omp barrier
       std::size_t base = 0;
@@ -272,34 +275,6 @@ class CpuBackend final : public Backend {
     }
     rebuild_ = false;
     list_excludes_bonded_ = exclude_bonded;
-  }
-
-  // Row k of the neighbour list, appended to `out`.
-  void list_row(const ListSource<R>& src, std::uint32_t k, ThreadList& out) const {
-    auto add = [&](std::uint32_t node, R touch) {
-      out.node.push_back(node);
-      out.touch.push_back(touch);
-    };
-    if constexpr (std::is_same_v<R, float>) {
-      if (lanes_) {  // the distances sixteen at a time, the rest of the rules one by one
-        const SortedParticle<R> p = src.sorted[k];
-        std::int32_t c[3];
-        src.grid.coords(p.x, c);
-        for_each_neighbour_range(src.grid, src.cell_start, c, [&](std::uint32_t first,
-                                                                  std::uint32_t last) {
-          for (std::uint32_t s = first; s < last; s += 16) {
-            std::uint32_t bits = within_reach_bits(src.sorted + s, std::min(16u, last - s), p,
-                                                   src.skin);
-            for (; bits; bits &= bits - 1) {
-              const std::uint32_t q = s + std::uint32_t(__builtin_ctz(bits));
-              if (src.listed(k, q)) add(src.sorted_node[q], p.r + src.sorted[q].r);
-            }
-          }
-        });
-        return;
-      }
-    }
-    for_each_listed(src, k, add);
   }
 
   // What the update of every node in a cycle shares.
@@ -387,7 +362,7 @@ class CpuBackend final : public Backend {
 
   int requested_threads_, threads_ = 1;
   R skin_;
-  bool lanes_;  // float on AVX-512: springs and list distances sixteen at a time (cpu_lanes.h)
+  bool lanes_;  // float on AVX-512: free nodes updated sixteen at a time (cpu_lanes.h)
   std::vector<Vec3<R>> x_, x_next_, v_, contact_, trap_, external_;
   std::vector<R> radius_;
   std::vector<std::uint8_t> fixed_, is_particle_;

@@ -51,10 +51,6 @@ void step_free_slice(const LaneStep&, const SpringSlices&, std::size_t, std::uin
                      float&) {
   throw std::logic_error("step_free_slice: this build has no AVX-512 lanes");
 }
-std::uint32_t within_reach_bits(const SortedParticle<float>*, std::uint32_t,
-                                SortedParticle<float>, float) {
-  throw std::logic_error("within_reach_bits: this build has no AVX-512 lanes");
-}
 #endif
 
 }  // namespace tsg

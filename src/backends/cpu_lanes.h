@@ -1,7 +1,6 @@
 // The cpu backend's work on sixteen SIMD lanes (AVX-512, chosen at run time): the update of
-// sixteen free nodes (springs, Brownian kicks, step) and the neighbour list's distance test,
-// each the code of core/ instantiated for a lane type (cpu_lanes_avx512.cpp), each giving bit
-// for bit what the scalar code gives.
+// sixteen free nodes (springs, Brownian kicks, step), the code of core/ instantiated for lane
+// types (cpu_lanes_avx512.cpp), giving bit for bit what the scalar code gives.
 //
 // The springs go in slices of sixteen consecutive nodes, one lane each, each lane taking its
 // node's entries in their CSR order (core/adjacency.h). A slice is as wide as its node with the
@@ -13,7 +12,6 @@
 #include <vector>
 
 #include "core/adjacency.h"
-#include "core/neighbour_list.h"
 #include "core/vec3.h"
 
 namespace tsg {
@@ -60,9 +58,5 @@ struct LaneStep {
 // first bad node and the largest squared move of a particle since the list was built.
 void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t s,
                      std::uint32_t& bad, float& moved2);
-
-// Bit t set when q[t] is within reach of p (core/neighbour_list.h), for t < n <= 16.
-std::uint32_t within_reach_bits(const SortedParticle<float>* q, std::uint32_t n,
-                                SortedParticle<float> p, float skin);
 
 }  // namespace tsg

@@ -1,6 +1,6 @@
 // The cpu backend's lanes (backends/cpu_lanes.h) on AVX-512: core/physics.h's spring_force,
-// brownian_kick (with core/philox.h's generator) and step_node, and core/neighbour_list.h's
-// within_reach, instantiated for lane types of sixteen floats and sixteen words. This file
+// brownian_kick (with core/philox.h's generator) and step_node, instantiated for lane types of
+// sixteen floats and sixteen words. This file
 // alone is compiled with -mavx512f and -ffp-contract=off (src/CMakeLists.txt): every lane
 // rounds as the scalar code does, so the results equal the node-by-node code's bit for bit
 // (tests/backends/test_cpu_lanes.cpp, and the cuda bodies against cpu). The lane types live in
@@ -10,7 +10,6 @@
 #include <immintrin.h>
 
 #include "backends/cpu_lanes.h"
-#include "core/neighbour_list.h"
 #include "core/physics.h"
 
 namespace tsg {
@@ -18,7 +17,6 @@ namespace {
 
 struct Mask16 {
   __mmask16 bits;
-  friend Mask16 operator!(Mask16 m) { return {__mmask16(~m.bits)}; }
 };
 
 // Sixteen floats with the operations spring_force uses.
@@ -33,7 +31,6 @@ struct F16 {
   friend F16 operator*(F16 a, F16 b) { return F16(_mm512_mul_ps(a.v, b.v)); }
   friend F16 operator/(F16 a, F16 b) { return F16(_mm512_div_ps(a.v, b.v)); }
   friend Mask16 operator==(F16 a, F16 b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_EQ_OQ)}; }
-  friend Mask16 operator>=(F16 a, F16 b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_GE_OQ)}; }
   friend F16 sqrt(F16 a) { return F16(_mm512_sqrt_ps(a.v)); }
 };
 
@@ -77,34 +74,6 @@ Vec3<F16> gather(const Vec3f* p, __m512i index) {
   const float* base = &p->x;
   return {F16(_mm512_i32gather_ps(at, base, 4)), F16(_mm512_i32gather_ps(at, base + 1, 4)),
           F16(_mm512_i32gather_ps(at, base + 2, 4))};
-}
-
-// Sixteen SortedParticles (x, y, z, r each) from q[0, n) as four lane vectors; lanes from n on
-// read nothing and hold zeros.
-void load_transposed(const SortedParticle<float>* q, std::uint32_t n, F16 out[4]) {
-  const float* base = &q->x.x;
-  __m512 v[4];
-  for (std::uint32_t j = 0; j < 4; ++j) {
-    const std::uint32_t have = n > 4 * j ? (n - 4 * j < 4 ? n - 4 * j : 4) : 0;
-    v[j] = _mm512_maskz_loadu_ps(__mmask16((1u << (4 * have)) - 1), base + 16 * j);
-  }
-  // v[j] holds particles 4j..4j+3 as x y z r x y z r ...: first pairs of components of eight
-  // particles, then whole components.
-  const __m512i pick_xy =
-      _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
-  const __m512i pick_zr =
-      _mm512_setr_epi32(2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
-  const __m512i low = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
-  const __m512i high =
-      _mm512_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
-  const __m512 xy0 = _mm512_permutex2var_ps(v[0], pick_xy, v[1]);
-  const __m512 zr0 = _mm512_permutex2var_ps(v[0], pick_zr, v[1]);
-  const __m512 xy1 = _mm512_permutex2var_ps(v[2], pick_xy, v[3]);
-  const __m512 zr1 = _mm512_permutex2var_ps(v[2], pick_zr, v[3]);
-  out[0] = F16(_mm512_permutex2var_ps(xy0, low, xy1));
-  out[1] = F16(_mm512_permutex2var_ps(xy0, high, xy1));
-  out[2] = F16(_mm512_permutex2var_ps(zr0, low, zr1));
-  out[3] = F16(_mm512_permutex2var_ps(zr0, high, zr1));
 }
 
 }  // namespace
@@ -188,15 +157,6 @@ void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t
     const float m = _mm512_mask_reduce_max_ps(counted, d2.v);
     moved2 = m > moved2 ? m : moved2;
   }
-}
-
-std::uint32_t within_reach_bits(const SortedParticle<float>* q, std::uint32_t n,
-                                SortedParticle<float> p, float skin) {
-  F16 c[4];
-  load_transposed(q, n, c);
-  const Mask16 reach = within_reach(Vec3<F16>{p.x.x, p.x.y, p.x.z}, F16(p.r),
-                                    Vec3<F16>{c[0], c[1], c[2]}, c[3], F16(skin));
-  return reach.bits & ((1u << n) - 1);
 }
 
 }  // namespace tsg

@@ -1,7 +1,6 @@
 // The rules of the Verlet neighbour list, written once for the backends that build one (cpu,
 // cuda): which particles of the 27 cells around a particle (core/cell_grid.h) its row lists, in
-// what order. The distance test is written without a branch so that R may be a SIMD lane type
-// (backends/cpu_lanes_avx512.cpp tests sixteen candidates at once).
+// what order.
 #pragma once
 
 #include <cstdint>
@@ -23,7 +22,7 @@ struct SortedParticle {
 // Whether q is within reach of p: closer than the sum of radii plus the skin. A distance that
 // is not a number is within reach, so that a bad position reaches the contacts.
 template <class R>
-TSG_HD auto within_reach(Vec3<R> px, R pr, Vec3<R> qx, R qr, R skin) {
+TSG_HD bool within_reach(Vec3<R> px, R pr, Vec3<R> qx, R qr, R skin) {
   const Vec3<R> d = px - qx;
   const R cutoff = pr + qr + skin;
   return !(dot(d, d) >= cutoff * cutoff);

@@ -1,12 +1,10 @@
 // The cpu backend's lanes (AVX-512) give what the scalar physics gives, bit for bit.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstring>
 
 #include "backends/random_scene.h"
 #include "backends/cpu_lanes.h"
-#include "core/neighbour_list.h"
 #include "core/physics.h"
 
 namespace tsg {
@@ -48,37 +46,6 @@ TEST(SpringSlices, GatherEqualsTheRowSumsBitForBit) {
   }
   EXPECT_EQ(differ, 0u);
   EXPECT_GT(padded, count / 2);  // most rows are shorter than their slice: padding is tested
-}
-
-// Candidates at distances spread around the reach (some exactly on it, one not a number), in
-// every count from 1 to 16: the bits are the scalar test's answers and nothing past n is set.
-TEST(CpuLanes, WithinReachBitsAreTheScalarTest) {
-  if (!cpu_lanes_supported()) GTEST_SKIP() << "this processor has no AVX-512 Foundation";
-  const float skin = 0.8f;
-  const SortedParticle<float> p{{0.3f, -0.2f, 1.1f}, 0.5f};
-  std::vector<SortedParticle<float>> q(16);
-  std::uint32_t counter = 0, within = 0, beyond = 0;
-  for (int trial = 0; trial < 200; ++trial) {
-    for (SortedParticle<float>& c : q) {
-      const Philox4 w = random_words(3, counter++, 0);
-      c.r = 0.3f + 0.4f * open_unit<float>(w.v[3]);
-      const float reach = p.r + c.r + skin;
-      c.x = p.x + Vec3f{symmetric_unit<float>(w.v[0]), symmetric_unit<float>(w.v[1]),
-                        symmetric_unit<float>(w.v[2])} * (1.5f * reach);
-    }
-    q[trial % 16].x = p.x + Vec3f{p.r + q[trial % 16].r + skin, 0, 0};  // on the reach
-    if (trial % 7 == 0) q[(trial + 3) % 16].x.y = std::nanf("");
-    const std::uint32_t n = std::uint32_t(trial % 16) + 1;
-    const std::uint32_t bits = within_reach_bits(q.data(), n, p, skin);
-    std::uint32_t expected = 0;
-    for (std::uint32_t t = 0; t < n; ++t)
-      if (within_reach(p.x, p.r, q[t].x, q[t].r, skin)) expected |= 1u << t;
-    EXPECT_EQ(bits, expected) << "trial " << trial;
-    within += std::uint32_t(__builtin_popcount(expected));
-    beyond += n - std::uint32_t(__builtin_popcount(expected));
-  }
-  EXPECT_GT(within, 200u);  // both answers occur often
-  EXPECT_GT(beyond, 200u);
 }
 
 }  // namespace
