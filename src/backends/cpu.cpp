@@ -325,7 +325,9 @@ class CpuBackend final : public Backend {
                              springs_.offset[i + 1]);
       for (std::uint32_t j = 0; j < n; ++j) step(first + j, f[j], kick[j], c, bad, moved2);
     }
-    return finish_cycle(moved2, bad);
+    const R trigger = R(0.45) * skin_;
+    if (!(moved2 < trigger * trigger)) rebuild_ = true;
+    return bad;
   }
 
   // Node i's update once f, what it feels from other nodes, is summed; folds the node into the
@@ -346,12 +348,6 @@ class CpuBackend final : public Backend {
       const Vec3<R> d = x - x_build_[i];
       moved2 = std::max(moved2, dot(d, d));
     }
-  }
-
-  std::uint32_t finish_cycle(R moved2, std::uint32_t bad) {
-    const R trigger = R(0.45) * skin_;
-    if (!(moved2 < trigger * trigger)) rebuild_ = true;
-    return bad;
   }
 
   void set_springs(const std::vector<Spring>& springs) {
