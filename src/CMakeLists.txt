@@ -1,6 +1,7 @@
 # One library per layer; the arrows only point down (docs/architecture.md).
 add_library(tsg_core
   core/environment.cpp
+  core/parameters.cpp
   core/simulation.cpp
   core/system.cpp)
 target_include_directories(tsg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -61,8 +62,15 @@ target_link_libraries(tsg_interact PUBLIC tsg_io tsg_core)
 
 add_library(tsg_scene
   scene/hands_run.cpp
+  scene/key_docs.cpp
+  scene/molecule_object.cpp
+  scene/object_types.cpp
   scene/scene.cpp
-  scene/scene_run.cpp)
+  scene/scene_run.cpp
+  scene/scene_spec.cpp
+  scene/spring_compound_object.cpp
+  scene/tensegrity_object.cpp
+  scene/toml_table.cpp)
 target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core tsg_interact PRIVATE tsg_measure tsg_molecule
                       tomlplusplus::tomlplusplus)
 
@@ -81,7 +89,7 @@ add_library(tsg_io
   io/atomic_file.cpp
   io/svg_plot.cpp
   io/xyz_trajectory.cpp)
-target_link_libraries(tsg_io PUBLIC tsg_core)
+target_link_libraries(tsg_io PUBLIC tsg_core nlohmann_json::nlohmann_json)
 
 # The viewer (docs/viewer.md): renderer, camera, panel, window and headless rendering. Nothing
 # below depends on it.

@@ -38,7 +38,8 @@ tsg_test(tsg_scene_tests
   scene/test_hands_run.cpp
   scene/test_scene.cpp)
 target_compile_definitions(tsg_scene_tests PRIVATE
-                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+                           TSG_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 
 tsg_test(tsg_io_tests
   io/test_xyz.cpp)

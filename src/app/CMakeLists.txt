@@ -4,6 +4,7 @@ add_executable(tsg
   bend.cpp
   demo.cpp
   haptics.cpp
+  keys.cpp
   machine.cpp
   mechanics.cpp
   pdb.cpp

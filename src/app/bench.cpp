@@ -62,7 +62,6 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
     Environment env;
     env.drag = 0.05;
     env.temperature = 1e-4;
-    env.exclude_bonded_contacts = true;  // beads of a chain touch by construction
     cases.push_back({name, build_chain_swarm(p), env, {{"density", density}}});
   };
   chains("chains_dilute", base, 0.01);
@@ -94,7 +93,6 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
     System system;
     add_atomic_model(system, m, {}, {}, 0);
     Environment env;
-    env.exclude_bonded_contacts = true;
     cases.push_back({"molecule_1jff_atomic", std::move(system), env,
                      {{"file", pdb}, {"load_s", load_s}, {"goal_cycles_per_s", 900}}});
   }

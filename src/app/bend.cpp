@@ -8,6 +8,7 @@
 #include "app/jobs.h"
 #include "app/object_options.h"
 #include "io/atomic_file.h"
+#include "io/parameter_json.h"
 #include "io/svg_plot.h"
 #include "core/error.h"
 #include "measure/bend.h"
@@ -81,12 +82,7 @@ void add_bend_command(CLI::App& app) {
     std::vector<BendResult> results;
     if (opt->method != "dynamic") results.push_back(bend_static(c));
     if (opt->method != "static") results.push_back(bend_dynamic(c, opt->backend));
-    nlohmann::json doc = {{"params",
-                           {{"k_pp", opt->p.k_pp}, {"k_aa", opt->p.k_aa}, {"k_ap", opt->p.k_ap},
-                            {"anchor_distance", opt->p.anchor_distance},
-                            {"n_sections", opt->p.n_sections},
-                            {"section_length", opt->p.section_length},
-                            {"bridge", opt->p.bridge}, {"twist_brace", opt->p.twist_brace}}},
+    nlohmann::json doc = {{"params", parameters_json(opt->p)},
                           {"units", units.name},
                           {"pushed", c.pushed},
                           {"push", push}};

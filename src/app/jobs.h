@@ -14,5 +14,6 @@ void add_report_command(CLI::App& app);  // report validation
 void add_mechanics_commands(CLI::App& app);  // creep, calibrate, stability, sweep, fit
 void add_haptics_command(CLI::App& app);     // haptics replay, haptics generate
 void add_view_commands(CLI::App& app);  // view, render
+void add_keys_command(CLI::App& app);
 
 }  // namespace tsg

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "io/atomic_file.h"
+#include "io/parameter_json.h"
 #include "io/svg_plot.h"
 #include "measure/calibrate.h"
 #include "measure/creep.h"
@@ -25,13 +26,6 @@ void emit(const std::string& target, const nlohmann::json& doc) {
     std::printf("%s\n", doc.dump(2).c_str());
   else if (!target.empty())
     write_file_atomically(target, doc.dump(2) + "\n");
-}
-
-nlohmann::json params_json(const TensegrityParams& p) {
-  return {{"k_pp", p.k_pp}, {"k_aa", p.k_aa}, {"k_ap", p.k_ap},
-          {"anchor_distance", p.anchor_distance}, {"n_sections", p.n_sections},
-          {"section_length", p.section_length}, {"bridge", p.bridge},
-          {"twist_brace", p.twist_brace}, {"bridge_all_corners", p.bridge_all_corners}};
 }
 
 void add_creep(CLI::App& app) {
@@ -60,7 +54,7 @@ void add_creep(CLI::App& app) {
                 (unsigned long long)r.relaxation_cycles);
     std::printf("permanent deformation: %.3g %% of the deflection at release%s\n",
                 100 * r.permanent_deformation, r.converged ? "" : " (NOT settled)");
-    emit(opt->json, {{"params", params_json(opt->p)}, {"units", u.name}, {"push", push},
+    emit(opt->json, {{"params", parameters_json(opt->p)}, {"units", u.name}, {"push", push},
                      {"tau_load", r.load.tau}, {"tau_load_s", u.time_s(r.load.tau)},
                      {"y_inf", r.load.amplitude}, {"r2_load", r.load.r2},
                      {"tau_recovery", r.recovery.tau}, {"tau_recovery_s", u.time_s(r.recovery.tau)},
@@ -123,7 +117,7 @@ void add_calibrate(CLI::App& app) {
     std::printf("EI target %.4g N m^2 = EI_sim %.6g; static EI_sim %.6g (%+.2e); stiffest mode "
                 "%.3f of limit %.3f\n",
                 opt->ei, opt->q.ei_sim, r.ei_sim, r.relative_error, r.stiffest_mode, r.limit);
-    nlohmann::json doc = {{"params", params_json(r.params)}, {"ei_target", opt->ei},
+    nlohmann::json doc = {{"params", parameters_json(r.params)}, {"ei_target", opt->ei},
                           {"ei_target_sim", opt->q.ei_sim},
                           {"ei_measured", u.flexural_rigidity_si(r.ei_sim)},
                           {"ei_measured_sim", r.ei_sim}, {"relative_error", r.relative_error},
@@ -185,8 +179,8 @@ void add_stability(CLI::App& app) {
       std::printf("\n");
     }
     std::printf("prediction (stiffest mode < %.3f) disagrees with the run in %d of %zu cells\n",
-                stability_limit(0.05), disagree, cells.size());
-    emit(opt->json, {{"params", params_json(opt->p)}, {"drag", 0.05}, {"cells", cells},
+                stability_limit(Environment{}.drag), disagree, cells.size());
+    emit(opt->json, {{"params", parameters_json(opt->p)}, {"drag", Environment{}.drag}, {"cells", cells},
                      {"disagreements", disagree}});
   });
 }

@@ -5,7 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/jobs.h"
+#include "app/object_options.h"
 #include "io/atomic_file.h"
+#include "io/parameter_json.h"
 #include "molecule/molecule_model.h"
 
 namespace tsg {
@@ -14,7 +16,7 @@ void add_pdb_command(CLI::App& app) {
   struct Options {
     std::string file, json, out;
     ReadOptions read;
-    CoarseParams coarse;
+    MoleculeModelParams coarse;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* pdb = app.add_subcommand("pdb", "Molecules from PDB / mmCIF files");
@@ -51,17 +53,14 @@ void add_pdb_command(CLI::App& app) {
   });
   CLI::App* cg = pdb->add_subcommand("coarse-grain", "k-means grains over (x, y, z, B)");
   common(cg);
-  cg->add_option("-k", opt->coarse.k, "Number of grains")->capture_default_str();
-  cg->add_option("--seed", opt->coarse.seed, "k-means++ seed")->capture_default_str();
-  cg->add_option("--b-weight", opt->coarse.b_weight,
-                 "Weight of B against position (1: equal spread)")->capture_default_str();
+  add_parameter_options(cg, opt->coarse);
   cg->add_option("--out", opt->out, "Write a scene with this coarse-grained molecule");
   cg->callback([opt] {
     const Molecule m = read_molecule(opt->file, opt->read);
     const CoarseModel cm = coarse_grain(m, opt->coarse);
     nlohmann::json grains = nlohmann::json::array();
     std::printf("%zu atoms into %u grains (seed %llu, B weight %g):\n", m.atoms.size(),
-                opt->coarse.k, (unsigned long long)opt->coarse.seed, opt->coarse.b_weight);
+                opt->coarse.grains, (unsigned long long)opt->coarse.kmeans_seed, opt->coarse.b_weight);
     for (std::size_t g = 0; g < cm.grains.size(); ++g) {
       const Grain& gr = cm.grains[g];
       std::printf("  grain %zu: %zu atoms, centre (%.1f, %.1f, %.1f) A, radius %.1f A, mean B "
@@ -78,14 +77,14 @@ void add_pdb_command(CLI::App& app) {
                     "# Coarse-grained %s: %u grains (tsg pdb coarse-grain)\n[units]\n"
                     "preset = \"molecule\"\n\n[run]\ncycles = 2000\n\n"
                     "[[object]]\nname = \"molecule\"\ntype = \"molecule\"\nfile = \"%s\"\n"
-                    "model = \"coarse\"\nk = %u\nseed = %llu\nb_weight = %g\n",
-                    opt->file.c_str(), opt->coarse.k, std::filesystem::absolute(opt->file).c_str(),
-                    opt->coarse.k, (unsigned long long)opt->coarse.seed, opt->coarse.b_weight);
+                    "model = \"coarse\"\ngrains = %u\nkmeans_seed = %llu\nb_weight = %g\n",
+                    opt->file.c_str(), opt->coarse.grains, std::filesystem::absolute(opt->file).c_str(),
+                    opt->coarse.grains, (unsigned long long)opt->coarse.kmeans_seed, opt->coarse.b_weight);
       write_file_atomically(opt->out, text);
       std::printf("wrote %s\n", opt->out.c_str());
     }
-    const nlohmann::json doc = {{"file", opt->file}, {"k", opt->coarse.k},
-                                {"seed", opt->coarse.seed}, {"grains", grains},
+    const nlohmann::json doc = {{"file", opt->file}, {"params", parameters_json(opt->coarse)},
+                                {"grains", grains},
                                 {"contacts", cm.contacts.size()}, {"length_unit", "angstrom"},
                                 {"b_unit", "angstrom^2"}};
     if (opt->json == "-") std::printf("%s\n", doc.dump(2).c_str());

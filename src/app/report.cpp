@@ -37,7 +37,6 @@ double compound_deflection(std::uint32_t n, double push, std::uint32_t pushed, s
   const ObjectNodes obj = add_spring_compound(s, lattice_points({n, 1, 1}, 1.0), 2.5, 0.1, 0.5, 0);
   for (std::uint32_t i = 0; i < pushed; ++i) s.nodes.fixed[obj.particles[i]] = 1;
   Environment env;
-  env.exclude_bonded_contacts = true;
   Simulation sim(s, make_backend("cpu"), env);
   for (std::size_t i = n - pushed; i < n; ++i) sim.set_force(obj.particles[i], {0, push, 0});
   sim.run(cycles);

@@ -1,33 +1,36 @@
 #include "core/environment.h"
 
-#include <cmath>
-#include <string>
-
 #include "core/error.h"
 
 namespace tsg {
 
-namespace {
-void require(bool ok, const char* name, double value, const char* rule) {
-  if (!ok)
-    throw ParameterError(std::string("environment: ") + name + " must be " + rule + ", got " +
-                         number(value));
+template <>
+const ParameterTable<Environment>& parameters<Environment>() {
+  using E = Environment;
+  static const ParameterTable<E> table{
+      "environment",
+      {{"drag", &E::drag, "per cycle", from_to(0, 1).open_above(),
+        "k_drag: the fraction of its velocity a node loses each cycle"},
+       {"gravity", &E::gravity, "diameters/cycle^2", finite,
+        "velocity added to every free node each cycle"},
+       {"collision_strength", &E::collision_strength, "force/diameter", non_negative,
+        "contact stiffness at first touch"},
+       {"contact_force_cap", &E::contact_force_cap, "force", positive,
+        "largest force of one contact, so that overlaps cannot launch particles"},
+       {"temperature", &E::temperature, "kT (simulation energy)", non_negative,
+        "Brownian forces when > 0"},
+       {"seed", &E::seed, "", non_negative, "key of the Brownian forces"},
+       {"exclude_bonded_contacts", &E::exclude_bonded_contacts, "", finite,
+        "no contact force between two nodes joined by a spring (chain neighbours touch by "
+        "construction)"}}};
+  return table;
 }
-}  // namespace
 
 void validate(const Environment& e) {
-  require(std::isfinite(e.drag) && e.drag >= 0 && e.drag < 1, "drag", e.drag, "in [0, 1)");
-  require(std::isfinite(e.gravity.x), "gravity.x", e.gravity.x, "finite");
-  require(std::isfinite(e.gravity.y), "gravity.y", e.gravity.y, "finite");
-  require(std::isfinite(e.gravity.z), "gravity.z", e.gravity.z, "finite");
-  require(std::isfinite(e.collision_strength) && e.collision_strength >= 0,
-          "collision_strength", e.collision_strength, "finite and >= 0");
-  require(std::isfinite(e.contact_force_cap) && e.contact_force_cap > 0, "contact_force_cap",
-          e.contact_force_cap, "finite and > 0");
-  require(std::isfinite(e.temperature) && e.temperature >= 0, "temperature", e.temperature,
-          "finite and >= 0");
-  require(e.temperature == 0 || e.drag > 0, "drag", e.drag,
-          "> 0 when temperature > 0 (Brownian forces balance the drag)");
+  check_ranges(e, "environment: ");
+  if (e.temperature > 0 && !(e.drag > 0))
+    throw ParameterError("environment: drag must be > 0 when temperature > 0 (Brownian forces "
+                         "balance the drag), got " + number(e.drag));
 }
 
 }  // namespace tsg

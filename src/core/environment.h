@@ -4,6 +4,7 @@
 
 #include <cstdint>
 
+#include "core/parameters.h"
 #include "core/vec3.h"
 
 namespace tsg {
@@ -15,8 +16,11 @@ struct Environment {
   double contact_force_cap = 0.1;   // largest force of one contact, so overlaps cannot launch
   double temperature = 0;           // kT in simulation units (diameter^2 / cycle^2, unit mass)
   std::uint64_t seed = 1;           // key of the Brownian forces
-  bool exclude_bonded_contacts = false;  // no contact force between nodes joined by a spring
+  bool exclude_bonded_contacts = true;  // no contact force between nodes joined by a spring
 };
+
+template <>
+const ParameterTable<Environment>& parameters<Environment>();
 
 // Throws ParameterError naming the first invalid parameter and its value.
 void validate(const Environment& env);

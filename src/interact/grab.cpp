@@ -21,16 +21,33 @@ double fist_distance(const HandSkeleton& s) {
 
 }  // namespace
 
+template <>
+const ParameterTable<GrabConfig>& parameters<GrabConfig>() {
+  using G = GrabConfig;
+  static const ParameterTable<G> table{
+      "hands.grab",
+      {{"pinch_close_m", &G::pinch_close_m, "m", positive,
+        "thumb tip to index tip closer than this: a pinch"},
+       {"pinch_open_m", &G::pinch_open_m, "m", positive,
+        "a pinch lets go beyond this (>= pinch_close_m)"},
+       {"fist_close_m", &G::fist_close_m, "m", positive,
+        "mean of the four fingertips to the palm closer than this: a fist"},
+       {"fist_open_m", &G::fist_open_m, "m", positive,
+        "a fist lets go beyond this (>= fist_close_m)"},
+       {"radius", &G::radius, "diameters", positive,
+        "particles this close to the grab point are taken"},
+       {"stiffness", &G::stiffness, "force/diameter", positive, "of each trap spring"}}};
+  return table;
+}
+
 void validate(const GrabConfig& c) {
-  require_positive("grab pinch_close_m", c.pinch_close_m);
-  require_positive("grab fist_close_m", c.fist_close_m);
-  require_positive("grab radius", c.radius);
-  require_positive("grab stiffness", c.stiffness);
+  check_ranges(c, "grab: ");
   if (!(c.pinch_open_m >= c.pinch_close_m))
-    throw ParameterError("grab pinch_open_m must be >= pinch_close_m, got " +
+    throw ParameterError("grab: pinch_open_m must be >= pinch_close_m, got " +
                          number(c.pinch_open_m));
   if (!(c.fist_open_m >= c.fist_close_m))
-    throw ParameterError("grab fist_open_m must be >= fist_close_m, got " + number(c.fist_open_m));
+    throw ParameterError("grab: fist_open_m must be >= fist_close_m, got " +
+                         number(c.fist_open_m));
 }
 
 const char* to_string(Gesture g) {

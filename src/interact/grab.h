@@ -19,6 +19,8 @@ struct GrabConfig {
   double radius = 2;        // particles this close to the grab point are taken (simulation units)
   double stiffness = 0.02;  // of each trap spring
 };
+template <>
+const ParameterTable<GrabConfig>& parameters<GrabConfig>();
 void validate(const GrabConfig& c);
 
 enum class Gesture { open, pinch, fist };

@@ -9,20 +9,33 @@
 
 namespace tsg {
 
+template <>
+const ParameterTable<HapticMapping>& parameters<HapticMapping>() {
+  using M = HapticMapping;
+  static const ParameterTable<M> table{
+      "haptics",
+      {{"force_full", &M::force_full, "force", positive, "force at full pressure"},
+       {"speed_full", &M::speed_full, "diameters/cycle", positive,
+        "sliding speed at full vibration frequency"},
+       {"b_low", &M::b_low, "Angstrom^2", finite, "B-factor mapped to the lowest amplitude"},
+       {"b_high", &M::b_high, "Angstrom^2", finite,
+        "B-factor mapped to the full amplitude (> b_low)"},
+       {"five_levels", &M::five_levels, "", finite,
+        "the thesis's quantisation: 0, 64, 128, 192, 255"},
+       {"servo_interval_s", &M::servo_interval_s, "s", non_negative,
+        "the pressure servo is updated at most this often"},
+       {"servo_hysteresis", &M::servo_hysteresis, "of 255", from_to(0, 255),
+        "and only when the wanted pressure moved this far"},
+       {"hold_frames", &M::hold_frames, "frames", non_negative,
+        "frames without contact that keep the last feedback (crossing between parts)"}}};
+  return table;
+}
+
 void validate(const HapticMapping& m) {
-  require_positive("haptics force_full", m.force_full);
-  require_positive("haptics speed_full", m.speed_full);
+  check_ranges(m, "haptics: ");
   if (!(m.b_high > m.b_low))
-    throw ParameterError("haptics b_high must be greater than b_low, got " + number(m.b_high) +
+    throw ParameterError("haptics: b_high must be greater than b_low, got " + number(m.b_high) +
                          " and " + number(m.b_low));
-  if (!(m.servo_interval_s >= 0) || !std::isfinite(m.servo_interval_s))
-    throw ParameterError("haptics servo_interval_s must be finite and >= 0, got " +
-                         number(m.servo_interval_s));
-  if (m.servo_hysteresis < 0 || m.servo_hysteresis > 255)
-    throw ParameterError("haptics servo_hysteresis must be within 0 to 255, got " +
-                         std::to_string(m.servo_hysteresis));
-  if (m.hold_frames < 0)
-    throw ParameterError("haptics hold_frames must be >= 0, got " + std::to_string(m.hold_frames));
 }
 
 std::uint8_t HapticRenderer::level(double fraction) const {

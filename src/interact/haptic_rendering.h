@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "core/parameters.h"
 #include "interact/twelite.h"
 
 namespace tsg {
@@ -31,6 +32,8 @@ struct HapticMapping {
 
 // ParameterError naming the first bad value (force_full, speed_full > 0; b_high > b_low; a
 // servo interval >= 0; hysteresis within 0..255; hold_frames >= 0).
+template <>
+const ParameterTable<HapticMapping>& parameters<HapticMapping>();
 void validate(const HapticMapping& m);
 
 class HapticRenderer {

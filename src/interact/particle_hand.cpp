@@ -53,15 +53,24 @@ double radius_at(const HandSkeleton& s, const ParticleHand::Particle& p, const H
 
 }  // namespace
 
-void validate(const HandConfig& c) {
-  require_positive("hands scale", c.scale);
-  require_positive("hands size", c.size);
-  require_positive("hands spacing", c.spacing);
-  if (!std::isfinite(c.contact_scale) || c.contact_scale < 0)
-    throw ParameterError("hands contact_scale must be finite and >= 0, got " +
-                         number(c.contact_scale));
-  if (!is_finite(c.origin)) throw ParameterError("hands origin must be finite");
+template <>
+const ParameterTable<HandConfig>& parameters<HandConfig>() {
+  using H = HandConfig;
+  static const ParameterTable<H> table{
+      "hands",
+      {{"scale", &H::scale, "diameters/m", positive,
+        "simulation lengths per metre of tracking space"},
+       {"origin", &H::origin, "diameters", finite,
+        "where the tracking origin lies in the simulation"},
+       {"size", &H::size, "", positive, "particle radius = joint radius x scale x size"},
+       {"contact_scale", &H::contact_scale, "", non_negative,
+        "hand contacts are this many times the scene's collision_strength"},
+       {"spacing", &H::spacing, "radii", positive,
+        "neighbouring particles on a bone at most this many radii apart"}}};
+  return table;
 }
+
+void validate(const HandConfig& c) { check_ranges(c, "hands: "); }
 
 const char* to_string(HapticSite site) {
   constexpr const char* names[] = {"thumb", "index", "middle", "ring", "little", "wrist"};

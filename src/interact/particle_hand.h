@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/parameters.h"
 #include "core/simulation.h"
 #include "interact/hand_skeleton.h"
 #include "interact/tracking.h"
@@ -21,6 +22,8 @@ struct HandConfig {
   double contact_scale = 4;  // hand contacts are this many times the scene's collision strength
   double spacing = 1;        // neighbouring particles on a bone at most this many radii apart
 };
+template <>
+const ParameterTable<HandConfig>& parameters<HandConfig>();
 void validate(const HandConfig& c);  // ParameterError naming the first bad value
 
 enum HapticSite : std::size_t {

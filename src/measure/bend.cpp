@@ -58,7 +58,6 @@ Cantilever make_small_deflection_cantilever(const TensegrityParams& p, std::uint
 BendResult bend_dynamic(const Cantilever& c, const std::string& backend,
                         std::uint64_t max_cycles, std::uint64_t window, double tolerance) {
   Environment env;
-  env.exclude_bonded_contacts = true;
   Simulation sim(c.system, make_backend(backend), env);
   const auto& p = c.object.particles;
   for (std::size_t k = p.size() - c.pushed; k < p.size(); ++k) sim.set_force(p[k], {0, c.push, 0});

@@ -159,14 +159,7 @@ CalibrateResult calibrate(const CalibrateRequest& q) {
 }
 
 std::string toml_snippet(const TensegrityParams& p) {
-  char text[512];
-  std::snprintf(text, sizeof text,
-                "[[object]]\nname = \"microtubule\"\ntype = \"tensegrity\"\nk_pp = %.9g\n"
-                "k_aa = %.9g\nk_ap = %.9g\nanchor_distance = %.9g\nn_sections = %u\n"
-                "section_length = %u\nbridge = %u\n",
-                p.k_pp, p.k_aa, p.k_ap, p.anchor_distance, p.n_sections, p.section_length,
-                p.bridge);
-  return text;
+  return "[[object]]\nname = \"microtubule\"\ntype = \"tensegrity\"\n" + toml_lines(p);
 }
 
 }  // namespace tsg

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "core/environment.h"
 #include "model/tensegrity.h"
 
 namespace tsg {
@@ -14,7 +15,7 @@ struct CalibrateRequest {
   bool fix_anchor_distance = false;  // otherwise it is chosen when k_ap alone cannot reach
   bool fix_length = false;  // otherwise longer sections are taken when the target is above the
                             // ceiling of the given length
-  double drag = 0.05;         // the stability limit depends on it
+  double drag = Environment{}.drag;  // the stability limit depends on it
   double margin = 0.9;        // stiffest mode kept below margin x the limit
   double tolerance = 0.005;   // relative error of the static EI
 };

@@ -49,7 +49,6 @@ ExponentialFit fit_exponential(const std::vector<double>& t, const std::vector<d
 CreepResult creep(const Cantilever& c, const std::string& backend, std::uint64_t sample_every,
                   std::uint64_t max_cycles) {
   Environment env;
-  env.exclude_bonded_contacts = true;
   Simulation sim(c.system, make_backend(backend), env);
   const auto& p = c.object.particles;
   const std::uint32_t tip = p.back();

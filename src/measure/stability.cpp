@@ -26,7 +26,6 @@ StabilityCell classify_stability(TensegrityParams p, const std::string& backend,
   cell.k_ap = p.k_ap;
   const Cantilever c = make_cantilever(p, 0, 1e-4);
   Environment env;
-  env.exclude_bonded_contacts = true;
   cell.stiffest_mode = stiffest_mode(c.system);
   cell.limit = stability_limit(env.drag);
   Simulation sim(c.system, make_backend(backend), env);

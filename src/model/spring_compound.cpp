@@ -6,6 +6,20 @@
 
 namespace tsg {
 
+template <>
+const ParameterTable<SpringCompoundParams>& parameters<SpringCompoundParams>() {
+  using C = SpringCompoundParams;
+  static const ParameterTable<C> table{
+      "object: spring_compound",
+      {{"size", &C::size, "points", at_least_one, "lattice points along x, y, z"},
+       {"spacing", &C::spacing, "diameters", positive, "between lattice points"},
+       {"cutoff", &C::cutoff, "diameters", non_negative,
+        "a spring to every point closer than this (0: 1.5 x spacing)"},
+       {"k_spring", &C::k_spring, "force/diameter", positive, "constant of every spring"},
+       {"radius", &C::radius, "diameters", positive, "particle radius"}}};
+  return table;
+}
+
 std::vector<Vec3d> lattice_points(std::array<std::uint32_t, 3> size, double spacing) {
   std::vector<Vec3d> out;
   for (std::uint32_t z = 0; z < size[2]; ++z)

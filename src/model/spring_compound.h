@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/parameters.h"
 #include "core/system.h"
 #include "model/object.h"
 
@@ -19,5 +20,16 @@ std::vector<Vec3d> lattice_points(std::array<std::uint32_t, 3> size, double spac
 // ends). Throws ParameterError for no points, cutoff or k not > 0.
 ObjectNodes add_spring_compound(System& system, const std::vector<Vec3d>& points, double cutoff,
                                 double k, double particle_radius, std::uint32_t object_id);
+
+// A lattice compound as a scene describes it (docs/scenes.md).
+struct SpringCompoundParams {
+  Size3 size{10, 1, 1};
+  double spacing = 1;     // between lattice points, diameters
+  double cutoff = 0;      // springs to every point closer than this; 0: 1.5 x spacing
+  double k_spring = 0.1;  // at both ends
+  double radius = 0.5;
+};
+template <>
+const ParameterTable<SpringCompoundParams>& parameters<SpringCompoundParams>();
 
 }  // namespace tsg

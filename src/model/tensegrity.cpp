@@ -7,22 +7,44 @@
 
 namespace tsg {
 
+template <>
+const ParameterTable<TensegrityParams>& parameters<TensegrityParams>() {
+  using T = TensegrityParams;
+  static const ParameterTable<T> table{
+      "object: tensegrity",
+      {{"k_pp", &T::k_pp, "force/diameter", positive, "particle-particle springs (the chain)"},
+       {"k_aa", &T::k_aa, "force/diameter", positive,
+        "anchor-anchor springs (in a set, the bridges and braces)"},
+       {"k_ap", &T::k_ap, "force/diameter", positive,
+        "anchor-to-particle springs, as felt by the particle"},
+       {"anchor_distance", &T::anchor_distance, "diameters", positive,
+        "anchor to the centre of its set"},
+       {"n_sections", &T::n_sections, "", from_to(1, 1e6), "number of sections"},
+       {"section_length", &T::section_length, "particles", from_to(1, 1e6),
+        "particles per section"},
+       {"bridge", &T::bridge, "sets", non_negative,
+        "each anchor joined to its match this many sets further on (below n_sections)"},
+       {"radius", &T::particle_radius, "diameters", positive, "particle radius"},
+       {"twist_brace", &T::twist_brace, "", finite,
+        "X-bracing between neighbouring anchor sets: torsional stiffness (not in the thesis)"},
+       {"bridge_all_corners", &T::bridge_all_corners, "", finite,
+        "each anchor bridged to all four anchors of the bridged set (Fig. 18's other reading)"}}};
+  return table;
+}
+
 void validate(const TensegrityParams& p) {
-  auto positive = [](const char* name, double v) {
-    require_positive(std::string("tensegrity: ") + name, v);
-  };
-  positive("k_pp", p.k_pp);
-  positive("k_aa", p.k_aa);
-  positive("k_ap", p.k_ap);
-  positive("anchor_distance", p.anchor_distance);
-  positive("particle_radius", p.particle_radius);
-  if (p.n_sections < 1) throw ParameterError("tensegrity: n_sections must be >= 1, got 0");
-  if (p.section_length < 1)
-    throw ParameterError("tensegrity: section_length must be >= 1, got 0");
+  check_ranges(p, "tensegrity: ");
   if (p.bridge >= p.n_sections)
     throw ParameterError("tensegrity: bridge must be below n_sections (" +
                          std::to_string(p.n_sections) + "), got " + std::to_string(p.bridge) +
                          "; bridge 0 joins no anchor sets directly");
+}
+
+std::vector<SpringRole> spring_roles(std::string_view key) {
+  if (key == "k_pp") return {SpringRole::particle_particle};
+  if (key == "k_aa") return {SpringRole::anchor_anchor, SpringRole::bridge, SpringRole::brace};
+  if (key == "k_ap") return {SpringRole::anchor_particle};
+  return {};
 }
 
 TensegrityCounts tensegrity_counts(const TensegrityParams& p) {

@@ -3,7 +3,10 @@
 #pragma once
 
 #include <cstdint>
+#include <string_view>
+#include <vector>
 
+#include "core/parameters.h"
 #include "core/system.h"
 #include "model/centre_line.h"
 #include "model/object.h"
@@ -28,9 +31,16 @@ struct TensegrityParams {
   bool bridge_all_corners = false;
 };
 
-// Throws ParameterError naming the parameter (non-positive sizes or constants, bridge not below
-// n_sections, anchor_distance not above 0).
+template <>
+const ParameterTable<TensegrityParams>& parameters<TensegrityParams>();
+
+// Throws ParameterError naming the parameter (outside its table's range, bridge not below
+// n_sections).
 void validate(const TensegrityParams& p);
+
+// The spring-end roles that take the value of the table's spring constant `key`: k_pp the
+// chain, k_aa the sets, bridges and braces, k_ap the anchor-to-particle ends; none for others.
+std::vector<SpringRole> spring_roles(std::string_view key);
 
 // The springs a filament has, by role: a function of the parameters alone.
 struct TensegrityCounts {

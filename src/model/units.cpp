@@ -12,11 +12,17 @@ Units microtubule_units() {
 
 Units molecule_units() { return {"molecule", 3.4e-10, 12 * 1.66053906660e-27, 1.0, false}; }
 
-void validate(const Units& u) {
-  auto check = [](const char* name, double v) { require_positive(std::string("units: ") + name, v); };
-  check("diameter_m", u.diameter_m);
-  check("mass_kg", u.mass_kg);
-  check("cycle_s", u.cycle_s);
+template <>
+const ParameterTable<Units>& parameters<Units>() {
+  static const ParameterTable<Units> table{
+      "units",
+      {{"diameter_m", &Units::diameter_m, "m", positive, "one length unit (a particle diameter)"},
+       {"mass_kg", &Units::mass_kg, "kg", positive, "one particle mass"},
+       {"cycle_s", &Units::cycle_s, "s", positive,
+        "the physical time of one cycle (giving it makes times physical)"}}};
+  return table;
 }
+
+void validate(const Units& u) { check_ranges(u, "units: "); }
 
 }  // namespace tsg

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "core/parameters.h"
+
 namespace tsg {
 
 struct Units {
@@ -33,6 +35,10 @@ Units microtubule_units();
 // carbon), one mass unit = 12 Da (a carbon atom). No physical time scale is claimed for a cycle:
 // cycle_s = 1, and times are reported in cycles.
 Units molecule_units();
+
+// The scales a scene's [units] may set (its `preset` picks the starting point).
+template <>
+const ParameterTable<Units>& parameters<Units>();
 
 // Throws ParameterError unless every scale is finite and > 0.
 void validate(const Units& units);

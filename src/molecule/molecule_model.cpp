@@ -17,16 +17,34 @@ Vec3d centroid(const Molecule& m) {
 
 }  // namespace
 
-ObjectNodes add_atomic_model(System& system, const Molecule& m, const AtomicModelParams& p,
+template <>
+const ParameterTable<MoleculeModelParams>& parameters<MoleculeModelParams>() {
+  using M = MoleculeModelParams;
+  static const ParameterTable<M> table{
+      "object: molecule",
+      {{"angstrom_per_unit", &M::angstrom_per_unit, "Angstrom", positive,
+        "one length unit (default: the scene's units, else 3.4)"},
+       {"cutoff_angstrom", &M::cutoff_angstrom, "Angstrom", positive,
+        "atomic model: a spring to every atom closer than this"},
+       {"k_spring", &M::k_spring, "force/diameter", positive, "constant of every spring"},
+       {"grains", &M::grains, "", from_to(1, 1e6), "coarse model: number of k-means grains"},
+       {"kmeans_seed", &M::kmeans_seed, "", non_negative, "coarse model: k-means++ seed"},
+       {"b_weight", &M::b_weight, "", non_negative,
+        "coarse model: weight of the B-factor against position in the clustering"},
+       {"contact_angstrom", &M::contact_angstrom, "Angstrom", positive,
+        "coarse model: grains with atoms this close are joined by a spring"}}};
+  return table;
+}
+
+ObjectNodes add_atomic_model(System& system, const Molecule& m, const MoleculeModelParams& p,
                              Vec3d centre, std::uint32_t object_id) {
-  if (!(p.angstrom_per_unit > 0) || !(p.cutoff_angstrom > 0) || !(p.k > 0))
-    throw ParameterError("atomic model: angstrom_per_unit, cutoff and k must be > 0");
+  check_ranges(p, "molecule: ");
   const Vec3d c = centroid(m);
   std::vector<Vec3d> points;
   for (const Atom& a : m.atoms) points.push_back(centre + (a.position - c) * (1.0 / p.angstrom_per_unit));
   // The spring compound at atomic scale: an elastic network.
   ObjectNodes obj = add_spring_compound(system, points, p.cutoff_angstrom / p.angstrom_per_unit,
-                                        p.k, 0.5, object_id);
+                                        p.k_spring, 0.5, object_id);
   for (std::size_t i = 0; i < m.atoms.size(); ++i) {
     system.nodes.radius[obj.particles[i]] =
         van_der_waals_radius(m.atoms[i].element) / p.angstrom_per_unit;
@@ -35,7 +53,7 @@ ObjectNodes add_atomic_model(System& system, const Molecule& m, const AtomicMode
   return obj;
 }
 
-CoarseModel coarse_grain(const Molecule& m, const CoarseParams& p) {
+CoarseModel coarse_grain(const Molecule& m, const MoleculeModelParams& p) {
   // Features: positions in Angstrom, B scaled so that its spread equals the positional one
   // (times b_weight).
   const Vec3d c = centroid(m);
@@ -50,11 +68,11 @@ CoarseModel coarse_grain(const Molecule& m, const CoarseParams& p) {
   std::vector<Feature> features;
   for (const Atom& a : m.atoms)
     features.push_back({a.position.x, a.position.y, a.position.z, a.b_factor * b_scale});
-  const KMeansResult km = kmeans(features, p.k, p.seed);
+  const KMeansResult km = kmeans(features, p.grains, p.kmeans_seed);
 
   CoarseModel model;
   model.grain_of_atom = km.label;
-  model.grains.assign(p.k, {});
+  model.grains.assign(p.grains, {});
   for (std::size_t i = 0; i < m.atoms.size(); ++i) {
     Grain& g = model.grains[km.label[i]];
     ++g.atoms;
@@ -63,16 +81,16 @@ CoarseModel coarse_grain(const Molecule& m, const CoarseParams& p) {
   }
   for (Grain& g : model.grains)
     if (g.atoms) g.centre = g.centre * (1.0 / double(g.atoms)), g.mean_b /= double(g.atoms);
-  std::vector<double> gyration(p.k, 0);
+  std::vector<double> gyration(p.grains, 0);
   for (std::size_t i = 0; i < m.atoms.size(); ++i) {
     const Vec3d d = m.atoms[i].position - model.grains[km.label[i]].centre;
     gyration[km.label[i]] += dot(d, d);
   }
-  for (std::uint32_t g = 0; g < p.k; ++g)
+  for (std::uint32_t g = 0; g < p.grains; ++g)
     if (model.grains[g].atoms)
       model.grains[g].radius = std::sqrt(5.0 / 3.0 * gyration[g] / double(model.grains[g].atoms));
   // Touching grains: some pair of their atoms within the contact distance.
-  std::vector<std::vector<char>> touch(p.k, std::vector<char>(p.k, 0));
+  std::vector<std::vector<char>> touch(p.grains, std::vector<char>(p.grains, 0));
   const double c2 = p.contact_angstrom * p.contact_angstrom;
   for (std::size_t i = 0; i < m.atoms.size(); ++i)
     for (std::size_t j = i + 1; j < m.atoms.size(); ++j) {
@@ -81,13 +99,13 @@ CoarseModel coarse_grain(const Molecule& m, const CoarseParams& p) {
       const Vec3d d = m.atoms[i].position - m.atoms[j].position;
       if (dot(d, d) < c2) touch[a][b] = touch[b][a] = 1;
     }
-  for (std::uint32_t a = 0; a < p.k; ++a)
-    for (std::uint32_t b = a + 1; b < p.k; ++b)
+  for (std::uint32_t a = 0; a < p.grains; ++a)
+    for (std::uint32_t b = a + 1; b < p.grains; ++b)
       if (touch[a][b]) model.contacts.push_back({a, b});
   return model;
 }
 
-ObjectNodes add_coarse_model(System& system, const CoarseModel& model, const CoarseParams& p,
+ObjectNodes add_coarse_model(System& system, const CoarseModel& model, const MoleculeModelParams& p,
                              Vec3d centre, std::uint32_t object_id) {
   Vec3d c{};
   std::size_t atoms = 0;
@@ -103,7 +121,7 @@ ObjectNodes add_coarse_model(System& system, const CoarseModel& model, const Coa
     obj.b_factor.push_back(g.mean_b);
   }
   for (const auto& [a, b] : model.contacts)
-    system.add_spring(obj.particles[a], obj.particles[b], p.spring_k, SpringRole::generic);
+    system.add_spring(obj.particles[a], obj.particles[b], p.k_spring, SpringRole::generic);
   obj.spring_count = system.springs.size() - obj.first_spring;
   return obj;
 }

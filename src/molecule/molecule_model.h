@@ -8,31 +8,31 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/parameters.h"
 #include "core/system.h"
 #include "model/object.h"
 #include "molecule/structure.h"
 
 namespace tsg {
 
-struct AtomicModelParams {
-  double angstrom_per_unit = 3.4;
-  double cutoff_angstrom = 5.0;  // springs to every atom closer than this
-  double k = 0.05;               // at both ends
+// The parameters of both models (docs/molecules.md); the atomic model uses angstrom_per_unit,
+// cutoff_angstrom and k_spring, the coarse-grained one all but cutoff_angstrom.
+struct MoleculeModelParams {
+  double angstrom_per_unit = 3.4;  // one length unit (the van der Waals diameter of carbon)
+  double cutoff_angstrom = 5.0;    // atomic: springs to every atom closer than this
+  double k_spring = 0.05;          // of every spring, at both ends
+  std::uint32_t grains = 6;        // coarse: k-means clusters
+  std::uint64_t kmeans_seed = 1;
+  double b_weight = 1.0;          // 1: B spread counts as much as the positional spread
+  double contact_angstrom = 4.0;  // grains with atoms this close are joined by a spring
 };
+template <>
+const ParameterTable<MoleculeModelParams>& parameters<MoleculeModelParams>();
 
 // Centred on `centre` (scene units); each particle's radius is its atom's van der Waals radius
 // in units, its b_factor the atom's.
-ObjectNodes add_atomic_model(System& system, const Molecule& m, const AtomicModelParams& p,
+ObjectNodes add_atomic_model(System& system, const Molecule& m, const MoleculeModelParams& p,
                              Vec3d centre, std::uint32_t object_id);
-
-struct CoarseParams {
-  std::uint32_t k = 6;
-  std::uint64_t seed = 1;
-  double b_weight = 1.0;         // 1: B spread counts as much as the positional spread
-  double contact_angstrom = 4.0;  // grains with atoms this close are joined by a spring
-  double spring_k = 0.05;
-  double angstrom_per_unit = 3.4;
-};
 
 struct Grain {
   std::size_t atoms = 0;
@@ -47,10 +47,10 @@ struct CoarseModel {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts;  // touching grains
 };
 
-// Throws ParameterError for k = 0 or k above the atom count.
-CoarseModel coarse_grain(const Molecule& m, const CoarseParams& p);
+// Throws ParameterError for no grains or more grains than atoms.
+CoarseModel coarse_grain(const Molecule& m, const MoleculeModelParams& p);
 
-ObjectNodes add_coarse_model(System& system, const CoarseModel& model, const CoarseParams& p,
+ObjectNodes add_coarse_model(System& system, const CoarseModel& model, const MoleculeModelParams& p,
                              Vec3d centre, std::uint32_t object_id);
 
 }  // namespace tsg

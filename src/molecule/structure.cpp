@@ -14,6 +14,15 @@
 
 namespace tsg {
 
+template <>
+const ParameterTable<ReadOptions>& parameters<ReadOptions>() {
+  static const ParameterTable<ReadOptions> table{
+      "object: molecule",
+      {{"hydrogens", &ReadOptions::hydrogens, "", finite, "keep hydrogen (and deuterium) atoms"},
+       {"waters", &ReadOptions::waters, "", finite, "keep water molecules"}}};
+  return table;
+}
+
 namespace {
 
 // gemmi reads PDB columns leniently ("1x.000" becomes 1); the coordinate and occupancy columns

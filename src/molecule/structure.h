@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/parameters.h"
 #include "core/vec3.h"
 
 namespace tsg {
@@ -23,6 +24,8 @@ struct ReadOptions {
   bool hydrogens = false;  // keep hydrogen (and deuterium) atoms
   bool waters = false;     // keep water molecules
 };
+template <>
+const ParameterTable<ReadOptions>& parameters<ReadOptions>();
 
 struct Molecule {
   std::string file;

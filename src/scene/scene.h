@@ -3,6 +3,8 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <map>
 #include <string>
 #include <vector>
@@ -61,9 +63,9 @@ struct SceneTrap {
 };
 
 struct SceneOutput {
-  std::filesystem::path trajectory;  // empty: none
+  std::string trajectory;  // relative to the run's output folder; empty: none
   std::uint64_t trajectory_every = 100;
-  std::filesystem::path observables;  // CSV; empty: none
+  std::string observables;  // CSV; empty: none
   std::uint64_t observables_every = 10;
 };
 
@@ -83,10 +85,31 @@ struct Scene {
   int threads = 0;
 };
 
-// Reads and builds a scene. Throws SceneError ("file:line:column: message") for a file that
-// cannot be read, a TOML syntax error, an unknown key (with the closest valid key), a value of
-// the wrong type, a missing value, or a value out of range.
-Scene load_scene(const std::filesystem::path& file);
+// Told what heavy step of building a scene runs (calibration, k-means), for a terminal.
+using SceneProgress = std::function<void(const std::string&)>;
+
+// A scene file read and checked but not built: parsing only parses. Building it runs the
+// calibrations and k-means it asks for; errors found then still name file, line and key.
+class ParsedScene {
+ public:
+  struct Parts;
+  explicit ParsedScene(std::unique_ptr<Parts> parts);
+  ParsedScene(ParsedScene&&) noexcept;
+  ~ParsedScene();
+  Scene build(const SceneProgress& progress = {});
+
+ private:
+  std::unique_ptr<Parts> parts_;
+};
+
+// Parses a scene; `name` stands for the file in messages. Throws SceneError ("file:line:column:
+// message") for a TOML syntax error, an unknown key (with the closest valid key, or the new
+// name of a renamed one, or the object type it belongs to), a value of the wrong type, a
+// missing value, or a value out of range.
+ParsedScene read_scene(const std::string& text, const std::string& name);
+
+// Reads and builds a scene (SceneError also for a file that cannot be read).
+Scene load_scene(const std::filesystem::path& file, const SceneProgress& progress = {});
 // The same from text (for tests); `name` stands for the file in messages.
 Scene parse_scene(const std::string& text, const std::string& name);
 

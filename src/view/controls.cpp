@@ -6,14 +6,15 @@
 
 namespace tsg {
 
-const std::vector<ObjectParameter>& object_parameters() {
-  static const std::vector<ObjectParameter> parameters = {
-      {"k_pp", &TensegrityParams::k_pp, {SpringRole::particle_particle}},
-      {"k_aa", &TensegrityParams::k_aa,
-       {SpringRole::anchor_anchor, SpringRole::bridge, SpringRole::brace}},
-      {"k_ap", &TensegrityParams::k_ap, {SpringRole::anchor_particle}},
-  };
-  return parameters;
+const std::vector<ObjectParameter>& live_parameters() {
+  static const std::vector<ObjectParameter> live = [] {
+    std::vector<ObjectParameter> out;
+    for (const Field<TensegrityParams>& f : parameters<TensegrityParams>().fields)
+      if (const std::vector<SpringRole> roles = spring_roles(f.key); !roles.empty())
+        out.push_back({f.key, std::get<double TensegrityParams::*>(f.member), roles});
+    return out;
+  }();
+  return live;
 }
 
 ObjectPrediction predict(const TensegrityParams& p, const Units& units) {

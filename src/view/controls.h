@@ -14,14 +14,14 @@
 
 namespace tsg {
 
-// An object parameter and the spring-end roles that take its value (model/tensegrity.cpp).
+// A spring constant of the tensegrity table and the spring-end roles that take its value.
 struct ObjectParameter {
   const char* name;
   double TensegrityParams::*field;
   std::vector<SpringRole> roles;
 };
-// k_pp, k_aa (sets, bridges, braces) and k_ap.
-const std::vector<ObjectParameter>& object_parameters();
+// The fields of the tensegrity table that change live (spring_roles: k_pp, k_aa, k_ap).
+const std::vector<ObjectParameter>& live_parameters();
 
 struct ObjectPrediction {
   double ei_sim = 0, ei_si = 0;  // flexural rigidity, simulation units and N m^2

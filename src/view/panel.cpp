@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <type_traits>
 
 #include "measure/linear.h"
 #include "view/scale_bar.h"
@@ -88,21 +89,46 @@ void Panel::hands(ViewSession& session) {
     ImGui::TextWrapped("%s", session.hand_events[i].c_str());
 }
 
+TSG_MEMBER_ACCESS_BEGIN
+// One field of a parameter table as a control: bounded numbers as sliders over their range,
+// others typed in (Enter applies), switches as check boxes, with the unit and doc as tooltip.
+template <class S>
+bool edit_field(const Field<S>& f, S& s) {
+  const bool changed = with_member(f, s, [&](auto& v) {
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<T, double>) {
+      if (f.range.min > -HUGE_VAL && f.range.max < HUGE_VAL) {
+        const double lo = f.range.min, hi = f.range.max_open ? 0.99 * f.range.max : f.range.max;
+        return ImGui::SliderScalar(f.key, ImGuiDataType_Double, &v, &lo, &hi, "%.3g");
+      }
+      return ImGui::InputDouble(f.key, &v, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue);
+    } else if constexpr (std::is_same_v<T, Vec3d>) {
+      double c[3] = {v.x, v.y, v.z};
+      if (!ImGui::InputScalarN(f.key, ImGuiDataType_Double, c, 3, nullptr, nullptr, "%.2e",
+                               ImGuiInputTextFlags_EnterReturnsTrue))
+        return false;
+      v = {c[0], c[1], c[2]};
+      return true;
+    } else if constexpr (std::is_same_v<T, bool>) {
+      return ImGui::Checkbox(f.key, &v);
+    } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+      return ImGui::InputScalar(f.key, ImGuiDataType_U64, &v, nullptr, nullptr, nullptr,
+                                ImGuiInputTextFlags_EnterReturnsTrue);
+    } else {
+      return false;
+    }
+  });
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s%s%s", f.doc, *f.unit ? "; " : "", f.unit);
+  return changed;
+}
+TSG_MEMBER_ACCESS_END
+
+// Every field of the environment's table: any may change between two cycles.
 void Panel::environment(ViewSession& session) {
   Environment env = session.simulation().environment();
   bool changed = false;
-  const double zero = 0, drag_max = 0.99;
-  changed |= ImGui::SliderScalar("drag", ImGuiDataType_Double, &env.drag, &zero, &drag_max, "%.3f");
-  double g[3] = {env.gravity.x, env.gravity.y, env.gravity.z};
-  if (ImGui::InputScalarN("gravity", ImGuiDataType_Double, g, 3, nullptr, nullptr, "%.2e",
-                          ImGuiInputTextFlags_EnterReturnsTrue)) {
-    env.gravity = {g[0], g[1], g[2]};
-    changed = true;
-  }
-  changed |= ImGui::InputDouble("collision", &env.collision_strength, 0, 0, "%.4g",
-                                ImGuiInputTextFlags_EnterReturnsTrue);
-  changed |= ImGui::InputDouble("temperature", &env.temperature, 0, 0, "%.3e",
-                                ImGuiInputTextFlags_EnterReturnsTrue);
+  for (const Field<Environment>& f : parameters<Environment>().fields)
+    changed |= edit_field(f, env);
   if (!changed) return;
   try {
     session.simulation().set_environment(env);
@@ -117,7 +143,7 @@ const ObjectPrediction& Panel::prediction(const ViewSession& session, std::size_
   const TensegrityParams& now = session.params[object];
   auto it = predictions_.find(object);
   bool current = it != predictions_.end();
-  for (const ObjectParameter& p : object_parameters())
+  for (const ObjectParameter& p : live_parameters())
     current = current && it->second.params.*p.field == now.*p.field;
   if (!current)
     it = predictions_.insert_or_assign(object, Cached{now, predict(now, session.scene().units)})
@@ -164,7 +190,7 @@ void Panel::object(ViewSession& session) {
   }
   ImGui::Checkbox(("every " + objects[k].name).c_str(), &all_copies_);
   const double drag = session.simulation().environment().drag;
-  for (const ObjectParameter& parameter : object_parameters()) {
+  for (const ObjectParameter& parameter : live_parameters()) {
     double value = session.params[k].*parameter.field;
     if (!ImGui::InputDouble(parameter.name, &value, 0, 0, "%.5g",
                             ImGuiInputTextFlags_EnterReturnsTrue))

@@ -134,7 +134,7 @@ TEST(Cli, BendReportsRigidityAsJson) {
   EXPECT_NEAR(j["deflection_ratio"].get<double>(), 0.01, 1e-6);  // the automatic push
   EXPECT_NEAR(j["ei_si"].get<double>() / j["ei_sim"].get<double>(),
               6.4761023597e-21 * 24e-9 * 24e-9 * 24e-9 / std::pow(4e-6 / 90, 2), 1e-30);
-  const Result dyn = run("bend --sections 4 --section-length 5 --json -");
+  const Result dyn = run("bend --n-sections 4 --section-length 5 --json -");
   ASSERT_EQ(dyn.status, 0) << dyn.output;
   const nlohmann::json d = nlohmann::json::parse(dyn.output.substr(dyn.output.find('{')));
   for (const char* key : {"retardation_cycles", "relaxation_cycles", "converged"})
@@ -145,7 +145,7 @@ TEST(Cli, BendReportsRigidityAsJson) {
   const Result from_scene = run("bend --method static --scene " + std::string(TSG_EXAMPLES_DIR) +
                                 "/cantilever.toml --object microtubule");
   EXPECT_EQ(from_scene.status, 0) << from_scene.output;
-  const Result bad = run("bend --sections 0");
+  const Result bad = run("bend --n-sections 0");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.output.find("n_sections"), std::string::npos) << bad.output;
 }
@@ -157,11 +157,11 @@ TEST(Cli, MechanicsJobsWriteTheirJsonKeys) {
     std::string args, file;
     std::vector<std::string> keys;
   } jobs[] = {
-      {"creep --sections 4 --section-length 5", "creep.json",
+      {"creep --n-sections 4 --section-length 5", "creep.json",
        {"tau_load", "tau_recovery", "r2_load", "r2_recovery", "permanent_deformation"}},
       {"calibrate --ei 1e-26", "calibrate.json",
        {"params", "ei_target", "ei_measured", "relative_error"}},
-      {"stability --sections 4 --section-length 5 --kaa-values 0.1,1.2 --kap-values 0.1",
+      {"stability --n-sections 4 --section-length 5 --kaa-values 0.1,1.2 --kap-values 0.1",
        "stability.json", {"cells", "disagreements"}}};
   for (const Job& j : jobs) {
     const Result r = run(j.args + " --json " + (dir / j.file).string());
@@ -186,7 +186,7 @@ TEST(Cli, PdbInfoAndCoarseGrainIntoARunnableScene) {
   EXPECT_EQ(j["length_unit"], "angstrom");
   const auto dir = temp_dir() / "pdb";
   std::filesystem::create_directories(dir);
-  const Result cg = run("pdb coarse-grain " + fixture + " -k 3 --out " + (dir / "cg.toml").string());
+  const Result cg = run("pdb coarse-grain " + fixture + " --grains 3 --out " + (dir / "cg.toml").string());
   ASSERT_EQ(cg.status, 0) << cg.output;
   EXPECT_NE(cg.output.find("grain 2:"), std::string::npos) << cg.output;
   const Result ran = run("run " + (dir / "cg.toml").string() + " --cycles 50 --json --out " + dir.string());

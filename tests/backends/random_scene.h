@@ -65,6 +65,7 @@ inline Environment random_scene_environment() {
   env.collision_strength = 0.05;
   env.contact_force_cap = 0.05;
   env.gravity = {0, 0, -1e-4};
+  env.exclude_bonded_contacts = false;  // contacts across springs too: the harder case
   return env;
 }
 

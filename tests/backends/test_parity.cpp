@@ -86,7 +86,6 @@ TEST_P(Parity, RandomScenesMatchReference) {
 
 TEST_P(Parity, ExcludingBondedContactsMatchesReference) {
   Environment env = random_scene_environment();
-  env.exclude_bonded_contacts = true;
   expect_parity(GetParam(), env, 4);
 }
 

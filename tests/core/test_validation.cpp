@@ -43,7 +43,7 @@ TEST(Validation, EnvironmentNamesTheBadParameter) {
   EXPECT_TRUE(mentions(env_error([](Environment& e) { e.drag = 1.0; }), "drag must be in [0, 1)"));
   EXPECT_TRUE(mentions(env_error([](Environment& e) { e.drag = -0.1; }), "drag"));
   EXPECT_TRUE(mentions(env_error([&](Environment& e) { e.drag = nan; }), "drag"));
-  EXPECT_TRUE(mentions(env_error([&](Environment& e) { e.gravity.y = nan; }), "gravity.y"));
+  EXPECT_TRUE(mentions(env_error([&](Environment& e) { e.gravity.y = nan; }), "gravity must be"));
   EXPECT_TRUE(mentions(env_error([](Environment& e) { e.collision_strength = -1; }),
                        "collision_strength"));
   EXPECT_TRUE(mentions(env_error([](Environment& e) { e.contact_force_cap = 0; }),

@@ -45,7 +45,6 @@ Pair two_arms(JointKind kind) {
 double turn(JointKind kind, Vec3d axis, double torque, std::uint64_t cycles) {
   Pair pair = two_arms(kind);
   Environment env;
-  env.exclude_bonded_contacts = true;
   Simulation sim(pair.system, make_cpu_backend<double>(), env);
   const System& s = pair.system;
   const bool twist = std::abs(axis.x) > 0.5;

@@ -190,7 +190,6 @@ TEST(Tensegrity, BuiltShapeIsInEquilibrium) {
       p.section_length = 6;
       p.twist_brace = brace;
       Environment env;
-      env.exclude_bonded_contacts = true;
       for (Vec3d offset : {Vec3d{}, Vec3d{100, -50, 30}}) {
         std::vector<Vec3d> path = paths[k];
         for (Vec3d& x : path) x += offset;
@@ -225,7 +224,6 @@ std::pair<double, double> end_deflection(bool tensegrity) {
     for (int i = 0; i < 10; ++i) s.nodes.fixed[obj.particles[std::size_t(i)]] = 1;  // the clamp
   }
   Environment env;
-  env.exclude_bonded_contacts = true;
   Simulation sim(s, make_cpu_backend<double>(), env);
   for (std::size_t i = 90; i < 100; ++i) sim.set_force(obj.particles[i], {0, 1e-6, 0});
   sim.run(80000);

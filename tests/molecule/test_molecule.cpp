@@ -143,10 +143,10 @@ TEST(KMeans, RecoversKnownClustersDeterministically) {
 
 TEST(KMeans, GrainMeanBIsTheMeanOfItsAtoms) {
   const Molecule m = read_molecule((fixtures / "tubulin_fragment.pdb").string());
-  CoarseParams p;
-  p.k = 4;
+  MoleculeModelParams p;
+  p.grains = 4;
   const CoarseModel cm = coarse_grain(m, p);
-  for (std::uint32_t g = 0; g < p.k; ++g) {
+  for (std::uint32_t g = 0; g < p.grains; ++g) {
     double sum = 0;
     std::size_t n = 0;
     for (std::size_t i = 0; i < m.atoms.size(); ++i)
@@ -156,10 +156,10 @@ TEST(KMeans, GrainMeanBIsTheMeanOfItsAtoms) {
       EXPECT_NEAR(cm.grains[g].mean_b, sum / double(n), 1e-9);
     }
   }
-  p.k = 57;
+  p.grains = 57;
   EXPECT_THROW(coarse_grain(m, p), ParameterError);
   System s;
-  p.k = 4;
+  p.grains = 4;
   const ObjectNodes obj = add_coarse_model(s, cm, p, {}, 0);
   ASSERT_EQ(obj.b_factor.size(), 4u);
   EXPECT_DOUBLE_EQ(obj.b_factor[0], cm.grains[0].mean_b);
@@ -176,7 +176,6 @@ void elasticity(const Molecule& m, std::uint32_t pulled_atom) {
   const ObjectNodes obj = add_atomic_model(s, m, {}, {}, 0);
   EXPECT_LT(stiffest_mode(s), stability_limit(0.05));
   Environment env;
-  env.exclude_bonded_contacts = true;
   Simulation sim(s, make_cpu_backend<float>(), env);
   sim.run(1000);
   const double still = superposed_rmsd(sim.state().position, s.nodes.position);

@@ -11,6 +11,7 @@
 #include "backends/registry.h"
 #include "model/centre_line.h"
 #include "model/units.h"
+#include "scene/key_docs.h"
 #include "scene/scene.h"
 #include "scene/scene_run.h"
 
@@ -67,10 +68,10 @@ TEST(Scene, ErrorsNameFileLineAndKey) {
   // Out of range, reported at the key's line by the engine's own check.
   e = error_of("[environment]\nseed = 3\ndrag = 1.5\n[[object]]\nname = \"a\"\n");
   EXPECT_NE(e.find("bad.toml:3:"), std::string::npos) << e;
-  EXPECT_NE(e.find("drag must be in [0, 1)"), std::string::npos) << e;
+  EXPECT_NE(e.find("environment.drag: must be in [0, 1), got 1.5"), std::string::npos) << e;
   // A missing value.
   e = error_of("[[object]]\ntype = \"tensegrity\"\n");
-  EXPECT_NE(e.find("needs a 'name'"), std::string::npos) << e;
+  EXPECT_NE(e.find("needs 'name'"), std::string::npos) << e;
   // A builder's refusal points at its key.
   e = error_of("[[object]]\nname = \"a\"\nn_sections = 3\nbridge = 3\n");
   EXPECT_NE(e.find("bad.toml:4:"), std::string::npos) << e;
@@ -85,6 +86,81 @@ TEST(Scene, ErrorsNameFileLineAndKey) {
   e = error_of("[[object]]\nname = \"a\"\nplacement = \"random\"\ncount = 50\nbox_min = [0, 0, 0]\n"
                "box_max = [100, 3, 3]\n");
   EXPECT_NE(e.find("copies fit in the box"), std::string::npos) << e;
+}
+
+TEST(Scene, EveryKeyHasOneTypeAndOneMeaning) {
+  // A key of another object type is refused, naming the type it belongs to.
+  std::string e = error_of("[[object]]\nname = \"a\"\nhydrogens = true\n");
+  EXPECT_NE(e.find("bad.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("a key of molecule objects; this object's type is tensegrity"),
+            std::string::npos) << e;
+  e = error_of("[[object]]\nname = \"a\"\nk_spring = 0.2\n");
+  EXPECT_NE(e.find("this object's type is tensegrity"), std::string::npos) << e;
+  e = error_of("[[object]]\nname = \"a\"\ntype = \"spring_compound\"\nk_ap = 0.2\n");
+  EXPECT_NE(e.find("a key of tensegrity objects"), std::string::npos) << e;
+  // A key that means nothing anywhere gets the closest key of this type.
+  e = error_of("[[object]]\nname = \"a\"\nn_section = 3\n");
+  EXPECT_NE(e.find("did you mean 'n_sections'"), std::string::npos) << e;
+  // Keys that had two meanings are renamed; the old names say what to write instead.
+  e = error_of("[[object]]\nname = \"a\"\nplacement = \"random\"\nseed = 3\n");
+  EXPECT_NE(e.find("is now 'placement_seed'"), std::string::npos) << e;
+  e = error_of("[[object]]\nname = \"a\"\nplacement = \"lattice\"\nspacing = [5, 5, 5]\n");
+  EXPECT_NE(e.find("now 'lattice_spacing'"), std::string::npos) << e;
+  e = error_of("[[object]]\nname = \"a\"\ntype = \"spring_compound\"\nk = 0.2\n");
+  EXPECT_NE(e.find("is now 'k_spring'"), std::string::npos) << e;
+  e = error_of("[[object]]\nname = \"a\"\ntype = \"molecule\"\nfile = \"x.pdb\"\nk = 6\n");
+  EXPECT_NE(e.find("bad.toml:5:"), std::string::npos) << e;
+  EXPECT_NE(e.find("is now 'grains'"), std::string::npos) << e;
+  e = error_of(std::string(minimal) + "[[object]]\nname = \"b\"\n[[joint]]\na = \"mt\"\n"
+               "b = \"b\"\nk = 0.1\n");
+  EXPECT_NE(e.find("is now 'k_spring'"), std::string::npos) << e;
+  // Ranges come from the parameter tables, reported at the key.
+  e = error_of("[[object]]\nname = \"a\"\nk_pp = -1\n");
+  EXPECT_NE(e.find("bad.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("object[0].k_pp: must be > 0, got -1"), std::string::npos) << e;
+  e = error_of("[hands]\nframe_rate = 0\n[[object]]\nname = \"a\"\n");
+  EXPECT_NE(e.find("hands.frame_rate: must be > 0"), std::string::npos) << e;
+}
+
+TEST(Scene, ParsingOnlyParses) {
+  // An unreachable rigidity and a molecule file that is not there are found when the scene is
+  // built, not when it is read; the errors still name file, line and key.
+  ParsedScene parsed = read_scene("[units]\npreset = \"microtubule\"\n[[object]]\nname = \"a\"\n"
+                                  "section_length = 10\nei = 1e-18\n", "later.toml");
+  try {
+    parsed.build();
+    FAIL() << "built";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("later.toml:6:"), std::string::npos) << e.what();
+  }
+  ParsedScene molecule = read_scene("[[object]]\nname = \"m\"\ntype = \"molecule\"\n"
+                                    "file = \"/nonexistent.pdb\"\n", "m.toml");
+  std::vector<std::string> told;
+  try {
+    molecule.build([&](const std::string& step) { told.push_back(step); });
+    FAIL() << "built";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("m.toml:4:"), std::string::npos) << e.what();
+  }
+  // A calibration tells the progress callback what runs.
+  told.clear();
+  read_scene("[units]\npreset = \"microtubule\"\n[[object]]\nname = \"mt\"\nei = 1e-26\n",
+             "ei.toml")
+      .build([&](const std::string& step) { told.push_back(step); });
+  ASSERT_EQ(told.size(), 1u);
+  EXPECT_NE(told[0].find("calibrating"), std::string::npos) << told[0];
+}
+
+// docs/scenes.md shows the key tables exactly as the parameter tables give them.
+TEST(Scene, TheDocumentedKeysAreTheTables) {
+  const std::string doc = read(std::filesystem::path(TSG_DOCS_DIR) / "scenes.md");
+  const std::string begin = "<!-- keys: generated by `tsg keys`; a test compares -->\n";
+  const std::string end = "<!-- end of keys -->";
+  const std::size_t from = doc.find(begin), to = doc.find(end);
+  ASSERT_NE(from, std::string::npos) << "docs/scenes.md has no generated key tables";
+  ASSERT_NE(to, std::string::npos);
+  EXPECT_EQ(doc.substr(from + begin.size(), to - from - begin.size()), scene_key_tables())
+      << "docs/scenes.md differs from the parameter tables: paste the output of `tsg keys`";
 }
 
 TEST(Scene, AnObjectMayAskForItsRigidity) {

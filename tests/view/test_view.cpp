@@ -166,7 +166,7 @@ TEST(Controls, ParameterChangeLandsBetweenTwoCycles) {
   changed.advance(50);
   same.advance(50);
   const NodeState before = changed.simulation().state();
-  const ObjectParameter& k_ap = object_parameters()[2];
+  const ObjectParameter& k_ap = live_parameters()[2];
   ASSERT_STREQ(k_ap.name, "k_ap");
   set_object_parameter(changed.simulation(), {scene.objects[0].nodes.id}, k_ap, 0.4);
   EXPECT_EQ(changed.simulation().cycle(), 50u);  // no restart

@@ -1,0 +1,151 @@
+#include "scene/scene_spec.h"
+
+#include "core/environment.h"
+
+namespace tsg {
+
+template <>
+const ParameterTable<UnitsPreset>& parameters<UnitsPreset>() {
+  static const ParameterTable<UnitsPreset> table{
+      "units",
+      {{"preset", &UnitsPreset::preset, "", finite,
+        "the starting point the other keys change: simulation (every scale 1), microtubule (24 "
+        "nm, 44.44 ns per cycle), molecule (3.4 Angstrom)",
+        {"simulation", "microtubule", "molecule"}}}};
+  return table;
+}
+
+template <>
+const ParameterTable<Scene>& parameters<Scene>() {
+  static const ParameterTable<Scene> table{
+      "run",
+      {{"cycles", &Scene::cycles, "cycles", non_negative, "length of `tsg run`"},
+       {"backend", &Scene::backend, "", finite, "reference, cpu or cuda (tsg backends)"},
+       {"threads", &Scene::threads, "", non_negative, "cpu threads; 0: chosen for the size"}}};
+  return table;
+}
+
+template <>
+const ParameterTable<SceneOutput>& parameters<SceneOutput>() {
+  using O = SceneOutput;
+  static const ParameterTable<O> table{
+      "output",
+      {{"trajectory", &O::trajectory, "", finite,
+        "extended XYZ file (VMD, OVITO), relative to --out; empty: none"},
+       {"trajectory_every", &O::trajectory_every, "cycles", at_least_one, "between frames"},
+       {"observables", &O::observables, "", finite,
+        "CSV of cycle, time_s, kinetic_temperature, max_speed, contacts, capped_contacts"},
+       {"observables_every", &O::observables_every, "cycles", at_least_one, "between rows"}}};
+  return table;
+}
+
+template <>
+const ParameterTable<ObjectCommon>& parameters<ObjectCommon>() {
+  using C = ObjectCommon;
+  static const ParameterTable<C> table{
+      "object",
+      {{"name", &C::name, "", finite, "unique; copies of a placement share it", {}, true},
+       {"type", &C::type, "", finite, "tensegrity, spring_compound or molecule"},
+       {"fix_anchor_sets", &C::fix_anchor_sets, "", finite,
+        "anchor sets held fixed (indices, -1: the last)"},
+       {"fix_particles", &C::fix_particles, "", finite, "particles held fixed (indices)"},
+       {"b_factor", &C::b_factor, "Angstrom^2", non_negative,
+        "what a haptic finger feels on an object without atoms"}}};
+  return table;
+}
+
+template <>
+const ParameterTable<PlacementSpec>& parameters<PlacementSpec>() {
+  using P = PlacementSpec;
+  static const ParameterTable<P> table{
+      "object: placement",
+      {{"placement", &P::placement, "", finite, "explicit, lattice or random",
+        {"explicit", "lattice", "random"}},
+       {"origin", &P::origin, "diameters", finite, "first particle (explicit, lattice)"},
+       {"direction", &P::direction, "", finite, "axis (explicit, lattice)"},
+       {"path", &P::path, "diameters", finite,
+        "explicit tensegrity: a polyline (or smooth curve) to follow instead of a straight line"},
+       {"smooth", &P::smooth, "", finite, "path: a smooth curve through its points"},
+       {"lattice_count", &P::lattice_count, "copies", at_least_one, "lattice: copies along x, y, z"},
+       {"lattice_spacing", &P::lattice_spacing, "diameters", finite,
+        "lattice: between the copies' origins along x, y, z"},
+       {"count", &P::count, "copies", at_least_one, "random: how many"},
+       {"box_min", &P::box_min, "diameters", finite, "random: every particle inside the box"},
+       {"box_max", &P::box_max, "diameters", finite, "random: the box's other corner"},
+       {"placement_seed", &P::placement_seed, "", non_negative, "random: positions and turns"}}};
+  return table;
+}
+
+template <>
+const ParameterTable<LoadSpec>& parameters<LoadSpec>() {
+  static const ParameterTable<LoadSpec> table{
+      "object.load",
+      {{"end_particles", &LoadSpec::end_particles, "particles", at_least_one,
+        "the last particles of the object that carry the force"},
+       {"force", &LoadSpec::force, "force", finite, "on each of them, every cycle"}}};
+  return table;
+}
+
+template <>
+const ParameterTable<ShapeSpec>& parameters<ShapeSpec>() {
+  static const ParameterTable<ShapeSpec> table{
+      "object.shape",
+      {{"name", &ShapeSpec::name, "", finite, "the shape's own name (not 'initial')", {}, true},
+       {"path", &ShapeSpec::path, "diameters", finite, "the path the rest shape is built along",
+        {}, true},
+       {"smooth", &ShapeSpec::smooth, "", finite, "a smooth curve through the path's points"}}};
+  return table;
+}
+
+template <>
+const ParameterTable<JointSpec>& parameters<JointSpec>() {
+  using J = JointSpec;
+  static const ParameterTable<J> table{
+      "joint",
+      {{"type", &J::type, "", finite, "hinge, rotational or ball_and_socket",
+        {"hinge", "rotational", "ball_and_socket"}},
+       {"a", &J::a, "", finite, "the first object's name", {}, true},
+       {"b", &J::b, "", finite, "the second object's name", {}, true},
+       {"k_spring", &J::k_spring, "force/diameter", positive, "constant of every joint spring"},
+       {"hinge_axis", &J::hinge_axis, "", finite,
+        "hinge: its axis ([0, 0, 0]: across the connection)"}}};
+  return table;
+}
+
+template <>
+const ParameterTable<TrapSpec>& parameters<TrapSpec>() {
+  using T = TrapSpec;
+  static const ParameterTable<T> table{
+      "trap",
+      {{"object", &T::object, "", finite, "the object's name", {}, true},
+       {"particle", &T::particle, "", non_negative, "index of the particle in the object"},
+       {"offset", &T::offset, "diameters", finite, "target: the particle's position plus this"},
+       {"stiffness", &T::stiffness, "force/diameter", non_negative, "of the trap spring"},
+       {"release", &T::release, "cycle", non_negative, "removed at this cycle (0: never)"}}};
+  return table;
+}
+
+template <>
+const ParameterTable<TriggerSpec>& parameters<TriggerSpec>() {
+  using T = TriggerSpec;
+  static const ParameterTable<T> table{
+      "trigger",
+      {{"cycle", &T::cycle, "cycle", non_negative, "when", {}, true},
+       {"object", &T::object, "", finite, "every object of this name...", {}, true},
+       {"shape", &T::shape, "", finite, "...takes this shape ('initial': the built one)", {},
+        true}}};
+  return table;
+}
+
+template <>
+const ParameterTable<HandsSetup>& parameters<HandsSetup>() {
+  static const ParameterTable<HandsSetup> table{
+      "hands",
+      {{"frame_rate", &HandsSetup::frame_rate_hz, "Hz", positive,
+        "tracking samples and haptic frames per second"},
+       {"cycles_per_frame", &HandsSetup::cycles_per_frame, "cycles", at_least_one,
+        "simulation cycles between two frames"}}};
+  return table;
+}
+
+}  // namespace tsg
