@@ -60,22 +60,36 @@ add_library(tsg_interact
 target_link_libraries(tsg_interact PUBLIC tsg_io tsg_core)
 
 add_library(tsg_scene
-  scene/hands_run.cpp
-  scene/scene.cpp
-  scene/scene_run.cpp)
+  scene/scene.cpp)
 target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core tsg_interact PRIVATE tsg_measure tsg_molecule
                       tomlplusplus::tomlplusplus)
 
 add_library(tsg_measure
+  measure/baseline.cpp
   measure/bend.cpp
   measure/calibrate.cpp
   measure/creep.cpp
   measure/fit.cpp
   measure/linear.cpp
+  measure/parity.cpp
   measure/stability.cpp
   measure/superpose.cpp
   measure/sweep.cpp)
-target_link_libraries(tsg_measure PUBLIC tsg_model tsg_backends tsg_core Eigen3::Eigen)
+target_link_libraries(tsg_measure PUBLIC tsg_model tsg_core Eigen3::Eigen)
+
+# What runs a scene over time, between scene and the front-ends (docs/architecture.md): scene
+# runs, hands, the live worker, the clock and pacer, the headless run and the hands replay.
+add_library(tsg_session
+  session/clock.cpp
+  session/hands_replay.cpp
+  session/hands_run.cpp
+  session/live_run.cpp
+  session/pacer.cpp
+  session/run_to_end.cpp
+  session/scene_backend.cpp
+  session/scene_run.cpp)
+target_link_libraries(tsg_session PUBLIC tsg_scene tsg_interact tsg_io tsg_core
+                      PRIVATE tsg_backends Threads::Threads)
 
 add_library(tsg_io
   io/atomic_file.cpp
@@ -92,14 +106,13 @@ add_library(tsg_view
   view/events.cpp
   view/headless.cpp
   view/image.cpp
-  view/live_run.cpp
   view/panel.cpp
   view/render.cpp
   view/renderer.cpp
   view/scale_bar.cpp
   view/view_session.cpp
   view/viewer.cpp)
-target_link_libraries(tsg_view PUBLIC tsg_scene tsg_measure tsg_io tsg_core
+target_link_libraries(tsg_view PUBLIC tsg_session tsg_scene tsg_measure tsg_io tsg_core
                       PRIVATE tsg_backends PkgConfig::epoxy glfw PkgConfig::imgui PNG::PNG
                       Threads::Threads)
 

@@ -2,7 +2,7 @@ include(GoogleTest)
 # One test program per layer; each backend test body runs for every backend present.
 function(tsg_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE tsg_backends tsg_model tsg_scene tsg_measure tsg_molecule tsg_interact tsg_io GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE tsg_backends tsg_model tsg_session tsg_scene tsg_measure tsg_molecule tsg_interact tsg_io GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -35,9 +35,15 @@ tsg_test(tsg_model_tests
   model/test_tensegrity.cpp)
 
 tsg_test(tsg_scene_tests
-  scene/test_hands_run.cpp
   scene/test_scene.cpp)
 target_compile_definitions(tsg_scene_tests PRIVATE
+                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+tsg_test(tsg_session_tests
+  session/test_hands_run.cpp
+  session/test_pacer.cpp
+  session/test_run_to_end.cpp)
+target_compile_definitions(tsg_session_tests PRIVATE
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 tsg_test(tsg_io_tests

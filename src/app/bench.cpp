@@ -22,9 +22,9 @@
 #include "molecule/molecule_model.h"
 #include "interact/haptic_device.h"
 #include "interact/procedural_hand.h"
-#include "scene/hands_run.h"
+#include "session/hands_run.h"
 #include "scene/scene.h"
-#include "scene/scene_run.h"
+#include "session/scene_run.h"
 #include "view/render.h"
 #if defined(TSG_HAVE_CUDA)
 #include "backends/cuda.h"
@@ -176,7 +176,7 @@ nlohmann::json bend_case(const std::string& backend) {
   const BendResult s = bend_static(c);
   const double static_s = seconds_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
-  const BendResult d = bend_dynamic(c, backend);
+  const BendResult d = bend_dynamic(c, make_backend(backend));
   const double dynamic_s = seconds_since(t1);
   std::fprintf(stderr, "bend_default   static %.4f s (EI_sim %.5g), dynamic %.2f s (%llu cycles, "
                "EI_sim %.5g)\n", static_s, s.ei_sim, dynamic_s, (unsigned long long)d.cycles,
@@ -253,7 +253,8 @@ nlohmann::json hands_case(const std::string& name, Scene scene, std::uint64_t cy
   scene.hands.cycles_per_frame = cycles_per_frame;
   ProceduralSource source(gesture_script("push"), Hand::right, true);
   const std::unique_ptr<HapticDevice> stick = open_simulated_device();
-  HandsRun with(scene, source, make_backend(backend, {threads}), stick.get());
+  FrameClock clock(scene.hands.frame_rate_hz);
+  HandsRun with(scene, source, make_backend(backend, {threads}), stick.get(), clock);
   SceneRun without(scene, make_backend(backend, {threads}));
   // Frames with and without hands alternate, so that a change in the machine's load while
   // the case runs falls on both alike.
@@ -261,6 +262,7 @@ nlohmann::json hands_case(const std::string& name, Scene scene, std::uint64_t cy
   std::size_t touching = 0;
   for (std::uint64_t f = 0; f < frames; ++f) {
     const auto t0 = std::chrono::steady_clock::now();
+    clock.next();
     const HandsFrame r = with.frame();
     with_s += seconds_since(t0);
     engine_s += r.simulate_s;

@@ -7,6 +7,7 @@
 
 #include "app/jobs.h"
 #include "app/object_options.h"
+#include "backends/registry.h"
 #include "io/atomic_file.h"
 #include "io/svg_plot.h"
 #include "core/error.h"
@@ -80,7 +81,7 @@ void add_bend_command(CLI::App& app) {
     const double push = c.push;
     std::vector<BendResult> results;
     if (opt->method != "dynamic") results.push_back(bend_static(c));
-    if (opt->method != "static") results.push_back(bend_dynamic(c, opt->backend));
+    if (opt->method != "static") results.push_back(bend_dynamic(c, make_backend(opt->backend)));
     nlohmann::json doc = {{"params",
                            {{"k_pp", opt->p.k_pp}, {"k_aa", opt->p.k_aa}, {"k_ap", opt->p.k_ap},
                             {"anchor_distance", opt->p.anchor_distance},
@@ -92,7 +93,7 @@ void add_bend_command(CLI::App& app) {
                           {"push", push}};
     for (const BendResult& r : results) doc[r.method] = to_json(r, c, units);
     if (opt->method != "static") {  // the viscoelastic times of the same load: load and release
-      const CreepResult cr = creep(c, opt->backend);
+      const CreepResult cr = creep(c, make_backend(opt->backend));
       doc["retardation_cycles"] = cr.retardation_cycles;
       doc["retardation_s"] = units.time_s(double(cr.retardation_cycles));
       doc["relaxation_cycles"] = cr.relaxation_cycles;
@@ -126,7 +127,7 @@ void add_bend_command(CLI::App& app) {
     const BendResult& r = results.back();
     const double L = c.length, F = double(c.pushed) * push;
     std::vector<double> beam;
-    for (double x : r.x) beam.push_back(F * L * L * L / (6 * r.ei_sim) * (3 * (x / L) * (x / L) - (x / L) * (x / L) * (x / L)));
+    for (double x : r.x) beam.push_back(cantilever_deflection(F, L, r.ei_sim, x));
     if (!opt->csv.empty()) {
       std::string text = "x,y,y_eq28\n";
       for (std::size_t k = 0; k < r.x.size(); ++k) {

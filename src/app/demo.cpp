@@ -9,20 +9,14 @@
 #include "app/replay_hands.h"
 #include "app/run_scene.h"
 #include "backends/registry.h"
-#include "core/simulation.h"
+#include "measure/bend.h"
+#include "measure/parity.h"
 #include "model/chain_swarm.h"
 #include "view/render.h"
 #include "view/viewer.h"
 
 namespace tsg {
 namespace {
-
-double max_distance(const NodeState& a, const NodeState& b) {
-  double d = 0;
-  for (std::size_t i = 0; i < a.position.size(); ++i)
-    d = std::max(d, norm(a.position[i] - b.position[i]));
-  return d;
-}
 
 // The bend: end deflection under the scene's load and the flexural rigidity it implies by the
 // cantilever equation (thesis Eq. 25-26), and how much the deflection still changed at the end.
@@ -48,7 +42,7 @@ void bend(const RunSettings& settings) {
     force += f.y;
     pushed += f.y != 0;
   }
-  const double ei_sim = force * length * length * length / (3 * y);
+  const double ei_sim = cantilever_ei(force, length, y);
   std::printf("Bend: %zu end particles pushed by %.3g each; end deflection y(L) = %.4g diameters "
               "(%.3g m), L = %.0f diameters.\n",
               pushed, force / double(pushed), y, scene.units.length_m(y), length);
@@ -100,16 +94,13 @@ void add_demo_command(CLI::App& app) {
     env.temperature = 1e-4;
     const System system = build_chain_swarm(chains);
     const std::string backend = opt->settings.backend.empty() ? "cpu" : opt->settings.backend;
-    Simulation fast(system, make_backend(backend), env);
-    Simulation reference(system, make_backend("reference"), env);
     const std::uint64_t check = 200;
-    fast.run(check);
-    reference.run(check);
+    const double apart = backend_divergence(system, env, check, make_backend(backend),
+                                            make_backend("reference"));
     std::printf("%zu bead-spring chain particles with contacts and Brownian forces: after %llu "
                 "cycles from the same start and seed, %s and reference differ by at most %.2g "
                 "diameters.\n",
-                system.nodes.size(), (unsigned long long)check, fast.backend().name().c_str(),
-                max_distance(fast.state(), reference.state()));
+                system.nodes.size(), (unsigned long long)check, backend.c_str(), apart);
     std::printf("\nOpen the trajectories in OVITO or VMD; run your own scene with "
                 "./tsg run SCENE.toml (see docs/scenes.md).\n");
 

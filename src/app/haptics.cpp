@@ -10,11 +10,11 @@
 
 #include "app/jobs.h"
 #include "app/replay_hands.h"
-#include "backends/registry.h"
 #include "core/error.h"
 #include "interact/procedural_hand.h"
 #include "io/atomic_file.h"
-#include "scene/hands_run.h"
+#include "session/hands_replay.h"
+#include "session/scene_backend.h"
 
 namespace tsg {
 namespace {
@@ -74,68 +74,45 @@ nlohmann::json replay_hands(const Scene& scene, const std::string& scene_file,
   const std::unique_ptr<TrackingSource> source = open_tracking_source(recording);
   const std::unique_ptr<HapticDevice> device = open_haptic_device(device_spec);
   const std::string backend = backend_name.empty() ? scene.backend : backend_name;
-  HandsRun run(scene, *source, make_backend(backend, {scene.threads}), device.get());
-    const bool terminal = ::isatty(2);
-    std::uint64_t frames = 0, cycles = 0, sent = 0, dropped = 0;
-    double latency_sum = 0, latency_max = 0, simulate_sum = 0;
-    nlohmann::json hands = nlohmann::json::object(), events = nlohmann::json::array();
-    std::array<std::array<int, 3>, 12> peak{};  // per hand site: frequency, amplitude, pressure
-    while (!run.done() && (max_frames == 0 || frames < max_frames)) {
-      const HandsFrame f = run.frame();
-      ++frames;
-      cycles += f.run.cycles;
-      sent += f.commands_sent;
-      dropped += f.commands_dropped;
-      latency_sum += f.latency_s;
-      latency_max = std::max(latency_max, f.latency_s);
-      simulate_sum += f.simulate_s;
-      for (std::size_t h = 0; h < 2; ++h)
-        if (f.hands[h])
-          for (std::size_t s = 0; s < haptic_site_count; ++s) {
-            const HapticCommand& c = f.hands[h]->sites[s].command;
-            auto& p = peak[h * haptic_site_count + s];
-            p = {std::max(p[0], int(c.frequency)), std::max(p[1], int(c.amplitude)),
-                 std::max(p[2], int(c.pressure))};
-          }
-      for (const std::string& e : run.events()) {
-        std::fprintf(stderr, "%s%s\n", terminal ? "\r\033[K" : "", e.c_str());
-        events.push_back(e);
-      }
-      run.events().clear();
-      if (terminal && frames % 30 == 0)
-        std::fprintf(stderr, "\r\033[Kframe %llu, %.2f s of tracking", (unsigned long long)frames,
-                     f.time_s);
+  const bool terminal = ::isatty(2);
+  const HandsReplay r = replay_hands(
+      scene, *source, scene_backend(scene, backend)(), device.get(), max_frames,
+      [terminal](const HandsFrame& f, const std::vector<std::string>& events) {
+        for (const std::string& e : events)
+          std::fprintf(stderr, "%s%s\n", terminal ? "\r\033[K" : "", e.c_str());
+        if (terminal && f.frame % 30 == 0)
+          std::fprintf(stderr, "\r\033[Kframe %llu, %.2f s of tracking",
+                       (unsigned long long)f.frame, f.time_s);
+      });
+  if (terminal) std::fprintf(stderr, "\r\033[K");
+  nlohmann::json hands = nlohmann::json::object();
+  for (Hand h : {Hand::left, Hand::right}) {
+    if (!r.hands[std::size_t(h)]) continue;
+    nlohmann::json sites = nlohmann::json::object();
+    for (std::size_t s = 0; s < haptic_site_count; ++s) {
+      const SiteFeedbackPeak& p = r.hands[std::size_t(h)]->peak[s];
+      sites[to_string(HapticSite(s))] = {
+          {"frequency", p.frequency}, {"amplitude", p.amplitude}, {"pressure", p.pressure}};
     }
-    if (terminal) std::fprintf(stderr, "\r\033[K");
-    for (Hand h : {Hand::left, Hand::right}) {
-      if (!run.hand(h)) continue;
-      nlohmann::json sites = nlohmann::json::object();
-      for (std::size_t s = 0; s < haptic_site_count; ++s) {
-        const auto& p = peak[std::size_t(h) * haptic_site_count + s];
-        sites[to_string(HapticSite(s))] = {{"frequency", p[0]}, {"amplitude", p[1]}, {"pressure", p[2]}};
-      }
-      hands[to_string(h)] = {{"particles", run.hand(h)->nodes.size()},
-                                                   {"peak_feedback", sites}};
-    }
-    const double mean_latency = frames ? latency_sum / double(frames) : 0;
-    const nlohmann::json summary = {
-        {"scene", scene_file},
-        {"recording", recording},
-        {"backend", backend},
-        {"frames", frames},
-        {"tracking_s", run.time_s()},
-        {"cycles", cycles},
-        {"frame_rate_hz", scene.hands.frame_rate_hz},
-        {"hands", hands},
-        {"device", device ? device->name() : "none"},
-        {"device_summary", device ? device->summary() : ""},
-        {"commands_sent", sent},
-        {"commands_dropped", dropped},
-        {"latency_mean_s", mean_latency},
-        {"latency_max_s", latency_max},
-        {"simulate_mean_s", frames ? simulate_sum / double(frames) : 0},
-        {"events", events}};
-  return summary;
+    hands[to_string(h)] = {{"particles", r.hands[std::size_t(h)]->particles},
+                           {"peak_feedback", sites}};
+  }
+  return {{"scene", scene_file},
+          {"recording", recording},
+          {"backend", backend},
+          {"frames", r.frames},
+          {"tracking_s", r.tracking_s},
+          {"cycles", r.cycles},
+          {"frame_rate_hz", scene.hands.frame_rate_hz},
+          {"hands", hands},
+          {"device", device ? device->name() : "none"},
+          {"device_summary", device ? device->summary() : ""},
+          {"commands_sent", r.commands_sent},
+          {"commands_dropped", r.commands_dropped},
+          {"latency_mean_s", r.latency_mean_s},
+          {"latency_max_s", r.latency_max_s},
+          {"simulate_mean_s", r.simulate_mean_s},
+          {"events", r.events}};
 }
 
 void print_replay_summary(const nlohmann::json& s) {

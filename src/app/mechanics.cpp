@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "backends/registry.h"
 #include "io/atomic_file.h"
 #include "io/svg_plot.h"
 #include "measure/calibrate.h"
@@ -51,7 +52,7 @@ void add_creep(CLI::App& app) {
     const Units u = units_named(opt->units);
     const Cantilever c = make_small_deflection_cantilever(opt->p);
     const double push = c.push;
-    const CreepResult r = creep(c, opt->backend);
+    const CreepResult r = creep(c, make_backend(opt->backend));
     std::printf("load:     tau = %.0f cycles (%.3g s), R^2 = %.4f, retardation %llu cycles\n",
                 r.load.tau, u.time_s(r.load.tau), r.load.r2,
                 (unsigned long long)r.retardation_cycles);
@@ -80,12 +81,7 @@ void add_creep(CLI::App& app) {
       write_file_atomically(opt->csv, text);
     }
     if (!opt->plot.empty()) {
-      std::vector<double> fit;
-      for (double t : r.cycle)
-        fit.push_back(t <= double(r.release_cycle)
-                          ? r.load.amplitude * (1 - std::exp(-t / r.load.tau))
-                          : r.recovery.amplitude *
-                                std::exp(-(t - double(r.release_cycle)) / r.recovery.tau));
+      const std::vector<double> fit = fitted_deflection(r);
       write_svg(opt->plot, {"Creep and recovery of the end deflection", "cycle",
                             "deflection y(L) (diameters)", false, false,
                             {{"simulation", r.cycle, r.deflection, false},
@@ -132,7 +128,8 @@ void add_calibrate(CLI::App& app) {
                           {"reachable_ei", {u.flexural_rigidity_si(r.ei_min),
                                             u.flexural_rigidity_si(r.ei_max)}}};
     if (opt->verify) {
-      const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params), opt->backend);
+      const BendResult d =
+          bend_dynamic(make_small_deflection_cantilever(r.params), make_backend(opt->backend));
       const double err = d.ei_sim / opt->q.ei_sim - 1;
       std::printf("dynamic bend: EI_sim %.6g (%+.3f %%) after %llu cycles\n", d.ei_sim, 100 * err,
                   (unsigned long long)d.cycles);
@@ -173,7 +170,7 @@ void add_stability(CLI::App& app) {
       for (double kaa : opt->k_aa) {
         TensegrityParams p = opt->p;
         p.k_aa = kaa, p.k_ap = kap;
-        const StabilityCell c = classify_stability(p, opt->backend);
+        const StabilityCell c = classify_stability(p, make_backend(opt->backend));
         const bool predicted_stable = c.stiffest_mode < c.limit;
         disagree += predicted_stable == (c.observed == Stability::broken);
         std::printf(" %10s", to_string(c.observed));

@@ -1,5 +1,6 @@
-// A scene replayed with tracked hands to its recording's end, headless, driving a haptic
-// device: the body of `tsg haptics replay`, also used by `tsg demo`.
+// A scene replayed with tracked hands to its recording's end (session/hands_replay.h), with
+// the source and device opened by name, events and progress on stderr, and a JSON summary:
+// `tsg haptics replay`, also used by `tsg demo`.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -10,15 +10,14 @@
 #include "app/jobs.h"
 #include "app/machine.h"
 #include "backends/registry.h"
-#include "core/simulation.h"
 #include "io/atomic_file.h"
 #include "io/svg_plot.h"
+#include "measure/baseline.h"
 #include "measure/calibrate.h"
 #include "measure/creep.h"
 #include "measure/linear.h"
 #include "measure/stability.h"
 #include "measure/sweep.h"
-#include "model/spring_compound.h"
 
 namespace tsg {
 namespace {
@@ -30,19 +29,8 @@ std::string fmt(const char* f, A... a) {
   return buf;
 }
 
-// End deflection of a clamped spring-compound chain of n particles after `cycles` cycles under
-// the same load as the filament (no equilibrium exists: it has no bending stiffness).
-double compound_deflection(std::uint32_t n, double push, std::uint32_t pushed, std::uint64_t cycles) {
-  System s;
-  const ObjectNodes obj = add_spring_compound(s, lattice_points({n, 1, 1}, 1.0), 2.5, 0.1, 0.5, 0);
-  for (std::uint32_t i = 0; i < pushed; ++i) s.nodes.fixed[obj.particles[i]] = 1;
-  Environment env;
-  env.exclude_bonded_contacts = true;
-  Simulation sim(s, make_backend("cpu"), env);
-  for (std::size_t i = n - pushed; i < n; ++i) sim.set_force(obj.particles[i], {0, push, 0});
-  sim.run(cycles);
-  return sim.state().position[obj.particles.back()].y;
-}
+// Every experiment of the report runs on a fresh cpu backend.
+std::unique_ptr<Backend> cpu() { return make_backend("cpu"); }
 
 void write_report(const std::filesystem::path& dir) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -69,7 +57,7 @@ void write_report(const std::filesystem::path& dir) {
     TensegrityParams p;
     p.k_aa = p.k_ap = k;
     const Cantilever c = make_small_deflection_cantilever(p);
-    const BendResult d = bend_dynamic(c, "cpu"), s = bend_static(c);
+    const BendResult d = bend_dynamic(c, cpu()), s = bend_static(c);
     md << "| " << name << fmt(" | %.2f | %.5g | %.5g | %+.2f %% | %.0f | %.2f %% |\n", k, d.ei_sim,
                               s.ei_sim, 100 * (d.ei_sim / s.ei_sim - 1), double(d.cycles),
                               100 * d.profile_max_error);
@@ -79,10 +67,10 @@ void write_report(const std::filesystem::path& dir) {
     profiles.series.push_back(series);
   }
   PlotSeries beam{"Eq. 28", {}, {}, false};
+  const double unit_ei = cantilever_ei(1, 1, 1);  // L = 1 bent to y(L) = 1 by a unit force
   for (int i = 0; i <= 50; ++i) {
-    const double s = i / 50.0;
-    beam.x.push_back(s);
-    beam.y.push_back(0.5 * (3 * s * s - s * s * s));
+    beam.x.push_back(i / 50.0);
+    beam.y.push_back(cantilever_deflection(1, 1, unit_ei, i / 50.0));
   }
   profiles.series.push_back(beam);
   write_svg((figures / "profiles.svg").string(), profiles);
@@ -92,8 +80,8 @@ void write_report(const std::filesystem::path& dir) {
   {
     TensegrityParams p;
     const Cantilever c = make_cantilever(p, 0, 1e-6);
-    const double filament = bend_dynamic(c, "cpu").deflection_end;
-    const double compound = compound_deflection(100, 1e-6, 10, 160000);
+    const double filament = bend_dynamic(c, cpu()).deflection_end;
+    const double compound = compound_deflection(cpu(), 100, 1e-6, 10, 10, 160000);
     md << "## Against the spring-compound baseline\n\nSame 100 particles, same load (10 x 1e-6), "
           "compound springs to neighbours within 2.5 diameters (k = 0.1), first 10 particles "
           "clamped: the filament settles at y(L) = "
@@ -111,7 +99,7 @@ void write_report(const std::filesystem::path& dir) {
   for (std::uint32_t n = 5; n <= 10; ++n) {
     TensegrityParams p;
     p.n_sections = n, p.section_length = 5;
-    const CreepResult r = creep(make_small_deflection_cantilever(p), "cpu");
+    const CreepResult r = creep(make_small_deflection_cantilever(p), cpu());
     md << fmt("| %u | %.0f | %.0f | %.0f | %.0f", n, 24.0 * (5 * n - 1), double(r.retardation_cycles),
               double(r.relaxation_cycles), r.load.tau)
        << " | " << thesis8[n - 5] << " |\n";
@@ -120,7 +108,7 @@ void write_report(const std::filesystem::path& dir) {
   for (std::uint32_t l = 2; l <= 10; l += 2) {
     TensegrityParams p;
     p.section_length = l;
-    const CreepResult r = creep(make_small_deflection_cantilever(p), "cpu");
+    const CreepResult r = creep(make_small_deflection_cantilever(p), cpu());
     md << fmt("| %u | %.0f | %.0f | %.0f | %.0f", l, 24.0 * (10 * l - 1), double(r.retardation_cycles),
               double(r.relaxation_cycles), r.load.tau)
        << " | " << thesis9[l / 2 - 1] << " |\n";
@@ -132,12 +120,8 @@ void write_report(const std::filesystem::path& dir) {
   // Creep of the default object.
   {
     TensegrityParams p;
-    const CreepResult r = creep(make_small_deflection_cantilever(p), "cpu");
-    std::vector<double> fit;
-    for (double t : r.cycle)
-      fit.push_back(t <= double(r.release_cycle)
-                        ? r.load.amplitude * (1 - std::exp(-t / r.load.tau))
-                        : r.recovery.amplitude * std::exp(-(t - double(r.release_cycle)) / r.recovery.tau));
+    const CreepResult r = creep(make_small_deflection_cantilever(p), cpu());
+    const std::vector<double> fit = fitted_deflection(r);
     write_svg((figures / "creep.svg").string(),
               {"Creep and recovery, default object", "cycle", "y(L) (diameters)", false, false,
                {{"simulation", r.cycle, r.deflection, false}, {"Kelvin-Voigt", r.cycle, fit, false}}});
@@ -179,7 +163,7 @@ void write_report(const std::filesystem::path& dir) {
     for (double p_aa : kaa) {
       TensegrityParams p;
       p.k_aa = p_aa, p.k_ap = p_ap;
-      const StabilityCell c = classify_stability(p, "cpu");
+      const StabilityCell c = classify_stability(p, cpu());
       disagreements += (c.stiffest_mode < c.limit) == (c.observed == Stability::broken);
       md << " " << to_string(c.observed) << " |";
     }
@@ -199,7 +183,7 @@ void write_report(const std::filesystem::path& dir) {
     CalibrateRequest q;  // from the default 10 x 10, lengthened where it cannot reach
     q.ei_sim = target / u.flexural_rigidity_si(1.0);
     const CalibrateResult r = calibrate(q);
-    const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params), "cpu");
+    const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params), cpu());
     md << fmt("| %.3g | %u x %u (%.2f um) | %.4g | %.4g | %.4g", target, r.params.n_sections,
               r.params.section_length, u.length_m(tensegrity_length(r.params)) * 1e6,
               r.params.k_ap, r.params.anchor_distance, u.flexural_rigidity_si(r.ei_sim))

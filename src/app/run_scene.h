@@ -1,5 +1,5 @@
-// Runs a scene to its end with its outputs (trajectory, observables) written atomically and
-// progress on a terminal: the body of `tsg run`, also used by `tsg demo`.
+// A scene run to its end with its outputs (session/run_to_end.h), with a progress line on a
+// terminal, Ctrl-C and a JSON summary: `tsg run`, also used by `tsg demo`.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -66,5 +68,9 @@ class Backend {
   virtual RunStatus run(const Environment& env, std::uint64_t first_cycle,
                         std::uint64_t cycles) = 0;
 };
+
+// A fresh backend on each call: for a run that is rebuilt (the viewer's reset) or an experiment
+// that needs several simulations.
+using BackendFactory = std::function<std::unique_ptr<Backend>()>;
 
 }  // namespace tsg

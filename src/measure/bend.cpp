@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "backends/registry.h"
 #include "core/error.h"
 #include "core/simulation.h"
 #include "measure/linear.h"
@@ -23,16 +22,24 @@ void analyse(const Cantilever& c, const std::vector<Vec3d>& position, BendResult
   const double L = c.length, yL = r.y.back();
   r.deflection_end = yL;
   const double force = double(c.pushed) * c.push;
-  r.ei_sim = force * L * L * L / (3.0 * yL);
+  r.ei_sim = cantilever_ei(force, L, yL);
   r.profile_max_error = 0;
   for (std::size_t k = 0; k < r.x.size(); ++k) {
-    const double s = r.x[k] / L;
-    const double beam = force * L * L * L / (6.0 * r.ei_sim) * (3 * s * s - s * s * s);
+    const double beam = cantilever_deflection(force, L, r.ei_sim, r.x[k]);
     r.profile_max_error = std::max(r.profile_max_error, std::abs(r.y[k] - beam) / std::abs(yL));
   }
 }
 
 }  // namespace
+
+double cantilever_ei(double force, double length, double deflection_end) {
+  return force * length * length * length / (3.0 * deflection_end);
+}
+
+double cantilever_deflection(double force, double length, double ei, double x) {
+  const double s = x / length;
+  return force * length * length * length / (6.0 * ei) * (3 * s * s - s * s * s);
+}
 
 Cantilever make_cantilever(const TensegrityParams& p, std::uint32_t pushed, double push) {
   require_positive("bend: push", push);
@@ -55,11 +62,11 @@ Cantilever make_small_deflection_cantilever(const TensegrityParams& p, std::uint
                          1e-5 * ratio * trial.length / bend_static(trial).deflection_end);
 }
 
-BendResult bend_dynamic(const Cantilever& c, const std::string& backend,
+BendResult bend_dynamic(const Cantilever& c, std::unique_ptr<Backend> backend,
                         std::uint64_t max_cycles, std::uint64_t window, double tolerance) {
   Environment env;
   env.exclude_bonded_contacts = true;
-  Simulation sim(c.system, make_backend(backend), env);
+  Simulation sim(c.system, std::move(backend), env);
   const auto& p = c.object.particles;
   for (std::size_t k = p.size() - c.pushed; k < p.size(); ++k) sim.set_force(p[k], {0, c.push, 0});
   BendResult r;

@@ -5,15 +5,23 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/backend.h"
 #include "core/system.h"
 #include "model/object.h"
 #include "model/tensegrity.h"
 #include "model/units.h"
 
 namespace tsg {
+
+// Eq. 25: the flexural rigidity of a cantilever of length L whose end deflects by y(L) under
+// the force F on its end: F L^3 / (3 y(L)).
+double cantilever_ei(double force, double length, double deflection_end);
+// Eq. 28: its deflection at x (0 at the clamp): F L^3 / (6 EI) (3 s^2 - s^3), s = x / L.
+double cantilever_deflection(double force, double length, double ei, double x);
 
 struct Cantilever {
   System system;       // the filament along +x from the origin, first anchor set fixed
@@ -43,10 +51,11 @@ struct BendResult {
   std::vector<double> x, y;      // the profile: particle position along the axis, deflection
 };
 
-// Runs the thesis's update until the end deflection has converged: the creep still to come,
-// estimated from the geometric shrinking of its change over successive windows of `window`
-// cycles, is below `tolerance` of y(L); or until `max_cycles` have run (converged = false).
-BendResult bend_dynamic(const Cantilever& c, const std::string& backend,
+// Runs the thesis's update on `backend` until the end deflection has converged: the creep still
+// to come, estimated from the geometric shrinking of its change over successive windows of
+// `window` cycles, is below `tolerance` of y(L); or until `max_cycles` have run (converged =
+// false).
+BendResult bend_dynamic(const Cantilever& c, std::unique_ptr<Backend> backend,
                         std::uint64_t max_cycles = 4000000, std::uint64_t window = 2000,
                         double tolerance = 1e-3);
 

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "backends/registry.h"
 #include "core/simulation.h"
 
 namespace tsg {
@@ -46,11 +45,20 @@ ExponentialFit fit_exponential(const std::vector<double>& t, const std::vector<d
   return f;
 }
 
-CreepResult creep(const Cantilever& c, const std::string& backend, std::uint64_t sample_every,
-                  std::uint64_t max_cycles) {
+std::vector<double> fitted_deflection(const CreepResult& r) {
+  std::vector<double> fit;
+  const double release = double(r.release_cycle);
+  for (double t : r.cycle)
+    fit.push_back(t <= release ? r.load.amplitude * (1 - std::exp(-t / r.load.tau))
+                               : r.recovery.amplitude * std::exp(-(t - release) / r.recovery.tau));
+  return fit;
+}
+
+CreepResult creep(const Cantilever& c, std::unique_ptr<Backend> backend,
+                  std::uint64_t sample_every, std::uint64_t max_cycles) {
   Environment env;
   env.exclude_bonded_contacts = true;
-  Simulation sim(c.system, make_backend(backend), env);
+  Simulation sim(c.system, std::move(backend), env);
   const auto& p = c.object.particles;
   const std::uint32_t tip = p.back();
   const double y0 = c.system.nodes.position[tip].y;

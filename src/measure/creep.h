@@ -31,9 +31,13 @@ struct CreepResult {
   bool converged = false;            // both branches settled before max_cycles
 };
 
+// The two Kelvin-Voigt fits at each sample's cycle: the load's up to the release, the
+// recovery's after it.
+std::vector<double> fitted_deflection(const CreepResult& r);
+
 // Holds the load until the creep left is below 0.1 % (as bend_dynamic), then releases and runs
 // as long again (at least until the same criterion holds for the recovery).
-CreepResult creep(const Cantilever& c, const std::string& backend, std::uint64_t sample_every = 100,
-                  std::uint64_t max_cycles = 4000000);
+CreepResult creep(const Cantilever& c, std::unique_ptr<Backend> backend,
+                  std::uint64_t sample_every = 100, std::uint64_t max_cycles = 4000000);
 
 }  // namespace tsg

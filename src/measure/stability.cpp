@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "backends/registry.h"
 #include "core/error.h"
 #include "core/simulation.h"
 #include "measure/bend.h"
@@ -19,7 +18,7 @@ const char* to_string(Stability s) {
   return "?";
 }
 
-StabilityCell classify_stability(TensegrityParams p, const std::string& backend,
+StabilityCell classify_stability(TensegrityParams p, std::unique_ptr<Backend> backend,
                                  std::uint64_t cycles) {
   StabilityCell cell;
   cell.k_aa = p.k_aa;
@@ -29,7 +28,7 @@ StabilityCell classify_stability(TensegrityParams p, const std::string& backend,
   env.exclude_bonded_contacts = true;
   cell.stiffest_mode = stiffest_mode(c.system);
   cell.limit = stability_limit(env.drag);
-  Simulation sim(c.system, make_backend(backend), env);
+  Simulation sim(c.system, std::move(backend), env);
   const auto& nodes = c.object.particles;
   for (std::size_t k = nodes.size() - c.pushed; k < nodes.size(); ++k)
     sim.set_force(nodes[k], {0, c.push, 0});

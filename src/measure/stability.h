@@ -3,8 +3,10 @@
 // of the linearised network (measure/linear.h).
 #pragma once
 
+#include <memory>
 #include <string>
 
+#include "core/backend.h"
 #include "model/tensegrity.h"
 
 namespace tsg {
@@ -24,7 +26,7 @@ struct StabilityCell {
 // moves more than the filament's length; vibrating when the kinetic energy in the last quarter
 // after release is more than half of that in the first quarter (no damping of an oscillation);
 // otherwise stable. Drag 0.05.
-StabilityCell classify_stability(TensegrityParams p, const std::string& backend,
+StabilityCell classify_stability(TensegrityParams p, std::unique_ptr<Backend> backend,
                                  std::uint64_t cycles = 4000);
 
 }  // namespace tsg

@@ -1,6 +1,7 @@
 // The orbit camera: it looks at a target from a distance along a direction given by yaw and
-// pitch. Its matrices drive the renderer, and project() / pixel_ray() map between the scene and
-// window pixels (x to the right, y downwards from the top-left corner), for picking and tests.
+// pitch. It makes the renderer's view and projection matrices, and project() / pixel_ray() map
+// between the scene and window pixels (x to the right, y downwards from the top-left corner),
+// for picking and tests.
 #pragma once
 
 #include <array>
@@ -8,10 +9,9 @@
 #include <vector>
 
 #include "core/vec3.h"
+#include "view/matrix.h"
 
 namespace tsg {
-
-using Mat4 = std::array<float, 16>;  // column-major, as OpenGL takes it
 
 struct Ray {
   Vec3d origin, direction;  // direction of unit length

@@ -56,7 +56,8 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
                              ": no picture would be made");
   HeadlessContext context(options.width, options.height);
   Renderer renderer;
-  ViewSession session(scene, options.settings);
+  FrameClock clock(frame_rate_hz(scene, options.settings));  // the same pictures every time
+  ViewSession session(scene, options.settings, clock);
   session.structure = options.structure;
   session.colour = options.colour;
 
@@ -67,9 +68,12 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
     session.begin_frame();
     if (!session.failure.empty()) throw std::runtime_error(session.failure);
     const std::uint64_t cycle = session.cycle();
+    clock.next();
     session.end_frame();
     const auto d0 = std::chrono::steady_clock::now();
-    renderer.draw(session.draw_list(), session.camera, options.width, options.height);
+    renderer.draw(session.draw_list(), view_matrix(session.camera),
+                  projection_matrix(session.camera, double(options.width) / options.height),
+                  options.width, options.height);
     context.finish();
     r.draw_s += seconds_since(d0);
     if (f % every == 0) {

@@ -107,8 +107,7 @@ unsigned link(const char* vs, const char* fs) {
   return p;
 }
 
-void set_matrices(unsigned program, const Camera& camera, int width, int height) {
-  const Mat4 v = view_matrix(camera), p = projection_matrix(camera, double(width) / height);
+void set_matrices(unsigned program, const Mat4& v, const Mat4& p) {
   glUniformMatrix4fv(glGetUniformLocation(program, "view"), 1, GL_FALSE, v.data());
   glUniformMatrix4fv(glGetUniformLocation(program, "projection"), 1, GL_FALSE, p.data());
 }
@@ -157,7 +156,8 @@ Renderer::~Renderer() {
   glDeleteProgram(line_program_);
 }
 
-void Renderer::draw(const DrawList& list, const Camera& camera, int width, int height) {
+void Renderer::draw(const DrawList& list, const Mat4& view, const Mat4& projection, int width,
+                    int height) {
   glViewport(0, 0, width, height);
   glClearColor(background_colour[0], background_colour[1], background_colour[2], 1);
   glClearDepth(1);
@@ -169,7 +169,7 @@ void Renderer::draw(const DrawList& list, const Camera& camera, int width, int h
 
   if (!list.spheres.empty()) {
     glUseProgram(sphere_program_);
-    set_matrices(sphere_program_, camera, width, height);
+    set_matrices(sphere_program_, view, projection);
     upload(sphere_buffer_, list.spheres);
     upload(colour_buffer_, list.sphere_colours);
     glBindVertexArray(sphere_vao_);
@@ -177,7 +177,7 @@ void Renderer::draw(const DrawList& list, const Camera& camera, int width, int h
   }
   if (!list.line_ends.empty()) {
     glUseProgram(line_program_);
-    set_matrices(line_program_, camera, width, height);
+    set_matrices(line_program_, view, projection);
     upload(line_buffer_, list.line_ends);
     glBindVertexArray(line_vao_);
     glDrawArrays(GL_LINES, 0, GLsizei(list.line_ends.size()));

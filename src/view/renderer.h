@@ -1,14 +1,16 @@
 // Draws a DrawList with OpenGL 4.1 core into the bound framebuffer: particles as ray-cast sphere
 // impostors (one instanced quad each; the fragment shader intersects the eye ray with the sphere
 // and writes its true depth, so spheres cut each other correctly), springs as lines. Needs a
-// current context; throws std::runtime_error with the compiler's log if a shader fails.
+// current context; throws std::runtime_error with the compiler's log if a shader fails. It knows
+// no camera: the caller gives the view and projection matrices (the orbit camera's, or each
+// eye's of a stereo headset).
 #pragma once
 
 #include <cstdint>
 #include <string>
 
 #include "view/appearance.h"
-#include "view/camera.h"
+#include "view/matrix.h"
 
 namespace tsg {
 
@@ -23,8 +25,9 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Clears the viewport (0, 0, width, height) and draws.
-  void draw(const DrawList& list, const Camera& camera, int width, int height);
+  // Clears the viewport (0, 0, width, height) and draws, the eye at the origin of view space.
+  void draw(const DrawList& list, const Mat4& view, const Mat4& projection, int width,
+            int height);
 
  private:
   unsigned sphere_program_ = 0, line_program_ = 0;

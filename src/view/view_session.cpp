@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "session/scene_backend.h"
 
 namespace tsg {
 namespace {
@@ -17,13 +18,19 @@ std::vector<TensegrityParams> scene_params(const Scene& scene) {
 
 }  // namespace
 
-ViewSession::ViewSession(const Scene& scene, ViewSettings settings)
+double frame_rate_hz(const Scene& scene, const ViewSettings& settings) {
+  if (settings.frame_rate_hz > 0) return settings.frame_rate_hz;
+  return settings.hands.empty() ? 60 : scene.hands.frame_rate_hz;
+}
+
+ViewSession::ViewSession(const Scene& scene, ViewSettings settings, const Clock& clock)
     : params(scene_params(scene)),
       settings_(std::move(settings)),
       hands_(open_tracking_source(settings_.hands)),
       mouse_hand_(dynamic_cast<PointerSource*>(hands_.get())),
       device_(open_haptic_device(settings_.haptic_device)),
-      live_(scene, settings_.backend, hands_.get(), device_.get()) {
+      live_(scene, scene_backend(scene, settings_.backend), clock, hands_.get(), device_.get()),
+      pacer_(clock, 1 / frame_rate_hz(scene, settings_), settings_.cycles_per_frame) {
   state_ = live_.simulation().state();
   reset_view();
 }
@@ -35,6 +42,7 @@ void ViewSession::reset_simulation() {
   stop_recording();
   grab_.reset();
   live_.reset();
+  pacer_.restart();
   params = scene_params(scene());
   state_ = live_.simulation().state();
   cycle_ = 0;
@@ -69,7 +77,13 @@ void ViewSession::begin_frame() {
 
 void ViewSession::end_frame() {
   ++frame_;
-  cycles_in_flight_ = failure.empty() && (!paused || step_) ? settings_.cycles_per_frame : 0;
+  pacer_.set_cycles_per_frame(settings_.cycles_per_frame);
+  if (failure.empty() && !paused) {
+    cycles_in_flight_ = pacer_.tick().cycles;
+  } else {  // a pause owes nothing when it ends; a step is one frame's cycles
+    pacer_.restart();
+    cycles_in_flight_ = failure.empty() && step_ ? settings_.cycles_per_frame : 0;
+  }
   step_ = false;
   live_.start(cycles_in_flight_);
 }

@@ -4,7 +4,8 @@
 // renderer (render.h) and the tests drive it the same way, one frame at a time:
 //   begin_frame()  wait for the batch in flight, read the state (the snapshot that is drawn)
 //   handle(...)    input; the panel changes the idle simulation here as well
-//   end_frame()    start the next batch of cycles_per_frame cycles, then draw the snapshot
+//   end_frame()    start the next batch: cycles_per_frame cycles per 1 / frame_rate of the
+//                  clock's time since the last frame (session/pacer.h), then draw the snapshot
 #pragma once
 
 #include <cstdint>
@@ -19,13 +20,18 @@
 #include "view/camera.h"
 #include "view/events.h"
 #include "interact/procedural_hand.h"
-#include "view/live_run.h"
+#include "session/clock.h"
+#include "session/live_run.h"
+#include "session/pacer.h"
 
 namespace tsg {
 
 struct ViewSettings {
   std::string backend;                // empty: the scene's
   std::uint64_t cycles_per_frame = 10;
+  // The frames cycles_per_frame is meant for; 0: the scene's hands frame rate with hands (so
+  // that they move as in a replay), else 60.
+  double frame_rate_hz = 0;
   double trap_stiffness = 0.05;       // of the grab spring, simulation units
   std::string out_dir = ".";          // screenshots and recordings
   // Particle hands (docs/haptics.md): a recording, procedural:push|pinch|sweep, or "mouse" (a
@@ -34,9 +40,14 @@ struct ViewSettings {
   std::string hands, haptic_device;
 };
 
+// settings.frame_rate_hz, or what 0 stands for.
+double frame_rate_hz(const Scene& scene, const ViewSettings& settings);
+
 class ViewSession {
  public:
-  ViewSession(const Scene& scene, ViewSettings settings);
+  // `clock` paces the simulation and the hands' tracking: the window's wall time, or whole
+  // frames (scripted and headless runs, tests).
+  ViewSession(const Scene& scene, ViewSettings settings, const Clock& clock);
 
   // A NumericalError of the batch (e.g. constants past the stability limit) is kept in
   // `failure`: the session pauses, shows the last good state and runs nothing until reset.
@@ -95,6 +106,7 @@ class ViewSession {
   PointerSource* mouse_hand_;  // hands_, when it is the mouse
   std::unique_ptr<HapticDevice> device_;
   LiveRun live_;
+  Pacer pacer_;
   NodeState state_;
   std::uint64_t cycle_ = 0, frame_ = 0, cycles_in_flight_ = 0;
   double cycles_per_second_ = 0, simulation_seconds_ = 0;

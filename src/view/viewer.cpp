@@ -7,6 +7,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -135,7 +136,12 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
   w.imgui = true;
 
   Renderer renderer;
-  ViewSession session(scene, options.settings);
+  // Scripted (--frames): whole frames, so that the events and the screenshot land on the same
+  // cycles every time; otherwise the wall clock paces the simulation and the hands.
+  const SteadyClock wall;
+  FrameClock frames(frame_rate_hz(scene, options.settings));
+  const Clock& clock = options.frames ? static_cast<const Clock&>(frames) : wall;
+  ViewSession session(scene, options.settings, clock);
   Panel panel;
   std::size_t next_event = 0;
   ViewerResult result;
@@ -180,9 +186,11 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
       result.camera = session.camera;
       result.width = fw, result.height = fh;
     }
+    frames.next();
     session.end_frame();  // the simulation runs on while this frame is drawn
 
-    renderer.draw(list, session.camera, fw, fh);
+    renderer.draw(list, view_matrix(session.camera),
+                  projection_matrix(session.camera, double(fw) / std::max(fh, 1)), fw, fh);
     if (panel.screenshot_requested || (last_frame && !options.screenshot.empty())) {
       const std::string path = last_frame && !options.screenshot.empty()
                                    ? options.screenshot

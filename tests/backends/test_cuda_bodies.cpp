@@ -16,7 +16,7 @@
 #include "interact/haptic_device.h"
 #include "backends/bitwise.h"
 #include "model/chain_swarm.h"
-#include "scene/hands_run.h"
+#include "session/hands_run.h"
 
 namespace tsg::test {
 namespace {
@@ -83,14 +83,17 @@ struct HandsOutcome {
 HandsOutcome run_hands(const std::string& name, std::unique_ptr<Backend> backend) {
   const std::string examples = TSG_EXAMPLES_DIR;
   ReplaySource source(read_recording(examples + "/recordings/hand_" + name + ".hands"));
-  HandsRun run(load_scene(examples + "/hands_" + name + ".toml"), source, std::move(backend),
-               nullptr);
+  const Scene scene = load_scene(examples + "/hands_" + name + ".toml");
+  FrameClock clock(scene.hands.frame_rate_hz);
+  HandsRun run(scene, source, std::move(backend), nullptr, clock);
   HandsOutcome o;
-  while (!run.done())
+  while (!run.done()) {
+    clock.next();
     for (const auto& hand : run.frame().hands)
       if (hand)
         for (const HapticSiteFrame& site : hand->sites)
           o.pressures.push_back(site.command.pressure);
+  }
   o.state = run.scene_run().simulation().state();
   return o;
 }

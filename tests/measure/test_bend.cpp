@@ -6,6 +6,7 @@
 
 #include "backends/registry.h"
 #include "core/error.h"
+#include "measure/baseline.h"
 #include "measure/bend.h"
 #include "measure/calibrate.h"
 #include "model/units.h"
@@ -16,12 +17,31 @@ namespace {
 
 // 1 %: the bound. The dynamic run stops when the estimated creep left is below 0.1 % of
 // y(L); the rest of the difference is the linearisation of the static solve (y/L = 1 %).
+// Eq. 25 and 28 by hand: F = 2 on the end of L = 10 deflecting it by 5 gives EI = 2000 / 15;
+// the curve passes through y(L) and at L / 2 is (3/4 - 1/8) / 2 = 5/16 of it.
+TEST(Bend, CantileverEquations) {
+  const double ei = cantilever_ei(2, 10, 5);
+  EXPECT_DOUBLE_EQ(ei, 2000.0 / 15);
+  EXPECT_DOUBLE_EQ(cantilever_deflection(2, 10, ei, 10), 5);
+  EXPECT_DOUBLE_EQ(cantilever_deflection(2, 10, ei, 5), 5 * 5.0 / 16);
+  EXPECT_EQ(cantilever_deflection(2, 10, ei, 0), 0);
+}
+
+// The spring-compound baseline has no bending stiffness: its end drifts on under the load,
+// while the filament has settled.
+TEST(Bend, TheCompoundBaselineKeepsDrifting) {
+  const double early = compound_deflection(make_backend("cpu", {1}), 30, 1e-6, 5, 5, 5000);
+  const double late = compound_deflection(make_backend("cpu", {1}), 30, 1e-6, 5, 5, 10000);
+  EXPECT_GT(early, 0);
+  EXPECT_GT(late, 1.2 * early);
+}
+
 TEST(Bend, StaticAndDynamicAgreeWithinOnePercent) {
   for (double k : {0.1, 0.3}) {
     TensegrityParams p;
     p.k_aa = p.k_ap = k;
     const Cantilever c = make_small_deflection_cantilever(p);
-    const BendResult s = bend_static(c), d = bend_dynamic(c, "cpu");
+    const BendResult s = bend_static(c), d = bend_dynamic(c, make_backend("cpu"));
     std::printf("k_aa = k_ap = %.2f: static EI_sim %.5g, dynamic %.5g after %llu cycles\n", k,
                 s.ei_sim, d.ei_sim, (unsigned long long)d.cycles);
     EXPECT_TRUE(d.converged);
@@ -43,7 +63,8 @@ TEST(Bend, CudaAgreesWithCpuWithinHalfAPercent) {
   q.ei_sim = 1e-25 / microtubule_units().flexural_rigidity_si(1.0);
   for (const TensegrityParams& p : {TensegrityParams{}, calibrate(q).params}) {
     const Cantilever c = make_small_deflection_cantilever(p);
-    const BendResult cpu = bend_dynamic(c, "cpu"), gpu = bend_dynamic(c, "cuda");
+    const BendResult cpu = bend_dynamic(c, make_backend("cpu"));
+    const BendResult gpu = bend_dynamic(c, make_backend("cuda"));
     std::printf("EI_sim: cpu %.6g (%llu cycles), cuda %.6g (%llu cycles)\n", cpu.ei_sim,
                 (unsigned long long)cpu.cycles, gpu.ei_sim, (unsigned long long)gpu.cycles);
     EXPECT_TRUE(gpu.converged);
@@ -62,7 +83,7 @@ TEST(Bend, ProfileFollowsTheCantileverEquation) {
     EXPECT_GT(s.ei_sim, 0);
   }
   TensegrityParams p;
-  const BendResult d = bend_dynamic(make_small_deflection_cantilever(p), "cpu");
+  const BendResult d = bend_dynamic(make_small_deflection_cantilever(p), make_backend("cpu"));
   EXPECT_LT(d.profile_max_error, 0.02);
 }
 

@@ -2,13 +2,16 @@
 // (small sizes; docs/mechanics.md has the full figures).
 #include <gtest/gtest.h>
 
+#include "backends/registry.h"
 #include "core/error.h"
 #include "measure/calibrate.h"
 #include "measure/creep.h"
 #include "measure/fit.h"
 #include "measure/linear.h"
+#include "measure/parity.h"
 #include "measure/stability.h"
 #include "measure/sweep.h"
+#include "model/chain_swarm.h"
 #include "model/units.h"
 
 namespace tsg::test {
@@ -20,7 +23,7 @@ TEST(Creep, KelvinVoigtBothWaysLongerObjectsSlowerNoPermanentSet) {
     TensegrityParams p;
     p.n_sections = sections;
     p.section_length = 5;
-    const CreepResult r = creep(make_cantilever(p, 0, 1e-5), "cpu");
+    const CreepResult r = creep(make_cantilever(p, 0, 1e-5), make_backend("cpu"));
     std::printf("%u sections: tau %.0f / %.0f cycles, R^2 %.4f / %.4f, retardation %llu, "
                 "permanent %.2e\n",
                 sections, r.load.tau, r.recovery.tau, r.load.r2, r.recovery.r2,
@@ -32,6 +35,16 @@ TEST(Creep, KelvinVoigtBothWaysLongerObjectsSlowerNoPermanentSet) {
     EXPECT_NEAR(r.load.tau / r.recovery.tau, 1.0, 0.1);  // one solid, both ways
     EXPECT_GT(r.retardation_cycles, previous);            // longer objects take longer
     previous = r.retardation_cycles;
+    // The fitted curves follow the samples: the load's up to the release, the recovery's after.
+    const std::vector<double> fit = fitted_deflection(r);
+    ASSERT_EQ(fit.size(), r.deflection.size());
+    double worst = 0, peak = 0;
+    for (std::size_t k = 0; k < fit.size(); ++k) {
+      worst = std::max(worst, std::abs(fit[k] - r.deflection[k]));
+      peak = std::max(peak, r.deflection[k]);
+    }
+    EXPECT_LT(worst, 0.1 * peak);
+    EXPECT_EQ(fit.front(), 0);
   }
 }
 
@@ -61,7 +74,8 @@ TEST(Calibrate, ReachesTargetsAsMeasuredDynamically) {
     const CalibrateResult r = calibrate(q);
     EXPECT_LT(std::abs(r.relative_error), 0.005);
     EXPECT_LT(r.stiffest_mode, r.limit);
-    const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params), "cpu");
+    const BendResult d =
+        bend_dynamic(make_small_deflection_cantilever(r.params), make_backend("cpu"));
     std::printf("EI %.1e N m^2: section_length %u, k_ap %.4g, anchor distance %.4g; dynamic "
                 "error %+.3f %%\n", ei, r.params.section_length, r.params.k_ap,
                 r.params.anchor_distance, 100 * (d.ei_sim / q.ei_sim - 1));
@@ -95,7 +109,7 @@ TEST(Stability, StiffestModePredictsBreaking) {
     for (double kaa : {0.1, 0.8, 1.2}) {
       TensegrityParams p;
       p.k_aa = kaa, p.k_ap = kap;
-      const StabilityCell c = classify_stability(p, "cpu");
+      const StabilityCell c = classify_stability(p, make_backend("cpu"));
       EXPECT_EQ(c.stiffest_mode >= c.limit, c.observed == Stability::broken)
           << "k_aa " << kaa << " k_ap " << kap << ": mode " << c.stiffest_mode;
       broken += c.observed == Stability::broken;
@@ -157,6 +171,25 @@ TEST(Fit, Eq31FormPredictsPointsLeftOut) {
   EXPECT_NEAR(r.f.c[1], 0.055, 0.02); // k_aa offset
   EXPECT_LT(r.held_out_mean_error, 0.1);
   EXPECT_GT(r.held_out, 20u);
+}
+
+// The demo's check: one backend twice agrees exactly; the float cpu backend stays near the
+// double reference, but not on its bits.
+TEST(Parity, BackendDivergence) {
+  ChainSwarmParams chains;
+  chains.chains = 4;
+  chains.length = 8;
+  chains.density = 0.3;
+  const System system = build_chain_swarm(chains);
+  Environment env;
+  env.temperature = 1e-4;
+  EXPECT_EQ(backend_divergence(system, env, 100, make_backend("cpu", {1}),
+                               make_backend("cpu", {2})),
+            0);
+  const double apart =
+      backend_divergence(system, env, 100, make_backend("cpu"), make_backend("reference"));
+  EXPECT_GT(apart, 0);
+  EXPECT_LT(apart, 1e-3);
 }
 
 }  // namespace

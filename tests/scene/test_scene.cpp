@@ -12,7 +12,7 @@
 #include "model/centre_line.h"
 #include "model/units.h"
 #include "scene/scene.h"
-#include "scene/scene_run.h"
+#include "session/scene_run.h"
 
 namespace tsg::test {
 namespace {

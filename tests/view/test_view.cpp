@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "backends/registry.h"
-#include "scene/scene_run.h"
+#include "session/scene_run.h"
 #include "view/controls.h"
 #include "view/events.h"
 #include "view/headless.h"
@@ -193,7 +193,8 @@ TEST(ViewSession, HandsAreDrawnAndFeelWhatTheyPress) {
   settings.hands = "procedural:push";
   settings.haptic_device = "sim";
   settings.cycles_per_frame = 100;
-  ViewSession session(scene, settings);
+  FrameClock clock(frame_rate_hz(scene, settings));
+  ViewSession session(scene, settings, clock);
   const std::size_t hand_nodes = session.scene().system.nodes.size() - scene.system.nodes.size();
   EXPECT_GT(hand_nodes, 50u);
   EXPECT_EQ(session.draw_list().spheres.size(), session.scene().system.particle_count());
@@ -202,6 +203,7 @@ TEST(ViewSession, HandsAreDrawnAndFeelWhatTheyPress) {
     session.begin_frame();
     if (session.hands_frame())
       pressed += session.hands_frame()->hands[1]->sites[index_site].command.pressure > 0;
+    clock.next();
     session.end_frame();
   }
   session.begin_frame();
@@ -218,7 +220,8 @@ TEST(ViewSession, MouseHandGoesWhereTheMousePoints) {
                                   "filament.toml");
   ViewSettings settings;
   settings.hands = "mouse";
-  ViewSession session(scene, settings);
+  FrameClock clock(frame_rate_hz(scene, settings));
+  ViewSession session(scene, settings, clock);
   ASSERT_TRUE(session.has_mouse_hand());
   session.begin_frame();
   session.handle({0, InputType::key, 0, 0, MouseButton::left, 'h'}, width, height);
@@ -230,6 +233,7 @@ TEST(ViewSession, MouseHandGoesWhereTheMousePoints) {
   const Vec3d point = ray.origin + ray.direction * (dot(session.camera.target - ray.origin, f) /
                                                     dot(ray.direction, f));
   for (int frame = 0; frame < 3; ++frame) {
+    clock.next();
     session.end_frame();
     session.begin_frame();
   }
@@ -240,6 +244,34 @@ TEST(ViewSession, MouseHandGoesWhereTheMousePoints) {
   // The index tip's lowest point is at the pointer: its centre is one tip radius (0.7) above.
   EXPECT_LT(nearest, 0.75);
   EXPECT_GT(norm(point), 5.0) << "the pointer moved the hand away from the origin";
+}
+
+// The session's clock paces the simulation: a frame period of the clock runs cycles_per_frame
+// cycles, a still clock none, a late frame the frames it missed (at most four), and a pause or a
+// step owes nothing afterwards.
+TEST(ViewSession, TheClockPacesTheSimulation) {
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  ViewSettings settings;
+  settings.cycles_per_frame = 10;
+  FrameClock clock(frame_rate_hz(scene, settings));
+  ViewSession session(scene, settings, clock);
+  const auto frame = [&](std::uint64_t periods) {
+    session.begin_frame();
+    clock.next(periods);
+    session.end_frame();
+    session.begin_frame();
+    return session.cycle();
+  };
+  EXPECT_EQ(frame(1), 10u);
+  EXPECT_EQ(frame(0), 10u);
+  EXPECT_EQ(frame(3), 40u);
+  EXPECT_EQ(frame(1000), 80u);
+  session.paused = true;
+  EXPECT_EQ(frame(50), 80u);
+  session.step();
+  EXPECT_EQ(frame(5), 90u);
+  session.paused = false;
+  EXPECT_EQ(frame(1), 100u);
 }
 
 TEST(Controls, StiffnessRaisesRigidityAndCanCrossTheStabilityLimit) {
@@ -427,7 +459,7 @@ TEST(Render, SpheresCoverThePixelsTheirRaysHit) {
     list.sphere_colours.push_back({1, 1, 1});
   }
   list.sphere_colours[2] = {1, 0, 0};
-  renderer.draw(list, camera, w, h);
+  renderer.draw(list, view_matrix(camera), projection_matrix(camera, double(w) / h), w, h);
   const Image image = context.read();
   int hit = 0, wrong = 0;
   for (int y = 0; y < h; ++y)

@@ -1,4 +1,4 @@
-#include "scene/scene_run.h"
+#include "session/scene_run.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -1,8 +1,7 @@
 // A scene simulated on a worker thread while the caller draws. Each frame the caller waits for
 // the batch in flight (finish), reads the state and changes the simulation while it is idle
-// (traps, parameters), then starts the next batch of a fixed number of cycles and draws what it
-// read: drawing and simulating overlap, and a frame always advances the simulation by the same
-// number of cycles.
+// (traps, parameters), then starts the next batch (as many cycles as the caller's Pacer gives)
+// and draws what it read: drawing and simulating overlap.
 #pragma once
 
 #include <condition_variable>
@@ -13,17 +12,19 @@
 #include <string>
 #include <thread>
 
-#include "scene/hands_run.h"
-#include "scene/scene_run.h"
+#include "core/backend.h"
+#include "session/hands_run.h"
+#include "session/scene_run.h"
 
 namespace tsg {
 
 class LiveRun {
  public:
-  // backend empty: the scene's. With a tracking source the scene runs with its particle hands
-  // (HandsRun): each batch is one hands frame, its feedback sent to `device` (may be null).
-  LiveRun(const Scene& scene, std::string backend, TrackingSource* hands = nullptr,
-          HapticDevice* device = nullptr);
+  // It and each reset take a fresh backend from `backend`. With a tracking source the scene
+  // runs with its particle hands (HandsRun, tracking time from `clock`): each batch is one hands
+  // frame, its feedback sent to `device` (may be null).
+  LiveRun(const Scene& scene, BackendFactory backend, const Clock& clock,
+          TrackingSource* hands = nullptr, HapticDevice* device = nullptr);
   ~LiveRun();
   LiveRun(const LiveRun&) = delete;
   LiveRun& operator=(const LiveRun&) = delete;
@@ -50,7 +51,8 @@ class LiveRun {
   SceneRun& scene_run() { return hands_ ? hands_->scene_run() : *run_; }
 
   const Scene& scene_;
-  std::string backend_;
+  BackendFactory backend_;
+  const Clock& clock_;
   TrackingSource* source_;
   HapticDevice* device_;
   std::unique_ptr<SceneRun> run_;   // without hands

@@ -1,6 +1,7 @@
 // A scene touched by tracked hands (SPEC section 5): each frame the hands follow the tracking
-// source, grab and let go, the scene advances the frame's cycles, and each haptic site's
-// feedback goes to the haptic device. Used by `tsg haptics replay` and the viewer.
+// source at the clock's time, grab and let go, the scene advances the frame's cycles, and each
+// haptic site's feedback goes to the haptic device. Used by the hands replay (`tsg haptics
+// replay`, the demo) and the viewer.
 #pragma once
 
 #include <array>
@@ -15,7 +16,9 @@
 #include "interact/haptic_device.h"
 #include "interact/particle_hand.h"
 #include "interact/tracking.h"
-#include "scene/scene_run.h"
+#include "session/clock.h"
+#include "session/pacer.h"
+#include "session/scene_run.h"
 
 namespace tsg {
 
@@ -30,6 +33,7 @@ struct HandsFrame {
   std::uint64_t frame = 0;
   double time_s = 0;                          // tracking time at the frame's end
   RunReport run;                              // the frame's cycles
+  double dropped_s = 0;  // tracking time the simulation skipped (the frame came too late)
   std::array<std::optional<HandFrame>, 2> hands;  // left, right; empty: not in the source
   std::size_t commands_sent = 0, commands_dropped = 0;
   double latency_s = 0;  // from taking the tracking sample to the last command leaving
@@ -39,19 +43,20 @@ struct HandsFrame {
 class HandsRun {
  public:
   // Adds the source's hands to (a copy of) the scene as particle hands and starts it on the
-  // backend; `device` may be null (no glove). Throws ParameterError when the source tracks no
-  // hand, or a hand is not tracked at the start.
+  // backend; `device` may be null (no glove). Tracking time is the clock's time since now.
+  // Throws ParameterError when the source tracks no hand, or a hand is not tracked at the start.
   HandsRun(Scene scene, TrackingSource& source, std::unique_ptr<Backend> backend,
-           HapticDevice* device);
+           HapticDevice* device, const Clock& clock);
   HandsRun(const HandsRun&) = delete;  // the scene run refers to the scene held here
   HandsRun& operator=(const HandsRun&) = delete;
 
-  // One frame: 1 / frame_rate seconds of tracking and cycles_per_frame cycles. It is
-  // begin_frame(), scene_run().advance(cycles_per_frame) and end_frame(), which a caller that
-  // advances on a thread of its own (the viewer) calls separately.
+  // One frame up to the clock's time: the scene's cycles_per_frame cycles per frame period
+  // (1 / frame_rate) of clock time since the last frame, at most 4 periods' (Pacer). It is
+  // begin_frame(), scene_run().advance(cycles) and end_frame(), which a caller that advances on
+  // a thread of its own at its own pace (the viewer) calls separately.
   HandsFrame frame();
-  // Samples the tracking at the frame's end, grabs or lets go, and sets the hands moving so
-  // that they arrive there after `cycles` cycles.
+  // Samples the tracking at the clock's time, grabs or lets go, and sets the hands moving so
+  // that they arrive there after `cycles` cycles (0: they stay where they are).
   void begin_frame(std::uint64_t cycles);
   // After the frame's cycles: each site's feedback, sent to the device.
   HandsFrame end_frame(const RunReport& run);
@@ -65,6 +70,8 @@ class HandsRun {
   std::vector<std::string>& events() { return events_; }
 
  private:
+  void begin(double clock_s, std::uint64_t cycles);
+
   Scene scene_;
   TrackingSource& source_;
   HapticDevice* device_;
@@ -78,6 +85,9 @@ class HandsRun {
   std::vector<std::string> events_;
   std::uint64_t frame_ = 0;
   double time_s_ = 0;
+  const Clock& clock_;
+  double start_s_;  // the clock's time at tracking time 0
+  Pacer pacer_;     // of frame()
   HandsFrame pending_;  // begun, not yet ended
   std::chrono::steady_clock::time_point sampled_;
   bool device_lost_reported_ = false;

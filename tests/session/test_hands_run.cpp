@@ -1,14 +1,17 @@
 // The shipped hand scenes replayed with their recordings: the glove's simulated stick receives
 // every command; the push bends the filament and reports the lost tracking; the pinch lifts the
 // free end and lets go; the sweep's amplitude rises on the rough filament without dropping in
-// the gap. A scene's [hands] and [haptics] tables and their errors.
+// the gap. Tracking time comes from the clock: a late frame runs the cycles of the frames it
+// missed, a very late one at most four frames', and dropped frames end where the whole replay
+// does. A scene's [hands] and [haptics] tables and their errors.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 #include "backends/registry.h"
 #include "interact/haptic_device.h"
-#include "scene/hands_run.h"
+#include "interact/procedural_hand.h"
+#include "session/hands_run.h"
 
 namespace tsg::test {
 namespace {
@@ -19,7 +22,8 @@ TEST(HandsRun, PushBendsTheFilamentReportsLostTrackingAndFeedsTheStick) {
   const Scene scene = load_scene(examples + "/hands_push.toml");
   ReplaySource source(read_recording(examples + "/recordings/hand_push.hands"));
   const std::unique_ptr<HapticDevice> stick = open_simulated_device();
-  HandsRun run(scene, source, make_backend("cpu", {1}), stick.get());
+  FrameClock clock(scene.hands.frame_rate_hz);
+  HandsRun run(scene, source, make_backend("cpu", {1}), stick.get(), clock);
   const std::uint32_t middle = scene.objects[0].nodes.particles[20];
   const double y0 = scene.system.nodes.position[middle].y;
   double lowest = y0;
@@ -27,6 +31,7 @@ TEST(HandsRun, PushBendsTheFilamentReportsLostTrackingAndFeedsTheStick) {
   int index_pressed_frames = 0;
   std::vector<std::string> events;
   while (!run.done()) {
+    clock.next();
     const HandsFrame f = run.frame();
     sent += f.commands_sent;
     EXPECT_EQ(f.commands_dropped, 0u);
@@ -49,12 +54,14 @@ TEST(HandsRun, PushBendsTheFilamentReportsLostTrackingAndFeedsTheStick) {
 TEST(HandsRun, PinchLiftsTheFreeEndAndLetsGo) {
   const Scene scene = load_scene(examples + "/hands_pinch.toml");
   ReplaySource source(read_recording(examples + "/recordings/hand_pinch.hands"));
-  HandsRun run(scene, source, make_backend("cpu", {1}), nullptr);
+  FrameClock clock(scene.hands.frame_rate_hz);
+  HandsRun run(scene, source, make_backend("cpu", {1}), nullptr, clock);
   const std::uint32_t end = scene.objects[0].nodes.particles.back();
   const double y0 = scene.system.nodes.position[end].y;
   double highest = y0;
   std::size_t most_held = 0;
   while (!run.done()) {
+    clock.next();
     const HandsFrame f = run.frame();
     most_held = std::max(most_held, f.hands[1]->held);
     highest = std::max(highest, run.scene_run().simulation().state().position[end].y);
@@ -72,11 +79,13 @@ TEST(HandsRun, PinchLiftsTheFreeEndAndLetsGo) {
 TEST(HandsRun, SweepFeelsTheRoughFilamentAndKeepsFeedbackAcrossTheGap) {
   const Scene scene = load_scene(examples + "/hands_sweep.toml");
   ReplaySource source(read_recording(examples + "/recordings/hand_sweep.hands"));
-  HandsRun run(scene, source, make_backend("cpu", {1}), nullptr);
+  FrameClock clock(scene.hands.frame_rate_hz);
+  HandsRun run(scene, source, make_backend("cpu", {1}), nullptr, clock);
   int smooth_amplitude = 0, rough_amplitude = 0, touching_frames = 0, untouched_frames = 0;
   bool dropped = false, started = false;
   double speed = 0;
   while (!run.done()) {
+    clock.next();
     const HandsFrame f = run.frame();
     const HapticSiteFrame& index = f.hands[1]->sites[index_site];
     const double z = run.hand(Hand::right)->position[run.hand(Hand::right)->sites[index_site].back()].z;
@@ -96,6 +105,72 @@ TEST(HandsRun, SweepFeelsTheRoughFilamentAndKeepsFeedbackAcrossTheGap) {
   EXPECT_FALSE(dropped) << "the feedback holds across the gap";
   EXPECT_GT(rough_amplitude, smooth_amplitude);
   EXPECT_GT(speed, 0.0005) << "sliding is felt";
+}
+
+TEST(HandsRun, TrackingTimeComesFromTheClock) {
+  const Scene scene = load_scene(examples + "/hands_push.toml");
+  const std::uint64_t per_frame = scene.hands.cycles_per_frame;
+  const double period = 1 / scene.hands.frame_rate_hz;
+  ProceduralSource source(gesture_script("push"), Hand::right);
+  ManualClock clock;
+  clock.set(7.0);  // the run starts at tracking time 0 whatever the clock says
+  HandsRun run(scene, source, make_backend("cpu", {1}), nullptr, clock);
+  clock.set(7.0 + 3 * period);  // three frame periods late
+  HandsFrame f = run.frame();
+  EXPECT_EQ(f.frame, 1u);
+  EXPECT_NEAR(f.time_s, 3 * period, 1e-12);
+  EXPECT_EQ(f.run.cycles, 3 * per_frame);
+  EXPECT_EQ(f.dropped_s, 0);
+  f = run.frame();  // the clock stood still: nothing to catch up
+  EXPECT_EQ(f.run.cycles, 0u);
+  EXPECT_NEAR(f.time_s, 3 * period, 1e-12);
+  clock.set(7.0 + 103 * period);  // a hundred periods late: four frames' cycles, the rest dropped
+  f = run.frame();
+  EXPECT_EQ(f.run.cycles, 4 * per_frame);
+  EXPECT_NEAR(f.dropped_s, 96 * period, 1e-9);
+  EXPECT_NEAR(f.time_s, 103 * period, 1e-12);
+  clock.set(7.0 + 104 * period);  // no debt is carried on
+  EXPECT_EQ(run.frame().run.cycles, per_frame);
+  EXPECT_EQ(run.scene_run().simulation().cycle(), (3 + 4 + 1) * per_frame);
+}
+
+// Half the frames dropped (the clock jumps by two periods each time): the same cycles, the same
+// tracking time and the hands where the whole replay leaves them.
+TEST(HandsRun, DroppedFramesEndWhereTheWholeReplayDoes) {
+  const Scene scene = load_scene(examples + "/hands_push.toml");
+  struct End {
+    std::uint64_t frames, cycles;
+    double time_s;
+    std::vector<Vec3d> target;  // where the hand's particles go: the tracked pose
+    double off_target;          // how far the simulated particles are from it
+  };
+  const auto replay = [&](std::uint64_t step) {
+    ReplaySource source(read_recording(examples + "/recordings/hand_push.hands"));
+    FrameClock clock(scene.hands.frame_rate_hz);
+    HandsRun run(scene, source, make_backend("cpu", {1}), nullptr, clock);
+    End e{0, 0, 0, {}, 0};
+    while (clock.frame() < 120) {
+      clock.next(step);
+      e.cycles += run.frame().run.cycles;
+      ++e.frames;
+    }
+    e.time_s = run.time_s();
+    const ParticleHand& hand = *run.hand(Hand::right);
+    e.target = hand.position;
+    const NodeState state = run.scene_run().simulation().state();
+    for (std::size_t k = 0; k < hand.nodes.size(); ++k)
+      e.off_target = std::max(e.off_target, norm(state.position[hand.nodes[k]] - hand.position[k]));
+    return e;
+  };
+  const End whole = replay(1), halves = replay(2);
+  EXPECT_EQ(whole.frames, 120u);
+  EXPECT_EQ(halves.frames, 60u);
+  EXPECT_EQ(halves.cycles, whole.cycles);
+  EXPECT_EQ(whole.cycles, 120 * scene.hands.cycles_per_frame);
+  EXPECT_EQ(halves.time_s, whole.time_s);
+  EXPECT_EQ(halves.target, whole.target);
+  EXPECT_LT(whole.off_target, 1e-3);
+  EXPECT_LT(halves.off_target, 1e-3);
 }
 
 TEST(HandsRun, SceneTablesAndTheirErrors) {

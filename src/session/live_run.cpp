@@ -1,16 +1,15 @@
-#include "view/live_run.h"
+#include "session/live_run.h"
 
 #include <chrono>
 #include <utility>
 
-#include "backends/registry.h"
-
 namespace tsg {
 
-LiveRun::LiveRun(const Scene& scene, std::string backend, TrackingSource* hands,
-                 HapticDevice* device)
+LiveRun::LiveRun(const Scene& scene, BackendFactory backend, const Clock& clock,
+                 TrackingSource* hands, HapticDevice* device)
     : scene_(scene),
-      backend_(backend.empty() ? scene.backend : std::move(backend)),
+      backend_(std::move(backend)),
+      clock_(clock),
       source_(hands),
       device_(device) {
   reset();
@@ -27,15 +26,13 @@ LiveRun::~LiveRun() {
 }
 
 void LiveRun::reset() {
-  BackendOptions options;
-  options.threads = scene_.threads;
   hands_frame_.reset();
   hands_in_flight_ = false;
   if (source_) {
     hands_.reset();  // the scene run refers to its scene
-    hands_ = std::make_unique<HandsRun>(scene_, *source_, make_backend(backend_, options), device_);
+    hands_ = std::make_unique<HandsRun>(scene_, *source_, backend_(), device_, clock_);
   } else {
-    run_ = std::make_unique<SceneRun>(scene_, make_backend(backend_, options));
+    run_ = std::make_unique<SceneRun>(scene_, backend_());
   }
 }
 

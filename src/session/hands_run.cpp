@@ -1,4 +1,4 @@
-#include "scene/hands_run.h"
+#include "session/hands_run.h"
 
 #include <chrono>
 #include <cstdio>
@@ -28,8 +28,13 @@ std::vector<double> node_b_factors(const Scene& scene) {
 }  // namespace
 
 HandsRun::HandsRun(Scene scene, TrackingSource& source, std::unique_ptr<Backend> backend,
-                   HapticDevice* device)
-    : scene_(std::move(scene)), source_(source), device_(device) {
+                   HapticDevice* device, const Clock& clock)
+    : scene_(std::move(scene)),
+      source_(source),
+      device_(device),
+      clock_(clock),
+      start_s_(clock.now_s()),
+      pacer_(clock, 1 / scene_.hands.frame_rate_hz, scene_.hands.cycles_per_frame) {
   const HandsSetup& setup = scene_.hands;
   for (Hand h : {Hand::left, Hand::right}) {
     if (!source_.present(h)) continue;
@@ -53,20 +58,24 @@ HandsRun::HandsRun(Scene scene, TrackingSource& source, std::unique_ptr<Backend>
 bool HandsRun::done() const { return time_s_ >= source_.duration_s(); }
 
 HandsFrame HandsRun::frame() {
-  begin_frame(scene_.hands.cycles_per_frame);
+  const Tick tick = pacer_.tick();
+  begin(tick.time_s, tick.cycles);
+  pending_.dropped_s = tick.dropped_s;
   const auto started = std::chrono::steady_clock::now();
-  const RunReport run = run_->advance(scene_.hands.cycles_per_frame);
+  const RunReport run = run_->advance(tick.cycles);
   pending_.simulate_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return end_frame(run);
 }
 
-void HandsRun::begin_frame(std::uint64_t cycles) {
+void HandsRun::begin_frame(std::uint64_t cycles) { begin(clock_.now_s(), cycles); }
+
+void HandsRun::begin(double clock_s, std::uint64_t cycles) {
   const HandsSetup& setup = scene_.hands;
   Simulation& sim = run_->simulation();
   pending_ = HandsFrame{};
   pending_.frame = ++frame_;
-  time_s_ = double(frame_) / setup.frame_rate_hz;
+  time_s_ = clock_s - start_s_;
   pending_.time_s = time_s_;
   sampled_ = std::chrono::steady_clock::now();
   for (Hand h : {Hand::left, Hand::right}) {
@@ -87,7 +96,7 @@ void HandsRun::begin_frame(std::uint64_t cycles) {
                                               : " holds " + std::to_string(grabbers_[k].held().size()) +
                                                     " particles") +
                         at_time(time_s_));
-    follow(sim, *hands_[k], next.skeleton, setup.hand, cycles);
+    if (cycles) follow(sim, *hands_[k], next.skeleton, setup.hand, cycles);
     pending_.hands[k] = HandFrame{next.tracked, now, grabbers_[k].held().size(), {}};
   }
 }
