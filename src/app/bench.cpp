@@ -24,6 +24,7 @@
 #include "interact/procedural_hand.h"
 #include "session/hands_run.h"
 #include "scene/scene.h"
+#include "session/scene_backend.h"
 #include "session/scene_run.h"
 #include "view/render.h"
 #if defined(TSG_HAVE_CUDA)
@@ -219,7 +220,7 @@ nlohmann::json view_case(const std::string& scene_name, const std::string& backe
   const RenderResult drawing = render_scene(scene, o);
   std::filesystem::remove_all(dir);
 
-  SceneRun run(scene, make_backend(backend.empty() ? scene.backend : backend, {scene.threads}));
+  SceneRun run(scene, scene_backend(scene, backend)());
   run.advance(1);  // the first neighbour list
   const auto t0 = std::chrono::steady_clock::now();
   for (std::uint64_t f = 0; f < o.frames; ++f) {

@@ -57,7 +57,8 @@ TEST(RunToEnd, OutputsLandOnTheirCyclesWhateverTheClock) {
   std::uint64_t calls = 0;
   const FrameClock still(1);
   const LeapingClock leaping;
-  for (const Clock* clock : {static_cast<const Clock*>(&still), static_cast<const Clock*>(&leaping)}) {
+  const std::vector<const Clock*> clocks = {&still, &leaping};
+  for (const Clock* clock : clocks) {
     const EndResult r = run_to_end(scene, make_backend("cpu", {1}), scene.cycles, dir.string(),
                                    *clock, [&](const RunProgress& p) {
                                      EXPECT_LE(p.cycle, p.cycles);
