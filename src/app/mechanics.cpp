@@ -160,31 +160,28 @@ void add_stability(CLI::App& app) {
   cmd->add_option("--backend", opt->backend)->capture_default_str();
   cmd->add_option("--json", opt->json, "Write the map as JSON to this file ('-': stdout)");
   cmd->callback([opt] {
+    const StabilityMap map = stability_map(opt->p, opt->k_aa, opt->k_ap,
+                                           [&] { return make_backend(opt->backend); });
     nlohmann::json cells = nlohmann::json::array();
     std::printf("k_ap \\ k_aa");
     for (double a : opt->k_aa) std::printf(" %10g", a);
     std::printf("\n");
-    int disagree = 0;
-    for (double kap : opt->k_ap) {
-      std::printf("%10g ", kap);
-      for (double kaa : opt->k_aa) {
-        TensegrityParams p = opt->p;
-        p.k_aa = kaa, p.k_ap = kap;
-        const StabilityCell c = classify_stability(p, make_backend(opt->backend));
-        const bool predicted_stable = c.stiffest_mode < c.limit;
-        disagree += predicted_stable == (c.observed == Stability::broken);
+    for (std::size_t row = 0; row < map.k_ap.size(); ++row) {
+      std::printf("%10g ", map.k_ap[row]);
+      for (std::size_t column = 0; column < map.k_aa.size(); ++column) {
+        const StabilityCell& c = map.cells[row * map.k_aa.size() + column];
         std::printf(" %10s", to_string(c.observed));
-        cells.push_back({{"k_aa", kaa}, {"k_ap", kap}, {"observed", to_string(c.observed)},
+        cells.push_back({{"k_aa", c.k_aa}, {"k_ap", c.k_ap}, {"observed", to_string(c.observed)},
                          {"stiffest_mode", c.stiffest_mode}, {"limit", c.limit},
-                         {"predicted", predicted_stable ? "stable" : "break"},
+                         {"predicted", c.predicted_stable() ? "stable" : "break"},
                          {"energy_ratio", c.energy_ratio}});
       }
       std::printf("\n");
     }
     std::printf("prediction (stiffest mode < %.3f) disagrees with the run in %d of %zu cells\n",
-                stability_limit(0.05), disagree, cells.size());
+                stability_limit(0.05), map.disagreements, cells.size());
     emit(opt->json, {{"params", params_json(opt->p)}, {"drag", 0.05}, {"cells", cells},
-                     {"disagreements", disagree}});
+                     {"disagreements", map.disagreements}});
   });
 }
 

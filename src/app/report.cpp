@@ -157,16 +157,11 @@ void write_report(const std::filesystem::path& dir) {
   md << "\n|---|";
   for (std::size_t i = 0; i < kaa.size(); ++i) md << "---|";
   md << "\n";
-  int disagreements = 0;
-  for (double p_ap : kap) {
-    md << fmt("| %g |", p_ap);
-    for (double p_aa : kaa) {
-      TensegrityParams p;
-      p.k_aa = p_aa, p.k_ap = p_ap;
-      const StabilityCell c = classify_stability(p, cpu());
-      disagreements += (c.stiffest_mode < c.limit) == (c.observed == Stability::broken);
-      md << " " << to_string(c.observed) << " |";
-    }
+  const StabilityMap map = stability_map({}, kaa, kap, cpu);
+  for (std::size_t row = 0; row < kap.size(); ++row) {
+    md << fmt("| %g |", kap[row]);
+    for (std::size_t column = 0; column < kaa.size(); ++column)
+      md << " " << to_string(map.cells[row * kaa.size() + column].observed) << " |";
     md << "\n";
   }
   md << fmt("\nThe prediction (stiffest mode of the linearised network < 2 (2 - d) / (1 - d) = "
@@ -174,7 +169,7 @@ void write_report(const std::filesystem::path& dir) {
             "k_aa 0.3 and k_ap 1.0 and always breaking at k_aa 0.35 or k_ap 1.5; here k_ap "
             "breaks above about 0.55 whatever k_aa, and k_aa near 1: the reverse of the thesis's "
             "Table 12, as SPEC section 8 predicts for this wiring.\n\n",
-            stability_limit(0.05), double(disagreements));
+            stability_limit(0.05), double(map.disagreements));
 
   // Calibration to the microtubule rigidities.
   md << "## Calibration to microtubule rigidities\n\n"

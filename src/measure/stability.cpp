@@ -69,4 +69,17 @@ StabilityCell classify_stability(TensegrityParams p, std::unique_ptr<Backend> ba
   return cell;
 }
 
+StabilityMap stability_map(const TensegrityParams& p, const std::vector<double>& k_aa,
+                           const std::vector<double>& k_ap, const BackendFactory& backend) {
+  StabilityMap map{k_aa, k_ap, {}, 0};
+  for (double ap : k_ap)
+    for (double aa : k_aa) {
+      TensegrityParams q = p;
+      q.k_aa = aa, q.k_ap = ap;
+      map.cells.push_back(classify_stability(q, backend()));
+      map.disagreements += map.cells.back().disagrees();
+    }
+  return map;
+}
+
 }  // namespace tsg

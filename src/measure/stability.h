@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/backend.h"
 #include "model/tensegrity.h"
@@ -19,6 +20,10 @@ struct StabilityCell {
   double stiffest_mode = 0, limit = 0;  // predicted: stable when stiffest_mode < limit
   Stability observed = Stability::stable;
   double energy_ratio = 0;  // kinetic energy late / early after release (vibrating when > 0.5)
+  bool predicted_stable() const { return stiffest_mode < limit; }
+  // The prediction and the run disagree: predicted stable and broke, or predicted to break and
+  // did not.
+  bool disagrees() const { return predicted_stable() == (observed == Stability::broken); }
 };
 
 // The filament (first anchor set clamped) is pushed at its end for `cycles` cycles, then
@@ -28,5 +33,15 @@ struct StabilityCell {
 // otherwise stable. Drag 0.05.
 StabilityCell classify_stability(TensegrityParams p, std::unique_ptr<Backend> backend,
                                  std::uint64_t cycles = 4000);
+
+// The map of the thesis's Table 12: every k_aa (across) at every k_ap (down) on the other
+// parameters of `p`, each cell on a fresh backend.
+struct StabilityMap {
+  std::vector<double> k_aa, k_ap;
+  std::vector<StabilityCell> cells;  // row by row: cells[row * k_aa.size() + column]
+  int disagreements = 0;             // cells where StabilityCell::disagrees
+};
+StabilityMap stability_map(const TensegrityParams& p, const std::vector<double>& k_aa,
+                           const std::vector<double>& k_ap, const BackendFactory& backend);
 
 }  // namespace tsg

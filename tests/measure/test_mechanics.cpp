@@ -104,19 +104,27 @@ TEST(Calibrate, StableSpanCoversFourOrdersAndOutsideIsExplained) {
 // The thesis update's bound 2 (2 - d) / (1 - d) on the stiffest mode separates the runs that
 // break from the others (SPEC section 8), on both sides of the limit.
 TEST(Stability, StiffestModePredictsBreaking) {
-  int broken = 0, cells = 0;
-  for (double kap : {0.1, 0.5, 0.6, 1.0})
-    for (double kaa : {0.1, 0.8, 1.2}) {
-      TensegrityParams p;
-      p.k_aa = kaa, p.k_ap = kap;
-      const StabilityCell c = classify_stability(p, make_backend("cpu"));
+  const std::vector<double> kaa = {0.1, 0.8, 1.2}, kap = {0.1, 0.5, 0.6, 1.0};
+  int made = 0;
+  const StabilityMap map = stability_map({}, kaa, kap, [&] {
+    ++made;
+    return make_backend("cpu");
+  });
+  EXPECT_EQ(made, 12) << "a fresh backend per cell";
+  ASSERT_EQ(map.cells.size(), 12u);
+  int broken = 0;
+  for (std::size_t row = 0; row < kap.size(); ++row)
+    for (std::size_t column = 0; column < kaa.size(); ++column) {
+      const StabilityCell& c = map.cells[row * kaa.size() + column];
+      EXPECT_EQ(c.k_aa, kaa[column]);
+      EXPECT_EQ(c.k_ap, kap[row]);
       EXPECT_EQ(c.stiffest_mode >= c.limit, c.observed == Stability::broken)
-          << "k_aa " << kaa << " k_ap " << kap << ": mode " << c.stiffest_mode;
+          << "k_aa " << c.k_aa << " k_ap " << c.k_ap << ": mode " << c.stiffest_mode;
       broken += c.observed == Stability::broken;
-      ++cells;
     }
+  EXPECT_EQ(map.disagreements, 0);
   EXPECT_GT(broken, 2);
-  EXPECT_LT(broken, cells - 2);
+  EXPECT_LT(broken, 12 - 2);
   EXPECT_NEAR(stability_limit(0.05), 2 * 1.95 / 0.95, 1e-12);
 }
 
