@@ -41,6 +41,7 @@ target_compile_definitions(tsg_scene_tests PRIVATE
 
 tsg_test(tsg_session_tests
   session/test_hands_run.cpp
+  session/test_live_run.cpp
   session/test_pacer.cpp
   session/test_run_to_end.cpp)
 target_compile_definitions(tsg_session_tests PRIVATE
