@@ -1,5 +1,6 @@
 #include "session/pacer.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -29,7 +30,7 @@ void Pacer::set_cycles_per_frame(std::uint64_t cycles) {
   given_ = 0;
 }
 
-Tick Pacer::tick() {
+Tick Pacer::tick(std::uint64_t most) {
   Tick t;
   t.time_s = clock_.now_s();
   last_s_ = t.time_s;
@@ -38,7 +39,7 @@ Tick Pacer::tick() {
   const double frames = std::max(0.0, (t.time_s - origin_s_) / period_s_);
   const auto due = std::uint64_t(std::floor(frames * double(cycles_per_frame_) + 1e-6));
   const std::uint64_t owed = due > given_ ? due - given_ : 0;
-  const std::uint64_t most = max_frames_ * cycles_per_frame_;
+  most = std::min(most, max_frames_ * cycles_per_frame_);
   if (owed <= most) {
     t.cycles = owed;
     given_ += owed;

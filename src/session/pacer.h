@@ -23,8 +23,10 @@ class Pacer {
   Pacer(const Clock& clock, double frame_period_s, std::uint64_t cycles_per_frame,
         std::uint64_t max_frames = 4);
 
-  // The cycles due since the last tick (from the clock's time now).
-  Tick tick();
+  // The cycles due since the last tick (from the clock's time now), at most `most`: a caller
+  // that would rather keep its frame rate than the pace (the interactive window on a machine
+  // too slow for it) gives what the machine runs in one frame period, and the rest is dropped.
+  Tick tick(std::uint64_t most = UINT64_MAX);
   // Nothing is owed from now on (after a pause, a reset).
   void restart();
   // From the last tick on at the new rate (the viewer's panel changes it).

@@ -1,5 +1,6 @@
 #include "view/view_session.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -79,7 +80,11 @@ void ViewSession::end_frame() {
   ++frame_;
   pacer_.set_cycles_per_frame(settings_.cycles_per_frame);
   if (failure.empty() && !paused) {
-    cycles_in_flight_ = pacer_.tick().cycles;
+    std::uint64_t most = UINT64_MAX;
+    if (settings_.keep_frame_rate && cycles_per_second_ > 0)
+      most = std::max(std::uint64_t(1),
+                      std::uint64_t(cycles_per_second_ * pacer_.frame_period_s()));
+    cycles_in_flight_ = pacer_.tick(most).cycles;
   } else {  // a pause owes nothing when it ends; a step is one frame's cycles
     pacer_.restart();
     cycles_in_flight_ = failure.empty() && step_ ? settings_.cycles_per_frame : 0;

@@ -32,6 +32,10 @@ struct ViewSettings {
   // The frames cycles_per_frame is meant for; 0: the scene's hands frame rate with hands (so
   // that they move as in a replay), else 60.
   double frame_rate_hz = 0;
+  // Rather the frame rate than the pace: a frame runs no more cycles than the worker ran in one
+  // frame period at its last measured speed (the interactive window; off where frames must be
+  // reproducible).
+  bool keep_frame_rate = false;
   double trap_stiffness = 0.05;       // of the grab spring, simulation units
   std::string out_dir = ".";          // screenshots and recordings
   // Particle hands (docs/haptics.md): a recording, procedural:push|pinch|sweep, or "mouse" (a

@@ -141,7 +141,9 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
   const SteadyClock wall;
   FrameClock frames(frame_rate_hz(scene, options.settings));
   const Clock& clock = options.frames ? static_cast<const Clock&>(frames) : wall;
-  ViewSession session(scene, options.settings, clock);
+  ViewSettings settings = options.settings;
+  settings.keep_frame_rate = !options.frames;
+  ViewSession session(scene, settings, clock);
   Panel panel;
   std::size_t next_event = 0;
   ViewerResult result;

@@ -72,6 +72,21 @@ TEST(Pacer, ALateFrameRunsTheFramesItMissedAndAVeryLateOneIsBounded) {
   }
 }
 
+// A caller that keeps its frame rate gives a budget: what is owed beyond it is dropped, not
+// carried, and the pace resumes when the budget allows it.
+TEST(Pacer, ABudgetDropsWhatItCannotRun) {
+  FrameClock clock(60);
+  Pacer pacer(clock, 1 / 60.0, 10);
+  clock.next(2);
+  const Tick t = pacer.tick(15);
+  EXPECT_EQ(t.cycles, 15u);
+  EXPECT_NEAR(t.dropped_s, 0.5 / 60, 1e-12);
+  clock.next();
+  EXPECT_EQ(pacer.tick(15).cycles, 10u);
+  clock.next(3);
+  EXPECT_EQ(pacer.tick().cycles, 30u);
+}
+
 TEST(Pacer, APauseOwesNothingAndTheRateCanChange) {
   FrameClock clock(60);
   Pacer pacer(clock, 1 / 60.0, 10);
