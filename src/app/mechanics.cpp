@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "backends/registry.h"
 #include "io/atomic_file.h"
 #include "io/parameter_json.h"
 #include "io/svg_plot.h"
@@ -45,7 +46,7 @@ void add_creep(CLI::App& app) {
     const Units u = units_named(opt->units);
     const Cantilever c = make_small_deflection_cantilever(opt->p);
     const double push = c.push;
-    const CreepResult r = creep(c, opt->backend);
+    const CreepResult r = creep(c, make_backend(opt->backend));
     std::printf("load:     tau = %.0f cycles (%.3g s), R^2 = %.4f, retardation %llu cycles\n",
                 r.load.tau, u.time_s(r.load.tau), r.load.r2,
                 (unsigned long long)r.retardation_cycles);
@@ -74,12 +75,7 @@ void add_creep(CLI::App& app) {
       write_file_atomically(opt->csv, text);
     }
     if (!opt->plot.empty()) {
-      std::vector<double> fit;
-      for (double t : r.cycle)
-        fit.push_back(t <= double(r.release_cycle)
-                          ? r.load.amplitude * (1 - std::exp(-t / r.load.tau))
-                          : r.recovery.amplitude *
-                                std::exp(-(t - double(r.release_cycle)) / r.recovery.tau));
+      const std::vector<double> fit = fitted_deflection(r);
       write_svg(opt->plot, {"Creep and recovery of the end deflection", "cycle",
                             "deflection y(L) (diameters)", false, false,
                             {{"simulation", r.cycle, r.deflection, false},
@@ -126,7 +122,8 @@ void add_calibrate(CLI::App& app) {
                           {"reachable_ei", {u.flexural_rigidity_si(r.ei_min),
                                             u.flexural_rigidity_si(r.ei_max)}}};
     if (opt->verify) {
-      const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params), opt->backend);
+      const BendResult d =
+          bend_dynamic(make_small_deflection_cantilever(r.params), make_backend(opt->backend));
       const double err = d.ei_sim / opt->q.ei_sim - 1;
       std::printf("dynamic bend: EI_sim %.6g (%+.3f %%) after %llu cycles\n", d.ei_sim, 100 * err,
                   (unsigned long long)d.cycles);
@@ -157,31 +154,28 @@ void add_stability(CLI::App& app) {
   cmd->add_option("--backend", opt->backend)->capture_default_str();
   cmd->add_option("--json", opt->json, "Write the map as JSON to this file ('-': stdout)");
   cmd->callback([opt] {
+    const StabilityMap map = stability_map(opt->p, opt->k_aa, opt->k_ap,
+                                           [&] { return make_backend(opt->backend); });
     nlohmann::json cells = nlohmann::json::array();
     std::printf("k_ap \\ k_aa");
     for (double a : opt->k_aa) std::printf(" %10g", a);
     std::printf("\n");
-    int disagree = 0;
-    for (double kap : opt->k_ap) {
-      std::printf("%10g ", kap);
-      for (double kaa : opt->k_aa) {
-        TensegrityParams p = opt->p;
-        p.k_aa = kaa, p.k_ap = kap;
-        const StabilityCell c = classify_stability(p, opt->backend);
-        const bool predicted_stable = c.stiffest_mode < c.limit;
-        disagree += predicted_stable == (c.observed == Stability::broken);
+    for (std::size_t row = 0; row < map.k_ap.size(); ++row) {
+      std::printf("%10g ", map.k_ap[row]);
+      for (std::size_t column = 0; column < map.k_aa.size(); ++column) {
+        const StabilityCell& c = map.cells[row * map.k_aa.size() + column];
         std::printf(" %10s", to_string(c.observed));
-        cells.push_back({{"k_aa", kaa}, {"k_ap", kap}, {"observed", to_string(c.observed)},
+        cells.push_back({{"k_aa", c.k_aa}, {"k_ap", c.k_ap}, {"observed", to_string(c.observed)},
                          {"stiffest_mode", c.stiffest_mode}, {"limit", c.limit},
-                         {"predicted", predicted_stable ? "stable" : "break"},
+                         {"predicted", c.predicted_stable() ? "stable" : "break"},
                          {"energy_ratio", c.energy_ratio}});
       }
       std::printf("\n");
     }
     std::printf("prediction (stiffest mode < %.3f) disagrees with the run in %d of %zu cells\n",
-                stability_limit(Environment{}.drag), disagree, cells.size());
-    emit(opt->json, {{"params", parameters_json(opt->p)}, {"drag", Environment{}.drag}, {"cells", cells},
-                     {"disagreements", disagree}});
+                stability_limit(Environment{}.drag), map.disagreements, cells.size());
+    emit(opt->json, {{"params", parameters_json(opt->p)}, {"drag", Environment{}.drag},
+                     {"cells", cells}, {"disagreements", map.disagreements}});
   });
 }
 

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "backends/registry.h"
 #include "core/error.h"
 #include "core/simulation.h"
 #include "measure/bend.h"
@@ -19,7 +18,7 @@ const char* to_string(Stability s) {
   return "?";
 }
 
-StabilityCell classify_stability(TensegrityParams p, const std::string& backend,
+StabilityCell classify_stability(TensegrityParams p, std::unique_ptr<Backend> backend,
                                  std::uint64_t cycles) {
   StabilityCell cell;
   cell.k_aa = p.k_aa;
@@ -28,7 +27,7 @@ StabilityCell classify_stability(TensegrityParams p, const std::string& backend,
   Environment env;
   cell.stiffest_mode = stiffest_mode(c.system);
   cell.limit = stability_limit(env.drag);
-  Simulation sim(c.system, make_backend(backend), env);
+  Simulation sim(c.system, std::move(backend), env);
   const auto& nodes = c.object.particles;
   for (std::size_t k = nodes.size() - c.pushed; k < nodes.size(); ++k)
     sim.set_force(nodes[k], {0, c.push, 0});
@@ -67,6 +66,19 @@ StabilityCell classify_stability(TensegrityParams p, const std::string& backend,
     cell.observed = Stability::broken;
   }
   return cell;
+}
+
+StabilityMap stability_map(const TensegrityParams& p, const std::vector<double>& k_aa,
+                           const std::vector<double>& k_ap, const BackendFactory& backend) {
+  StabilityMap map{k_aa, k_ap, {}, 0};
+  for (double ap : k_ap)
+    for (double aa : k_aa) {
+      TensegrityParams q = p;
+      q.k_aa = aa, q.k_ap = ap;
+      map.cells.push_back(classify_stability(q, backend()));
+      map.disagreements += map.cells.back().disagrees();
+    }
+  return map;
 }
 
 }  // namespace tsg

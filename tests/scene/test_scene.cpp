@@ -13,7 +13,7 @@
 #include "model/units.h"
 #include "scene/key_docs.h"
 #include "scene/scene.h"
-#include "scene/scene_run.h"
+#include "session/scene_run.h"
 
 namespace tsg::test {
 namespace {
