@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "backends/backend_cases.h"
 #include "core/error.h"
@@ -39,20 +40,29 @@ TEST_P(ClosedForm, SpringOscillationPeriodAndDecay) {
     const double rho = std::sqrt(a), theta = std::acos((1 + a - a * K) / (2 * rho));
     const double A = stretch, B = (stretch * (1 - a * K) / rho - A * std::cos(theta)) /
                                   std::sin(theta);
-    const int cycles = 300;  // about 9 periods of 2 pi / theta = 32.4 cycles
-    double worst = 0;
+    const int cycles = 300;  // about 15 periods of 2 pi / theta = 19.8 cycles
+    double worst = 0, previous = stretch;
+    std::vector<double> crossings;  // the times where u changes sign, interpolated linearly
     for (int n = 1; n <= cycles; ++n) {
       sim.run(1);
       const NodeState st = sim.state();
       const double u = st.position[1].x - st.position[0].x - rest;
       const double expected = std::pow(rho, n) * (A * std::cos(n * theta) + B * std::sin(n * theta));
       worst = std::max(worst, std::abs(u - expected));
+      if ((previous > 0) != (u > 0)) crossings.push_back(n - 1 + previous / (previous - u));
+      previous = u;
     }
     // Rounding of positions of size ~1 by a few ulps per cycle, accumulated at most linearly
     // (the oscillator is stable): 8 eps per cycle.
     EXPECT_LT(worst, 8 * eps() * cycles) << "drag " << drag;
+    // The period measured from the sign changes of u, two per period. Linear interpolation
+    // between cycles places a zero of a sampled sine within theta^2 / 60 < 0.002 cycles, so
+    // the period from the first to the last of the crossings is within 1e-3 cycles.
+    ASSERT_GE(crossings.size(), 20u) << "drag " << drag;
+    const double period = 2 * (crossings.back() - crossings.front()) / (crossings.size() - 1);
+    EXPECT_NEAR(period, 2 * std::numbers::pi / theta, 1e-3) << "drag " << drag;
     // And the continuous limit: the period is close to 2 pi / sqrt(2k) for a soft spring.
-    EXPECT_NEAR(2 * std::numbers::pi / theta, 2 * std::numbers::pi / std::sqrt(K), 0.5);
+    EXPECT_NEAR(period, 2 * std::numbers::pi / std::sqrt(K), 0.5) << "drag " << drag;
   }
 }
 
@@ -243,8 +253,9 @@ TEST_P(ClosedForm, FixedReactionsAndContactScale) {
     ASSERT_EQ(sim.fixed_nodes(), (std::vector<std::uint32_t>{0, 1}));
     std::vector<Vec3d> r = sim.fixed_reactions();
     ASSERT_EQ(r.size(), 2u);
-    bool capped = false;
-    const double push = contact_force_magnitude(gap, 1.0, strength * scale, cap, capped);
+    // The contact law F = strength R (R/r)^7 ((R/r)^6 - 1) / 6 at R = 1, r = gap = 4/5, by
+    // hand: 5^7 (5^6 - 4^6) / (4^13 * 6) = 900703125 / 402653184 (well below the cap).
+    const double push = strength * scale * 900703125.0 / 402653184.0;
     const double pull = k * (gap - rest);
     // Node 0: pulled towards +x by the spring, pushed towards -y by node 2.
     EXPECT_NEAR(r[0].x, pull, 8 * eps() * pull) << "scale " << scale;

@@ -373,9 +373,9 @@ TEST(Viewer, NoDisplayIsAClearError) {
 }
 
 // The headless renderer against tests/fixtures/view_filament.png (made by this test with
-// TSG_UPDATE_REFERENCE=1). llvmpipe rasterises deterministically; what may change between
-// Mesa versions is the rounding of shader arithmetic, which moves sphere edges by a pixel and
-// shading by a level or two. So: a pixel differs when a channel differs by more than 24 of
+// TSG_UPDATE_REFERENCE=1, which is refused when CI is set). llvmpipe rasterises
+// deterministically; what may change between Mesa versions is the rounding of shader
+// arithmetic, which moves sphere edges by a pixel and shading by a level or two. So: a pixel differs when a channel differs by more than 24 of
 // 255, and at most 1 % of the pixels may differ (a wrong camera, a missing sphere, wrong
 // colours or lost depth order all change far more: the filament covers about 10 %).
 TEST(Render, HeadlessPictureMatchesTheReference) {
@@ -389,8 +389,13 @@ TEST(Render, HeadlessPictureMatchesTheReference) {
   const RenderResult r = render_scene(scene, o);
   ASSERT_EQ(r.pictures, std::vector<std::string>{o.out});
   const std::string reference = std::string(TSG_FIXTURES_DIR) + "/view_filament.png";
-  if (std::getenv("TSG_UPDATE_REFERENCE")) std::filesystem::copy_file(
-      o.out, reference, std::filesystem::copy_options::overwrite_existing);
+  if (std::getenv("TSG_UPDATE_REFERENCE")) {
+    // In CI the reference is what the picture is checked against, never what it is made from.
+    ASSERT_EQ(std::getenv("CI"), nullptr)
+        << "TSG_UPDATE_REFERENCE is refused when CI is set: regenerate the reference locally";
+    std::filesystem::copy_file(o.out, reference,
+                               std::filesystem::copy_options::overwrite_existing);
+  }
   const Image got = read_png(o.out), want = read_png(reference);
   ASSERT_EQ(got.width, want.width);
   ASSERT_EQ(got.height, want.height);
