@@ -28,6 +28,24 @@ pkg_check_modules(imgui REQUIRED IMPORTED_TARGET imgui)
 
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
                     $<$<COMPILE_LANGUAGE:CXX>:-Wpedantic>)
+# Warnings are errors in the project's own C++ (the build ./tsg test uses; third-party headers
+# come from system include folders, where the compiler does not warn). -DTSG_WERROR=OFF for a
+# compiler other than Debian 12's g++ that warns about more.
+option(TSG_WERROR "Treat warnings in the project's C++ as errors" ON)
+if(TSG_WERROR)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+endif()
+
+# Sanitizer builds (the presets asan and tsan, which ./tsg test runs): TSG_SANITIZE is a list
+# for -fsanitize=, e.g. "address,undefined" or "thread". Every report stops the test that made
+# it (no recovery), so that ctest counts it as a failure.
+set(TSG_SANITIZE "" CACHE STRING "Sanitizers for -fsanitize= (empty: none)")
+if(TSG_SANITIZE)
+  add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-fsanitize=${TSG_SANITIZE}>"
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=all>
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>)
+  add_link_options(-fsanitize=${TSG_SANITIZE})
+endif()
 
 # The cuda backend, built when a CUDA compiler is found (docs/architecture.md); -DTSG_CUDA=OFF
 # builds without it. Real code for sm_80 (A100), real code and PTX for sm_90 (H100 and later).

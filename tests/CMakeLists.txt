@@ -1,11 +1,28 @@
 include(GoogleTest)
-# One test program per layer; each backend test body runs for every backend present.
+# One test program per layer; each backend test body runs for every backend present. A program
+# marked THREADS runs threads of its own (LiveRun's worker beside the viewer): its tests carry
+# the label `threads`, and ./tsg test builds them (target tsg_threaded_tests) and runs them under
+# ThreadSanitizer too.
+add_custom_target(tsg_threaded_tests)
 function(tsg_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE tsg_backends tsg_model tsg_scene tsg_measure tsg_molecule tsg_interact tsg_io GTest::gtest_main)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "THREADS" "" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE tsg_backends tsg_model tsg_scene tsg_measure tsg_molecule
+                        tsg_interact tsg_io GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(arg_THREADS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threads)
+    add_dependencies(tsg_threaded_tests ${name})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
+
+# The layout of every tracked C++ and CUDA file (.clang-format, tools/format.sh), checked once,
+# in the build without sanitizers.
+if(NOT TSG_SANITIZE)
+  add_test(NAME clang_format COMMAND ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
+endif()
 
 tsg_test(tsg_core_tests
   core/test_adjacency.cpp
@@ -60,7 +77,7 @@ tsg_test(tsg_interact_tests
   interact/test_tracking.cpp
   interact/test_twelite.cpp)
 
-tsg_test(tsg_view_tests
+tsg_test(tsg_view_tests THREADS
   view/test_view.cpp)
 target_link_libraries(tsg_view_tests PRIVATE tsg_view)
 target_compile_definitions(tsg_view_tests PRIVATE
