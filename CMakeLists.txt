@@ -38,12 +38,16 @@ endif()
 
 # Sanitizer builds (the presets asan and tsan, which ./tsg test runs): TSG_SANITIZE is a list
 # for -fsanitize=, e.g. "address,undefined" or "thread". Every report stops the test that made
-# it (no recovery), so that ctest counts it as a failure.
+# it (no recovery), so that ctest counts it as a failure. g++ 12 at -O1 with the sanitizers'
+# instrumentation warns that libstdc++'s own <regex> moves a std::function that "may be used
+# uninitialized" (seen in view.cpp); that warning stays a warning there, and an error in the
+# release build.
 set(TSG_SANITIZE "" CACHE STRING "Sanitizers for -fsanitize= (empty: none)")
 if(TSG_SANITIZE)
   add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-fsanitize=${TSG_SANITIZE}>"
                       $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=all>
-                      $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>)
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>
+                      $<$<COMPILE_LANGUAGE:CXX>:-Wno-error=maybe-uninitialized>)
   add_link_options(-fsanitize=${TSG_SANITIZE})
 endif()
 

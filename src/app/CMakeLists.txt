@@ -1,5 +1,6 @@
 add_executable(tsg
   main.cpp
+  output.cpp
   bench.cpp
   bend.cpp
   demo.cpp

@@ -13,6 +13,7 @@
 
 #include "app/jobs.h"
 #include "app/machine.h"
+#include "app/output.h"
 #include "backends/registry.h"
 #include "core/simulation.h"
 #include "io/atomic_file.h"
@@ -312,7 +313,7 @@ void add_bench_command(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("bench", "Measure engine throughput on chain swarms and the swarm scenes");
-  cmd->add_option("--json", opt->json, "Write results to this JSON file");
+  add_json_option(cmd, opt->json, "the results");
   cmd->add_option("--backend", opt->backend, "Backend to measure")->capture_default_str();
   cmd->add_option("--threads", opt->threads, "OpenMP threads (0: all cores)")
       ->capture_default_str();
@@ -372,12 +373,9 @@ void add_bench_command(CLI::App& app) {
     nlohmann::json machine = machine_description();
     machine["device"] = make_backend(opt->backend, {opt->threads})->device();
     const nlohmann::json doc = {{"machine", machine}, {"results", results}};
-    if (!opt->json.empty()) {
-      write_file_atomically(opt->json, doc.dump(2) + "\n");
+    write_json(opt->json, doc);
+    if (!opt->json.empty() && opt->json != "-")
       std::fprintf(stderr, "wrote %s\n", opt->json.c_str());
-    } else {
-      std::printf("%s\n", doc.dump(2).c_str());
-    }
   });
 }
 

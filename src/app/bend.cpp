@@ -7,6 +7,7 @@
 
 #include "app/jobs.h"
 #include "app/object_options.h"
+#include "app/output.h"
 #include "io/atomic_file.h"
 #include "io/svg_plot.h"
 #include "core/error.h"
@@ -58,7 +59,7 @@ void add_bend_command(CLI::App& app) {
   cmd->add_option("--pushed", opt->pushed, "End particles pushed (default: the last section)");
   cmd->add_option("--scene", opt->scene, "Take the filament from this scene file...");
   cmd->add_option("--object", opt->object, "...the tensegrity object of this name");
-  cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
+  add_json_option(cmd, opt->json, "the results");
   cmd->add_option("--csv", opt->csv, "Write the profile (x, y, Eq. 28) as CSV to this file");
   cmd->add_option("--plot", opt->plot, "Draw the profile against Eq. 28 into this SVG file");
   cmd->callback([opt] {
@@ -140,10 +141,7 @@ void add_bend_command(CLI::App& app) {
       write_svg(opt->plot, {"Cantilever profile (" + r.method + "), EI_sim " + std::to_string(r.ei_sim),
                             "x (diameters)", "deflection y (diameters)", false, false,
                             {{"particles", r.x, r.y, true}, {"Eq. 28", r.x, beam, false}}});
-    if (opt->json == "-")
-      std::printf("%s\n", doc.dump(2).c_str());
-    else if (!opt->json.empty())
-      write_file_atomically(opt->json, doc.dump(2) + "\n");
+    write_json(opt->json, doc);
   });
 }
 

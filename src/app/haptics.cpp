@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "app/jobs.h"
+#include "app/output.h"
 #include "app/replay_hands.h"
 #include "backends/registry.h"
 #include "core/error.h"
@@ -36,32 +37,34 @@ void add_replay(CLI::App& parent) {
                   "Serial port of the glove's stick (/dev/ttyUSB0), log:FILE.csv, or sim");
   cmd->add_option("--backend", opt->backend, "Backend instead of the scene's");
   cmd->add_option("--frames", opt->frames, "Stop after this many frames (default: the recording)");
-  cmd->add_option("--json", opt->json, "Write a JSON summary to this file");
+  add_json_option(cmd, opt->json, "a summary");
   cmd->callback([opt] {
     const nlohmann::json summary = replay_hands(load_scene(opt->scene), opt->scene, opt->recording,
                                                 opt->device, opt->backend, opt->frames);
     print_replay_summary(summary);
-    if (!opt->json.empty()) write_file_atomically(opt->json, summary.dump(2) + "\n");
+    write_json(opt->json, summary);
   });
 }
 
 void add_generate(CLI::App& parent) {
   struct Options {
-    std::string gesture, out;
+    std::string gesture, out = "out/haptics";
     double rate = 30;
     bool both = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = parent.add_subcommand("generate", "Write a hand recording of a procedural gesture");
   cmd->add_option("gesture", opt->gesture, "push, pinch or sweep")->required();
-  cmd->add_option("--out", opt->out, "Recording file to write")->required();
+  add_out_option(cmd, opt->out, "the recording, GESTURE.hands (GESTURE_both.hands with --both)");
   cmd->add_option("--rate", opt->rate, "Frames per second")->capture_default_str();
   cmd->add_flag("--both", opt->both, "Both hands (the left mirrored beside the right)");
   cmd->callback([opt] {
     ProceduralSource source(gesture_script(opt->gesture), Hand::right, opt->both);
     const std::vector<RecordedFrame> frames = record(source, opt->rate);
-    write_recording(opt->out, frames);
-    std::printf("Wrote %s: %zu frames of %s over %.1f s.\n", opt->out.c_str(), frames.size(),
+    const std::string file =
+        output_file(opt->out, opt->gesture + (opt->both ? "_both" : "") + ".hands").string();
+    write_recording(file, frames);
+    std::printf("Wrote %s: %zu frames of %s over %.1f s.\n", file.c_str(), frames.size(),
                 opt->gesture.c_str(), source.duration_s());
   });
 }

@@ -14,23 +14,34 @@ namespace {
 
 // The viewer's jobs share the cores between the simulation's OpenMP threads and the software
 // renderer's threads: OpenMP threads that spin while waiting starve the renderer (measured on 2
-// cores: 16 instead of 41 frames/s for the 128-filament swarm). The policy is read when the
-// OpenMP runtime loads, so these jobs restart themselves with it unless the user chose one.
-void passive_openmp_for_viewer_jobs(int argc, char** argv) {
+// cores: 16 instead of 41 frames/s for the 128-filament swarm). `tsg run` shares them with
+// whatever else the machine runs (measured under load: 510 cycles/s waiting passively against
+// 287 spinning). The policy is read when the OpenMP runtime loads, so these jobs restart
+// themselves with it unless the user chose one.
+void passive_openmp_for_shared_cores(int argc, char** argv) {
   if (argc < 2 || std::getenv("OMP_WAIT_POLICY")) return;
-  bool viewer = !std::strcmp(argv[1], "view") || !std::strcmp(argv[1], "render") ||
-                !std::strcmp(argv[1], "demo");
+  bool shared = !std::strcmp(argv[1], "view") || !std::strcmp(argv[1], "render") ||
+                !std::strcmp(argv[1], "demo") || !std::strcmp(argv[1], "run");
   if (!std::strcmp(argv[1], "bench"))  // bench --view
-    for (int i = 2; i < argc; ++i) viewer |= !std::strcmp(argv[i], "--view");
-  if (!viewer) return;
+    for (int i = 2; i < argc; ++i) shared |= !std::strcmp(argv[i], "--view");
+  if (!shared) return;
   ::setenv("OMP_WAIT_POLICY", "passive", 1);
   ::execv("/proc/self/exe", argv);  // returns only on failure: carry on as we are
+}
+
+bool is_subcommand(CLI::App& app, const char* name) {
+  try {
+    app.get_subcommand(name);
+    return true;
+  } catch (const CLI::OptionNotFound&) {
+    return false;
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  passive_openmp_for_viewer_jobs(argc, argv);
+  passive_openmp_for_shared_cores(argc, argv);
   CLI::App app{"Tensegrity: interactive simulation of large biomolecules as tensegrity objects",
                "tsg"};
   app.set_version_flag("--version", "tsg " TSG_VERSION);
@@ -53,7 +64,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version end parsing too (status 0); every usage error exits with 2.
+    if (e.get_exit_code() != 0 && argc > 1 && argv[1][0] != '-' && !is_subcommand(app, argv[1])) {
+      std::fprintf(stderr, "tsg: unknown subcommand '%s' (tsg --help lists them)\n", argv[1]);
+      return 2;
+    }
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const tsg::NumericalError& e) {
     std::fprintf(stderr, "tsg: error: %s\n", e.what());
     return 3;

@@ -5,6 +5,7 @@
 
 #include "app/jobs.h"
 #include "app/object_options.h"
+#include "app/output.h"
 #include <cmath>
 #include <filesystem>
 
@@ -19,13 +20,6 @@
 
 namespace tsg {
 namespace {
-
-void emit(const std::string& target, const nlohmann::json& doc) {
-  if (target == "-")
-    std::printf("%s\n", doc.dump(2).c_str());
-  else if (!target.empty())
-    write_file_atomically(target, doc.dump(2) + "\n");
-}
 
 nlohmann::json params_json(const TensegrityParams& p) {
   return {{"k_pp", p.k_pp}, {"k_aa", p.k_aa}, {"k_ap", p.k_ap},
@@ -44,7 +38,7 @@ void add_creep(CLI::App& app) {
   add_object_options(cmd, opt->p);
   add_units_option(cmd, opt->units);
   cmd->add_option("--backend", opt->backend)->capture_default_str();
-  cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
+  add_json_option(cmd, opt->json, "the results");
   cmd->add_option("--csv", opt->csv, "Write cycle, time_s, deflection as CSV to this file");
   cmd->add_option("--plot", opt->plot, "Draw the deflection and both fits into this SVG file");
   cmd->callback([opt] {
@@ -60,7 +54,7 @@ void add_creep(CLI::App& app) {
                 (unsigned long long)r.relaxation_cycles);
     std::printf("permanent deformation: %.3g %% of the deflection at release%s\n",
                 100 * r.permanent_deformation, r.converged ? "" : " (NOT settled)");
-    emit(opt->json, {{"params", params_json(opt->p)}, {"units", u.name}, {"push", push},
+    write_json(opt->json, {{"params", params_json(opt->p)}, {"units", u.name}, {"push", push},
                      {"tau_load", r.load.tau}, {"tau_load_s", u.time_s(r.load.tau)},
                      {"y_inf", r.load.amplitude}, {"r2_load", r.load.r2},
                      {"tau_recovery", r.recovery.tau}, {"tau_recovery_s", u.time_s(r.recovery.tau)},
@@ -115,7 +109,7 @@ void add_calibrate(CLI::App& app) {
                 "the target is above what this length reaches");
   cmd->add_flag("--verify", opt->verify, "Also measure the result with a dynamic bend");
   cmd->add_option("--backend", opt->backend, "Backend for --verify")->capture_default_str();
-  cmd->add_option("--json", opt->json, "Write the results as JSON to this file ('-': stdout)");
+  add_json_option(cmd, opt->json, "the results");
   cmd->callback([opt] {
     const Units u = units_named(opt->units);
     opt->q.ei_sim = opt->ei / u.flexural_rigidity_si(1.0);
@@ -143,7 +137,7 @@ void add_calibrate(CLI::App& app) {
       doc["ei_static_sim"] = r.ei_sim;
     }
     std::printf("\nScene snippet:\n%s", toml_snippet(r.params).c_str());
-    emit(opt->json, doc);
+    write_json(opt->json, doc);
   });
 }
 
@@ -152,17 +146,22 @@ void add_stability(CLI::App& app) {
     TensegrityParams p;
     std::vector<double> k_aa = {0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.0, 1.5};
     std::vector<double> k_ap = {0.05, 0.1, 0.2, 0.3, 0.5, 0.6, 1.0, 1.5};
-    std::string backend = "cpu", json;
+    std::string units = "microtubule", backend = "cpu", json;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "stability", "Map stable / vibrating / break over k_aa x k_ap (the thesis's Table 12)");
   add_object_options(cmd, opt->p);
+  add_units_option(cmd, opt->units);
   cmd->add_option("--kaa-values", opt->k_aa, "k_aa across")->delimiter(',');
   cmd->add_option("--kap-values", opt->k_ap, "k_ap down")->delimiter(',');
   cmd->add_option("--backend", opt->backend)->capture_default_str();
-  cmd->add_option("--json", opt->json, "Write the map as JSON to this file ('-': stdout)");
+  add_json_option(cmd, opt->json, "the map");
   cmd->callback([opt] {
+    const Units u = units_named(opt->units);
+    const std::uint64_t cycles = 4000;  // pushed for as long, then released for as long
+    std::printf("each cell: pushed for %llu cycles (%.3g s), then released for as long\n",
+                (unsigned long long)cycles, u.time_s(double(cycles)));
     nlohmann::json cells = nlohmann::json::array();
     std::printf("k_ap \\ k_aa");
     for (double a : opt->k_aa) std::printf(" %10g", a);
@@ -173,7 +172,7 @@ void add_stability(CLI::App& app) {
       for (double kaa : opt->k_aa) {
         TensegrityParams p = opt->p;
         p.k_aa = kaa, p.k_ap = kap;
-        const StabilityCell c = classify_stability(p, opt->backend);
+        const StabilityCell c = classify_stability(p, opt->backend, cycles);
         const bool predicted_stable = c.stiffest_mode < c.limit;
         disagree += predicted_stable == (c.observed == Stability::broken);
         std::printf(" %10s", to_string(c.observed));
@@ -186,28 +185,35 @@ void add_stability(CLI::App& app) {
     }
     std::printf("prediction (stiffest mode < %.3f) disagrees with the run in %d of %zu cells\n",
                 stability_limit(0.05), disagree, cells.size());
-    emit(opt->json, {{"params", params_json(opt->p)}, {"drag", 0.05}, {"cells", cells},
-                     {"disagreements", disagree}});
+    write_json(opt->json, {{"params", params_json(opt->p)}, {"units", u.name}, {"drag", 0.05},
+                           {"cycles", cycles}, {"cycles_s", u.time_s(double(cycles))},
+                           {"cells", cells}, {"disagreements", disagree}});
   });
 }
 
 void add_sweep(CLI::App& app) {
   struct Options {
-    std::string json, csv, plot_dir;
+    SweepPlan plan = default_sweep_plan();
+    std::string units = "microtubule", json, csv, out;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "sweep", "The thesis's parameter study (Fig. 24): EI against each parameter, with trends");
-  cmd->add_option("--json", opt->json, "Write every series and fit as JSON ('-': stdout)");
+  add_object_options(cmd, opt->plan.defaults);
+  add_units_option(cmd, opt->units);
+  add_json_option(cmd, opt->json, "every series and fit");
   cmd->add_option("--csv", opt->csv, "Write parameter, modified, value, ei_sim as CSV");
-  cmd->add_option("--plot-dir", opt->plot_dir, "Draw one SVG per parameter into this folder");
+  add_out_option(cmd, opt->out, "one SVG per parameter (none when not given)");
   cmd->callback([opt] {
-    const std::vector<SweepSeries> series = run_sweep(default_sweep_plan());
+    const Units u = units_named(opt->units);
+    const std::vector<SweepSeries> series = run_sweep(opt->plan);
     nlohmann::json list = nlohmann::json::array();
     std::string csv = "parameter,modified,value,ei_sim\n";
     for (const SweepSeries& s : series) {
+      std::vector<double> ei_si;
+      for (double ei : s.ei_sim) ei_si.push_back(u.flexural_rigidity_si(ei));
       list.push_back({{"parameter", s.parameter}, {"modified", s.modified}, {"x", s.x},
-                      {"ei_sim", s.ei_sim},
+                      {"ei_sim", s.ei_sim}, {"ei_si", ei_si},
                       {"linear", {{"slope", s.fit.slope}, {"offset", s.fit.offset}, {"r2", s.fit.r2}}},
                       {"power", {{"coefficient", s.fit.coefficient}, {"exponent", s.fit.exponent},
                                  {"r2", s.fit.power_r2}}}});
@@ -225,27 +231,27 @@ void add_sweep(CLI::App& app) {
     std::printf("\nThe thesis's findings on these objects:\n");
     for (const std::string& f : findings) std::printf("- %s\n", f.c_str());
     if (!opt->csv.empty()) write_file_atomically(opt->csv, csv);
-    if (!opt->plot_dir.empty()) {
-      std::filesystem::create_directories(opt->plot_dir);
+    if (!opt->out.empty()) {
       for (const std::string& name : object_parameters()) {
         Plot plot{"EI_sim against " + name + " (static solve)", name, "EI_sim", false, false, {}};
         for (const SweepSeries& s : series)
           if (s.parameter == name)
             plot.series.push_back({s.modified.empty() ? "defaults" : s.modified, s.x, s.ei_sim, false});
-        write_svg((std::filesystem::path(opt->plot_dir) / ("sweep_" + name + ".svg")).string(), plot);
+        write_svg(output_file(opt->out, "sweep_" + name + ".svg").string(), plot);
       }
     }
-    emit(opt->json, {{"series", list}, {"findings", findings}});
+    write_json(opt->json, {{"params", params_json(opt->plan.defaults)}, {"units", u.name},
+                           {"series", list}, {"findings", findings}});
   });
 }
 
 void add_fit(CLI::App& app) {
-  auto out = std::make_shared<std::string>("ei_fit.json");
+  auto out = std::make_shared<std::string>("out/fit");
   CLI::App* cmd = app.add_subcommand(
       "fit", "Fit the thesis's Eq. 31 form to the parameter study; write the coefficients");
-  cmd->add_option("--out", *out, "Coefficients file (the shipped one is data/ei_fit.json)")
-      ->capture_default_str();
+  add_out_option(cmd, *out, "ei_fit.json, the coefficients (the shipped one is in data)");
   cmd->callback([out] {
+    const std::string file = output_file(*out, "ei_fit.json").string();
     const FitReport r = fit_ei_to_study(run_sweep(default_sweep_plan()));
     const auto& c = r.f.c;
     std::printf("EI_sim = %.4g (k_aa + %.4g) k_ap a^%.3f (n_sections + %.4g) section_length^%.3f "
@@ -254,14 +260,14 @@ void add_fit(CLI::App& app) {
                 "error %.1f %%, largest %.1f %%\n",
                 r.fitted, r.rms_log_error, r.held_out, 100 * r.held_out_mean_error,
                 100 * r.held_out_max_error);
-    emit(*out, {{"form", "EI_sim = c0 (k_aa + c1) k_ap anchor_distance^c2 (n_sections + c3) "
+    write_json(file, {{"form", "EI_sim = c0 (k_aa + c1) k_ap anchor_distance^c2 (n_sections + c3) "
                          "section_length^c4 (bridge + c5)"},
                 {"c", c}, {"fitted_points", r.fitted}, {"held_out_points", r.held_out},
                 {"rms_log_error", r.rms_log_error},
                 {"held_out_mean_error", r.held_out_mean_error},
                 {"held_out_max_error", r.held_out_max_error},
                 {"data", "tsg sweep (static solve), bridge <= 3"}});
-    std::printf("wrote %s\n", out->c_str());
+    std::printf("wrote %s\n", file.c_str());
   });
 }
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/jobs.h"
+#include "app/output.h"
 #include "io/atomic_file.h"
 #include "molecule/molecule_model.h"
 
@@ -23,7 +24,7 @@ void add_pdb_command(CLI::App& app) {
     cmd->add_option("file", opt->file, "PDB or mmCIF file, plain or gzipped")->required();
     cmd->add_flag("--hydrogens", opt->read.hydrogens, "Keep hydrogen atoms");
     cmd->add_flag("--waters", opt->read.waters, "Keep water molecules");
-    cmd->add_option("--json", opt->json, "Write the result as JSON to this file ('-': stdout)");
+    add_json_option(cmd, opt->json, "the result");
   };
   CLI::App* info = pdb->add_subcommand("info", "Chains, residues, atoms, B range, hetero groups");
   common(info);
@@ -46,8 +47,7 @@ void add_pdb_command(CLI::App& app) {
                                 {"dropped_altloc", m.dropped_altloc},
                                 {"dropped_hydrogens", m.dropped_hydrogens},
                                 {"dropped_waters", m.dropped_waters}, {"length_unit", "angstrom"}};
-    if (opt->json == "-") std::printf("%s\n", doc.dump(2).c_str());
-    else if (!opt->json.empty()) write_file_atomically(opt->json, doc.dump(2) + "\n");
+    write_json(opt->json, doc);
   });
   CLI::App* cg = pdb->add_subcommand("coarse-grain", "k-means grains over (x, y, z, B)");
   common(cg);
@@ -55,7 +55,7 @@ void add_pdb_command(CLI::App& app) {
   cg->add_option("--seed", opt->coarse.seed, "k-means++ seed")->capture_default_str();
   cg->add_option("--b-weight", opt->coarse.b_weight,
                  "Weight of B against position (1: equal spread)")->capture_default_str();
-  cg->add_option("--out", opt->out, "Write a scene with this coarse-grained molecule");
+  add_out_option(cg, opt->out, "a scene of this coarse-grained molecule, NAME_coarse.toml");
   cg->callback([opt] {
     const Molecule m = read_molecule(opt->file, opt->read);
     const CoarseModel cm = coarse_grain(m, opt->coarse);
@@ -81,15 +81,18 @@ void add_pdb_command(CLI::App& app) {
                     "model = \"coarse\"\nk = %u\nseed = %llu\nb_weight = %g\n",
                     opt->file.c_str(), opt->coarse.k, std::filesystem::absolute(opt->file).c_str(),
                     opt->coarse.k, (unsigned long long)opt->coarse.seed, opt->coarse.b_weight);
-      write_file_atomically(opt->out, text);
-      std::printf("wrote %s\n", opt->out.c_str());
+      std::filesystem::path name = std::filesystem::path(opt->file).filename();
+      if (name.extension() == ".gz") name = name.stem();
+      const std::string scene =
+          output_file(opt->out, name.stem().string() + "_coarse.toml").string();
+      write_file_atomically(scene, text);
+      std::printf("wrote %s\n", scene.c_str());
     }
     const nlohmann::json doc = {{"file", opt->file}, {"k", opt->coarse.k},
                                 {"seed", opt->coarse.seed}, {"grains", grains},
                                 {"contacts", cm.contacts.size()}, {"length_unit", "angstrom"},
                                 {"b_unit", "angstrom^2"}};
-    if (opt->json == "-") std::printf("%s\n", doc.dump(2).c_str());
-    else if (!opt->json.empty()) write_file_atomically(opt->json, doc.dump(2) + "\n");
+    write_json(opt->json, doc);
   });
 }
 

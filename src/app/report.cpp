@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/jobs.h"
+#include "app/output.h"
 #include "app/machine.h"
 #include "backends/registry.h"
 #include "core/simulation.h"
@@ -223,12 +224,11 @@ void write_report(const std::filesystem::path& dir) {
 }  // namespace
 
 void add_report_command(CLI::App& app) {
-  auto dir = std::make_shared<std::string>("docs");
+  auto dir = std::make_shared<std::string>("out/report");
   CLI::App* report = app.add_subcommand("report", "Regenerate a report");
   CLI::App* validation = report->add_subcommand(
       "validation", "Run the mechanics checks at full size and write validation.md with figures");
-  validation->add_option("--out", *dir, "Folder for validation.md and its figures")
-      ->capture_default_str();
+  add_out_option(validation, *dir, "validation.md and its figures (the shipped ones: docs)");
   report->require_subcommand(1);
   validation->callback([dir] {
     write_report(*dir);

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "app/jobs.h"
+#include "app/output.h"
 #include "app/run_scene.h"
 #include "backends/registry.h"
 #include "io/atomic_file.h"
@@ -181,28 +182,25 @@ void print_summary(const nlohmann::json& s) {
 
 void add_run_command(CLI::App& app) {
   struct Options {
-    std::string scene;
+    std::string scene, json;
     RunSettings settings;
-    bool json = false, quiet = false;
+    bool quiet = false;
   };
   auto opt = std::make_shared<Options>();
+  opt->settings.out_dir = "out/run";
   CLI::App* cmd = app.add_subcommand("run", "Run a scene file headless and write its outputs");
   cmd->add_option("scene", opt->scene, "Scene file (TOML, see docs/scenes.md)")->required();
   cmd->add_option("--cycles", opt->settings.cycles, "Run this many cycles instead of the scene's");
   cmd->add_option("--backend", opt->settings.backend, "Backend instead of the scene's");
-  cmd->add_option("--out", opt->settings.out_dir,
-                  "Folder for the outputs (default: the current one)");
-  cmd->add_flag("--json", opt->json, "Print a JSON summary on stdout");
+  add_out_option(cmd, opt->settings.out_dir, "the scene's outputs");
+  add_json_option(cmd, opt->json, "a summary");
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   cmd->callback([opt] {
     opt->settings.progress = !opt->quiet;
     const Scene scene = load_scene(opt->scene);
     const nlohmann::json summary = run_scene(scene, opt->settings).summary;
-    if (opt->json) {
-      std::printf("%s\n", summary.dump(2).c_str());
-      return;
-    }
     print_summary(summary);
+    write_json(opt->json, summary);
   });
 }
 

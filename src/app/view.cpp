@@ -1,10 +1,12 @@
 // tsg view (the desktop viewer) and tsg render (the same pictures without a window).
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <regex>
 #include <stdexcept>
 
 #include "app/jobs.h"
+#include "app/output.h"
 #include "scene/scene.h"
 #include "view/render.h"
 #include "view/viewer.h"
@@ -42,14 +44,14 @@ void add_view_commands(CLI::App& app) {
     ViewerOptions viewer;
   };
   auto v = std::make_shared<ViewOpts>();
+  v->viewer.settings.out_dir = "out/view";
   CLI::App* view = app.add_subcommand("view", "Open a scene in the interactive viewer (docs/viewer.md)");
   view->add_option("scene", v->scene, "Scene file (TOML, see docs/scenes.md)")->required();
   add_common(view, v->viewer.settings, v->size);
   view->add_option("--frames", v->viewer.frames, "Close after this many frames");
   view->add_option("--screenshot", v->viewer.screenshot, "PNG of the last frame (with --frames)");
   view->add_option("--events", v->events, "Replay input events from this file (docs/viewer.md)");
-  view->add_option("--out", v->viewer.settings.out_dir,
-                   "Folder for screenshots and recordings")->capture_default_str();
+  add_out_option(view, v->viewer.settings.out_dir, "screenshots and recordings");
   view->callback([v] {
     const Scene scene = load_scene(v->scene);
     parse_size(v->size, v->viewer.width, v->viewer.height);
@@ -65,15 +67,15 @@ void add_view_commands(CLI::App& app) {
   });
 
   struct RenderOpts {
-    std::string scene, size = "1280x720", colour = "object";
+    std::string scene, size = "1280x720", colour = "object", out = "out/render";
     RenderOptions render;
   };
   auto r = std::make_shared<RenderOpts>();
   CLI::App* render = app.add_subcommand(
       "render", "Render a scene to PNG pictures without a window or display (EGL)");
   render->add_option("scene", r->scene, "Scene file (TOML, see docs/scenes.md)")->required();
-  render->add_option("--out", r->render.out, "PNG file (numbered FILE_0001.png ... when several)")
-      ->required();
+  add_out_option(render, r->out,
+                 "the pictures, SCENE.png (numbered SCENE_0001.png ... when several)");
   render->add_option("--frames", r->render.frames, "Frames to run")->capture_default_str();
   render->add_option("--every", r->render.every,
                      "A picture every K frames, numbered (default: one of the last frame)");
@@ -85,6 +87,8 @@ void add_view_commands(CLI::App& app) {
   render->callback([r] {
     const Scene scene = load_scene(r->scene);
     parse_size(r->size, r->render.width, r->render.height);
+    const std::string name = std::filesystem::path(r->scene).stem().string() + ".png";
+    r->render.out = output_file(r->out, name).string();
     for (ColourBy c : {ColourBy::object, ColourBy::strain, ColourBy::speed, ColourBy::b_factor})
       if (r->colour == (c == ColourBy::b_factor ? "b-factor" : to_string(c))) r->render.colour = c;
     const RenderResult out = render_scene(scene, r->render);

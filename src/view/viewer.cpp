@@ -104,10 +104,10 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
   if ((!display || !*display) && (!wayland || !*wayland))
     throw DisplayError("no display (DISPLAY is not set): the viewer needs a window; "
-                       "render pictures without one with: tsg render SCENE --out FILE.png");
+                       "render pictures without one with: tsg render SCENE --out DIR");
   if (!glfwInit())
     throw DisplayError("cannot open the display " + std::string(display ? display : "") + ": " +
-                       glfw_error() + "; render without one with: tsg render SCENE --out FILE.png");
+                       glfw_error() + "; render without one with: tsg render SCENE --out DIR");
   Window w;
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 1);

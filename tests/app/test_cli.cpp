@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -22,14 +23,31 @@ struct Result {
   std::string output;
 };
 
-Result run(const std::string& args) {
-  const std::string command = std::string(TSG_BINARY) + " " + args + " 2>&1";
+// stderr goes where `errors` says: with stdout ("&1") or into a file.
+Result run(const std::string& args, const std::string& errors = "&1") {
+  const std::string command = std::string(TSG_BINARY) + " " + args + " 2>" + errors;
   FILE* p = popen(command.c_str(), "r");
   std::string out;
   char buf[4096];
   while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// The same with stdout alone in `output` and stderr in `errors` (for --json -).
+struct SplitResult {
+  int status;
+  std::string output, errors;
+};
+
+SplitResult run_split(const std::string& args) {
+  const std::filesystem::path errors =
+      std::filesystem::temp_directory_path() / ("tsg_cli_stderr_" + std::to_string(::getpid()));
+  const Result r = run(args, errors.string());
+  std::ifstream in(errors);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::filesystem::remove(errors);
+  return {r.status, r.output, text};
 }
 
 std::filesystem::path temp_dir() {
@@ -95,10 +113,11 @@ TEST(Cli, BenchWritesTheDocumentedJson) {
 
 TEST(Cli, RunWritesTrajectoryAndSummary) {
   const auto dir = temp_dir() / "run";
-  const Result r = run("run " + std::string(TSG_EXAMPLES_DIR) + "/cantilever.toml --cycles 300 "
-                       "--json --out " + dir.string());
-  ASSERT_EQ(r.status, 0) << r.output;
-  const nlohmann::json s = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  const SplitResult r = run_split("run " + std::string(TSG_EXAMPLES_DIR) +
+                                  "/cantilever.toml --cycles 300 --json - --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.output << r.errors;
+  const nlohmann::json s = nlohmann::json::parse(r.output);  // stdout is the JSON alone
+  EXPECT_NE(r.errors.find("Trajectory: "), std::string::npos) << "the text on stderr";
   for (const char* key : {"nodes", "particles", "anchors", "springs", "cycles", "wall_s",
                           "cycles_per_s"})
     EXPECT_TRUE(s.contains(key)) << key;
@@ -124,9 +143,10 @@ TEST(Cli, BadSceneNamesFileAndLine) {
 }
 
 TEST(Cli, BendReportsRigidityAsJson) {
-  const Result r = run("bend --method static --json -");
-  ASSERT_EQ(r.status, 0) << r.output;
-  const nlohmann::json j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  const SplitResult r = run_split("bend --method static --json -");
+  ASSERT_EQ(r.status, 0) << r.errors;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_NE(r.errors.find("EI_sim = "), std::string::npos) << r.errors;
   for (const char* key : {"ei_sim", "ei_si", "length", "deflection_end", "profile_max_error",
                           "converged", "method", "params"})
     EXPECT_TRUE(j.contains(key)) << key;
@@ -134,9 +154,9 @@ TEST(Cli, BendReportsRigidityAsJson) {
   EXPECT_NEAR(j["deflection_ratio"].get<double>(), 0.01, 1e-6);  // the automatic push
   EXPECT_NEAR(j["ei_si"].get<double>() / j["ei_sim"].get<double>(),
               6.4761023597e-21 * 24e-9 * 24e-9 * 24e-9 / std::pow(4e-6 / 90, 2), 1e-30);
-  const Result dyn = run("bend --sections 4 --section-length 5 --json -");
-  ASSERT_EQ(dyn.status, 0) << dyn.output;
-  const nlohmann::json d = nlohmann::json::parse(dyn.output.substr(dyn.output.find('{')));
+  const SplitResult dyn = run_split("bend --sections 4 --section-length 5 --json -");
+  ASSERT_EQ(dyn.status, 0) << dyn.errors;
+  const nlohmann::json d = nlohmann::json::parse(dyn.output);
   for (const char* key : {"retardation_cycles", "relaxation_cycles", "converged"})
     EXPECT_TRUE(d.contains(key)) << key;
   EXPECT_EQ(d["method"], "dynamic");
@@ -162,7 +182,7 @@ TEST(Cli, MechanicsJobsWriteTheirJsonKeys) {
       {"calibrate --ei 1e-26", "calibrate.json",
        {"params", "ei_target", "ei_measured", "relative_error"}},
       {"stability --sections 4 --section-length 5 --kaa-values 0.1,1.2 --kap-values 0.1",
-       "stability.json", {"cells", "disagreements"}}};
+       "stability.json", {"cells", "disagreements", "units"}}};
   for (const Job& j : jobs) {
     const Result r = run(j.args + " --json " + (dir / j.file).string());
     ASSERT_EQ(r.status, 0) << j.args << "\n" << r.output;
@@ -178,24 +198,96 @@ TEST(Cli, MechanicsJobsWriteTheirJsonKeys) {
 
 TEST(Cli, PdbInfoAndCoarseGrainIntoARunnableScene) {
   const std::string fixture = std::string(TSG_FIXTURES_DIR) + "/tubulin_fragment.pdb";
-  const Result info = run("pdb info " + fixture + " --json -");
-  ASSERT_EQ(info.status, 0) << info.output;
-  const nlohmann::json j = nlohmann::json::parse(info.output.substr(info.output.find('{')));
+  const SplitResult info = run_split("pdb info " + fixture + " --json -");
+  ASSERT_EQ(info.status, 0) << info.errors;
+  const nlohmann::json j = nlohmann::json::parse(info.output);
   EXPECT_EQ(j["atoms"], 56);
   EXPECT_EQ(j["hetero_groups"], nlohmann::json({"MG", "ZN"}));
   EXPECT_EQ(j["length_unit"], "angstrom");
   const auto dir = temp_dir() / "pdb";
   std::filesystem::create_directories(dir);
-  const Result cg = run("pdb coarse-grain " + fixture + " -k 3 --out " + (dir / "cg.toml").string());
+  const Result cg = run("pdb coarse-grain " + fixture + " -k 3 --out " + (dir / "cg").string());
   ASSERT_EQ(cg.status, 0) << cg.output;
   EXPECT_NE(cg.output.find("grain 2:"), std::string::npos) << cg.output;
-  const Result ran = run("run " + (dir / "cg.toml").string() + " --cycles 50 --json --out " + dir.string());
-  ASSERT_EQ(ran.status, 0) << ran.output;
-  EXPECT_NE(ran.output.find("\"particles\": 3"), std::string::npos) << ran.output;
-  const Result bad = run("pdb info " + (dir / "cg.toml").string());
+  const auto scene = dir / "cg" / "tubulin_fragment_coarse.toml";  // the folder was created
+  ASSERT_TRUE(std::filesystem::exists(scene)) << cg.output;
+  const SplitResult ran =
+      run_split("run " + scene.string() + " --cycles 50 --json - --out " + dir.string());
+  ASSERT_EQ(ran.status, 0) << ran.errors;
+  EXPECT_EQ(nlohmann::json::parse(ran.output)["particles"], 3);
+  const Result bad = run("pdb info " + scene.string());
   EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.output.find("cg.toml"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("tubulin_fragment_coarse.toml"), std::string::npos) << bad.output;
   std::filesystem::remove_all(dir);
+}
+
+// One convention in every job: `--json -` puts the JSON alone on stdout (a JSON parser reads
+// it whole) and the job's text on stderr.
+TEST(Cli, JsonDashIsTheJsonAloneOnStdout) {
+  const std::string ex = TSG_EXAMPLES_DIR;
+  const std::string jobs[] = {
+      "creep --sections 4 --section-length 5",
+      "calibrate --ei 1e-26",
+      "stability --sections 4 --section-length 5 --kaa-values 0.1 --kap-values 0.1",
+      "sweep",
+      "pdb coarse-grain " + std::string(TSG_FIXTURES_DIR) + "/tubulin_fragment.pdb -k 3",
+      "haptics replay procedural:push " + ex + "/hands_push.toml --frames 20",
+      "bench --quick --case mt_swarm"};
+  for (const std::string& job : jobs) {
+    const SplitResult r = run_split(job + " --json -");
+    ASSERT_EQ(r.status, 0) << job << "\n" << r.errors;
+    nlohmann::json doc;
+    EXPECT_NO_THROW(doc = nlohmann::json::parse(r.output)) << job << "\n" << r.output;
+    EXPECT_TRUE(doc.is_object()) << job;
+    EXPECT_FALSE(r.errors.empty()) << job << ": the text goes to stderr";
+  }
+}
+
+// sweep and stability take the filament flags and --units as the other jobs do.
+TEST(Cli, SweepAndStabilityTakeTheFilamentFlagsAndUnits) {
+  const SplitResult sweep = run_split("sweep --sections 5 --kaa 0.2 --units simulation --json -");
+  ASSERT_EQ(sweep.status, 0) << sweep.errors;
+  const nlohmann::json s = nlohmann::json::parse(sweep.output);
+  EXPECT_EQ(s["units"], "simulation");
+  EXPECT_EQ(s["params"]["n_sections"], 5);
+  EXPECT_EQ(s["params"]["k_aa"], 0.2);
+  ASSERT_FALSE(s["series"].empty());
+  for (const nlohmann::json& series : s["series"])
+    EXPECT_EQ(series["ei_si"], series["ei_sim"]) << "simulation units: EI in SI is EI_sim";
+  const SplitResult stab = run_split("stability --sections 4 --section-length 5 --kaa-values "
+                                     "0.1 --kap-values 0.1 --units simulation --json -");
+  ASSERT_EQ(stab.status, 0) << stab.errors;
+  const nlohmann::json m = nlohmann::json::parse(stab.output);
+  EXPECT_EQ(m["units"], "simulation");
+  EXPECT_EQ(m["params"]["n_sections"], 4);
+  EXPECT_EQ(m["cycles_s"], m["cycles"]) << "simulation units: a cycle is a second";
+}
+
+// --out is always a folder, created when missing (with its parents).
+TEST(Cli, OutIsAFolderThatIsCreated) {
+  const auto dir = temp_dir() / "out" / "deeper";
+  const Result sweep = run("sweep --out " + (dir / "sweep").string());
+  ASSERT_EQ(sweep.status, 0) << sweep.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "sweep" / "sweep_k_aa.svg")) << sweep.output;
+  const Result run_ = run("run " + std::string(TSG_EXAMPLES_DIR) +
+                          "/cantilever.toml --cycles 10 --out " + (dir / "run").string());
+  ASSERT_EQ(run_.status, 0) << run_.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "cantilever.xyz")) << run_.output;
+  std::filesystem::remove_all(dir.parent_path());
+}
+
+// Every usage error exits with 2; --help with 0.
+TEST(Cli, UsageErrorsExitWithTwo) {
+  for (const char* args : {"frobnicate", "", "bend --no-such-flag", "run", "bend --sections x",
+                           "bend --units furlongs", "pdb", "haptics replay"}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.status, 2) << "tsg " << args << "\n" << r.output;
+    EXPECT_FALSE(r.output.empty()) << "tsg " << args << " says why";
+  }
+  EXPECT_NE(run("frobnicate").output.find("unknown subcommand 'frobnicate'"), std::string::npos);
+  EXPECT_EQ(run("--help").status, 0);
+  EXPECT_EQ(run("bend --help").status, 0);
+  EXPECT_EQ(run("--version").status, 0);
 }
 
 TEST(Cli, UnknownBackendIsAClearError) {
@@ -230,10 +322,10 @@ TEST(Cli, HapticsReplayDrivesTheDeviceAndSummarises) {
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, 2161u) << "a header and every command";
 
-  const Result gen = run("haptics generate sweep --rate 10 --out " + (dir / "s.hands").string());
+  const Result gen = run("haptics generate sweep --rate 10 --out " + (dir / "rec").string());
   ASSERT_EQ(gen.status, 0) << gen.output;
-  EXPECT_EQ(tsg::read_recording((dir / "s.hands").string()).size(), 41u);
-  const Result bad_gesture = run("haptics generate wave --out " + (dir / "w.hands").string());
+  EXPECT_EQ(tsg::read_recording((dir / "rec" / "sweep.hands").string()).size(), 41u);
+  const Result bad_gesture = run("haptics generate wave --out " + (dir / "w").string());
   EXPECT_EQ(bad_gesture.status, 2);
   EXPECT_NE(bad_gesture.output.find("known: push pinch sweep"), std::string::npos) << bad_gesture.output;
   std::ofstream(dir / "broken.hands") << "tsg-hands 1\nframe 0 right tracked\n1 2 3\n";
@@ -264,7 +356,7 @@ TEST(Cli, ViewAndRenderSayWhatIsWrong) {
   EXPECT_EQ(run("view /no/such/scene.toml --frames 1").output,
             "tsg: error: /no/such/scene.toml: cannot read the scene file (does it exist?)\n");
   const std::string scene = std::string(TSG_EXAMPLES_DIR) + "/cantilever.toml";
-  Result r = run("render " + scene + " --out x.png --size 12by3");
+  Result r = run("render " + scene + " --size 12by3");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("expected WIDTHxHEIGHT"), std::string::npos) << r.output;
   r = run("view " + scene + " --screenshot x.png");
@@ -285,9 +377,10 @@ TEST(Cli, ViewAndRenderSayWhatIsWrong) {
 
 TEST(Cli, RenderWritesThePicture) {
   const auto dir = temp_dir();
-  const std::string out = (dir / "swarm.png").string();
+  const std::string out = (dir / "pictures" / "mt_swarm_128.png").string();
   const Result r = run("render " + std::string(TSG_EXAMPLES_DIR) +
-                       "/mt_swarm_128.toml --frames 2 --size 64x36 --out " + out);
+                       "/mt_swarm_128.toml --frames 2 --size 64x36 --out " +
+                       (dir / "pictures").string());
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("1 picture: " + out), std::string::npos) << r.output;
   EXPECT_TRUE(std::filesystem::exists(out));

@@ -1,0 +1,58 @@
+#include "app/output.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "io/atomic_file.h"
+
+namespace tsg {
+namespace {
+
+int json_stdout = -1;  // the real stdout while stdout points at stderr (--json -)
+
+void divert_stdout_to_stderr() {
+  if (json_stdout >= 0) return;
+  std::fflush(stdout);
+  json_stdout = ::dup(1);
+  if (json_stdout < 0 || ::dup2(2, 1) < 0)
+    throw std::runtime_error("--json -: cannot point stdout at stderr");
+}
+
+}  // namespace
+
+void add_json_option(CLI::App* cmd, std::string& file, const std::string& what) {
+  cmd->add_option("--json", file,
+                  "Write " + what + " as JSON to this file ('-': stdout, the text to stderr)");
+  cmd->parse_complete_callback([&file] {
+    if (file == "-") divert_stdout_to_stderr();
+  });
+}
+
+void write_json(const std::string& file, const nlohmann::json& doc) {
+  if (file.empty()) return;
+  const std::string text = doc.dump(2) + "\n";
+  if (file != "-") {
+    write_file_atomically(file, text);
+    return;
+  }
+  std::fflush(stdout);
+  const int fd = json_stdout >= 0 ? json_stdout : 1;
+  for (std::size_t done = 0; done < text.size();) {
+    const ::ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n <= 0) throw std::runtime_error("--json -: cannot write to stdout");
+    done += std::size_t(n);
+  }
+}
+
+CLI::Option* add_out_option(CLI::App* cmd, std::string& dir, const std::string& what) {
+  return cmd->add_option("--out", dir, "Folder for " + what + " (created)")->capture_default_str();
+}
+
+std::filesystem::path output_file(const std::string& dir, const std::string& name) {
+  std::filesystem::create_directories(dir);
+  return std::filesystem::path(dir) / name;
+}
+
+}  // namespace tsg
