@@ -69,13 +69,14 @@ StabilityCell classify_stability(TensegrityParams p, std::unique_ptr<Backend> ba
 }
 
 StabilityMap stability_map(const TensegrityParams& p, const std::vector<double>& k_aa,
-                           const std::vector<double>& k_ap, const BackendFactory& backend) {
+                           const std::vector<double>& k_ap, const BackendFactory& backend,
+                           std::uint64_t cycles) {
   StabilityMap map{k_aa, k_ap, {}, 0};
   for (double ap : k_ap)
     for (double aa : k_aa) {
       TensegrityParams q = p;
       q.k_aa = aa, q.k_ap = ap;
-      map.cells.push_back(classify_stability(q, backend()));
+      map.cells.push_back(classify_stability(q, backend(), cycles));
       map.disagreements += map.cells.back().disagrees();
     }
   return map;

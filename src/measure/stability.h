@@ -31,8 +31,9 @@ struct StabilityCell {
 // moves more than the filament's length; vibrating when the kinetic energy in the last quarter
 // after release is more than half of that in the first quarter (no damping of an oscillation);
 // otherwise stable. Drag 0.05.
+inline constexpr std::uint64_t stability_cycles = 4000;
 StabilityCell classify_stability(TensegrityParams p, std::unique_ptr<Backend> backend,
-                                 std::uint64_t cycles = 4000);
+                                 std::uint64_t cycles = stability_cycles);
 
 // The map of the thesis's Table 12: every k_aa (across) at every k_ap (down) on the other
 // parameters of `p`, each cell on a fresh backend.
@@ -42,6 +43,7 @@ struct StabilityMap {
   int disagreements = 0;             // cells where StabilityCell::disagrees
 };
 StabilityMap stability_map(const TensegrityParams& p, const std::vector<double>& k_aa,
-                           const std::vector<double>& k_ap, const BackendFactory& backend);
+                           const std::vector<double>& k_ap, const BackendFactory& backend,
+                           std::uint64_t cycles = stability_cycles);
 
 }  // namespace tsg
