@@ -91,12 +91,13 @@ add_library(tsg_session
   session/clock.cpp
   session/hands_replay.cpp
   session/hands_run.cpp
+  session/live_parameters.cpp
   session/live_run.cpp
   session/pacer.cpp
   session/run_to_end.cpp
   session/scene_backend.cpp
   session/scene_run.cpp)
-target_link_libraries(tsg_session PUBLIC tsg_scene tsg_interact tsg_io tsg_core
+target_link_libraries(tsg_session PUBLIC tsg_scene tsg_measure tsg_interact tsg_io tsg_core
                       PRIVATE tsg_backends Threads::Threads)
 
 add_library(tsg_io
@@ -110,7 +111,6 @@ target_link_libraries(tsg_io PUBLIC tsg_core nlohmann_json::nlohmann_json)
 add_library(tsg_view
   view/appearance.cpp
   view/camera.cpp
-  view/controls.cpp
   view/events.cpp
   view/headless.cpp
   view/image.cpp

@@ -16,15 +16,15 @@
 #include "app/output.h"
 #include "backends/registry.h"
 #include "core/simulation.h"
+#include "interact/haptic_device.h"
+#include "interact/procedural_hand.h"
 #include "io/atomic_file.h"
 #include "measure/bend.h"
 #include "measure/calibrate.h"
 #include "model/chain_swarm.h"
 #include "molecule/molecule_model.h"
-#include "interact/haptic_device.h"
-#include "interact/procedural_hand.h"
-#include "session/hands_run.h"
 #include "scene/scene.h"
+#include "session/hands_run.h"
 #include "session/scene_backend.h"
 #include "session/scene_run.h"
 #include "view/render.h"
@@ -81,8 +81,11 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
     if (!wanted(sw.name)) continue;
     const std::string file = std::string(TSG_EXAMPLES_DIR) + "/" + sw.name + ".toml";
     Scene scene = load_scene(file);
-    cases.push_back({sw.name, std::move(scene.system), scene.environment,
-                     {{"scene", file}, {"thesis_frame_rate_hz", sw.thesis_hz},
+    cases.push_back({sw.name,
+                     std::move(scene.system),
+                     scene.environment,
+                     {{"scene", file},
+                      {"thesis_frame_rate_hz", sw.thesis_hz},
                       {"goal_cycles_per_s", sw.goal}}});
     if (quick) break;
   }
@@ -95,7 +98,9 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
     System system;
     add_atomic_model(system, m, {}, {}, 0);
     Environment env;
-    cases.push_back({"molecule_1jff_atomic", std::move(system), env,
+    cases.push_back({"molecule_1jff_atomic",
+                     std::move(system),
+                     env,
                      {{"file", pdb}, {"load_s", load_s}, {"goal_cycles_per_s", 900}}});
   }
   for (double n : swarm_nodes) {
@@ -104,7 +109,6 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
   }
   return cases;
 }
-
 
 // Per-step times of a backend that measures them (cuda with TSG_CUDA_PROFILE=1), with the
 // achieved bandwidth of the modelled steps: compulsory bytes per launch / mean time per launch.
@@ -116,7 +120,9 @@ nlohmann::json step_times(const Backend& backend) {
   nlohmann::json steps = nlohmann::json::array();
   for (const StepTime& t : backend.step_times()) {
     const double mean = t.launches ? t.seconds / double(t.launches) : 0;
-    nlohmann::json j = {{"step", t.step}, {"launches", t.launches}, {"seconds", t.seconds},
+    nlohmann::json j = {{"step", t.step},
+                        {"launches", t.launches},
+                        {"seconds", t.seconds},
                         {"mean_us", 1e6 * mean}};
     if (t.bytes_per_launch > 0 && mean > 0) {
       j["bytes_per_launch"] = t.bytes_per_launch;
@@ -147,19 +153,19 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
   }
   const double cps = double(cycles) / wall;
   nlohmann::json r = {{"name", c.name},
-          {"backend", backend},
-          {"threads", threads},
-          {"nodes", nodes},
-          {"particles", c.system.particle_count()},
-          {"springs", springs},
-          {"contacts_per_cycle", double(contacts) / double(cycles)},
-          {"capped_per_cycle", double(capped) / double(cycles)},
-          {"neighbour_list_builds_per_cycle", double(builds) / double(cycles)},
-          {"cycles", cycles},
-          {"wall_s", wall},
-          {"cycles_per_s", cps},
-          {"node_cycles_per_s", cps * double(nodes)},
-          {"device", sim.backend().device()}};
+                      {"backend", backend},
+                      {"threads", threads},
+                      {"nodes", nodes},
+                      {"particles", c.system.particle_count()},
+                      {"springs", springs},
+                      {"contacts_per_cycle", double(contacts) / double(cycles)},
+                      {"capped_per_cycle", double(capped) / double(cycles)},
+                      {"neighbour_list_builds_per_cycle", double(builds) / double(cycles)},
+                      {"cycles", cycles},
+                      {"wall_s", wall},
+                      {"cycles_per_s", cps},
+                      {"node_cycles_per_s", cps * double(nodes)},
+                      {"device", sim.backend().device()}};
   if (const nlohmann::json steps = step_times(sim.backend()); !steps.empty()) {
     r["step_times"] = steps;  // measured without graphs: cycles_per_s is not the graph rate
     r["profiled"] = true;
@@ -178,23 +184,30 @@ nlohmann::json bend_case(const std::string& backend) {
   const auto t1 = std::chrono::steady_clock::now();
   const BendResult d = bend_dynamic(c, make_backend(backend));
   const double dynamic_s = seconds_since(t1);
-  std::fprintf(stderr, "bend_default   static %.4f s (EI_sim %.5g), dynamic %.2f s (%llu cycles, "
-               "EI_sim %.5g)\n", static_s, s.ei_sim, dynamic_s, (unsigned long long)d.cycles,
-               d.ei_sim);
+  std::fprintf(stderr,
+               "bend_default   static %.4f s (EI_sim %.5g), dynamic %.2f s (%llu cycles, "
+               "EI_sim %.5g)\n",
+               static_s, s.ei_sim, dynamic_s, (unsigned long long)d.cycles, d.ei_sim);
   const auto t2 = std::chrono::steady_clock::now();
   CalibrateRequest q;
   q.ei_sim = 1e-25 / microtubule_units().flexural_rigidity_si(1.0);
   const CalibrateResult cal = calibrate(q);
   const double calibrate_s = seconds_since(t2);
-  std::fprintf(stderr, "calibrate      to 1e-25 N m^2 in %.3f s (static error %.1e)\n",
-               calibrate_s, cal.relative_error);
-  return {{"name", "bend_default"}, {"calibrate_s", calibrate_s},
-          {"calibrate_relative_error", cal.relative_error}, {"backend", backend}, {"nodes", c.system.nodes.size()},
-          {"springs", c.system.springs.size()}, {"cycles", d.cycles},
+  std::fprintf(stderr, "calibrate      to 1e-25 N m^2 in %.3f s (static error %.1e)\n", calibrate_s,
+               cal.relative_error);
+  return {{"name", "bend_default"},
+          {"calibrate_s", calibrate_s},
+          {"calibrate_relative_error", cal.relative_error},
+          {"backend", backend},
+          {"nodes", c.system.nodes.size()},
+          {"springs", c.system.springs.size()},
+          {"cycles", d.cycles},
           {"cycles_per_s", double(d.cycles) / dynamic_s},
           {"node_cycles_per_s", double(d.cycles) * double(c.system.nodes.size()) / dynamic_s},
-          {"static_solve_s", static_s}, {"dynamic_bend_s", dynamic_s},
-          {"ei_sim_static", s.ei_sim}, {"ei_sim_dynamic", d.ei_sim}};
+          {"static_solve_s", static_s},
+          {"dynamic_bend_s", dynamic_s},
+          {"ei_sim_static", s.ei_sim},
+          {"ei_sim_dynamic", d.ei_sim}};
 }
 
 // The viewer's renderer on the swarm scenes, headless at 1280x720 (Mesa's llvmpipe without a
@@ -276,16 +289,18 @@ nlohmann::json hands_case(const std::string& name, Scene scene, std::uint64_t cy
   }
   const double cycles = double(frames * cycles_per_frame);
   const double frame_s = 1.0 / scene.hands.frame_rate_hz;
-  std::fprintf(stderr, "%-14s hands add %.2f us per cycle (%+.0f %%; %.3f ms per frame outside "
-               "the engine); latency mean %.2f ms, max %.2f ms (frame %.2f ms)\n", name.c_str(),
-               (with_s - without_s) / cycles * 1e6, 100 * (with_s / without_s - 1),
+  std::fprintf(stderr,
+               "%-14s hands add %.2f us per cycle (%+.0f %%; %.3f ms per frame outside "
+               "the engine); latency mean %.2f ms, max %.2f ms (frame %.2f ms)\n",
+               name.c_str(), (with_s - without_s) / cycles * 1e6, 100 * (with_s / without_s - 1),
                (with_s - engine_s) / double(frames) * 1e3, latency_sum / double(frames) * 1e3,
                latency_max * 1e3, frame_s * 1e3);
   return {{"name", name},
           {"backend", backend},
           {"hands", 2},
           {"haptic_sites", 12},
-          {"hand_particles", with.hand(Hand::left)->nodes.size() + with.hand(Hand::right)->nodes.size()},
+          {"hand_particles",
+           with.hand(Hand::left)->nodes.size() + with.hand(Hand::right)->nodes.size()},
           {"nodes_without_hands", scene.system.nodes.size()},
           {"frames", frames},
           {"cycles_per_frame", cycles_per_frame},
@@ -313,7 +328,8 @@ void add_bench_command(CLI::App& app) {
     std::string only;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("bench", "Measure engine throughput on chain swarms and the swarm scenes");
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Measure engine throughput on chain swarms and the swarm scenes");
   add_json_option(cmd, opt->json, "the results");
   cmd->add_option("--backend", opt->backend, "Backend to measure")->capture_default_str();
   cmd->add_option("--threads", opt->threads, "OpenMP threads (0: all cores)")
@@ -332,8 +348,8 @@ void add_bench_command(CLI::App& app) {
     const double min_seconds = opt->quick ? 0.01 : opt->min_seconds;
     nlohmann::json results = nlohmann::json::array();
     if (opt->view) {
-      std::fprintf(stderr, "%-18s %8s %9s %8s %8s | %9s %8s | %8s\n", "case", "nodes",
-                   "frames/s", "draw ms", "sim ms", "paused/s", "draw ms", "sim ms");
+      std::fprintf(stderr, "%-18s %8s %9s %8s %8s | %9s %8s | %8s\n", "case", "nodes", "frames/s",
+                   "draw ms", "sim ms", "paused/s", "draw ms", "sim ms");
       for (const char* name : {"mt_swarm_128", "mt_swarm_512"}) {
         nlohmann::json r = view_case(name, opt->backend, opt->quick);
         std::fprintf(stderr, "%-18s %8zu %9.1f %8.1f %8.1f | %9.1f %8.1f | %8.1f\n",
@@ -361,7 +377,8 @@ void add_bench_command(CLI::App& app) {
       const std::uint64_t hand_frames = opt->quick ? 5 : 360;
       if (wanted("hands_push"))
         results.push_back(hands_case("hands_push", load_scene(examples + "/hands_push.toml"), 100,
-                                   opt->backend, opt->threads == 0 ? 1 : opt->threads, hand_frames));
+                                     opt->backend, opt->threads == 0 ? 1 : opt->threads,
+                                     hand_frames));
       if (!opt->quick && wanted("hands_mt_swarm_128")) {
         // The 128-filament swarm with two hands in its middle, at the cycles per frame a 90 Hz
         // frame leaves on this machine's cpu backend.

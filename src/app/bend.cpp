@@ -9,10 +9,10 @@
 #include "app/object_options.h"
 #include "app/output.h"
 #include "backends/registry.h"
+#include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/parameter_json.h"
 #include "io/svg_plot.h"
-#include "core/error.h"
 #include "measure/bend.h"
 #include "measure/creep.h"
 #include "scene/scene.h"
@@ -95,28 +95,28 @@ void add_bend_command(CLI::App& app) {
       doc["retardation_s"] = units.time_s(double(cr.retardation_cycles));
       doc["relaxation_cycles"] = cr.relaxation_cycles;
       doc["relaxation_s"] = units.time_s(double(cr.relaxation_cycles));
-      std::printf("retardation %llu cycles (%.3g s), relaxation after release %llu cycles (%.3g s)\n",
-                  (unsigned long long)cr.retardation_cycles,
-                  units.time_s(double(cr.retardation_cycles)),
-                  (unsigned long long)cr.relaxation_cycles,
-                  units.time_s(double(cr.relaxation_cycles)));
+      std::printf(
+          "retardation %llu cycles (%.3g s), relaxation after release %llu cycles (%.3g s)\n",
+          (unsigned long long)cr.retardation_cycles, units.time_s(double(cr.retardation_cycles)),
+          (unsigned long long)cr.relaxation_cycles, units.time_s(double(cr.relaxation_cycles)));
     }
     // The headline result: the dynamic one when measured (the ground truth), else the static.
     doc.update(to_json(results.back(), c, units));
     for (const BendResult& r : results) {
-      std::printf("%-8s EI_sim = %.6g  EI = %.4g N m^2  y(L) = %.4g (%.2f %% of L)  profile "
-                  "error %.2f %% of y(L)%s\n",
-                  r.method.c_str(), r.ei_sim, units.flexural_rigidity_si(r.ei_sim),
-                  r.deflection_end, 100 * r.deflection_end / c.length,
-                  100 * r.profile_max_error,
-                  r.method == "dynamic"
-                      ? (r.converged ? ("  converged after " + std::to_string(r.cycles) + " cycles").c_str()
-                                     : "  NOT converged")
-                      : "");
+      std::printf(
+          "%-8s EI_sim = %.6g  EI = %.4g N m^2  y(L) = %.4g (%.2f %% of L)  profile "
+          "error %.2f %% of y(L)%s\n",
+          r.method.c_str(), r.ei_sim, units.flexural_rigidity_si(r.ei_sim), r.deflection_end,
+          100 * r.deflection_end / c.length, 100 * r.profile_max_error,
+          r.method == "dynamic"
+              ? (r.converged ? ("  converged after " + std::to_string(r.cycles) + " cycles").c_str()
+                             : "  NOT converged")
+              : "");
       if (r.deflection_end / c.length > 0.05)
-        std::printf("warning: y(L) is %.1f %% of L; Eq. 25 and 28 hold for small deflections "
-                    "(leave --push out to choose it automatically)\n",
-                    100 * r.deflection_end / c.length);
+        std::printf(
+            "warning: y(L) is %.1f %% of L; Eq. 25 and 28 hold for small deflections "
+            "(leave --push out to choose it automatically)\n",
+            100 * r.deflection_end / c.length);
     }
     if (results.size() == 2)
       std::printf("static and dynamic EI differ by %.3f %%\n",
@@ -135,9 +135,13 @@ void add_bend_command(CLI::App& app) {
       write_file_atomically(opt->csv, text);
     }
     if (!opt->plot.empty())
-      write_svg(opt->plot, {"Cantilever profile (" + r.method + "), EI_sim " + std::to_string(r.ei_sim),
-                            "x (diameters)", "deflection y (diameters)", false, false,
-                            {{"particles", r.x, r.y, true}, {"Eq. 28", r.x, beam, false}}});
+      write_svg(opt->plot,
+                {"Cantilever profile (" + r.method + "), EI_sim " + std::to_string(r.ei_sim),
+                 "x (diameters)",
+                 "deflection y (diameters)",
+                 false,
+                 false,
+                 {{"particles", r.x, r.y, true}, {"Eq. 28", r.x, beam, false}}});
     write_json(opt->json, doc);
   });
 }

@@ -43,13 +43,15 @@ void bend(const RunSettings& settings) {
     pushed += f.y != 0;
   }
   const double ei_sim = cantilever_ei(force, length, y);
-  std::printf("Bend: %zu end particles pushed by %.3g each; end deflection y(L) = %.4g diameters "
-              "(%.3g m), L = %.0f diameters.\n",
-              pushed, force / double(pushed), y, scene.units.length_m(y), length);
-  std::printf("Flexural rigidity by the cantilever equation: EI_sim = %.4g, EI = %.3g N m^2 "
-              "(%s units); y(L) still changed by %.2g %% over the last 10 %% of the run.\n",
-              ei_sim, scene.units.flexural_rigidity_si(ei_sim), scene.units.name.c_str(),
-              100 * (y - y_early) / y);
+  std::printf(
+      "Bend: %zu end particles pushed by %.3g each; end deflection y(L) = %.4g diameters "
+      "(%.3g m), L = %.0f diameters.\n",
+      pushed, force / double(pushed), y, scene.units.length_m(y), length);
+  std::printf(
+      "Flexural rigidity by the cantilever equation: EI_sim = %.4g, EI = %.3g N m^2 "
+      "(%s units); y(L) still changed by %.2g %% over the last 10 %% of the run.\n",
+      ei_sim, scene.units.flexural_rigidity_si(ei_sim), scene.units.name.c_str(),
+      100 * (y - y_early) / y);
 }
 
 }  // namespace
@@ -64,11 +66,13 @@ void add_demo_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   opt->settings.out_dir = "out/demo";
   CLI::App* cmd = app.add_subcommand(
-      "demo", "Run the 128-microtubule swarm, a cantilever bend and a hand push, say what happened, "
-              "and open the viewer");
+      "demo",
+      "Run the 128-microtubule swarm, a cantilever bend and a hand push, say what happened, "
+      "and open the viewer");
   cmd->add_option("--backend", opt->settings.backend, "Backend to run on (default: cpu)");
   cmd->add_option("--out", opt->settings.out_dir, "Folder for the outputs")->capture_default_str();
-  cmd->add_option("--swarm-cycles", opt->swarm_cycles, "Cycles of the swarm")->capture_default_str();
+  cmd->add_option("--swarm-cycles", opt->swarm_cycles, "Cycles of the swarm")
+      ->capture_default_str();
   cmd->add_option("--bend-cycles", opt->bend_cycles, "Cycles of the bend (default: the scene's)");
   cmd->add_option("--view-frames", opt->view_frames,
                   "Close the viewer after this many frames (default: when you close it)");
@@ -77,8 +81,7 @@ void add_demo_command(CLI::App& app) {
     RunSettings swarm = opt->settings;
     swarm.cycles = opt->swarm_cycles;
     print_summary(
-        run_scene(load_scene(std::string(TSG_EXAMPLES_DIR) + "/mt_swarm_128.toml"), swarm)
-            .summary);
+        run_scene(load_scene(std::string(TSG_EXAMPLES_DIR) + "/mt_swarm_128.toml"), swarm).summary);
 
     std::printf("\n== A cantilever bend of one microtubule (examples/cantilever.toml) ==\n");
     RunSettings bending = opt->settings;
@@ -97,21 +100,25 @@ void add_demo_command(CLI::App& app) {
     const std::uint64_t check = 200;
     const double apart = backend_divergence(system, env, check, make_backend(backend),
                                             make_backend("reference"));
-    std::printf("%zu bead-spring chain particles with contacts and Brownian forces: after %llu "
-                "cycles from the same start and seed, %s and reference differ by at most %.2g "
-                "diameters.\n",
-                system.nodes.size(), (unsigned long long)check, backend.c_str(), apart);
-    std::printf("\nOpen the trajectories in OVITO or VMD; run your own scene with "
-                "./tsg run SCENE.toml (see docs/scenes.md).\n");
+    std::printf(
+        "%zu bead-spring chain particles with contacts and Brownian forces: after %llu "
+        "cycles from the same start and seed, %s and reference differ by at most %.2g "
+        "diameters.\n",
+        system.nodes.size(), (unsigned long long)check, backend.c_str(), apart);
+    std::printf(
+        "\nOpen the trajectories in OVITO or VMD; run your own scene with "
+        "./tsg run SCENE.toml (see docs/scenes.md).\n");
 
-    std::printf("\n== A recorded hand pushes a microtubule; the glove's commands go to a "
-                "simulated stick (docs/haptics.md) ==\n");
+    std::printf(
+        "\n== A recorded hand pushes a microtubule; the glove's commands go to a "
+        "simulated stick (docs/haptics.md) ==\n");
     const std::string hands_scene = std::string(TSG_EXAMPLES_DIR) + "/hands_push.toml";
     print_replay_summary(replay_hands(load_scene(hands_scene), hands_scene,
                                       std::string(TSG_EXAMPLES_DIR) + "/recordings/hand_push.hands",
                                       "sim", opt->settings.backend, 0));
-    std::printf("With the glove's MONOSTICK plugged in: ./tsg haptics replay RECORDING SCENE "
-                "--device /dev/ttyUSB0\n");
+    std::printf(
+        "With the glove's MONOSTICK plugged in: ./tsg haptics replay RECORDING SCENE "
+        "--device /dev/ttyUSB0\n");
 
     std::printf("\n== The swarm in the viewer (docs/viewer.md) ==\n");
     const std::string scene_file = std::string(TSG_EXAMPLES_DIR) + "/mt_swarm_128.toml";
@@ -122,8 +129,9 @@ void add_demo_command(CLI::App& app) {
       view.settings.out_dir = opt->settings.out_dir;
       view.frames = opt->view_frames;
       if (std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY")) {
-        std::printf("Drag a filament with the left mouse button, orbit on empty space, pan with "
-                    "the right button, zoom with the wheel; the panel changes parameters live.\n");
+        std::printf(
+            "Drag a filament with the left mouse button, orbit on empty space, pan with "
+            "the right button, zoom with the wheel; the panel changes parameters live.\n");
         std::fflush(stdout);
       }
       const ViewerResult r = run_viewer(scene, view);
@@ -135,10 +143,11 @@ void add_demo_command(CLI::App& app) {
       render.out = opt->settings.out_dir + "/mt_swarm_128.png";
       render.frames = 10;
       const RenderResult r = render_scene(scene, render);
-      std::printf("No viewer: %s.\nRendered the swarm without a display instead: %s (%dx%d, "
-                  "%s).\nOn a machine with a display, open the viewer with: ./tsg view %s\n",
-                  e.what(), r.pictures.front().c_str(), render.width, render.height,
-                  r.gl.c_str(), scene_file.c_str());
+      std::printf(
+          "No viewer: %s.\nRendered the swarm without a display instead: %s (%dx%d, "
+          "%s).\nOn a machine with a display, open the viewer with: ./tsg view %s\n",
+          e.what(), r.pictures.front().c_str(), render.width, render.height, r.gl.c_str(),
+          scene_file.c_str());
     }
   });
 }

@@ -31,7 +31,9 @@ void add_replay(CLI::App& parent) {
   cmd->add_option("recording", opt->recording,
                   "Hand recording (docs/haptics.md), or procedural:push|pinch|sweep")
       ->required();
-  cmd->add_option("scene", opt->scene, "Scene file; its [hands] and [haptics] tables, or their defaults (docs/haptics.md)")
+  cmd->add_option(
+         "scene", opt->scene,
+         "Scene file; its [hands] and [haptics] tables, or their defaults (docs/haptics.md)")
       ->required();
   cmd->add_option("--device", opt->device,
                   "Serial port of the glove's stick (/dev/ttyUSB0), log:FILE.csv, or sim");
@@ -39,8 +41,9 @@ void add_replay(CLI::App& parent) {
   cmd->add_option("--frames", opt->frames, "Stop after this many frames (default: the recording)");
   add_json_option(cmd, opt->json, "a summary");
   cmd->callback([opt] {
-    const nlohmann::json summary = replay_hands(load_scene(opt->scene, terminal_progress()), opt->scene, opt->recording,
-                                                opt->device, opt->backend, opt->frames);
+    const nlohmann::json summary = replay_hands(load_scene(opt->scene, terminal_progress()),
+                                                opt->scene, opt->recording, opt->device,
+                                                opt->backend, opt->frames);
     print_replay_summary(summary);
     write_json(opt->json, summary);
   });
@@ -53,7 +56,8 @@ void add_generate(CLI::App& parent) {
     bool both = false;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = parent.add_subcommand("generate", "Write a hand recording of a procedural gesture");
+  CLI::App* cmd = parent.add_subcommand("generate",
+                                        "Write a hand recording of a procedural gesture");
   cmd->add_option("gesture", opt->gesture, "push, pinch or sweep")->required();
   add_out_option(cmd, opt->out, "the recording, GESTURE.hands (GESTURE_both.hands with --both)");
   cmd->add_option("--rate", opt->rate, "Frames per second")->capture_default_str();
@@ -124,8 +128,8 @@ void print_replay_summary(const nlohmann::json& s) {
               s["frames"].get<unsigned long long>(), s["tracking_s"].get<double>(),
               s["cycles"].get<unsigned long long>());
   for (auto& [side, h] : s["hands"].items()) {
-    std::printf("%s hand, %zu particles; peak feedback (frequency/amplitude/pressure):", side.c_str(),
-                h["particles"].get<std::size_t>());
+    std::printf("%s hand, %zu particles; peak feedback (frequency/amplitude/pressure):",
+                side.c_str(), h["particles"].get<std::size_t>());
     for (auto& [site, p] : h["peak_feedback"].items())
       std::printf(" %s %d/%d/%d", site.c_str(), p["frequency"].get<int>(),
                   p["amplitude"].get<int>(), p["pressure"].get<int>());
@@ -133,13 +137,15 @@ void print_replay_summary(const nlohmann::json& s) {
   }
   const double frame_budget = 1.0 / s["frame_rate_hz"].get<double>();
   const double latency_max = s["latency_max_s"].get<double>();
-  std::printf("Latency from tracking sample to the last haptic command: mean %.2f ms, max %.2f ms "
-              "(a frame is %.2f ms)%s.\n",
-              s["latency_mean_s"].get<double>() * 1e3, latency_max * 1e3, frame_budget * 1e3,
-              latency_max <= frame_budget ? "" : "; slower than real time");
+  std::printf(
+      "Latency from tracking sample to the last haptic command: mean %.2f ms, max %.2f ms "
+      "(a frame is %.2f ms)%s.\n",
+      s["latency_mean_s"].get<double>() * 1e3, latency_max * 1e3, frame_budget * 1e3,
+      latency_max <= frame_budget ? "" : "; slower than real time");
   if (s["device"] != "none")
     std::printf("Device %s: %llu commands sent, %llu dropped. %s\n",
-                s["device"].get<std::string>().c_str(), s["commands_sent"].get<unsigned long long>(),
+                s["device"].get<std::string>().c_str(),
+                s["commands_sent"].get<unsigned long long>(),
                 s["commands_dropped"].get<unsigned long long>(),
                 s["device_summary"].get<std::string>().c_str());
 }

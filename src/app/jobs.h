@@ -9,11 +9,11 @@ void add_demo_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_bend_command(CLI::App& app);
-void add_pdb_command(CLI::App& app);  // pdb info, pdb coarse-grain
-void add_report_command(CLI::App& app);  // report validation
+void add_pdb_command(CLI::App& app);         // pdb info, pdb coarse-grain
+void add_report_command(CLI::App& app);      // report validation
 void add_mechanics_commands(CLI::App& app);  // creep, calibrate, stability, sweep, fit
 void add_haptics_command(CLI::App& app);     // haptics replay, haptics generate
-void add_view_commands(CLI::App& app);  // view, render
+void add_view_commands(CLI::App& app);       // view, render
 void add_keys_command(CLI::App& app);
 
 }  // namespace tsg

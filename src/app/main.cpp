@@ -59,7 +59,8 @@ int main(int argc, char** argv) {
   app.add_subcommand("backends", "List the backends in this build")->callback([] {
     for (const std::string& name : tsg::backend_names()) {
       const std::string why = tsg::backend_unavailable(name);
-      std::printf("%s%s\n", name.c_str(), why.empty() ? "" : (" (unavailable: " + why + ")").c_str());
+      std::printf("%s%s\n", name.c_str(),
+                  why.empty() ? "" : (" (unavailable: " + why + ")").c_str());
     }
   });
   try {

@@ -29,7 +29,8 @@ void add_creep(CLI::App& app) {
     std::string units = "microtubule", backend = "cpu", json, csv, plot;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("creep", "Load, hold and release a cantilever: Kelvin-Voigt fits");
+  CLI::App* cmd = app.add_subcommand("creep",
+                                     "Load, hold and release a cantilever: Kelvin-Voigt fits");
   add_object_options(cmd, opt->p);
   add_units_option(cmd, opt->units);
   cmd->add_option("--backend", opt->backend)->capture_default_str();
@@ -49,15 +50,21 @@ void add_creep(CLI::App& app) {
                 (unsigned long long)r.relaxation_cycles);
     std::printf("permanent deformation: %.3g %% of the deflection at release%s\n",
                 100 * r.permanent_deformation, r.converged ? "" : " (NOT settled)");
-    write_json(opt->json, {{"params", parameters_json(opt->p)}, {"units", u.name}, {"push", push},
-                     {"tau_load", r.load.tau}, {"tau_load_s", u.time_s(r.load.tau)},
-                     {"y_inf", r.load.amplitude}, {"r2_load", r.load.r2},
-                     {"tau_recovery", r.recovery.tau}, {"tau_recovery_s", u.time_s(r.recovery.tau)},
-                     {"r2_recovery", r.recovery.r2}, {"release_cycle", r.release_cycle},
-                     {"retardation_cycles", r.retardation_cycles},
-                     {"relaxation_cycles", r.relaxation_cycles},
-                     {"permanent_deformation", r.permanent_deformation},
-                     {"converged", r.converged}});
+    write_json(opt->json, {{"params", parameters_json(opt->p)},
+                           {"units", u.name},
+                           {"push", push},
+                           {"tau_load", r.load.tau},
+                           {"tau_load_s", u.time_s(r.load.tau)},
+                           {"y_inf", r.load.amplitude},
+                           {"r2_load", r.load.r2},
+                           {"tau_recovery", r.recovery.tau},
+                           {"tau_recovery_s", u.time_s(r.recovery.tau)},
+                           {"r2_recovery", r.recovery.r2},
+                           {"release_cycle", r.release_cycle},
+                           {"retardation_cycles", r.retardation_cycles},
+                           {"relaxation_cycles", r.relaxation_cycles},
+                           {"permanent_deformation", r.permanent_deformation},
+                           {"converged", r.converged}});
     if (!opt->csv.empty()) {
       std::string text = "cycle,time_s,deflection\n";
       for (std::size_t k = 0; k < r.cycle.size(); ++k) {
@@ -70,8 +77,11 @@ void add_creep(CLI::App& app) {
     }
     if (!opt->plot.empty()) {
       const std::vector<double> fit = fitted_deflection(r);
-      write_svg(opt->plot, {"Creep and recovery of the end deflection", "cycle",
-                            "deflection y(L) (diameters)", false, false,
+      write_svg(opt->plot, {"Creep and recovery of the end deflection",
+                            "cycle",
+                            "deflection y(L) (diameters)",
+                            false,
+                            false,
                             {{"simulation", r.cycle, r.deflection, false},
                              {"Kelvin-Voigt fits", r.cycle, fit, false}}});
     }
@@ -86,8 +96,8 @@ void add_calibrate(CLI::App& app) {
     bool verify = false;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand(
-      "calibrate", "Find filament parameters for a flexural rigidity EI (N m^2)");
+  CLI::App* cmd = app.add_subcommand("calibrate",
+                                     "Find filament parameters for a flexural rigidity EI (N m^2)");
   cmd->add_option("--ei", opt->ei, "Target EI in N m^2 (simulation units with --units simulation)")
       ->capture_default_str();
   add_object_options(cmd, opt->q.start);
@@ -104,20 +114,24 @@ void add_calibrate(CLI::App& app) {
     const Units u = units_named(opt->units);
     opt->q.ei_sim = opt->ei / u.flexural_rigidity_si(1.0);
     const CalibrateResult r = calibrate(opt->q);
-    std::printf("EI target %.4g N m^2 = EI_sim %.6g; static EI_sim %.6g (%+.2e); stiffest mode "
-                "%.3f of limit %.3f\n",
-                opt->ei, opt->q.ei_sim, r.ei_sim, r.relative_error, r.stiffest_mode, r.limit);
-    nlohmann::json doc = {{"params", parameters_json(r.params)}, {"ei_target", opt->ei},
-                          {"ei_target_sim", opt->q.ei_sim},
-                          {"ei_measured", u.flexural_rigidity_si(r.ei_sim)},
-                          {"ei_measured_sim", r.ei_sim}, {"relative_error", r.relative_error},
-                          {"method", "static"}, {"stiffest_mode", r.stiffest_mode},
-                          {"stability_limit", r.limit},
-                          {"reachable_ei", {u.flexural_rigidity_si(r.ei_min),
-                                            u.flexural_rigidity_si(r.ei_max)}}};
+    std::printf(
+        "EI target %.4g N m^2 = EI_sim %.6g; static EI_sim %.6g (%+.2e); stiffest mode "
+        "%.3f of limit %.3f\n",
+        opt->ei, opt->q.ei_sim, r.ei_sim, r.relative_error, r.stiffest_mode, r.limit);
+    nlohmann::json doc = {
+        {"params", parameters_json(r.params)},
+        {"ei_target", opt->ei},
+        {"ei_target_sim", opt->q.ei_sim},
+        {"ei_measured", u.flexural_rigidity_si(r.ei_sim)},
+        {"ei_measured_sim", r.ei_sim},
+        {"relative_error", r.relative_error},
+        {"method", "static"},
+        {"stiffest_mode", r.stiffest_mode},
+        {"stability_limit", r.limit},
+        {"reachable_ei", {u.flexural_rigidity_si(r.ei_min), u.flexural_rigidity_si(r.ei_max)}}};
     if (opt->verify) {
-      const BendResult d =
-          bend_dynamic(make_small_deflection_cantilever(r.params), make_backend(opt->backend));
+      const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params),
+                                        make_backend(opt->backend));
       const double err = d.ei_sim / opt->q.ei_sim - 1;
       std::printf("dynamic bend: EI_sim %.6g (%+.3f %%) after %llu cycles\n", d.ei_sim, 100 * err,
                   (unsigned long long)d.cycles);
@@ -153,8 +167,8 @@ void add_stability(CLI::App& app) {
     const std::uint64_t cycles = stability_cycles;  // pushed for as long, then released
     std::printf("each cell: pushed for %llu cycles (%.3g s), then released for as long\n",
                 (unsigned long long)cycles, u.time_s(double(cycles)));
-    const StabilityMap map = stability_map(opt->p, opt->k_aa, opt->k_ap,
-                                           [&] { return make_backend(opt->backend); }, cycles);
+    const StabilityMap map = stability_map(
+        opt->p, opt->k_aa, opt->k_ap, [&] { return make_backend(opt->backend); }, cycles);
     nlohmann::json cells = nlohmann::json::array();
     std::printf("k_ap \\ k_aa");
     for (double a : opt->k_aa) std::printf(" %10g", a);
@@ -164,8 +178,11 @@ void add_stability(CLI::App& app) {
       for (std::size_t column = 0; column < map.k_aa.size(); ++column) {
         const StabilityCell& c = map.cells[row * map.k_aa.size() + column];
         std::printf(" %10s", to_string(c.observed));
-        cells.push_back({{"k_aa", c.k_aa}, {"k_ap", c.k_ap}, {"observed", to_string(c.observed)},
-                         {"stiffest_mode", c.stiffest_mode}, {"limit", c.limit},
+        cells.push_back({{"k_aa", c.k_aa},
+                         {"k_ap", c.k_ap},
+                         {"observed", to_string(c.observed)},
+                         {"stiffest_mode", c.stiffest_mode},
+                         {"limit", c.limit},
                          {"predicted", c.predicted_stable() ? "stable" : "break"},
                          {"energy_ratio", c.energy_ratio}});
       }
@@ -173,9 +190,12 @@ void add_stability(CLI::App& app) {
     }
     std::printf("prediction (stiffest mode < %.3f) disagrees with the run in %d of %zu cells\n",
                 stability_limit(Environment{}.drag), map.disagreements, cells.size());
-    write_json(opt->json, {{"params", parameters_json(opt->p)}, {"units", u.name},
-                           {"drag", Environment{}.drag}, {"cycles", cycles},
-                           {"cycles_s", u.time_s(double(cycles))}, {"cells", cells},
+    write_json(opt->json, {{"params", parameters_json(opt->p)},
+                           {"units", u.name},
+                           {"drag", Environment{}.drag},
+                           {"cycles", cycles},
+                           {"cycles_s", u.time_s(double(cycles))},
+                           {"cells", cells},
                            {"disagreements", map.disagreements}});
   });
 }
@@ -201,11 +221,17 @@ void add_sweep(CLI::App& app) {
     for (const SweepSeries& s : series) {
       std::vector<double> ei_si;
       for (double ei : s.ei_sim) ei_si.push_back(u.flexural_rigidity_si(ei));
-      list.push_back({{"parameter", s.parameter}, {"modified", s.modified}, {"x", s.x},
-                      {"ei_sim", s.ei_sim}, {"ei_si", ei_si},
-                      {"linear", {{"slope", s.fit.slope}, {"offset", s.fit.offset}, {"r2", s.fit.r2}}},
-                      {"power", {{"coefficient", s.fit.coefficient}, {"exponent", s.fit.exponent},
-                                 {"r2", s.fit.power_r2}}}});
+      list.push_back(
+          {{"parameter", s.parameter},
+           {"modified", s.modified},
+           {"x", s.x},
+           {"ei_sim", s.ei_sim},
+           {"ei_si", ei_si},
+           {"linear", {{"slope", s.fit.slope}, {"offset", s.fit.offset}, {"r2", s.fit.r2}}},
+           {"power",
+            {{"coefficient", s.fit.coefficient},
+             {"exponent", s.fit.exponent},
+             {"r2", s.fit.power_r2}}}});
       for (std::size_t k = 0; k < s.x.size(); ++k) {
         char line[160];
         std::snprintf(line, sizeof line, "%s,%s,%.9g,%.9g\n", s.parameter.c_str(),
@@ -225,12 +251,15 @@ void add_sweep(CLI::App& app) {
         Plot plot{"EI_sim against " + name + " (static solve)", name, "EI_sim", false, false, {}};
         for (const SweepSeries& s : series)
           if (s.parameter == name)
-            plot.series.push_back({s.modified.empty() ? "defaults" : s.modified, s.x, s.ei_sim, false});
+            plot.series.push_back(
+                {s.modified.empty() ? "defaults" : s.modified, s.x, s.ei_sim, false});
         write_svg(output_file(opt->out, "sweep_" + name + ".svg").string(), plot);
       }
     }
-    write_json(opt->json, {{"params", parameters_json(opt->plan.defaults)}, {"units", u.name},
-                           {"series", list}, {"findings", findings}});
+    write_json(opt->json, {{"params", parameters_json(opt->plan.defaults)},
+                           {"units", u.name},
+                           {"series", list},
+                           {"findings", findings}});
   });
 }
 
@@ -243,19 +272,25 @@ void add_fit(CLI::App& app) {
     const std::string file = output_file(*out, "ei_fit.json").string();
     const FitReport r = fit_ei_to_study(run_sweep(default_sweep_plan()));
     const auto& c = r.f.c;
-    std::printf("EI_sim = %.4g (k_aa + %.4g) k_ap a^%.3f (n_sections + %.4g) section_length^%.3f "
-                "(bridge + %.4g)\n", c[0], c[1], c[2], c[3], c[4], c[5]);
-    std::printf("fitted on %zu points (rms error of log EI %.3f); on %zu points left out: mean "
-                "error %.1f %%, largest %.1f %%\n",
-                r.fitted, r.rms_log_error, r.held_out, 100 * r.held_out_mean_error,
-                100 * r.held_out_max_error);
-    write_json(file, {{"form", "EI_sim = c0 (k_aa + c1) k_ap anchor_distance^c2 (n_sections + c3) "
-                         "section_length^c4 (bridge + c5)"},
-                {"c", c}, {"fitted_points", r.fitted}, {"held_out_points", r.held_out},
-                {"rms_log_error", r.rms_log_error},
-                {"held_out_mean_error", r.held_out_mean_error},
-                {"held_out_max_error", r.held_out_max_error},
-                {"data", "tsg sweep (static solve), bridge <= 3"}});
+    std::printf(
+        "EI_sim = %.4g (k_aa + %.4g) k_ap a^%.3f (n_sections + %.4g) section_length^%.3f "
+        "(bridge + %.4g)\n",
+        c[0], c[1], c[2], c[3], c[4], c[5]);
+    std::printf(
+        "fitted on %zu points (rms error of log EI %.3f); on %zu points left out: mean "
+        "error %.1f %%, largest %.1f %%\n",
+        r.fitted, r.rms_log_error, r.held_out, 100 * r.held_out_mean_error,
+        100 * r.held_out_max_error);
+    write_json(file, {{"form",
+                       "EI_sim = c0 (k_aa + c1) k_ap anchor_distance^c2 (n_sections + c3) "
+                       "section_length^c4 (bridge + c5)"},
+                      {"c", c},
+                      {"fitted_points", r.fitted},
+                      {"held_out_points", r.held_out},
+                      {"rms_log_error", r.rms_log_error},
+                      {"held_out_mean_error", r.held_out_mean_error},
+                      {"held_out_max_error", r.held_out_max_error},
+                      {"data", "tsg sweep (static solve), bridge <= 3"}});
     std::printf("wrote %s\n", file.c_str());
   });
 }

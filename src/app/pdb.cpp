@@ -36,19 +36,27 @@ void add_pdb_command(CLI::App& app) {
     std::string chains, het;
     for (const std::string& c : s.chains) chains += (chains.empty() ? "" : " ") + c;
     for (const std::string& h : s.hetero_groups) het += (het.empty() ? "" : " ") + h;
-    std::printf("%s: %zu atoms in %zu residues, chains %s; B-factor %.2f to %.2f A^2; hetero "
-                "groups: %s\n",
-                opt->file.c_str(), s.atoms, s.residues, chains.c_str(), s.b_min, s.b_max,
-                het.empty() ? "none" : het.c_str());
-    std::printf("models in file: %zu (the first is used); dropped: %zu alternative-conformation, "
-                "%zu hydrogen, %zu water atoms\n",
-                m.models, m.dropped_altloc, m.dropped_hydrogens, m.dropped_waters);
-    const nlohmann::json doc = {{"file", opt->file}, {"atoms", s.atoms}, {"residues", s.residues},
-                                {"chains", s.chains}, {"b_min", s.b_min}, {"b_max", s.b_max},
-                                {"hetero_groups", s.hetero_groups}, {"models", m.models},
+    std::printf(
+        "%s: %zu atoms in %zu residues, chains %s; B-factor %.2f to %.2f A^2; hetero "
+        "groups: %s\n",
+        opt->file.c_str(), s.atoms, s.residues, chains.c_str(), s.b_min, s.b_max,
+        het.empty() ? "none" : het.c_str());
+    std::printf(
+        "models in file: %zu (the first is used); dropped: %zu alternative-conformation, "
+        "%zu hydrogen, %zu water atoms\n",
+        m.models, m.dropped_altloc, m.dropped_hydrogens, m.dropped_waters);
+    const nlohmann::json doc = {{"file", opt->file},
+                                {"atoms", s.atoms},
+                                {"residues", s.residues},
+                                {"chains", s.chains},
+                                {"b_min", s.b_min},
+                                {"b_max", s.b_max},
+                                {"hetero_groups", s.hetero_groups},
+                                {"models", m.models},
                                 {"dropped_altloc", m.dropped_altloc},
                                 {"dropped_hydrogens", m.dropped_hydrogens},
-                                {"dropped_waters", m.dropped_waters}, {"length_unit", "angstrom"}};
+                                {"dropped_waters", m.dropped_waters},
+                                {"length_unit", "angstrom"}};
     write_json(opt->json, doc);
   });
   CLI::App* cg = pdb->add_subcommand("coarse-grain", "k-means grains over (x, y, z, B)");
@@ -60,14 +68,18 @@ void add_pdb_command(CLI::App& app) {
     const CoarseModel cm = coarse_grain(m, opt->coarse);
     nlohmann::json grains = nlohmann::json::array();
     std::printf("%zu atoms into %u grains (seed %llu, B weight %g):\n", m.atoms.size(),
-                opt->coarse.grains, (unsigned long long)opt->coarse.kmeans_seed, opt->coarse.b_weight);
+                opt->coarse.grains, (unsigned long long)opt->coarse.kmeans_seed,
+                opt->coarse.b_weight);
     for (std::size_t g = 0; g < cm.grains.size(); ++g) {
       const Grain& gr = cm.grains[g];
-      std::printf("  grain %zu: %zu atoms, centre (%.1f, %.1f, %.1f) A, radius %.1f A, mean B "
-                  "%.2f A^2\n",
-                  g, gr.atoms, gr.centre.x, gr.centre.y, gr.centre.z, gr.radius, gr.mean_b);
-      grains.push_back({{"atoms", gr.atoms}, {"centre", {gr.centre.x, gr.centre.y, gr.centre.z}},
-                        {"radius", gr.radius}, {"mean_b", gr.mean_b}});
+      std::printf(
+          "  grain %zu: %zu atoms, centre (%.1f, %.1f, %.1f) A, radius %.1f A, mean B "
+          "%.2f A^2\n",
+          g, gr.atoms, gr.centre.x, gr.centre.y, gr.centre.z, gr.radius, gr.mean_b);
+      grains.push_back({{"atoms", gr.atoms},
+                        {"centre", {gr.centre.x, gr.centre.y, gr.centre.z}},
+                        {"radius", gr.radius},
+                        {"mean_b", gr.mean_b}});
     }
     std::printf("  %zu pairs of touching grains (atoms within %.1f A) joined by springs\n",
                 cm.contacts.size(), opt->coarse.contact_angstrom);
@@ -78,8 +90,9 @@ void add_pdb_command(CLI::App& app) {
                     "preset = \"molecule\"\n\n[run]\ncycles = 2000\n\n"
                     "[[object]]\nname = \"molecule\"\ntype = \"molecule\"\nfile = \"%s\"\n"
                     "model = \"coarse\"\ngrains = %u\nkmeans_seed = %llu\nb_weight = %g\n",
-                    opt->file.c_str(), opt->coarse.grains, std::filesystem::absolute(opt->file).c_str(),
-                    opt->coarse.grains, (unsigned long long)opt->coarse.kmeans_seed, opt->coarse.b_weight);
+                    opt->file.c_str(), opt->coarse.grains,
+                    std::filesystem::absolute(opt->file).c_str(), opt->coarse.grains,
+                    (unsigned long long)opt->coarse.kmeans_seed, opt->coarse.b_weight);
       std::filesystem::path name = std::filesystem::path(opt->file).filename();
       if (name.extension() == ".gz") name = name.stem();
       const std::string scene =
@@ -87,10 +100,10 @@ void add_pdb_command(CLI::App& app) {
       write_file_atomically(scene, text);
       std::printf("wrote %s\n", scene.c_str());
     }
-    const nlohmann::json doc = {{"file", opt->file}, {"params", parameters_json(opt->coarse)},
-                                {"grains", grains},
-                                {"contacts", cm.contacts.size()}, {"length_unit", "angstrom"},
-                                {"b_unit", "angstrom^2"}};
+    const nlohmann::json doc = {
+        {"file", opt->file},         {"params", parameters_json(opt->coarse)},
+        {"grains", grains},          {"contacts", cm.contacts.size()},
+        {"length_unit", "angstrom"}, {"b_unit", "angstrom^2"}};
     write_json(opt->json, doc);
   });
 }

@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "app/jobs.h"
-#include "app/output.h"
 #include "app/machine.h"
+#include "app/output.h"
 #include "backends/registry.h"
 #include "io/atomic_file.h"
 #include "io/svg_plot.h"
@@ -51,17 +51,19 @@ void write_report(const std::filesystem::path& dir) {
 
   // Profiles.
   md << "## Bending profile against Eq. 28 (dynamic bend, y(L) = 1 % of L)\n\n"
-        "| object | k_aa = k_ap | EI_sim dynamic | EI_sim static | difference | cycles | profile max error / y(L) |\n|---|---|---|---|---|---|---|\n";
-  Plot profiles{"Profiles normalised by y(L), against Eq. 28", "x / L", "y / y(L)", false, false, {}};
+        "| object | k_aa = k_ap | EI_sim dynamic | EI_sim static | difference | cycles | profile "
+        "max error / y(L) |\n|---|---|---|---|---|---|---|\n";
+  Plot profiles{
+      "Profiles normalised by y(L), against Eq. 28", "x / L", "y / y(L)", false, false, {}};
   for (const auto& [name, k] : std::vector<std::pair<std::string, double>>{
            {"flexible", 0.02}, {"default", 0.1}, {"rigid", 0.3}}) {
     TensegrityParams p;
     p.k_aa = p.k_ap = k;
     const Cantilever c = make_small_deflection_cantilever(p);
     const BendResult d = bend_dynamic(c, cpu()), s = bend_static(c);
-    md << "| " << name << fmt(" | %.2f | %.5g | %.5g | %+.2f %% | %.0f | %.2f %% |\n", k, d.ei_sim,
-                              s.ei_sim, 100 * (d.ei_sim / s.ei_sim - 1), double(d.cycles),
-                              100 * d.profile_max_error);
+    md << "| " << name
+       << fmt(" | %.2f | %.5g | %.5g | %+.2f %% | %.0f | %.2f %% |\n", k, d.ei_sim, s.ei_sim,
+              100 * (d.ei_sim / s.ei_sim - 1), double(d.cycles), 100 * d.profile_max_error);
     PlotSeries series{name, {}, {}, true};
     for (std::size_t i = 0; i < d.x.size(); i += 3)
       series.x.push_back(d.x[i] / c.length), series.y.push_back(d.y[i] / d.deflection_end);
@@ -86,8 +88,9 @@ void write_report(const std::filesystem::path& dir) {
     md << "## Against the spring-compound baseline\n\nSame 100 particles, same load (10 x 1e-6), "
           "compound springs to neighbours within 2.5 diameters (k = 0.1), first 10 particles "
           "clamped: the filament settles at y(L) = "
-       << fmt("%.4g", filament) << "; the compound has no bending stiffness and is still drifting "
-                                   "after 160 000 cycles at y(L) = "
+       << fmt("%.4g", filament)
+       << "; the compound has no bending stiffness and is still drifting "
+          "after 160 000 cycles at y(L) = "
        << fmt("%.4g", compound) << fmt(" (%.0f times more).\n\n", compound / filament);
   }
 
@@ -96,22 +99,24 @@ void write_report(const std::filesystem::path& dir) {
         "its settled value, after load and after release (creep protocol, y(L) = 1 % of L).\n\n";
   const int thesis8[] = {153, 254, 603, 989, 1712, 2581};
   const int thesis9[] = {363, 1303, 3136, 5217, 7446};
-  md << "| n_sections (section_length 5) | length nm | retardation | relaxation | tau load | thesis Table 8 |\n|---|---|---|---|---|---|\n";
+  md << "| n_sections (section_length 5) | length nm | retardation | relaxation | tau load | "
+        "thesis Table 8 |\n|---|---|---|---|---|---|\n";
   for (std::uint32_t n = 5; n <= 10; ++n) {
     TensegrityParams p;
     p.n_sections = n, p.section_length = 5;
     const CreepResult r = creep(make_small_deflection_cantilever(p), cpu());
-    md << fmt("| %u | %.0f | %.0f | %.0f | %.0f", n, 24.0 * (5 * n - 1), double(r.retardation_cycles),
-              double(r.relaxation_cycles), r.load.tau)
+    md << fmt("| %u | %.0f | %.0f | %.0f | %.0f", n, 24.0 * (5 * n - 1),
+              double(r.retardation_cycles), double(r.relaxation_cycles), r.load.tau)
        << " | " << thesis8[n - 5] << " |\n";
   }
-  md << "\n| section_length (10 sections) | length nm | retardation | relaxation | tau load | thesis Table 9 |\n|---|---|---|---|---|---|\n";
+  md << "\n| section_length (10 sections) | length nm | retardation | relaxation | tau load | "
+        "thesis Table 9 |\n|---|---|---|---|---|---|\n";
   for (std::uint32_t l = 2; l <= 10; l += 2) {
     TensegrityParams p;
     p.section_length = l;
     const CreepResult r = creep(make_small_deflection_cantilever(p), cpu());
-    md << fmt("| %u | %.0f | %.0f | %.0f | %.0f", l, 24.0 * (10 * l - 1), double(r.retardation_cycles),
-              double(r.relaxation_cycles), r.load.tau)
+    md << fmt("| %u | %.0f | %.0f | %.0f | %.0f", l, 24.0 * (10 * l - 1),
+              double(r.retardation_cycles), double(r.relaxation_cycles), r.load.tau)
        << " | " << thesis9[l / 2 - 1] << " |\n";
   }
   md << "\nLonger objects take longer in both studies. Our times are longer than the thesis's "
@@ -123,9 +128,13 @@ void write_report(const std::filesystem::path& dir) {
     TensegrityParams p;
     const CreepResult r = creep(make_small_deflection_cantilever(p), cpu());
     const std::vector<double> fit = fitted_deflection(r);
-    write_svg((figures / "creep.svg").string(),
-              {"Creep and recovery, default object", "cycle", "y(L) (diameters)", false, false,
-               {{"simulation", r.cycle, r.deflection, false}, {"Kelvin-Voigt", r.cycle, fit, false}}});
+    write_svg((figures / "creep.svg").string(), {"Creep and recovery, default object",
+                                                 "cycle",
+                                                 "y(L) (diameters)",
+                                                 false,
+                                                 false,
+                                                 {{"simulation", r.cycle, r.deflection, false},
+                                                  {"Kelvin-Voigt", r.cycle, fit, false}}});
     md << "## Creep and recovery (default object)\n\n"
        << fmt("Kelvin-Voigt fits: load tau = %.0f cycles (%.3g s), R^2 = %.4f; recovery tau = %.0f "
               "cycles, R^2 = %.4f; ",
@@ -165,35 +174,39 @@ void write_report(const std::filesystem::path& dir) {
       md << " " << to_string(map.cells[row * kaa.size() + column].observed) << " |";
     md << "\n";
   }
-  md << fmt("\nThe prediction (stiffest mode of the linearised network < 2 (2 - d) / (1 - d) = "
-            "%.3f) disagrees with the runs in %.0f cells. The thesis reports stable below about "
-            "k_aa 0.3 and k_ap 1.0 and always breaking at k_aa 0.35 or k_ap 1.5; here k_ap "
-            "breaks above about 0.55 whatever k_aa, and k_aa near 1: the reverse of the thesis's "
-            "Table 12, as SPEC section 8 predicts for this wiring.\n\n",
-            stability_limit(0.05), double(map.disagreements));
+  md << fmt(
+      "\nThe prediction (stiffest mode of the linearised network < 2 (2 - d) / (1 - d) = "
+      "%.3f) disagrees with the runs in %.0f cells. The thesis reports stable below about "
+      "k_aa 0.3 and k_ap 1.0 and always breaking at k_aa 0.35 or k_ap 1.5; here k_ap "
+      "breaks above about 0.55 whatever k_aa, and k_aa near 1: the reverse of the thesis's "
+      "Table 12, as SPEC section 8 predicts for this wiring.\n\n",
+      stability_limit(0.05), double(map.disagreements));
 
   // Calibration to the microtubule rigidities.
   md << "## Calibration to microtubule rigidities\n\n"
-        "| target N m^2 | formation | k_ap | anchor distance | EI static | EI dynamic | error (dynamic) |\n|---|---|---|---|---|---|---|\n";
+        "| target N m^2 | formation | k_ap | anchor distance | EI static | EI dynamic | error "
+        "(dynamic) |\n|---|---|---|---|---|---|---|\n";
   for (double target : {1e-25, 3.7e-24, 16e-24, 1e-21}) {
     CalibrateRequest q;  // from the default 10 x 10, lengthened where it cannot reach
     q.ei_sim = target / u.flexural_rigidity_si(1.0);
     const CalibrateResult r = calibrate(q);
     const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params), cpu());
     md << fmt("| %.3g | %u x %u (%.2f um) | %.4g | %.4g | %.4g", target, r.params.n_sections,
-              r.params.section_length, u.length_m(tensegrity_length(r.params)) * 1e6,
-              r.params.k_ap, r.params.anchor_distance, u.flexural_rigidity_si(r.ei_sim))
-       << fmt(" | %.4g | %+.2f %% |\n", u.flexural_rigidity_si(d.ei_sim), 100 * (d.ei_sim / q.ei_sim - 1));
+              r.params.section_length, u.length_m(tensegrity_length(r.params)) * 1e6, r.params.k_ap,
+              r.params.anchor_distance, u.flexural_rigidity_si(r.ei_sim))
+       << fmt(" | %.4g | %+.2f %% |\n", u.flexural_rigidity_si(d.ei_sim),
+              100 * (d.ei_sim / q.ei_sim - 1));
   }
   {
     CalibrateRequest q;
     q.fix_length = true;
     q.ei_sim = 1;
     const CalibrateResult r = calibrate(q);
-    md << fmt("\nThe default 10 x 10 formation reaches %.3g to %.3g N m^2 while stable and "
-              "beam-like (profile within 2 %% of Eq. 28): %.1f orders of magnitude.\n",
-              u.flexural_rigidity_si(r.ei_min), u.flexural_rigidity_si(r.ei_max),
-              std::log10(r.ei_max / r.ei_min));
+    md << fmt(
+        "\nThe default 10 x 10 formation reaches %.3g to %.3g N m^2 while stable and "
+        "beam-like (profile within 2 %% of Eq. 28): %.1f orders of magnitude.\n",
+        u.flexural_rigidity_si(r.ei_min), u.flexural_rigidity_si(r.ei_max),
+        std::log10(r.ei_max / r.ei_min));
   }
   md << fmt("\nThe whole report took %.0f s.\n",
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

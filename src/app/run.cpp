@@ -70,11 +70,10 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
       {"cycles_per_s", double(total.cycles) / r.wall_s},
       {"contacts_per_cycle", total.cycles ? double(total.contacts) / double(total.cycles) : 0.0},
       {"capped_contacts", total.capped_contacts}};
-  if (scene.units.real_time)
-    summary["simulated_time_s"] = scene.units.time_s(double(total.cycles));
+  if (scene.units.real_time) summary["simulated_time_s"] = scene.units.time_s(double(total.cycles));
   if (!r.trajectory.empty())
-    summary["trajectory"] = {{"file", r.trajectory}, {"frames", r.trajectory_frames},
-                             {"format", "extended XYZ"}};
+    summary["trajectory"] = {
+        {"file", r.trajectory}, {"frames", r.trajectory_frames}, {"format", "extended XYZ"}};
   if (!r.observables.empty()) summary["observables"] = r.observables;
   return {summary, r.final_state};
 }

@@ -20,7 +20,8 @@ void parse_size(const std::string& text, int& width, int& height) {
   if (!std::regex_match(text, m, std::regex(R"((\d{1,5})x(\d{1,5}))")))
     throw std::runtime_error("--size " + text + ": expected WIDTHxHEIGHT, e.g. 1280x720");
   width = std::stoi(m[1]), height = std::stoi(m[2]);
-  if (width < 1 || height < 1) throw std::runtime_error("--size " + text + ": must be at least 1x1");
+  if (width < 1 || height < 1)
+    throw std::runtime_error("--size " + text + ": must be at least 1x1");
 }
 
 void add_common(CLI::App* cmd, ViewSettings& s, std::string& size) {
@@ -45,7 +46,8 @@ void add_view_commands(CLI::App& app) {
   };
   auto v = std::make_shared<ViewOpts>();
   v->viewer.settings.out_dir = "out/view";
-  CLI::App* view = app.add_subcommand("view", "Open a scene in the interactive viewer (docs/viewer.md)");
+  CLI::App* view = app.add_subcommand("view",
+                                      "Open a scene in the interactive viewer (docs/viewer.md)");
   view->add_option("scene", v->scene, "Scene file (TOML, see docs/scenes.md)")->required();
   add_common(view, v->viewer.settings, v->size);
   view->add_option("--frames", v->viewer.frames, "Close after this many frames");
@@ -62,8 +64,7 @@ void add_view_commands(CLI::App& app) {
     std::printf("%llu frames, %llu cycles in %.2f s (%.1f frames/s)%s%s\n",
                 (unsigned long long)r.frames, (unsigned long long)r.cycle, r.seconds,
                 r.seconds > 0 ? double(r.frames) / r.seconds : 0.0,
-                v->viewer.screenshot.empty() ? "" : "; screenshot ",
-                v->viewer.screenshot.c_str());
+                v->viewer.screenshot.empty() ? "" : "; screenshot ", v->viewer.screenshot.c_str());
   });
 
   struct RenderOpts {
@@ -92,12 +93,12 @@ void add_view_commands(CLI::App& app) {
     for (ColourBy c : {ColourBy::object, ColourBy::strain, ColourBy::speed, ColourBy::b_factor})
       if (r->colour == (c == ColourBy::b_factor ? "b-factor" : to_string(c))) r->render.colour = c;
     const RenderResult out = render_scene(scene, r->render);
-    std::printf("%zu picture%s: %s%s (%llu frames, %llu cycles in %.2f s; drawing %.2f s, "
-                "simulating %.2f s; %s)\n",
-                out.pictures.size(), out.pictures.size() == 1 ? "" : "s",
-                out.pictures.front().c_str(), out.pictures.size() > 1 ? " ..." : "",
-                (unsigned long long)out.frames, (unsigned long long)out.cycles, out.wall_s,
-                out.draw_s, out.simulate_s, out.gl.c_str());
+    std::printf(
+        "%zu picture%s: %s%s (%llu frames, %llu cycles in %.2f s; drawing %.2f s, "
+        "simulating %.2f s; %s)\n",
+        out.pictures.size(), out.pictures.size() == 1 ? "" : "s", out.pictures.front().c_str(),
+        out.pictures.size() > 1 ? " ..." : "", (unsigned long long)out.frames,
+        (unsigned long long)out.cycles, out.wall_s, out.draw_s, out.simulate_s, out.gl.c_str());
     if (!out.video.empty()) std::printf("video: %s\n", out.video.c_str());
   });
 }

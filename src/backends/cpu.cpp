@@ -44,16 +44,13 @@ template <class R>
 class CpuBackend final : public Backend {
  public:
   CpuBackend(int threads, double skin, bool lanes)
-      : requested_threads_(threads), skin_(R(skin)),
+      : requested_threads_(threads),
+        skin_(R(skin)),
         lanes_(lanes && std::is_same_v<R, float> && cpu_lanes_supported()) {}
 
-  std::string name() const override {
-    return std::is_same_v<R, float> ? "cpu" : "cpu (double)";
-  }
+  std::string name() const override { return std::is_same_v<R, float> ? "cpu" : "cpu (double)"; }
   double epsilon() const override { return std::numeric_limits<R>::epsilon(); }
-  std::string device() const override {
-    return lanes_ ? "host, AVX-512 lanes" : "host";
-  }
+  std::string device() const override { return lanes_ ? "host, AVX-512 lanes" : "host"; }
 
   void load(const System& system) override {
     const Nodes& n = system.nodes;
@@ -139,8 +136,7 @@ class CpuBackend final : public Backend {
 
   void update_springs(const std::vector<Spring>& springs) override { set_springs(springs); }
 
-  RunStatus run(const Environment& env, std::uint64_t first_cycle,
-                std::uint64_t cycles) override {
+  RunStatus run(const Environment& env, std::uint64_t first_cycle, std::uint64_t cycles) override {
     RunStatus status;
     std::fill(reaction_.begin(), reaction_.end(), Vec3<R>{});
     for (std::uint64_t c = 0; c < cycles; ++c) {
@@ -208,16 +204,17 @@ class CpuBackend final : public Backend {
                std::numeric_limits<R>::max()};
     R hi[3] = {std::numeric_limits<R>::lowest(), std::numeric_limits<R>::lowest(),
                std::numeric_limits<R>::lowest()};
-#pragma omp parallel for num_threads(threads_) schedule(static) \
-    reduction(min : lo[:3]) reduction(max : hi[:3])
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(min       \
+                                                                          : lo[:3]) \
+    reduction(max                                                                   \
+              : hi[:3])
     for (std::size_t m = 0; m < members; ++m) {
       const Vec3<R> p = x_[particles_[m]];
       lo[0] = std::min(lo[0], p.x), lo[1] = std::min(lo[1], p.y), lo[2] = std::min(lo[2], p.z);
       hi[0] = std::max(hi[0], p.x), hi[1] = std::max(hi[1], p.y), hi[2] = std::max(hi[2], p.z);
     }
-    const GridGeometry<R> grid = neighbour_list_grid<R>({lo[0], lo[1], lo[2]},
-                                                        {hi[0], hi[1], hi[2]}, max_radius_,
-                                                        skin_, members);
+    const GridGeometry<R> grid = neighbour_list_grid<R>(
+        {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}, max_radius_, skin_, members);
 
     cell_of_.resize(members);
 #pragma omp parallel for num_threads(threads_) schedule(static)
@@ -237,9 +234,10 @@ class CpuBackend final : public Backend {
     // Each thread lists a contiguous block of rows into its own buffer; the buffers are then
     // joined in row order. A row's entries (and so every force sum) do not depend on the
     // thread count.
-    const ListSource<R> src{grid,           cells_.start.data(),   sorted_.data(),
-                            sorted_node_.data(), fixed_.data(),    springs_.offset.data(),
-                            springs_.other.data(), skin_,          exclude_bonded};
+    const ListSource<R> src{
+        grid,          cells_.start.data(),    sorted_.data(),        sorted_node_.data(),
+        fixed_.data(), springs_.offset.data(), springs_.other.data(), skin_,
+        exclude_bonded};
     const int threads = threads_;
     thread_lists_.resize(std::size_t(threads));
     list_start_.resize(members + 1);
@@ -298,13 +296,23 @@ class CpuBackend final : public Backend {
     R moved2 = 0;  // largest squared displacement of a particle since the list was built
     LaneStep lane_step{};
     if constexpr (std::is_same_v<R, float>)
-      lane_step = {x_.data(),       contact_.data(),     trap_.data(),
+      lane_step = {x_.data(),
+                   contact_.data(),
+                   trap_.data(),
                    c.has_external ? external_.data() : nullptr,
-                   x_build_.data(), is_particle_.data(), x_next_.data(),
-                   v_.data(),       c.keep,              c.gravity,
-                   c.kick,          env.seed,            cycle};
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad) \
-    reduction(max : moved2)
+                   x_build_.data(),
+                   is_particle_.data(),
+                   x_next_.data(),
+                   v_.data(),
+                   c.keep,
+                   c.gravity,
+                   c.kick,
+                   env.seed,
+                   cycle};
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(min    \
+                                                                          : bad) \
+    reduction(max                                                                \
+              : moved2)
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::uint32_t first = std::uint32_t(b * lanes);
       const std::uint32_t n = std::uint32_t(std::min<std::size_t>(lanes, count - first));
@@ -332,15 +340,14 @@ class CpuBackend final : public Backend {
 
   // Node i's update once f, what it feels from other nodes, is summed; folds the node into the
   // first bad node and the largest squared move since the list was built.
-  void step(std::uint32_t i, Vec3<R> f, Vec3<R> kick, const CycleConstants& c,
-            std::uint32_t& bad, R& moved2) {
+  void step(std::uint32_t i, Vec3<R> f, Vec3<R> kick, const CycleConstants& c, std::uint32_t& bad,
+            R& moved2) {
     Vec3<R> x = x_[i], v = v_[i];
-    step_node(x, v, f, fixed_[i] ? &reaction_[fixed_slot_[i]] : nullptr, c.keep,
-              [&](Vec3<R>& g) {
-                g += trap_[i] + c.gravity;
-                if (c.has_external) g += external_[i];
-                if (c.kick > 0) g += kick;
-              });
+    step_node(x, v, f, fixed_[i] ? &reaction_[fixed_slot_[i]] : nullptr, c.keep, [&](Vec3<R>& g) {
+      g += trap_[i] + c.gravity;
+      if (c.has_external) g += external_[i];
+      if (c.kick > 0) g += kick;
+    });
     x_next_[i] = x;
     v_[i] = v;
     if (!(is_finite(x) && is_finite(v))) bad = std::min(bad, i);
@@ -369,7 +376,7 @@ class CpuBackend final : public Backend {
   std::vector<std::uint32_t> particles_;
   R max_radius_ = 0;
   SpringAdjacency<R> springs_;
-  SpringSlices slices_;  // float on AVX-512 only: the same springs sliced
+  SpringSlices slices_;                       // float on AVX-512 only: the same springs sliced
   std::vector<std::uint8_t> fixed_in_slice_;  // whether slice s has a fixed node
   std::vector<TrapR> traps_;
   // Neighbour list: row k lists the neighbours of particle sorted_node_[k] in
@@ -390,8 +397,7 @@ class CpuBackend final : public Backend {
 template <class R>
 std::unique_ptr<Backend> make_cpu_backend(int threads, double skin, bool lanes) {
   if (!(skin > 0) || !std::isfinite(skin))
-    throw ParameterError("cpu backend: neighbour-list skin must be > 0, got " +
-                         number(skin));
+    throw ParameterError("cpu backend: neighbour-list skin must be > 0, got " + number(skin));
   return std::make_unique<CpuBackend<R>>(threads, skin, lanes);
 }
 

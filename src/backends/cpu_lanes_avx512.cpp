@@ -25,7 +25,10 @@ struct F16 {
   F16() = default;
   F16(float s) : v(_mm512_set1_ps(s)) {}
   explicit F16(__m512 w) : v(w) {}
-  F16& operator+=(F16 o) { v = _mm512_add_ps(v, o.v); return *this; }
+  F16& operator+=(F16 o) {
+    v = _mm512_add_ps(v, o.v);
+    return *this;
+  }
   friend F16 operator+(F16 a, F16 b) { return F16(_mm512_add_ps(a.v, b.v)); }
   friend F16 operator-(F16 a, F16 b) { return F16(_mm512_sub_ps(a.v, b.v)); }
   friend F16 operator*(F16 a, F16 b) { return F16(_mm512_mul_ps(a.v, b.v)); }
@@ -115,9 +118,8 @@ __mmask16 finite(F16 a) {  // a - a is 0 exactly when a is finite
 void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x,
                        std::size_t node_count, const Vec3f* contact, Vec3f* out) {
   constexpr std::uint32_t lanes = SpringSlices::lanes;
-  const __m512i node = _mm512_min_epu32(
-      nodes_from(std::uint32_t(s * lanes)),
-      _mm512_set1_epi32(int(node_count - 1)));
+  const __m512i node = _mm512_min_epu32(nodes_from(std::uint32_t(s * lanes)),
+                                        _mm512_set1_epi32(int(node_count - 1)));
   const Vec3<F16> f = add_springs(slices, s, x, gather(x, node), gather(contact, node));
   alignas(64) float c[3][lanes];
   _mm512_store_ps(c[0], f.x.v);
@@ -150,8 +152,8 @@ void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t
   const Vec3<F16> d = x - gather(in.x_build, node);
   const F16 d2 = dot(d, d);
   const __m128i flags = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in.is_particle + first));
-  const __mmask16 particle =
-      _mm512_test_epi32_mask(_mm512_cvtepu8_epi32(flags), _mm512_set1_epi32(0xFF));
+  const __mmask16 particle = _mm512_test_epi32_mask(_mm512_cvtepu8_epi32(flags),
+                                                    _mm512_set1_epi32(0xFF));
   const __mmask16 counted = particle & _mm512_cmp_ps_mask(d2.v, d2.v, _CMP_EQ_OQ);  // not NaN
   if (counted) {
     const float m = _mm512_mask_reduce_max_ps(counted, d2.v);

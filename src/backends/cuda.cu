@@ -246,13 +246,12 @@ struct CudaExec {
   template <class Body, class R>
   void bounds(const char* step, std::size_t n, const Body& body, cuda::BuildState<R>* build) {
     if (n == 0) return;
-    launch(step, [&] {
-      bounds_kernel<R><<<grid(n), block, 0, stream>>>(body, std::uint32_t(n), build);
-    });
+    launch(step,
+           [&] { bounds_kernel<R><<<grid(n), block, 0, stream>>>(body, std::uint32_t(n), build); });
   }
   template <class Body>
-  void exclusive_scan(const char* step, std::uint32_t* data, std::size_t n,
-                      std::uint32_t* partial, const Body& body) {
+  void exclusive_scan(const char* step, std::uint32_t* data, std::size_t n, std::uint32_t* partial,
+                      const Body& body) {
     const unsigned tiles = blocks(n, scan_tile), g = std::min(tiles, max_blocks);
     launch(step, [&] {
       tile_sums_kernel<<<g, block, 0, stream>>>(body, data, std::uint32_t(n), partial, tiles);
@@ -278,7 +277,8 @@ class CudaDevice {
     if (profile && std::string(profile) == "1") timer_ = std::make_unique<StepTimer>();
   }
   CudaDevice(CudaDevice&& o) noexcept
-      : stream_(std::exchange(o.stream_, nullptr)), max_blocks_(o.max_blocks_),
+      : stream_(std::exchange(o.stream_, nullptr)),
+        max_blocks_(o.max_blocks_),
         timer_(std::move(o.timer_)) {}
   CudaDevice(const CudaDevice&) = delete;
   ~CudaDevice() {
@@ -290,8 +290,9 @@ class CudaDevice {
   void upload(Buffer<T>& b, const std::vector<T>& host) {
     b.resize(host.size());
     if (!host.empty())
-      check(cudaMemcpyAsync(b.data(), host.data(), host.size() * sizeof(T),
-                            cudaMemcpyHostToDevice, stream_), "upload");
+      check(cudaMemcpyAsync(b.data(), host.data(), host.size() * sizeof(T), cudaMemcpyHostToDevice,
+                            stream_),
+            "upload");
   }
   template <class T>
   void zero(Buffer<T>& b, std::size_t n) {
@@ -302,8 +303,8 @@ class CudaDevice {
   void download(std::vector<T>& host, const Buffer<T>& b, std::size_t n) const {
     host.resize(n);
     if (n > 0)
-      check(cudaMemcpyAsync(host.data(), b.data(), n * sizeof(T), cudaMemcpyDeviceToHost,
-                            stream_), "download");
+      check(cudaMemcpyAsync(host.data(), b.data(), n * sizeof(T), cudaMemcpyDeviceToHost, stream_),
+            "download");
     check(cudaStreamSynchronize(stream_), "a kernel of the cycle");
   }
   std::size_t scan_scratch(std::size_t n) const { return blocks(n, scan_tile); }
@@ -355,14 +356,15 @@ class CudaDevice {
   double compulsory_bytes(const std::string& step, const cuda::CycleData<float>& d) const {
     const double v3 = sizeof(Vec3f), u32 = 4, f32 = 4;
     if (step == "integrate")
-      return double(d.nodes) * (4 * v3 + 2 + u32 + (d.trap_groups ? v3 : 0) +
-                                (d.external ? v3 : 0)) +
+      return double(d.nodes) *
+                 (4 * v3 + 2 + u32 + (d.trap_groups ? v3 : 0) + (d.external ? v3 : 0)) +
              double(d.members) * v3 + double(d.spring_entries) * (u32 + 2 * f32 + v3);
     if (step == "contacts") {
       std::vector<std::uint32_t> rows(d.members);
       if (d.members) {
         check(cudaMemcpyAsync(rows.data(), d.row_count, d.members * u32, cudaMemcpyDeviceToHost,
-                              stream_), "row lengths");
+                              stream_),
+              "row lengths");
         check(cudaStreamSynchronize(stream_), "row lengths");
       }
       double entries = 0;

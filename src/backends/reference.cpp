@@ -10,7 +10,9 @@ namespace tsg {
 namespace {
 
 using NodePair = std::pair<std::uint32_t, std::uint32_t>;
-NodePair ordered(std::uint32_t i, std::uint32_t j) { return i < j ? NodePair{i, j} : NodePair{j, i}; }
+NodePair ordered(std::uint32_t i, std::uint32_t j) {
+  return i < j ? NodePair{i, j} : NodePair{j, i};
+}
 
 class ReferenceBackend final : public Backend {
  public:
@@ -44,8 +46,7 @@ class ReferenceBackend final : public Backend {
 
   void update_springs(const std::vector<Spring>& springs) override { system_.springs = springs; }
 
-  RunStatus run(const Environment& env, std::uint64_t first_cycle,
-                std::uint64_t cycles) override {
+  RunStatus run(const Environment& env, std::uint64_t first_cycle, std::uint64_t cycles) override {
     RunStatus status;
     reactions_.assign(fixed_count_, {});
     for (std::uint64_t c = 0; c < cycles; ++c) {
@@ -77,11 +78,10 @@ class ReferenceBackend final : public Backend {
         if (n.kind[j] != NodeKind::particle || (n.fixed[i] && n.fixed[j])) continue;
         if (env.exclude_bonded_contacts && bonded(i, j)) continue;
         bool touching = false, capped = false;
-        const Vec3d f = contact_force(n.position[i], n.position[j], i, j,
-                                      n.radius[i] + n.radius[j],
-                                      pair_strength(env.collision_strength, n.contact_scale[i],
-                                                    n.contact_scale[j]),
-                                      env.contact_force_cap, touching, capped);
+        const Vec3d f = contact_force(
+            n.position[i], n.position[j], i, j, n.radius[i] + n.radius[j],
+            pair_strength(env.collision_strength, n.contact_scale[i], n.contact_scale[j]),
+            env.contact_force_cap, touching, capped);
         if (!touching) continue;
         force_[i] += f;
         force_[j] -= f;

@@ -12,7 +12,7 @@
 namespace tsg {
 
 struct BackendOptions {
-  int threads = 0;     // cpu: OpenMP threads, 0 = all cores
+  int threads = 0;             // cpu: OpenMP threads, 0 = all cores
   double skin = default_skin;  // cpu: neighbour-list skin, diameters (speed, not results)
 };
 

@@ -50,7 +50,8 @@ struct GridGeometry {
   }
   TSG_HD std::uint32_t index(std::int32_t cx, std::int32_t cy, std::int32_t cz) const {
     return (std::uint32_t(cz) * std::uint32_t(dims[1]) + std::uint32_t(cy)) *
-               std::uint32_t(dims[0]) + std::uint32_t(cx);
+               std::uint32_t(dims[0]) +
+           std::uint32_t(cx);
   }
   TSG_HD std::uint32_t cell_of(Vec3<R> x) const {
     std::int32_t c[3];
@@ -62,8 +63,7 @@ struct GridGeometry {
 // A grid covering [lo, hi] with cells of edge >= `cell`, and at most about `max_cells` cells
 // (dimensions are halved, never below 3, until the budget holds).
 template <class R>
-TSG_HD GridGeometry<R> make_grid_geometry(Vec3<R> lo, Vec3<R> hi, R cell,
-                                          std::uint64_t max_cells) {
+TSG_HD GridGeometry<R> make_grid_geometry(Vec3<R> lo, Vec3<R> hi, R cell, std::uint64_t max_cells) {
   GridGeometry<R> g;
   g.origin = lo;
   g.inv_cell = R(1) / cell;
@@ -131,8 +131,8 @@ struct CellList {
 };
 
 // Stable counting sort of members by cell (serial; linear in members + cells).
-inline void sort_into_cells(std::span<const std::uint32_t> cell_of_member,
-                            std::uint32_t cell_count, CellList& out) {
+inline void sort_into_cells(std::span<const std::uint32_t> cell_of_member, std::uint32_t cell_count,
+                            CellList& out) {
   out.start.assign(std::size_t(cell_count) + 1, 0);
   for (std::uint32_t c : cell_of_member) ++out.start[c + 1];
   for (std::uint32_t c = 0; c < cell_count; ++c) out.start[c + 1] += out.start[c];

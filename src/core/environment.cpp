@@ -29,8 +29,10 @@ const ParameterTable<Environment>& parameters<Environment>() {
 void validate(const Environment& e) {
   check_ranges(e, "environment: ");
   if (e.temperature > 0 && !(e.drag > 0))
-    throw ParameterError("environment: drag must be > 0 when temperature > 0 (Brownian forces "
-                         "balance the drag), got " + number(e.drag));
+    throw ParameterError(
+        "environment: drag must be > 0 when temperature > 0 (Brownian forces "
+        "balance the drag), got " +
+        number(e.drag));
 }
 
 }  // namespace tsg

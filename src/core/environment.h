@@ -10,12 +10,12 @@
 namespace tsg {
 
 struct Environment {
-  double drag = 0.05;               // k_drag in [0, 1): velocity kept per cycle is 1 - drag
-  Vec3d gravity{};                  // velocity increment per cycle on every free node
-  double collision_strength = 0.05;  // contact stiffness at first touch (force per diameter)
-  double contact_force_cap = 0.1;   // largest force of one contact, so overlaps cannot launch
-  double temperature = 0;           // kT in simulation units (diameter^2 / cycle^2, unit mass)
-  std::uint64_t seed = 1;           // key of the Brownian forces
+  double drag = 0.05;                   // k_drag in [0, 1): velocity kept per cycle is 1 - drag
+  Vec3d gravity{};                      // velocity increment per cycle on every free node
+  double collision_strength = 0.05;     // contact stiffness at first touch (force per diameter)
+  double contact_force_cap = 0.1;       // largest force of one contact, so overlaps cannot launch
+  double temperature = 0;               // kT in simulation units (diameter^2 / cycle^2, unit mass)
+  std::uint64_t seed = 1;               // key of the Brownian forces
   bool exclude_bonded_contacts = true;  // no contact force between nodes joined by a spring
 };
 

@@ -1,8 +1,8 @@
 // Errors that reach the user: one clear message naming what is wrong.
 #pragma once
 
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <stdexcept>
 #include <string>

@@ -51,8 +51,8 @@ struct ListSource {
   bool exclude_bonded;
 
   TSG_HD bool listed(std::uint32_t k, std::uint32_t s) const {
-    return listed_pair(k, s, sorted_node[k], sorted_node[s], fixed, exclude_bonded,
-                       spring_offset, spring_other);
+    return listed_pair(k, s, sorted_node[k], sorted_node[s], fixed, exclude_bonded, spring_offset,
+                       spring_other);
   }
 };
 
@@ -62,14 +62,14 @@ TSG_HD void for_each_listed(const ListSource<R>& src, std::uint32_t k, F&& f) {
   const SortedParticle<R> p = src.sorted[k];
   std::int32_t c[3];
   src.grid.coords(p.x, c);
-  for_each_neighbour_range(src.grid, src.cell_start, c, [&](std::uint32_t first,
-                                                            std::uint32_t last) {
-    for (std::uint32_t s = first; s < last; ++s) {
-      const SortedParticle<R> q = src.sorted[s];
-      if (within_reach(p.x, p.r, q.x, q.r, src.skin) && src.listed(k, s))
-        f(src.sorted_node[s], p.r + q.r);
-    }
-  });
+  for_each_neighbour_range(src.grid, src.cell_start, c,
+                           [&](std::uint32_t first, std::uint32_t last) {
+                             for (std::uint32_t s = first; s < last; ++s) {
+                               const SortedParticle<R> q = src.sorted[s];
+                               if (within_reach(p.x, p.r, q.x, q.r, src.skin) && src.listed(k, s))
+                                 f(src.sorted_node[s], p.r + q.r);
+                             }
+                           });
 }
 
 }  // namespace tsg

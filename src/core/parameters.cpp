@@ -11,7 +11,8 @@ std::string Range::text() const {
   if (!low && !high) return "finite";
   if (!high) return std::string(min_open ? "> " : ">= ").append(number(min));
   if (!low) return std::string(max_open ? "< " : "<= ").append(number(max));
-  if (!min_open && !max_open) return std::string("from ").append(number(min)).append(" to ").append(number(max));
+  if (!min_open && !max_open)
+    return std::string("from ").append(number(min)).append(" to ").append(number(max));
   return std::string("in ")
       .append(min_open ? "(" : "[")
       .append(number(min))

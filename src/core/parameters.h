@@ -6,10 +6,10 @@
 // classes and Cytosim's property classes.)
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <array>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -45,22 +45,27 @@ using Points = std::vector<Vec3d>;
 using Indices = std::vector<std::int64_t>;  // negative ones count from the end (-1: the last)
 
 template <class S>
-using Member = std::variant<double S::*, std::uint32_t S::*, std::uint64_t S::*, int S::*,
-                            bool S::*, Vec3d S::*, std::string S::*, Size3 S::*, Points S::*,
-                            Indices S::*>;
+using Member =
+    std::variant<double S::*, std::uint32_t S::*, std::uint64_t S::*, int S::*, bool S::*,
+                 Vec3d S::*, std::string S::*, Size3 S::*, Points S::*, Indices S::*>;
 
 template <class S>
 struct Field {
   Field(const char* key, Member<S> member, const char* unit, Range range, const char* doc,
         std::vector<std::string> choices = {}, bool required = false)
-      : key(key), member(member), unit(unit), range(range), doc(doc),
-        choices(std::move(choices)), required(required) {}
+      : key(key),
+        member(member),
+        unit(unit),
+        range(range),
+        doc(doc),
+        choices(std::move(choices)),
+        required(required) {}
 
-  const char* key;   // as in scene files and JSON; command-line flag --key (and --key-with-dashes)
+  const char* key;  // as in scene files and JSON; command-line flag --key (and --key-with-dashes)
   Member<S> member;
-  const char* unit;  // "" when dimensionless
-  Range range;       // numbers, and each component of a vector
-  const char* doc;   // one line
+  const char* unit;                  // "" when dimensionless
+  Range range;                       // numbers, and each component of a vector
+  const char* doc;                   // one line
   std::vector<std::string> choices;  // strings: the values allowed (empty: any)
   bool required;                     // no default: a scene must give it
 };
@@ -99,11 +104,10 @@ decltype(auto) with_member(const Field<S>& field, const S& s, F&& f) {
 }
 
 // The reason a value is outside its field's range, or "" when it is inside.
-std::string out_of_range(const Range& range, const std::vector<std::string>& choices,
-                         double value);
+std::string out_of_range(const Range& range, const std::vector<std::string>& choices, double value);
 template <class T>
-  requires(std::is_integral_v<T> && !std::is_same_v<T, bool>)
-std::string out_of_range(const Range& range, const std::vector<std::string>& choices, T value) {
+requires(std::is_integral_v<T> && !std::is_same_v<T, bool>) std::string
+    out_of_range(const Range& range, const std::vector<std::string>& choices, T value) {
   return out_of_range(range, choices, double(value));
 }
 std::string out_of_range(const Range& range, const std::vector<std::string>& choices,
@@ -135,7 +139,9 @@ template <class S>
 std::string toml_lines(const S& s) {
   std::string out;
   for (const Field<S>& f : parameters<S>().fields)
-    with_member(f, s, [&](const auto& v) { out.append(f.key).append(" = ").append(value_text(v)).append("\n"); });
+    with_member(f, s, [&](const auto& v) {
+      out.append(f.key).append(" = ").append(value_text(v)).append("\n");
+    });
   return out;
 }
 TSG_MEMBER_ACCESS_END

@@ -45,8 +45,8 @@ TSG_HD Philox4Of<W> philox4x32_10(Philox4Of<W> ctr, std::uint32_t k0, std::uint3
 template <class W>
 TSG_HD Philox4Of<W> random_words_of(std::uint64_t seed, W index, std::uint64_t step,
                                     std::uint32_t stream = 0) {
-  const Philox4Of<W> counter{{index, W(std::uint32_t(step)), W(std::uint32_t(step >> 32)),
-                              W(stream)}};
+  const Philox4Of<W> counter{
+      {index, W(std::uint32_t(step)), W(std::uint32_t(step >> 32)), W(stream)}};
   return philox4x32_10<W>(counter, std::uint32_t(seed), std::uint32_t(seed >> 32));
 }
 

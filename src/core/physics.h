@@ -97,8 +97,8 @@ TSG_HD R brownian_half_width(R kT, R drag) {
 // The Brownian kick made of a node's random words in a cycle (or of a lane of nodes' words).
 template <class R, class W>
 TSG_HD Vec3<R> brownian_kick(const Philox4Of<W>& w, R half_width) {
-  return Vec3<R>{symmetric_unit<R>(w.v[0]), symmetric_unit<R>(w.v[1]),
-                 symmetric_unit<R>(w.v[2])} * half_width;
+  return Vec3<R>{symmetric_unit<R>(w.v[0]), symmetric_unit<R>(w.v[1]), symmetric_unit<R>(w.v[2])} *
+         half_width;
 }
 
 // The Brownian kick of one node in one cycle, addressed by (seed, node, cycle).

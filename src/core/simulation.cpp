@@ -45,8 +45,7 @@ std::size_t Simulation::add_trap(std::uint32_t node, Vec3d target, double stiffn
   check_node(node);
   if (!is_finite(target)) throw ParameterError("trap target must be finite");
   if (!std::isfinite(stiffness) || stiffness < 0)
-    throw ParameterError("trap stiffness must be finite and >= 0, got " +
-                         number(stiffness));
+    throw ParameterError("trap stiffness must be finite and >= 0, got " + number(stiffness));
   traps_.push_back(Trap{node, target, stiffness});
   external_dirty_ = true;
   return traps_.size() - 1;

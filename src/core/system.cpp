@@ -54,16 +54,13 @@ void validate(const System& s) {
   const Nodes& n = s.nodes;
   const std::size_t count = n.size();
   if (n.velocity.size() != count || n.radius.size() != count || n.kind.size() != count ||
-      n.fixed.size() != count || n.object.size() != count ||
-      n.contact_scale.size() != count)
+      n.fixed.size() != count || n.object.size() != count || n.contact_scale.size() != count)
     throw ParameterError("nodes: the per-node arrays have different lengths");
-  if (count > std::size_t(UINT32_MAX))
-    throw ParameterError("nodes: more than 2^32 - 1 nodes");
+  if (count > std::size_t(UINT32_MAX)) throw ParameterError("nodes: more than 2^32 - 1 nodes");
   for (std::size_t i = 0; i < count; ++i) {
     const std::string node = "node " + std::to_string(i) + ": ";
     if (!std::isfinite(n.radius[i]) || n.radius[i] < 0)
-      throw ParameterError(node + "radius must be finite and >= 0, got " +
-                           number(n.radius[i]));
+      throw ParameterError(node + "radius must be finite and >= 0, got " + number(n.radius[i]));
     if (!is_finite(n.position[i]))
       throw ParameterError(node + "position must be finite, got " + vec(n.position[i]));
     if (!is_finite(n.velocity[i]))
@@ -76,18 +73,17 @@ void validate(const System& s) {
   }
   for (std::size_t i = 0; i < s.springs.size(); ++i) {
     const Spring& sp = s.springs[i];
-    const std::string spring = "spring " + std::to_string(i) + " (" + std::to_string(sp.a) +
-                               "-" + std::to_string(sp.b) + "): ";
+    const std::string spring = "spring " + std::to_string(i) + " (" + std::to_string(sp.a) + "-" +
+                               std::to_string(sp.b) + "): ";
     if (sp.a >= count || sp.b >= count)
       throw ParameterError(spring + "node index out of range (" + std::to_string(count) +
                            " nodes)");
     if (sp.a == sp.b) throw ParameterError(spring + "joins a node to itself");
     if (!std::isfinite(sp.rest) || sp.rest < 0)
-      throw ParameterError(spring + "rest length must be finite and >= 0, got " +
-                           number(sp.rest));
+      throw ParameterError(spring + "rest length must be finite and >= 0, got " + number(sp.rest));
     if (!std::isfinite(sp.k_a) || !std::isfinite(sp.k_b))
-      throw ParameterError(spring + "spring constants must be finite, got " +
-                           number(sp.k_a) + " and " + number(sp.k_b));
+      throw ParameterError(spring + "spring constants must be finite, got " + number(sp.k_a) +
+                           " and " + number(sp.k_b));
   }
 }
 

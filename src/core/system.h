@@ -66,8 +66,8 @@ struct System {
 };
 
 // Throws ParameterError naming the first invalid node or spring (negative or non-finite radius,
-// non-finite position or velocity, negative or non-finite contact scale, spring to itself or out of range, negative rest length,
-// non-finite constant, arrays of different lengths).
+// non-finite position or velocity, negative or non-finite contact scale, spring to itself or out of
+// range, negative rest length, non-finite constant, arrays of different lengths).
 void validate(const System& system);
 
 // Positions and velocities: what a backend hands back.

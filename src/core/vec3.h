@@ -12,11 +12,28 @@ struct Vec3 {
   R x{}, y{}, z{};
 
   template <class S>
-  TSG_HD explicit operator Vec3<S>() const { return {S(x), S(y), S(z)}; }
+  TSG_HD explicit operator Vec3<S>() const {
+    return {S(x), S(y), S(z)};
+  }
 
-  TSG_HD Vec3& operator+=(Vec3 o) { x += o.x; y += o.y; z += o.z; return *this; }
-  TSG_HD Vec3& operator-=(Vec3 o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
-  TSG_HD Vec3& operator*=(R s) { x *= s; y *= s; z *= s; return *this; }
+  TSG_HD Vec3& operator+=(Vec3 o) {
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    return *this;
+  }
+  TSG_HD Vec3& operator-=(Vec3 o) {
+    x -= o.x;
+    y -= o.y;
+    z -= o.z;
+    return *this;
+  }
+  TSG_HD Vec3& operator*=(R s) {
+    x *= s;
+    y *= s;
+    z *= s;
+    return *this;
+  }
   friend TSG_HD Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
   friend TSG_HD Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
   friend TSG_HD Vec3 operator-(Vec3 a) { return {-a.x, -a.y, -a.z}; }
@@ -29,7 +46,9 @@ using Vec3f = Vec3<float>;
 using Vec3d = Vec3<double>;
 
 template <class R>
-TSG_HD R dot(Vec3<R> a, Vec3<R> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+TSG_HD R dot(Vec3<R> a, Vec3<R> b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 
 // sqrt found by argument-dependent lookup too, so that the physics also runs on SIMD lanes
 // (backends/cpu_lanes_avx512.cpp).

@@ -46,8 +46,7 @@ void validate(const GrabConfig& c) {
     throw ParameterError("grab: pinch_open_m must be >= pinch_close_m, got " +
                          number(c.pinch_open_m));
   if (!(c.fist_open_m >= c.fist_close_m))
-    throw ParameterError("grab: fist_open_m must be >= fist_close_m, got " +
-                         number(c.fist_open_m));
+    throw ParameterError("grab: fist_open_m must be >= fist_close_m, got " + number(c.fist_open_m));
 }
 
 const char* to_string(Gesture g) {

@@ -60,8 +60,8 @@ std::array<HapticSiteFrame, haptic_site_count> HandHaptics::frame(
       double best = 1e300;
       for (std::uint32_t i = 0; i < nodes.size(); ++i) {
         const Vec3d p = st.position[i];
-        if (p.x < lo.x - reach || p.x > hi.x + reach || p.y < lo.y - reach ||
-            p.y > hi.y + reach || p.z < lo.z - reach || p.z > hi.z + reach)
+        if (p.x < lo.x - reach || p.x > hi.x + reach || p.y < lo.y - reach || p.y > hi.y + reach ||
+            p.z < lo.z - reach || p.z > hi.z + reach)
           continue;
         if (nodes.kind[i] != NodeKind::particle || nodes.fixed[i]) continue;
         bool near = false;

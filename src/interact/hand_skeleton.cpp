@@ -11,7 +11,8 @@ constexpr double metres_per_mm = 1e-3;
 std::array<double, 4> orientation(Vec3d along, Vec3d up) {
   const Vec3d z = -normalized(along);
   Vec3d y = normalized(up - z * dot(up, z));
-  if (norm(y) < 0.5) y = normalized(cross(z, std::abs(z.x) < 0.9 ? Vec3d{1, 0, 0} : Vec3d{0, 1, 0}));
+  if (norm(y) < 0.5)
+    y = normalized(cross(z, std::abs(z.x) < 0.9 ? Vec3d{1, 0, 0} : Vec3d{0, 1, 0}));
   const Vec3d x = cross(y, z);
   // Rotation matrix columns x, y, z to quaternion.
   const double m00 = x.x, m11 = y.y, m22 = z.z, trace = m00 + m11 + m22;

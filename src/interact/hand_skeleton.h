@@ -12,20 +12,40 @@ namespace tsg {
 
 // XrHandJointEXT order.
 enum HandJoint : std::size_t {
-  palm, wrist,
-  thumb_metacarpal, thumb_proximal, thumb_distal, thumb_tip,
-  index_metacarpal, index_proximal, index_intermediate, index_distal, index_tip,
-  middle_metacarpal, middle_proximal, middle_intermediate, middle_distal, middle_tip,
-  ring_metacarpal, ring_proximal, ring_intermediate, ring_distal, ring_tip,
-  little_metacarpal, little_proximal, little_intermediate, little_distal, little_tip,
+  palm,
+  wrist,
+  thumb_metacarpal,
+  thumb_proximal,
+  thumb_distal,
+  thumb_tip,
+  index_metacarpal,
+  index_proximal,
+  index_intermediate,
+  index_distal,
+  index_tip,
+  middle_metacarpal,
+  middle_proximal,
+  middle_intermediate,
+  middle_distal,
+  middle_tip,
+  ring_metacarpal,
+  ring_proximal,
+  ring_intermediate,
+  ring_distal,
+  ring_tip,
+  little_metacarpal,
+  little_proximal,
+  little_intermediate,
+  little_distal,
+  little_tip,
   hand_joint_count
 };
 
 struct JointPose {
-  Vec3d position;                    // metres
+  Vec3d position;                                 // metres
   std::array<double, 4> orientation{0, 0, 0, 1};  // quaternion x, y, z, w: -Z along the bone
                                                   // towards the tip, +Y out of the back of the hand
-  double radius = 0;                 // metres
+  double radius = 0;                              // metres
 };
 
 using HandSkeleton = std::array<JointPose, hand_joint_count>;

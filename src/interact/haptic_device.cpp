@@ -21,8 +21,7 @@ class SerialDevice final : public HapticDevice {
   explicit SerialDevice(std::string path) : path_(std::move(path)) {
     fd_ = ::open(path_.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK);
     if (fd_ < 0)
-      throw std::runtime_error("haptic device " + path_ + ": cannot open: " +
-                               std::strerror(errno) +
+      throw std::runtime_error("haptic device " + path_ + ": cannot open: " + std::strerror(errno) +
                                " (is the MONOSTICK plugged in, and may this user use the port? "
                                "try --device log:FILE to record the commands instead)");
     termios t{};
@@ -45,8 +44,8 @@ class SerialDevice final : public HapticDevice {
     const ssize_t n = ::write(fd_, frame.data(), frame.size());
     if (n == ssize_t(frame.size())) return true;
     if (n < 0 && errno == EAGAIN) return false;  // full: this frame is dropped, not the run
-    lost_reason_ = "haptic device " + path_ + " is gone: " +
-                   (n < 0 ? std::string(std::strerror(errno)) : "short write");
+    lost_reason_ = "haptic device " + path_ +
+                   " is gone: " + (n < 0 ? std::string(std::strerror(errno)) : "short write");
     ::close(fd_);
     fd_ = -1;
     return false;
@@ -97,9 +96,8 @@ class SimulatedDevice final : public HapticDevice {
   std::string summary() const override {
     auto& stick = const_cast<SimulatedStick&>(stick_);
     const std::size_t got = stick.receive(sent_, 1000).size();
-    return "The simulated stick decoded " + std::to_string(got) + " of " +
-           std::to_string(sent_) + " commands sent, " + std::to_string(stick.bad_frames()) +
-           " bad frames";
+    return "The simulated stick decoded " + std::to_string(got) + " of " + std::to_string(sent_) +
+           " commands sent, " + std::to_string(stick.bad_frames()) + " bad frames";
   }
 
  private:
@@ -135,8 +133,10 @@ const std::vector<HapticCommand>& SimulatedStick::receive(std::size_t expected, 
          pending_.erase(0, end + 2)) {
       const auto payload = decode_twelite_frame(std::string_view(pending_).substr(0, end));
       const auto command = payload ? haptic_command(*payload) : std::nullopt;
-      if (command) received_.push_back(*command);
-      else ++bad_frames_;
+      if (command)
+        received_.push_back(*command);
+      else
+        ++bad_frames_;
     }
   }
   return received_;

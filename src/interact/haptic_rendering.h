@@ -20,12 +20,12 @@ struct HapticContact {
 };
 
 struct HapticMapping {
-  double force_full = 0.05;     // force at full pressure
-  double speed_full = 0.05;     // sliding speed at full frequency
+  double force_full = 0.05;        // force at full pressure
+  double speed_full = 0.05;        // sliding speed at full frequency
   double b_low = 10, b_high = 80;  // B-factors mapped to the lowest and the full amplitude
-  bool five_levels = true;      // the thesis's quantisation: 0, 64, 128, 192, 255
-  double servo_interval_s = 0.1;  // the pressure servo is slow: updated at most this often,
-  int servo_hysteresis = 32;      // and only when the wanted value moved this far (of 255)
+  bool five_levels = true;         // the thesis's quantisation: 0, 64, 128, 192, 255
+  double servo_interval_s = 0.1;   // the pressure servo is slow: updated at most this often,
+  int servo_hysteresis = 32;       // and only when the wanted value moved this far (of 255)
   int hold_frames = 3;  // a frame or a few without contact (crossing from one part to the next)
                         // keep the last feedback: the thesis's enter/exit counter
 };

@@ -89,11 +89,12 @@ ParticleHand add_particle_hand(System& system, Hand side, const HandSkeleton& sk
     const double r = std::min(skeleton[b.from].radius, skeleton[b.to].radius) * config.scale *
                      config.size;
     if (!(r > 0))
-      throw ParameterError(std::string("hand skeleton: joint radius of the ") +
-                           to_string(side) +
+      throw ParameterError(std::string("hand skeleton: joint radius of the ") + to_string(side) +
                            " hand must be > 0 (is the hand tracked at the start?)");
     const int n = std::max(1, int(std::ceil(length / (config.spacing * r))));
-    const int last = is_tip(b.to) ? n : n - 1;  // a tip ends its finger; other joints start the next bone
+    const int last = is_tip(b.to)
+                         ? n
+                         : n - 1;  // a tip ends its finger; other joints start the next bone
     for (int k = 0; k <= last; ++k) {
       if (b.site < haptic_site_count) hand.sites[b.site].push_back(hand.layout.size());
       hand.layout.push_back({b.from, b.to, double(k) / n});
@@ -116,14 +117,14 @@ std::vector<Vec3d> particle_positions(const ParticleHand& hand, const HandSkelet
   std::vector<Vec3d> out(hand.layout.size());
   for (std::size_t i = 0; i < out.size(); ++i) {
     const ParticleHand::Particle& p = hand.layout[i];
-    out[i] = to_simulation(config, skeleton[p.from].position * (1 - p.t) +
-                                       skeleton[p.to].position * p.t);
+    out[i] = to_simulation(config,
+                           skeleton[p.from].position * (1 - p.t) + skeleton[p.to].position * p.t);
   }
   return out;
 }
 
-void follow(Simulation& sim, ParticleHand& hand, const HandSkeleton& next,
-            const HandConfig& config, std::uint64_t cycles) {
+void follow(Simulation& sim, ParticleHand& hand, const HandSkeleton& next, const HandConfig& config,
+            std::uint64_t cycles) {
   if (cycles == 0) throw ParameterError("hands: a frame needs at least one cycle");
   const std::vector<Vec3d> target = particle_positions(hand, next, config);
   std::vector<KinematicMove> moves(target.size());

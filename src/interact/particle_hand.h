@@ -27,7 +27,13 @@ const ParameterTable<HandConfig>& parameters<HandConfig>();
 void validate(const HandConfig& c);  // ParameterError naming the first bad value
 
 enum HapticSite : std::size_t {
-  thumb_site, index_site, middle_site, ring_site, little_site, wrist_site, haptic_site_count
+  thumb_site,
+  index_site,
+  middle_site,
+  ring_site,
+  little_site,
+  wrist_site,
+  haptic_site_count
 };
 const char* to_string(HapticSite site);
 
@@ -60,7 +66,7 @@ std::vector<Vec3d> particle_positions(const ParticleHand& hand, const HandSkelet
 
 // Sets the hand moving so that after `cycles` cycles its particles sit on `next`, each along a
 // straight line at constant velocity (tracking is sampled once per frame).
-void follow(Simulation& sim, ParticleHand& hand, const HandSkeleton& next,
-            const HandConfig& config, std::uint64_t cycles);
+void follow(Simulation& sim, ParticleHand& hand, const HandSkeleton& next, const HandConfig& config,
+            std::uint64_t cycles);
 
 }  // namespace tsg

@@ -16,8 +16,8 @@ struct JointShape {
 // Open positions: a hand about 19 cm long and 8 cm wide. Pinched: thumb and index tips 12 mm
 // apart below the index finger; curled: fingertips 4 cm from the palm.
 constexpr JointShape shapes[hand_joint_count] = {
-    {{0.05, 0, 0}, {0.05, 0, 0}, {0.05, 0, 0}, 0.02},                  // palm
-    {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0.02},                            // wrist
+    {{0.05, 0, 0}, {0.05, 0, 0}, {0.05, 0, 0}, 0.02},  // palm
+    {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0.02},           // wrist
     {{0.02, -0.01, -0.02}, {0.02, -0.01, -0.02}, {0.02, -0.01, -0.02}, 0.011},
     {{0.045, -0.015, -0.045}, {0.045, -0.015, -0.045}, {0.045, -0.015, -0.045}, 0.01},
     {{0.075, -0.015, -0.06}, {0.1, -0.03, -0.055}, {0.075, -0.015, -0.06}, 0.009},

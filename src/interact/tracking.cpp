@@ -36,7 +36,8 @@ std::vector<RecordedFrame> read_recording(const std::string& file) {
     if (!(f >> word >> frame.time_s >> hand >> state) || word != "frame")
       fail("expected 'frame TIME_S left|right tracked|lost'");
     if (hand != "left" && hand != "right") fail("hand must be left or right, got '" + hand + "'");
-    if (state != "tracked" && state != "lost") fail("state must be tracked or lost, got '" + state + "'");
+    if (state != "tracked" && state != "lost")
+      fail("state must be tracked or lost, got '" + state + "'");
     if (!frames.empty() && frame.time_s < frames.back().time_s) fail("time goes backwards");
     frame.hand = hand == "left" ? Hand::left : Hand::right;
     frame.tracked = state == "tracked";
@@ -97,8 +98,8 @@ TrackedHand ReplaySource::sample(Hand hand, double t) {
   if (out.tracked && after && after->tracked && after->time_s > before->time_s) {
     const double w = (t - before->time_s) / (after->time_s - before->time_s);
     for (std::size_t j = 0; j < hand_joint_count; ++j)
-      out.skeleton[j].position =
-          before->skeleton[j].position * (1 - w) + after->skeleton[j].position * w;
+      out.skeleton[j].position = before->skeleton[j].position * (1 - w) +
+                                 after->skeleton[j].position * w;
   }
   return out;
 }

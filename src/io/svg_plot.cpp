@@ -38,7 +38,8 @@ void write_svg(const std::string& path, const Plot& plot) {
   auto px = [&](double v) { return left + (tx(v) - x0) / (x1 - x0) * pw; };
   auto py = [&](double v) { return top + ph - (ty(v) - y0) / (y1 - y0) * ph; };
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width) +
-                    "\" height=\"" + num(height) + "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+                    "\" height=\"" + num(height) +
+                    "\" font-family=\"sans-serif\" font-size=\"12\">\n"
                     "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg += "<text x=\"" + num(left) + "\" y=\"24\" font-size=\"14\">" + plot.title + "</text>\n";
   svg += "<rect x=\"" + num(left) + "\" y=\"" + num(top) + "\" width=\"" + num(pw) +

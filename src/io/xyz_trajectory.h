@@ -16,8 +16,7 @@ class XyzTrajectory {
  public:
   // `diameter_m`: one length unit in metres, written in every frame's comment line so that a
   // reader can convert positions to SI.
-  XyzTrajectory(const std::string& path, double diameter_m)
-      : out_(path), diameter_m_(diameter_m) {}
+  XyzTrajectory(const std::string& path, double diameter_m) : out_(path), diameter_m_(diameter_m) {}
   // Nodes' kinds, radii and objects from `system`, positions from `state`.
   void frame(const System& system, const NodeState& state, std::uint64_t cycle, double time_s);
   void commit() { out_.commit(); }

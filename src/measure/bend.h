@@ -24,7 +24,7 @@ double cantilever_ei(double force, double length, double deflection_end);
 double cantilever_deflection(double force, double length, double ei, double x);
 
 struct Cantilever {
-  System system;       // the filament along +x from the origin, first anchor set fixed
+  System system;  // the filament along +x from the origin, first anchor set fixed
   ObjectNodes object;
   std::uint32_t pushed = 0;  // end particles pushed
   double push = 0;           // force on each, along +y
@@ -41,14 +41,14 @@ Cantilever make_small_deflection_cantilever(const TensegrityParams& p, std::uint
                                             double ratio = 0.01);
 
 struct BendResult {
-  std::string method;        // "dynamic" or "static"
+  std::string method;         // "dynamic" or "static"
   double deflection_end = 0;  // y(L), diameters
   double ei_sim = 0;
   double profile_max_error = 0;  // max |y_i - Eq. 28| / y(L) over the particles
   bool converged = false;
-  std::uint64_t cycles = 0;      // dynamic: cycles run
-  double remaining_creep = 0;    // dynamic: estimated creep still to come, as a fraction of y(L)
-  std::vector<double> x, y;      // the profile: particle position along the axis, deflection
+  std::uint64_t cycles = 0;    // dynamic: cycles run
+  double remaining_creep = 0;  // dynamic: estimated creep still to come, as a fraction of y(L)
+  std::vector<double> x, y;    // the profile: particle position along the axis, deflection
 };
 
 // Runs the thesis's update on `backend` until the end deflection has converged: the creep still

@@ -74,8 +74,8 @@ Reach reach(const TensegrityParams& p, bool fix_distance, double bound) {
   low.k_ap = k_ap_floor;
   r.high.k_ap = stable_k_ap(r.high, bound);
   if (r.high.k_ap <= 0)
-    throw ParameterError("calibrate: no k_ap keeps this formation stable (k_pp " +
-                         number(p.k_pp) + ", k_aa " + number(p.k_aa) + "); lower k_aa or k_pp");
+    throw ParameterError("calibrate: no k_ap keeps this formation stable (k_pp " + number(p.k_pp) +
+                         ", k_aa " + number(p.k_aa) + "); lower k_aa or k_pp");
   r.ei_min = measure(low).ei_sim;
   r.ei_max = measure(r.high).ei_sim;
   return r;
@@ -106,8 +106,10 @@ CalibrateResult calibrate(const CalibrateRequest& q) {
     while (hi - lo > 1) {
       p.section_length = (lo + hi) / 2;
       const Reach mid = reach(p, q.fix_anchor_distance, bound);
-      if (q.ei_sim > mid.ei_max) lo = p.section_length;
-      else hi = p.section_length, at_hi = mid;
+      if (q.ei_sim > mid.ei_max)
+        lo = p.section_length;
+      else
+        hi = p.section_length, at_hi = mid;
     }
     p.section_length = hi;
     range = at_hi;
@@ -115,13 +117,13 @@ CalibrateResult calibrate(const CalibrateRequest& q) {
   r.ei_min = range.ei_min;
   r.ei_max = range.ei_max;
   if (q.ei_sim < r.ei_min * (1 - q.tolerance) || q.ei_sim > r.ei_max * (1 + q.tolerance))
-    throw ParameterError("calibrate: target EI_sim " + number(q.ei_sim) +
-                         " is outside what this formation reaches while stable and beam-like: " +
-                         number(r.ei_min) + " to " + number(r.ei_max) +
-                         (q.fix_anchor_distance ? " (anchor distance fixed)" : "") +
-                         (q.fix_length ? " (length fixed)" : " (up to section_length " +
-                                                                 std::to_string(max_section_length) + ")") +
-                         "; change n_sections, section_length or bridge");
+    throw ParameterError(
+        "calibrate: target EI_sim " + number(q.ei_sim) +
+        " is outside what this formation reaches while stable and beam-like: " + number(r.ei_min) +
+        " to " + number(r.ei_max) + (q.fix_anchor_distance ? " (anchor distance fixed)" : "") +
+        (q.fix_length ? " (length fixed)"
+                      : " (up to section_length " + std::to_string(max_section_length) + ")") +
+        "; change n_sections, section_length or bridge");
   const TensegrityParams high = range.high;
 
   // First k_ap alone, by ratio; if it leaves [floor, stable], move the anchor distance

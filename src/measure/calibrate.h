@@ -10,14 +10,14 @@
 namespace tsg {
 
 struct CalibrateRequest {
-  double ei_sim = 0;          // target, simulation units
-  TensegrityParams start;     // formation (n_sections, section_length, bridge) and k_pp, k_aa
+  double ei_sim = 0;       // target, simulation units
+  TensegrityParams start;  // formation (n_sections, section_length, bridge) and k_pp, k_aa
   bool fix_anchor_distance = false;  // otherwise it is chosen when k_ap alone cannot reach
   bool fix_length = false;  // otherwise longer sections are taken when the target is above the
                             // ceiling of the given length
   double drag = Environment{}.drag;  // the stability limit depends on it
-  double margin = 0.9;        // stiffest mode kept below margin x the limit
-  double tolerance = 0.005;   // relative error of the static EI
+  double margin = 0.9;               // stiffest mode kept below margin x the limit
+  double tolerance = 0.005;          // relative error of the static EI
 };
 
 struct CalibrateResult {

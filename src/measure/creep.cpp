@@ -32,8 +32,10 @@ ExponentialFit fit_exponential(const std::vector<double>& t, const std::vector<d
   double a, b = 0;
   for (int it = 0; it < 200; ++it) {
     const double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
-    if (solve(std::exp(m1), a) < solve(std::exp(m2), b)) hi = m2;
-    else lo = m1;
+    if (solve(std::exp(m1), a) < solve(std::exp(m2), b))
+      hi = m2;
+    else
+      lo = m1;
   }
   ExponentialFit f;
   f.tau = std::exp(0.5 * (lo + hi));
@@ -54,8 +56,8 @@ std::vector<double> fitted_deflection(const CreepResult& r) {
   return fit;
 }
 
-CreepResult creep(const Cantilever& c, std::unique_ptr<Backend> backend,
-                  std::uint64_t sample_every, std::uint64_t max_cycles) {
+CreepResult creep(const Cantilever& c, std::unique_ptr<Backend> backend, std::uint64_t sample_every,
+                  std::uint64_t max_cycles) {
   Environment env;
   Simulation sim(c.system, std::move(backend), env);
   const auto& p = c.object.particles;

@@ -67,8 +67,8 @@ FitReport fit_ei_function(const std::vector<TensegrityParams>& params,
     return project(fit, v[0], v[1], v[2], f);
   };
   // Nelder-Mead over (c1, c3, c5) from the thesis's values (0.04, 3.27, 0.97).
-  std::array<std::array<double, 3>, 4> simplex = {{{0.04, 3.27, 0.97}, {0.1, 3.27, 0.97},
-                                                   {0.04, 5.0, 0.97}, {0.04, 3.27, 2.0}}};
+  std::array<std::array<double, 3>, 4> simplex = {
+      {{0.04, 3.27, 0.97}, {0.1, 3.27, 0.97}, {0.04, 5.0, 0.97}, {0.04, 3.27, 2.0}}};
   std::array<double, 4> value;
   for (int k = 0; k < 4; ++k) value[k] = cost(simplex[k]);
   for (int it = 0; it < 2000; ++it) {
@@ -89,8 +89,10 @@ FitReport fit_ei_function(const std::vector<TensegrityParams>& params,
     if (fr < value[best]) {
       const auto expanded = along(-2);
       const double fe = cost(expanded);
-      if (fe < fr) simplex[worst] = expanded, value[worst] = fe;
-      else simplex[worst] = reflected, value[worst] = fr;
+      if (fe < fr)
+        simplex[worst] = expanded, value[worst] = fe;
+      else
+        simplex[worst] = reflected, value[worst] = fr;
     } else if (fr < value[second]) {
       simplex[worst] = reflected, value[worst] = fr;
     } else {

@@ -21,7 +21,7 @@ struct EiFunction {
 struct FitReport {
   EiFunction f;
   std::size_t fitted = 0, held_out = 0;
-  double rms_log_error = 0;             // on the fitted points
+  double rms_log_error = 0;                                // on the fitted points
   double held_out_mean_error = 0, held_out_max_error = 0;  // relative, on the points left out
 };
 

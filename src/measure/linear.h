@@ -12,7 +12,7 @@
 namespace tsg {
 
 struct Stiffness {
-  Eigen::SparseMatrix<double> K;       // 3 rows per free node; not symmetric (k_ap != k_pa)
+  Eigen::SparseMatrix<double> K;        // 3 rows per free node; not symmetric (k_ap != k_pa)
   std::vector<std::ptrdiff_t> unknown;  // node -> index of its first row, -1 for fixed nodes
 };
 

@@ -27,7 +27,8 @@ double superposed_rmsd(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b)
   double sum = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
     sum += (r * (Eigen::Vector3d(a[i].x, a[i].y, a[i].z) - ca) -
-            (Eigen::Vector3d(b[i].x, b[i].y, b[i].z) - cb)).squaredNorm();
+            (Eigen::Vector3d(b[i].x, b[i].y, b[i].z) - cb))
+               .squaredNorm();
   return std::sqrt(sum / n);
 }
 

@@ -10,8 +10,8 @@
 namespace tsg {
 
 const std::vector<std::string>& object_parameters() {
-  static const std::vector<std::string> names = {"k_pp", "k_aa", "k_ap", "anchor_distance",
-                                                 "n_sections", "section_length", "bridge"};
+  static const std::vector<std::string> names = {
+      "k_pp", "k_aa", "k_ap", "anchor_distance", "n_sections", "section_length", "bridge"};
   return names;
 }
 
@@ -27,14 +27,22 @@ double get_parameter(const TensegrityParams& p, const std::string& n) {
 }
 
 void set_parameter(TensegrityParams& p, const std::string& n, double v) {
-  if (n == "k_pp") p.k_pp = v;
-  else if (n == "k_aa") p.k_aa = v;
-  else if (n == "k_ap") p.k_ap = v;
-  else if (n == "anchor_distance") p.anchor_distance = v;
-  else if (n == "n_sections") p.n_sections = std::uint32_t(std::lround(v));
-  else if (n == "section_length") p.section_length = std::uint32_t(std::lround(v));
-  else if (n == "bridge") p.bridge = std::uint32_t(std::lround(v));
-  else throw ParameterError("unknown object parameter '" + n + "'");
+  if (n == "k_pp")
+    p.k_pp = v;
+  else if (n == "k_aa")
+    p.k_aa = v;
+  else if (n == "k_ap")
+    p.k_ap = v;
+  else if (n == "anchor_distance")
+    p.anchor_distance = v;
+  else if (n == "n_sections")
+    p.n_sections = std::uint32_t(std::lround(v));
+  else if (n == "section_length")
+    p.section_length = std::uint32_t(std::lround(v));
+  else if (n == "bridge")
+    p.bridge = std::uint32_t(std::lround(v));
+  else
+    throw ParameterError("unknown object parameter '" + n + "'");
 }
 
 namespace {
@@ -78,14 +86,12 @@ TrendFit fit_trends(const std::vector<double>& x, const std::vector<double>& y) 
 
 SweepPlan default_sweep_plan() {
   SweepPlan plan;
-  plan.ranges = {{"k_pp", {0.05, 0.1, 0.15, 0.2, 0.3}},
-                 {"k_aa", {0.05, 0.1, 0.2, 0.3, 0.5}},
-                 {"k_ap", {0.02, 0.05, 0.1, 0.2, 0.3}},
-                 {"anchor_distance", {1, 1.5, 2, 3, 4, 6}},
-                 {"n_sections", {3, 4, 6, 8, 10, 12, 15}},
-                 {"section_length", {3, 4, 6, 8, 10, 12, 15}},
-                 {"bridge", {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}}};
-  plan.modified = {{"k_pp", 0.2}, {"k_aa", 0.3}, {"k_ap", 0.3}, {"anchor_distance", 4},
+  plan.ranges = {
+      {"k_pp", {0.05, 0.1, 0.15, 0.2, 0.3}},     {"k_aa", {0.05, 0.1, 0.2, 0.3, 0.5}},
+      {"k_ap", {0.02, 0.05, 0.1, 0.2, 0.3}},     {"anchor_distance", {1, 1.5, 2, 3, 4, 6}},
+      {"n_sections", {3, 4, 6, 8, 10, 12, 15}},  {"section_length", {3, 4, 6, 8, 10, 12, 15}},
+      {"bridge", {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}}};
+  plan.modified = {{"k_pp", 0.2},     {"k_aa", 0.3},         {"k_ap", 0.3}, {"anchor_distance", 4},
                    {"n_sections", 6}, {"section_length", 6}, {"bridge", 2}};
   return plan;
 }
@@ -144,9 +150,10 @@ std::vector<std::string> assess_findings(const std::vector<SweepSeries>& series)
     const auto [lo, hi] = std::minmax_element(s->ei_sim.begin(), s->ei_sim.end());
     spread = std::max(spread, *hi / *lo - 1);
   }
-  out.push_back(fmt(spread < 0.01 ? "k_pp has no significant effect: CONFIRMED (EI changes by at "
-                                    "most %.2g %% over k_pp 0.05-0.3)"
-                                  : "k_pp has no significant effect: REFUTED (EI changes by %.2g %%)",
+  out.push_back(fmt(spread < 0.01
+                        ? "k_pp has no significant effect: CONFIRMED (EI changes by at "
+                          "most %.2g %% over k_pp 0.05-0.3)"
+                        : "k_pp has no significant effect: REFUTED (EI changes by %.2g %%)",
                     100 * spread));
   for (const char* name : {"k_aa", "k_ap", "n_sections"}) {
     double worst = 1, offset = 0;
@@ -155,9 +162,9 @@ std::vector<std::string> assess_findings(const std::vector<SweepSeries>& series)
       if (s->modified.empty()) offset = s->fit.offset;
     }
     out.push_back(std::string(name) + fmt(worst > 0.99 ? " is linear in EI: CONFIRMED (lowest R^2 "
-                                                          "%.4f; at the defaults EI ~ x + %.3g)"
-                                                        : " is linear in EI: REFUTED (lowest R^2 "
-                                                          "%.4f; at the defaults EI ~ x + %.3g)",
+                                                         "%.4f; at the defaults EI ~ x + %.3g)"
+                                                       : " is linear in EI: REFUTED (lowest R^2 "
+                                                         "%.4f; at the defaults EI ~ x + %.3g)",
                                           worst, offset));
   }
   for (const char* name : {"anchor_distance", "section_length"}) {
@@ -179,9 +186,10 @@ std::vector<std::string> assess_findings(const std::vector<SweepSeries>& series)
     const std::size_t best = std::size_t(std::max_element(s->ei_sim.begin(), s->ei_sim.end()) -
                                          s->ei_sim.begin());
     const double sections = s->modified.empty() ? 10.0 : std::stod(s->modified.substr(11));
-    out.push_back(fmt("bridge: EI peaks at bridge %.0f for n_sections %.0f (thesis: about "
-                      "n_sections / 3 = %.1f)",
-                      s->x[best], sections, sections / 3));
+    out.push_back(
+        fmt("bridge: EI peaks at bridge %.0f for n_sections %.0f (thesis: about "
+            "n_sections / 3 = %.1f)",
+            s->x[best], sections, sections / 3));
   }
   return out;
 }

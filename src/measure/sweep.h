@@ -17,7 +17,7 @@ double get_parameter(const TensegrityParams& p, const std::string& name);
 void set_parameter(TensegrityParams& p, const std::string& name, double value);
 
 struct TrendFit {
-  double slope = 0, offset = 0, r2 = 0;      // linear: EI = slope (x + offset)
+  double slope = 0, offset = 0, r2 = 0;                // linear: EI = slope (x + offset)
   double coefficient = 0, exponent = 0, power_r2 = 0;  // power: EI = coefficient x^exponent
 };
 TrendFit fit_trends(const std::vector<double>& x, const std::vector<double>& y);

@@ -42,8 +42,8 @@ CentreLine CentreLine::path(const std::vector<Vec3d>& points, bool smooth) {
     if (!is_finite(points[i]))
       throw ParameterError("path: point " + std::to_string(i) + " is not finite");
     if (i > 0 && norm(points[i] - points[i - 1]) < 1e-9)
-      throw ParameterError("path: points " + std::to_string(i - 1) + " and " +
-                           std::to_string(i) + " coincide");
+      throw ParameterError("path: points " + std::to_string(i - 1) + " and " + std::to_string(i) +
+                           " coincide");
   }
   CentreLine line;
   if (!smooth) {

@@ -32,8 +32,8 @@ System build_chain_swarm(const ChainSwarmParams& p) {
     const Vec3d dir{sz * std::cos(phi), sz * std::sin(phi), cz};
     const double half = 0.5 * (p.length - 1) * p.spacing;
     for (std::uint32_t b = 0; b < p.length; ++b) {
-      const std::uint32_t id =
-          s.nodes.add(NodeKind::particle, centre + dir * (b * p.spacing - half), p.radius, c);
+      const std::uint32_t id = s.nodes.add(NodeKind::particle,
+                                           centre + dir * (b * p.spacing - half), p.radius, c);
       if (b > 0) s.add_spring(id - 1, id, p.k, SpringRole::particle_particle);
     }
   }

@@ -15,9 +15,9 @@ enum class JointKind { hinge, rotational, ball_and_socket };
 
 struct JointParams {
   JointKind kind = JointKind::ball_and_socket;
-  double k = 0.1;                     // constant of every joint spring, at both ends
-  std::optional<Vec3d> hinge_axis;    // hinge only; default: across the connection, along the
-                                      // first anchor of b's facing set
+  double k = 0.1;                   // constant of every joint spring, at both ends
+  std::optional<Vec3d> hinge_axis;  // hinge only; default: across the connection, along the
+                                    // first anchor of b's facing set
 };
 
 // The joint anchors added. Uses the end anchor sets of a and b that face each other (the pair

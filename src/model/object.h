@@ -10,8 +10,8 @@
 namespace tsg {
 
 struct ObjectNodes {
-  std::uint32_t id = 0;                  // the object id written on its nodes
-  std::vector<std::uint32_t> particles;  // in chain order
+  std::uint32_t id = 0;                                   // the object id written on its nodes
+  std::vector<std::uint32_t> particles;                   // in chain order
   std::vector<std::array<std::uint32_t, 4>> anchor_sets;  // tensegrity only, along the axis
   std::size_t first_spring = 0, spring_count = 0;         // springs [first, first + count)
   std::vector<double> b_factor;  // molecules: per particle (atom or grain mean), Angstrom^2

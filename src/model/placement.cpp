@@ -73,14 +73,14 @@ std::vector<Pose> lattice_poses(std::array<std::uint32_t, 3> count, Vec3d spacin
   for (std::uint32_t z = 0; z < count[2]; ++z)
     for (std::uint32_t y = 0; y < count[1]; ++y)
       for (std::uint32_t x = 0; x < count[0]; ++x)
-        out.push_back({first.origin + Vec3d{x * spacing.x, y * spacing.y, z * spacing.z},
-                       first.direction});
+        out.push_back(
+            {first.origin + Vec3d{x * spacing.x, y * spacing.y, z * spacing.z}, first.direction});
   return out;
 }
 
 std::vector<ObjectNodes> place_random(System& system, const RandomPlacement& p,
-                                      const BuildCopy& build, double length,
-                                      std::uint32_t first_id, Occupancy& occupied) {
+                                      const BuildCopy& build, double length, std::uint32_t first_id,
+                                      Occupancy& occupied) {
   const Vec3d size = p.box_max - p.box_min;
   if (!(size.x > 0 && size.y > 0 && size.z > 0))
     throw ParameterError("random placement: box_max must exceed box_min on every axis");

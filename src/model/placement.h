@@ -51,7 +51,7 @@ struct RandomPlacement {
 // (which they join). Reproducible for a seed. Throws ParameterError naming how many copies fit
 // when a copy finds no free place in tries_per_copy tries.
 std::vector<ObjectNodes> place_random(System& system, const RandomPlacement& p,
-                                      const BuildCopy& build, double length,
-                                      std::uint32_t first_id, Occupancy& occupied);
+                                      const BuildCopy& build, double length, std::uint32_t first_id,
+                                      Occupancy& occupied);
 
 }  // namespace tsg

@@ -94,10 +94,12 @@ ObjectNodes add_tensegrity(System& system, const TensegrityParams& p, const Cent
     const Frame& f = frames[s];
     const Vec3d corner[4] = {f.normal * a, f.binormal * a, -f.normal * a, -f.binormal * a};
     std::array<std::uint32_t, 4> set{};
-    for (int c = 0; c < 4; ++c) set[c] = nodes.add(NodeKind::anchor, f.point + corner[c], 0.0, object_id);
+    for (int c = 0; c < 4; ++c)
+      set[c] = nodes.add(NodeKind::anchor, f.point + corner[c], 0.0, object_id);
     obj.anchor_sets.push_back(set);
     // The square's 4 sides and 2 diagonals hold the set's shape.
-    for (int c = 0; c < 4; ++c) system.add_spring(set[c], set[(c + 1) % 4], p.k_aa, SpringRole::anchor_anchor);
+    for (int c = 0; c < 4; ++c)
+      system.add_spring(set[c], set[(c + 1) % 4], p.k_aa, SpringRole::anchor_anchor);
     system.add_spring(set[0], set[2], p.k_aa, SpringRole::anchor_anchor);
     system.add_spring(set[1], set[3], p.k_aa, SpringRole::anchor_anchor);
     // Joined to every particle of the sections beside it; the anchor end feels
@@ -126,8 +128,8 @@ ObjectNodes add_tensegrity(System& system, const TensegrityParams& p, const Cent
     for (std::uint32_t s = 0; s < p.n_sections; ++s)
       for (int c = 0; c < 4; ++c)
         for (int side : {1, 3})  // both neighbouring corners: no handedness
-          system.add_spring(obj.anchor_sets[s][c], obj.anchor_sets[s + 1][(c + side) % 4],
-                            p.k_aa, SpringRole::brace);
+          system.add_spring(obj.anchor_sets[s][c], obj.anchor_sets[s + 1][(c + side) % 4], p.k_aa,
+                            SpringRole::brace);
   obj.spring_count = system.springs.size() - obj.first_spring;
   return obj;
 }

@@ -23,8 +23,8 @@ struct TensegrityParams {
   std::uint32_t bridge = 1;           // b: each anchor joined to its match b sets further on
   double particle_radius = 0.5;
   // Not in the thesis: joins each anchor to the two neighbouring corners of the next set
-  // (constant k_aa, X-bracing), which gives the filament first-order torsional stiffness. Without it every anchor set can
-  // spin freely about the axis (docs/model.md, zero modes).
+  // (constant k_aa, X-bracing), which gives the filament first-order torsional stiffness. Without
+  // it every anchor set can spin freely about the axis (docs/model.md, zero modes).
   bool twist_brace = false;
   // The other reading of the thesis's Fig. 18: each anchor bridged to all four anchors of the
   // set b further on (16 links per pair of sets instead of 4).

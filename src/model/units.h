@@ -10,10 +10,10 @@ namespace tsg {
 
 struct Units {
   std::string name = "simulation";
-  double diameter_m = 1;  // one length unit in metres
-  double mass_kg = 1;     // one particle mass in kilograms
-  double cycle_s = 1;     // real time of one compute cycle in seconds
-  bool real_time = false; // whether cycle_s is a physical time scale (reports give seconds)
+  double diameter_m = 1;   // one length unit in metres
+  double mass_kg = 1;      // one particle mass in kilograms
+  double cycle_s = 1;      // real time of one compute cycle in seconds
+  bool real_time = false;  // whether cycle_s is a physical time scale (reports give seconds)
 
   double length_m(double diameters) const { return diameters * diameter_m; }
   double time_s(double cycles) const { return cycles * cycle_s; }

@@ -41,13 +41,14 @@ ObjectNodes add_atomic_model(System& system, const Molecule& m, const MoleculeMo
   check_ranges(p, "molecule: ");
   const Vec3d c = centroid(m);
   std::vector<Vec3d> points;
-  for (const Atom& a : m.atoms) points.push_back(centre + (a.position - c) * (1.0 / p.angstrom_per_unit));
+  for (const Atom& a : m.atoms)
+    points.push_back(centre + (a.position - c) * (1.0 / p.angstrom_per_unit));
   // The spring compound at atomic scale: an elastic network.
   ObjectNodes obj = add_spring_compound(system, points, p.cutoff_angstrom / p.angstrom_per_unit,
                                         p.k_spring, 0.5, object_id);
   for (std::size_t i = 0; i < m.atoms.size(); ++i) {
-    system.nodes.radius[obj.particles[i]] =
-        van_der_waals_radius(m.atoms[i].element) / p.angstrom_per_unit;
+    system.nodes.radius[obj.particles[i]] = van_der_waals_radius(m.atoms[i].element) /
+                                            p.angstrom_per_unit;
     obj.b_factor.push_back(m.atoms[i].b_factor);
   }
   return obj;
@@ -63,7 +64,8 @@ CoarseModel coarse_grain(const Molecule& m, const MoleculeModelParams& p) {
     pos_var += dot(d, d) / (3.0 * double(m.atoms.size()));
     b_mean += a.b_factor / double(m.atoms.size());
   }
-  for (const Atom& a : m.atoms) b_var += (a.b_factor - b_mean) * (a.b_factor - b_mean) / double(m.atoms.size());
+  for (const Atom& a : m.atoms)
+    b_var += (a.b_factor - b_mean) * (a.b_factor - b_mean) / double(m.atoms.size());
   const double b_scale = b_var > 0 ? p.b_weight * std::sqrt(pos_var / b_var) : 0;
   std::vector<Feature> features;
   for (const Atom& a : m.atoms)
@@ -115,9 +117,9 @@ ObjectNodes add_coarse_model(System& system, const CoarseModel& model, const Mol
   obj.id = object_id;
   obj.first_spring = system.springs.size();
   for (const Grain& g : model.grains) {
-    obj.particles.push_back(system.nodes.add(NodeKind::particle,
-                                             centre + (g.centre - c) * (1.0 / p.angstrom_per_unit),
-                                             std::max(g.radius, 1.0) / p.angstrom_per_unit, object_id));
+    obj.particles.push_back(
+        system.nodes.add(NodeKind::particle, centre + (g.centre - c) * (1.0 / p.angstrom_per_unit),
+                         std::max(g.radius, 1.0) / p.angstrom_per_unit, object_id));
     obj.b_factor.push_back(g.mean_b);
   }
   for (const auto& [a, b] : model.contacts)

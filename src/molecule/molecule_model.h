@@ -36,9 +36,9 @@ ObjectNodes add_atomic_model(System& system, const Molecule& m, const MoleculeMo
 
 struct Grain {
   std::size_t atoms = 0;
-  Vec3d centre;            // Angstrom
-  double radius = 0;       // Angstrom: sqrt(5/3) x radius of gyration (a uniform sphere's)
-  double mean_b = 0;       // mean B-factor of its atoms
+  Vec3d centre;       // Angstrom
+  double radius = 0;  // Angstrom: sqrt(5/3) x radius of gyration (a uniform sphere's)
+  double mean_b = 0;  // mean B-factor of its atoms
 };
 
 struct CoarseModel {

@@ -39,18 +39,18 @@ void check_pdb_records(const char* data, std::size_t size, const std::string& fi
     begin = end + 1;
     if (rec.rfind("ATOM  ", 0) != 0 && rec.rfind("HETATM", 0) != 0) continue;
     if (rec.size() < 54)
-      throw ParameterError(file + ":" + std::to_string(line) +
-                           ": truncated ATOM/HETATM record (" + std::to_string(rec.size()) +
-                           " characters, coordinates need 54)");
+      throw ParameterError(file + ":" + std::to_string(line) + ": truncated ATOM/HETATM record (" +
+                           std::to_string(rec.size()) + " characters, coordinates need 54)");
     auto number = [&](std::size_t from, std::size_t to, const char* what) {
       const std::string field = rec.substr(from, std::min(to, rec.size()) - from);
       char* stop = nullptr;
       std::strtod(field.c_str(), &stop);
-      const bool blank_rest = std::all_of(static_cast<const char*>(stop), field.c_str() + field.size(),
+      const bool blank_rest = std::all_of(static_cast<const char*>(stop),
+                                          field.c_str() + field.size(),
                                           [](char c) { return c == ' ' || c == '\r'; });
       if (stop == field.c_str() || !blank_rest)
-        throw ParameterError(file + ":" + std::to_string(line) + ": " + what + " is not a number: '" +
-                             field + "'");
+        throw ParameterError(file + ":" + std::to_string(line) + ": " + what +
+                             " is not a number: '" + field + "'");
     };
     number(30, 38, "x (columns 31-38)");
     number(38, 46, "y (columns 39-46)");
@@ -62,8 +62,7 @@ void check_pdb_records(const char* data, std::size_t size, const std::string& fi
 }  // namespace
 
 Molecule read_molecule(const std::string& file, const ReadOptions& options) {
-  if (!std::filesystem::exists(file))
-    throw ParameterError(file + ": no such file");
+  if (!std::filesystem::exists(file)) throw ParameterError(file + ": no such file");
   if (std::filesystem::file_size(file) == 0) throw ParameterError(file + ": the file is empty");
   gemmi::Structure st;
   try {
@@ -144,9 +143,9 @@ MoleculeSummary summarise(const Molecule& m) {
 
 double van_der_waals_radius(const std::string& element) {
   static const std::map<std::string, double> bondi = {
-      {"H", 1.20}, {"C", 1.70}, {"N", 1.55}, {"O", 1.52}, {"F", 1.47}, {"P", 1.80},
-      {"S", 1.80}, {"Cl", 1.75}, {"Mg", 1.73}, {"Na", 2.27}, {"K", 2.75}, {"Zn", 1.39},
-      {"Se", 1.90}, {"Br", 1.85}, {"I", 1.98}};
+      {"H", 1.20}, {"C", 1.70},  {"N", 1.55},  {"O", 1.52},  {"F", 1.47},
+      {"P", 1.80}, {"S", 1.80},  {"Cl", 1.75}, {"Mg", 1.73}, {"Na", 2.27},
+      {"K", 2.75}, {"Zn", 1.39}, {"Se", 1.90}, {"Br", 1.85}, {"I", 1.98}};
   const auto it = bondi.find(element);
   return it == bondi.end() ? 1.8 : it->second;
 }

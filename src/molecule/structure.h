@@ -13,10 +13,10 @@ namespace tsg {
 
 struct Atom {
   std::string chain, residue, name, element;
-  int sequence = 0;       // residue number
-  bool hetero = false;    // HETATM: ligands, ions, waters
-  Vec3d position;         // Angstrom
-  double b_factor = 0;    // Angstrom^2
+  int sequence = 0;     // residue number
+  bool hetero = false;  // HETATM: ligands, ions, waters
+  Vec3d position;       // Angstrom
+  double b_factor = 0;  // Angstrom^2
   double occupancy = 1;
 };
 

@@ -13,8 +13,8 @@ namespace tsg {
 namespace {
 
 std::string section(const std::string& title, const std::string& rows) {
-  return "### " + title + "\n\n| key | unit | valid | default | meaning |\n|---|---|---|---|---|\n" +
-         rows + "\n";
+  return "### " + title +
+         "\n\n| key | unit | valid | default | meaning |\n|---|---|---|---|---|\n" + rows + "\n";
 }
 
 std::string part_ids(const std::array<std::uint8_t, haptic_site_count>& parts) {
@@ -47,8 +47,8 @@ std::string scene_key_tables() {
   out += section("[hands]", key_rows<HandConfig, HandsSetup>());
   out += section("[hands.grab]", key_rows<GrabConfig>());
   out += section("[haptics]",
-                 key_rows<HapticMapping>() +
-                     "| `parts_left` |  | 6 part IDs, 0 to 255 | `" + part_ids(defaults.parts_left) +
+                 key_rows<HapticMapping>() + "| `parts_left` |  | 6 part IDs, 0 to 255 | `" +
+                     part_ids(defaults.parts_left) +
                      "` | glove part of each left-hand site (thumb, index, middle, ring, little, "
                      "wrist) |\n| `parts_right` |  | 6 part IDs, 0 to 255 | `" +
                      part_ids(defaults.parts_right) + "` | the same for the right hand |\n");

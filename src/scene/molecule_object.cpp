@@ -17,10 +17,19 @@ template <>
 const ParameterTable<MoleculeSource>& parameters<MoleculeSource>() {
   static const ParameterTable<MoleculeSource> table{
       "object: molecule",
-      {{"file", &MoleculeSource::file, "", finite,
-        "PDB or mmCIF, plain or gzipped, relative to the scene file", {}, true},
-       {"model", &MoleculeSource::model, "", finite,
-        "atomic (a particle per atom) or coarse (k-means grains)", {"atomic", "coarse"}}}};
+      {{"file",
+        &MoleculeSource::file,
+        "",
+        finite,
+        "PDB or mmCIF, plain or gzipped, relative to the scene file",
+        {},
+        true},
+       {"model",
+        &MoleculeSource::model,
+        "",
+        finite,
+        "atomic (a particle per atom) or coarse (k-means grains)",
+        {"atomic", "coarse"}}}};
   return table;
 }
 

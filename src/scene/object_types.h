@@ -36,7 +36,7 @@ class ObjectBuilder {
   virtual double length() const = 0;      // along the axis, for random placement
   virtual double max_radius() const = 0;  // of its particles
   virtual bool has_anchor_sets() const { return false; }
-  virtual bool has_own_b_factors() const { return false; }  // molecules: their atoms'
+  virtual bool has_own_b_factors() const { return false; }    // molecules: their atoms'
   virtual TensegrityParams tensegrity() const { return {}; }  // what a tensegrity was built from
 };
 
@@ -44,7 +44,7 @@ struct ObjectType {
   std::string name;
   std::string doc;
   std::function<std::vector<std::string>()> keys;  // its own, from its tables
-  std::vector<RenamedKey> renamed;  // keys it had before, and what to write instead
+  std::vector<RenamedKey> renamed;                 // keys it had before, and what to write instead
   std::function<std::unique_ptr<ObjectBuilder>(const Table&, const SceneContext&)> read;
   std::function<std::string()> key_docs;  // the rows of its key table (docs/scenes.md)
 };

@@ -92,8 +92,9 @@ void read_parts(const Table& t, std::string_view key,
   if (!n) return;
   const toml::array* a = n->as_array();
   if (!a || a->size() != haptic_site_count)
-    t.fail_key(key, "must be 6 part IDs (thumb, index, middle, ring, little, wrist), like "
-                    "[0x10, 0x11, 0x12, 0x13, 0x14, 0x15]");
+    t.fail_key(key,
+               "must be 6 part IDs (thumb, index, middle, ring, little, wrist), like "
+               "[0x10, 0x11, 0x12, 0x13, 0x14, 0x15]");
   for (std::size_t i = 0; i < haptic_site_count; ++i) {
     const toml::node& e = *a->get(i);
     if (!e.is_integer() || e.as_integer()->get() < 0 || e.as_integer()->get() > 255)
@@ -130,13 +131,16 @@ void allow_object_keys(const Table& t, const ObjectType& type) {
   for (auto&& [k, v] : t.t) {
     const std::string key(k.str());
     if ((key == "spacing" || key == "count") && v.is_array())
-      t.fail(v.source(), t.name(key) + ": the lattice placement's key is now 'lattice_" + key + "'");
+      t.fail(v.source(),
+             t.name(key) + ": the lattice placement's key is now 'lattice_" + key + "'");
     if (std::find(own.begin(), own.end(), key) != own.end()) continue;
     for (const ObjectType& other : object_types()) {
       const std::vector<std::string> theirs = other.keys();
       if (&other != &type && std::find(theirs.begin(), theirs.end(), key) != theirs.end())
-        t.fail(k.source(), t.name(key) + ": a key of " + other.name + " objects; this object's "
-                           "type is " + type.name);
+        t.fail(k.source(), t.name(key) + ": a key of " + other.name +
+                               " objects; this object's "
+                               "type is " +
+                               type.name);
     }
   }
   std::vector<RenamedKey> renamed = type.renamed;
@@ -185,8 +189,8 @@ ObjectEntry read_object(const Table& t, const ParsedScene::Parts& p, const Scene
 
 std::unique_ptr<ParsedScene::Parts> read_parts(std::unique_ptr<ParsedScene::Parts> p) {
   const Table top{p->root, "", p->file};
-  top.allow({"units", "environment", "run", "output", "object", "joint", "trigger", "trap",
-             "hands", "haptics"});
+  top.allow({"units", "environment", "run", "output", "object", "joint", "trigger", "trap", "hands",
+             "haptics"});
   Scene& s = p->head;
   s.file = p->file;
   if (top.has("units")) s.units = read_units(top.sub("units"));
@@ -209,7 +213,8 @@ std::unique_ptr<ParsedScene::Parts> read_parts(std::unique_ptr<ParsedScene::Part
   if (top.has("hands")) read_hands(top.sub("hands"), s.hands);
   if (top.has("haptics")) read_haptics(top.sub("haptics"), s.hands);
   const std::vector<Table> objects = top.array_of_tables("object");
-  if (objects.empty()) top.fail(p->root.source(), "the scene has no objects; add an [[object]] table");
+  if (objects.empty())
+    top.fail(p->root.source(), "the scene has no objects; add an [[object]] table");
   const SceneContext context{p->file, s.units};
   for (const Table& t : objects) p->objects.push_back(read_object(t, *p, context));
   for (const Table& t : top.array_of_tables("joint"))
@@ -275,8 +280,8 @@ void build_object(ObjectEntry& e, Scene& s, const SceneProgress& progress) {
   for (const auto& [st, shape] : e.shapes) {
     System scratch;
     st.checked([&] {
-      shapes[shape.name] =
-          rest_lengths(scratch, b.build_along(scratch, CentreLine::path(shape.path, shape.smooth), 0));
+      shapes[shape.name] = rest_lengths(
+          scratch, b.build_along(scratch, CentreLine::path(shape.path, shape.smooth), 0));
     });
   }
   for (ObjectNodes& obj : built) {
@@ -292,7 +297,8 @@ void build_object(ObjectEntry& e, Scene& s, const SceneProgress& progress) {
         t.fail_key("load", "end_particles is larger than the object (" +
                                std::to_string(obj.particles.size()) + " particles)");
       s.loads.resize(s.system.nodes.size());
-      for (std::size_t k = obj.particles.size() - e.load->end_particles; k < obj.particles.size(); ++k)
+      for (std::size_t k = obj.particles.size() - e.load->end_particles; k < obj.particles.size();
+           ++k)
         s.loads[obj.particles[k]] = e.load->force;
     }
     SceneObject so{e.common.name, e.common.type, obj, shapes, b.tensegrity()};
@@ -324,7 +330,8 @@ void build_trap(const Entry<TrapSpec>& e, Scene& s) {
   const SceneObject& o = find_object(s, e.t, "object", spec.object);
   if (spec.particle >= o.nodes.particles.size())
     e.t.fail_key("particle", "is " + std::to_string(spec.particle) + "; object '" + o.name +
-                                 "' has " + std::to_string(o.nodes.particles.size()) + " particles");
+                                 "' has " + std::to_string(o.nodes.particles.size()) +
+                                 " particles");
   SceneTrap trap;
   trap.node = o.nodes.particles[spec.particle];
   trap.target = s.system.nodes.position[trap.node] + spec.offset;

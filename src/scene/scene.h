@@ -4,8 +4,8 @@
 
 #include <filesystem>
 #include <functional>
-#include <memory>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,7 +41,7 @@ struct HandsSetup {
   HandConfig hand;
   GrabConfig grab;
   HapticMapping haptic;
-  double frame_rate_hz = 90;            // tracking samples and haptic frames per second
+  double frame_rate_hz = 90;  // tracking samples and haptic frames per second
   std::uint64_t cycles_per_frame = 100;
   // Glove part IDs of each hand's sites (thumb, index, middle, ring, little, wrist).
   std::array<std::uint8_t, haptic_site_count> parts_left{0x20, 0x21, 0x22, 0x23, 0x24, 0x25};
@@ -75,7 +75,7 @@ struct Scene {
   Environment environment;
   System system;
   std::vector<SceneObject> objects;
-  std::vector<Vec3d> loads;  // constant force per node (empty: none)
+  std::vector<Vec3d> loads;            // constant force per node (empty: none)
   std::vector<ShapeTrigger> triggers;  // sorted by cycle
   std::vector<SceneTrap> traps;
   SceneOutput output;

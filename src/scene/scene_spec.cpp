@@ -8,7 +8,10 @@ template <>
 const ParameterTable<UnitsPreset>& parameters<UnitsPreset>() {
   static const ParameterTable<UnitsPreset> table{
       "units",
-      {{"preset", &UnitsPreset::preset, "", finite,
+      {{"preset",
+        &UnitsPreset::preset,
+        "",
+        finite,
         "the starting point the other keys change: simulation (every scale 1), microtubule (24 "
         "nm, 44.44 ns per cycle), molecule (3.4 Angstrom)",
         {"simulation", "microtubule", "molecule"}}}};
@@ -59,14 +62,19 @@ const ParameterTable<PlacementSpec>& parameters<PlacementSpec>() {
   using P = PlacementSpec;
   static const ParameterTable<P> table{
       "object: placement",
-      {{"placement", &P::placement, "", finite, "explicit, lattice or random",
+      {{"placement",
+        &P::placement,
+        "",
+        finite,
+        "explicit, lattice or random",
         {"explicit", "lattice", "random"}},
        {"origin", &P::origin, "diameters", finite, "first particle (explicit, lattice)"},
        {"direction", &P::direction, "", finite, "axis (explicit, lattice)"},
        {"path", &P::path, "diameters", finite,
         "explicit tensegrity: a polyline (or smooth curve) to follow instead of a straight line"},
        {"smooth", &P::smooth, "", finite, "path: a smooth curve through its points"},
-       {"lattice_count", &P::lattice_count, "copies", at_least_one, "lattice: copies along x, y, z"},
+       {"lattice_count", &P::lattice_count, "copies", at_least_one,
+        "lattice: copies along x, y, z"},
        {"lattice_spacing", &P::lattice_spacing, "diameters", finite,
         "lattice: between the copies' origins along x, y, z"},
        {"count", &P::count, "copies", at_least_one, "random: how many"},
@@ -91,8 +99,13 @@ const ParameterTable<ShapeSpec>& parameters<ShapeSpec>() {
   static const ParameterTable<ShapeSpec> table{
       "object.shape",
       {{"name", &ShapeSpec::name, "", finite, "the shape's own name (not 'initial')", {}, true},
-       {"path", &ShapeSpec::path, "diameters", finite, "the path the rest shape is built along",
-        {}, true},
+       {"path",
+        &ShapeSpec::path,
+        "diameters",
+        finite,
+        "the path the rest shape is built along",
+        {},
+        true},
        {"smooth", &ShapeSpec::smooth, "", finite, "a smooth curve through the path's points"}}};
   return table;
 }
@@ -102,7 +115,11 @@ const ParameterTable<JointSpec>& parameters<JointSpec>() {
   using J = JointSpec;
   static const ParameterTable<J> table{
       "joint",
-      {{"type", &J::type, "", finite, "hinge, rotational or ball_and_socket",
+      {{"type",
+        &J::type,
+        "",
+        finite,
+        "hinge, rotational or ball_and_socket",
         {"hinge", "rotational", "ball_and_socket"}},
        {"a", &J::a, "", finite, "the first object's name", {}, true},
        {"b", &J::b, "", finite, "the second object's name", {}, true},
@@ -132,7 +149,12 @@ const ParameterTable<TriggerSpec>& parameters<TriggerSpec>() {
       "trigger",
       {{"cycle", &T::cycle, "cycle", non_negative, "when", {}, true},
        {"object", &T::object, "", finite, "every object of this name...", {}, true},
-       {"shape", &T::shape, "", finite, "...takes this shape ('initial': the built one)", {},
+       {"shape",
+        &T::shape,
+        "",
+        finite,
+        "...takes this shape ('initial': the built one)",
+        {},
         true}}};
   return table;
 }

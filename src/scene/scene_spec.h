@@ -68,16 +68,27 @@ struct TriggerSpec {
   std::string object, shape;
 };
 
-template <> const ParameterTable<UnitsPreset>& parameters<UnitsPreset>();
-template <> const ParameterTable<Scene>& parameters<Scene>();  // [run]
-template <> const ParameterTable<SceneOutput>& parameters<SceneOutput>();
-template <> const ParameterTable<ObjectCommon>& parameters<ObjectCommon>();
-template <> const ParameterTable<PlacementSpec>& parameters<PlacementSpec>();
-template <> const ParameterTable<LoadSpec>& parameters<LoadSpec>();
-template <> const ParameterTable<ShapeSpec>& parameters<ShapeSpec>();
-template <> const ParameterTable<JointSpec>& parameters<JointSpec>();
-template <> const ParameterTable<TrapSpec>& parameters<TrapSpec>();
-template <> const ParameterTable<TriggerSpec>& parameters<TriggerSpec>();
-template <> const ParameterTable<HandsSetup>& parameters<HandsSetup>();  // [hands]' own
+template <>
+const ParameterTable<UnitsPreset>& parameters<UnitsPreset>();
+template <>
+const ParameterTable<Scene>& parameters<Scene>();  // [run]
+template <>
+const ParameterTable<SceneOutput>& parameters<SceneOutput>();
+template <>
+const ParameterTable<ObjectCommon>& parameters<ObjectCommon>();
+template <>
+const ParameterTable<PlacementSpec>& parameters<PlacementSpec>();
+template <>
+const ParameterTable<LoadSpec>& parameters<LoadSpec>();
+template <>
+const ParameterTable<ShapeSpec>& parameters<ShapeSpec>();
+template <>
+const ParameterTable<JointSpec>& parameters<JointSpec>();
+template <>
+const ParameterTable<TrapSpec>& parameters<TrapSpec>();
+template <>
+const ParameterTable<TriggerSpec>& parameters<TriggerSpec>();
+template <>
+const ParameterTable<HandsSetup>& parameters<HandsSetup>();  // [hands]' own
 
 }  // namespace tsg

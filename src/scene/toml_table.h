@@ -93,8 +93,7 @@ void read_fields(const Table& t, S& s) {
     with_member(f, s, [&](auto& value) {
       t.read(f.key, value);
       const std::string why = out_of_range(f.range, f.choices, value);
-      if (!why.empty())
-        t.fail_key(f.key, "must be " + why + ", got " + value_text(value));
+      if (!why.empty()) t.fail_key(f.key, "must be " + why + ", got " + value_text(value));
     });
   }
 }

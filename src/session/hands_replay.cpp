@@ -4,11 +4,10 @@
 
 namespace tsg {
 
-HandsReplay replay_hands(const Scene& scene, TrackingSource& source,
-                         std::unique_ptr<Backend> backend, HapticDevice* device,
-                         std::uint64_t max_frames,
-                         const std::function<void(const HandsFrame&,
-                                                  const std::vector<std::string>&)>& on_frame) {
+HandsReplay replay_hands(
+    const Scene& scene, TrackingSource& source, std::unique_ptr<Backend> backend,
+    HapticDevice* device, std::uint64_t max_frames,
+    const std::function<void(const HandsFrame&, const std::vector<std::string>&)>& on_frame) {
   FrameClock clock(scene.hands.frame_rate_hz);
   HandsRun run(scene, source, std::move(backend), device, clock);
   HandsReplay r;

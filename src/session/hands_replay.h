@@ -35,10 +35,9 @@ struct HandsReplay {
 
 // max_frames 0: the whole recording. `on_frame` (may be empty) sees each frame and the events
 // it raised, as they happen.
-HandsReplay replay_hands(const Scene& scene, TrackingSource& source,
-                         std::unique_ptr<Backend> backend, HapticDevice* device,
-                         std::uint64_t max_frames,
-                         const std::function<void(const HandsFrame&,
-                                                  const std::vector<std::string>&)>& on_frame);
+HandsReplay replay_hands(
+    const Scene& scene, TrackingSource& source, std::unique_ptr<Backend> backend,
+    HapticDevice* device, std::uint64_t max_frames,
+    const std::function<void(const HandsFrame&, const std::vector<std::string>&)>& on_frame);
 
 }  // namespace tsg

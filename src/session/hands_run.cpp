@@ -91,11 +91,12 @@ void HandsRun::begin(double clock_s, std::uint64_t cycles) {
     grabbers_[k].update(sim, next.skeleton, setup.hand, setup.grab, hand_objects_);
     const Gesture now = grabbers_[k].gesture();
     if (now != before)
-      events_.push_back(std::string(to_string(h)) + " hand: " + to_string(now) +
-                        (now == Gesture::open ? ", released"
-                                              : " holds " + std::to_string(grabbers_[k].held().size()) +
-                                                    " particles") +
-                        at_time(time_s_));
+      events_.push_back(
+          std::string(to_string(h)) + " hand: " + to_string(now) +
+          (now == Gesture::open
+               ? ", released"
+               : " holds " + std::to_string(grabbers_[k].held().size()) + " particles") +
+          at_time(time_s_));
     if (cycles) follow(sim, *hands_[k], next.skeleton, setup.hand, cycles);
     pending_.hands[k] = HandFrame{next.tracked, now, grabbers_[k].held().size(), {}};
   }
@@ -118,11 +119,14 @@ HandsFrame HandsRun::end_frame(const RunReport& run) {
                                              std::max<std::uint64_t>(run.cycles, 1), time_s_);
     if (!device_) continue;
     for (const HapticSiteFrame& site : out.hands[k]->sites) {
-      if (device_->send(site.command, time_s_)) ++out.commands_sent;
-      else ++out.commands_dropped;
+      if (device_->send(site.command, time_s_))
+        ++out.commands_sent;
+      else
+        ++out.commands_dropped;
     }
   }
-  out.latency_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sampled_).count();
+  out.latency_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sampled_).count();
   if (device_ && device_->lost() && !device_lost_reported_) {
     events_.push_back(device_->lost_reason() + "; the simulation goes on" + at_time(time_s_));
     device_lost_reported_ = true;

@@ -31,12 +31,12 @@ struct HandFrame {
 
 struct HandsFrame {
   std::uint64_t frame = 0;
-  double time_s = 0;                          // tracking time at the frame's end
-  RunReport run;                              // the frame's cycles
+  double time_s = 0;     // tracking time at the frame's end
+  RunReport run;         // the frame's cycles
   double dropped_s = 0;  // tracking time the simulation skipped (the frame came too late)
   std::array<std::optional<HandFrame>, 2> hands;  // left, right; empty: not in the source
   std::size_t commands_sent = 0, commands_dropped = 0;
-  double latency_s = 0;  // from taking the tracking sample to the last command leaving
+  double latency_s = 0;   // from taking the tracking sample to the last command leaving
   double simulate_s = 0;  // of which advancing the scene
 };
 
@@ -86,8 +86,8 @@ class HandsRun {
   std::uint64_t frame_ = 0;
   double time_s_ = 0;
   const Clock& clock_;
-  double start_s_;  // the clock's time at tracking time 0
-  Pacer pacer_;     // of frame()
+  double start_s_;      // the clock's time at tracking time 0
+  Pacer pacer_;         // of frame()
   HandsFrame pending_;  // begun, not yet ended
   std::chrono::steady_clock::time_point sampled_;
   bool device_lost_reported_ = false;

@@ -7,11 +7,7 @@ namespace tsg {
 
 LiveRun::LiveRun(const Scene& scene, BackendFactory backend, const Clock& clock,
                  TrackingSource* hands, HapticDevice* device)
-    : scene_(scene),
-      backend_(std::move(backend)),
-      clock_(clock),
-      source_(hands),
-      device_(device) {
+    : scene_(scene), backend_(std::move(backend)), clock_(clock), source_(hands), device_(device) {
   reset();
   worker_ = std::thread([this] { work(); });
 }

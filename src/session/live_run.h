@@ -55,7 +55,7 @@ class LiveRun {
   const Clock& clock_;
   TrackingSource* source_;
   HapticDevice* device_;
-  std::unique_ptr<SceneRun> run_;   // without hands
+  std::unique_ptr<SceneRun> run_;    // without hands
   std::unique_ptr<HandsRun> hands_;  // with
   std::optional<HandsFrame> hands_frame_;
   bool hands_in_flight_ = false;

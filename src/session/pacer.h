@@ -12,9 +12,9 @@
 namespace tsg {
 
 struct Tick {
-  double time_s = 0;          // the clock's time this frame shows
-  std::uint64_t cycles = 0;   // to run now
-  double dropped_s = 0;       // clock time left behind (more than max_frames periods late)
+  double time_s = 0;         // the clock's time this frame shows
+  std::uint64_t cycles = 0;  // to run now
+  double dropped_s = 0;      // clock time left behind (more than max_frames periods late)
 };
 
 class Pacer {
@@ -38,9 +38,9 @@ class Pacer {
   const Clock& clock_;
   double period_s_;
   std::uint64_t cycles_per_frame_, max_frames_;
-  double origin_s_ = 0;       // the schedule's start on the clock
-  double last_s_ = 0;         // the last tick's time
-  std::uint64_t given_ = 0;   // cycles handed out since origin_s_
+  double origin_s_ = 0;      // the schedule's start on the clock
+  double last_s_ = 0;        // the last tick's time
+  std::uint64_t given_ = 0;  // cycles handed out since origin_s_
 };
 
 }  // namespace tsg

@@ -65,10 +65,9 @@ EndResult run_to_end(const Scene& scene, std::unique_ptr<Backend> backend, std::
     if (row) {
       const Observables o = observe(state, scene.system);
       char line[200];
-      std::snprintf(line, sizeof line, "%llu,%.9g,%.9g,%.9g,%llu,%llu\n",
-                    (unsigned long long)c, scene.units.time_s(double(c)),
-                    o.kinetic_temperature, o.max_speed, (unsigned long long)last.contacts,
-                    (unsigned long long)last.capped_contacts);
+      std::snprintf(line, sizeof line, "%llu,%.9g,%.9g,%.9g,%llu,%llu\n", (unsigned long long)c,
+                    scene.units.time_s(double(c)), o.kinetic_temperature, o.max_speed,
+                    (unsigned long long)last.contacts, (unsigned long long)last.capped_contacts);
       observables->write(line);
     }
   };

@@ -23,7 +23,7 @@ struct RunProgress {
 struct EndResult {
   std::string backend;
   RunReport total;
-  double wall_s = 0;  // clock time of the run
+  double wall_s = 0;                    // clock time of the run
   std::string trajectory, observables;  // the files written (empty: none)
   std::uint64_t trajectory_frames = 0;
   NodeState final_state;

@@ -59,8 +59,8 @@ std::vector<Rgb> node_colours(const Scene& scene, const NodeState& state, Colour
       std::vector<std::uint32_t> count(c.size(), 0);
       for (const Spring& s : scene.system.springs) {
         if (s.rest <= 0) continue;
-        const double e =
-            std::abs(norm(state.position[s.a] - state.position[s.b]) - s.rest) / s.rest;
+        const double e = std::abs(norm(state.position[s.a] - state.position[s.b]) - s.rest) /
+                         s.rest;
         sum[s.a] += e, sum[s.b] += e;
         ++count[s.a], ++count[s.b];
       }
@@ -81,8 +81,8 @@ std::vector<Rgb> node_colours(const Scene& scene, const NodeState& state, Colour
         const auto [lo, hi] = std::minmax_element(o.nodes.b_factor.begin(), o.nodes.b_factor.end());
         const double range = *hi - *lo;
         for (std::size_t k = 0; k < o.nodes.particles.size(); ++k)
-          c[o.nodes.particles[k]] =
-              diverging(range > 0 ? (o.nodes.b_factor[k] - *lo) / range : 0.5);
+          c[o.nodes.particles[k]] = diverging(range > 0 ? (o.nodes.b_factor[k] - *lo) / range
+                                                        : 0.5);
       }
       break;
   }
@@ -99,8 +99,8 @@ DrawList make_draw_list(const System& system, const NodeState& state,
     const bool anchor = nodes.kind[i] == NodeKind::anchor;
     if (anchor && !structure) continue;
     const Vec3d& x = state.position[i];
-    d.spheres.push_back({float(x.x), float(x.y), float(x.z),
-                         float(anchor ? anchor_draw_radius : nodes.radius[i])});
+    d.spheres.push_back(
+        {float(x.x), float(x.y), float(x.z), float(anchor ? anchor_draw_radius : nodes.radius[i])});
     d.sphere_colours.push_back(anchor ? Rgb{0.55f, 0.55f, 0.55f} : colours[i]);
   }
   if (structure) {

@@ -55,19 +55,31 @@ Camera frame_points(const std::vector<Vec3d>& points) {
 
 Mat4 view_matrix(const Camera& c) {
   const Vec3d f = c.forward(), r = c.right(), u = c.up(), e = c.eye();
-  return {float(r.x), float(u.x), float(-f.x), 0,  //
-          float(r.y), float(u.y), float(-f.y), 0,  //
-          float(r.z), float(u.z), float(-f.z), 0,  //
+  return {float(r.x),        float(u.x),        float(-f.x),      0,  //
+          float(r.y),        float(u.y),        float(-f.y),      0,  //
+          float(r.z),        float(u.z),        float(-f.z),      0,  //
           float(-dot(r, e)), float(-dot(u, e)), float(dot(f, e)), 1};
 }
 
 Mat4 projection_matrix(const Camera& c, double aspect) {
   const double n = near_plane(c), f = far_plane(c);
   const double t = 1 / std::tan(c.fov_y / 2);
-  return {float(t / aspect), 0, 0, 0,  //
-          0, float(t), 0, 0,           //
-          0, 0, float((f + n) / (n - f)), -1,
-          0, 0, float(2 * f * n / (n - f)), 0};
+  return {float(t / aspect),
+          0,
+          0,
+          0,  //
+          0,
+          float(t),
+          0,
+          0,  //
+          0,
+          0,
+          float((f + n) / (n - f)),
+          -1,
+          0,
+          0,
+          float(2 * f * n / (n - f)),
+          0};
 }
 
 std::optional<std::array<double, 2>> project(const Camera& c, Vec3d p, int width, int height) {

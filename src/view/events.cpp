@@ -32,8 +32,10 @@ std::vector<InputEvent> parse_events(const std::string& text, const std::string&
       pixel();
       std::string button;
       if (words >> button) {
-        if (button == "right") e.button = MouseButton::right;
-        else if (button != "left") fail("unknown button '" + button + "' (left or right)");
+        if (button == "right")
+          e.button = MouseButton::right;
+        else if (button != "left")
+          fail("unknown button '" + button + "' (left or right)");
       }
     } else if (type == "move") {
       e.type = InputType::move;
@@ -47,10 +49,12 @@ std::vector<InputEvent> parse_events(const std::string& text, const std::string&
       e.type = InputType::key;
       std::string key;
       if (!(words >> key)) fail("'key' needs a key");
-      if (key == "space") e.key = ' ';
+      if (key == "space")
+        e.key = ' ';
       else if (key.size() == 1 && std::isalnum(static_cast<unsigned char>(key[0])))
         e.key = char(std::tolower(static_cast<unsigned char>(key[0])));
-      else fail("unknown key '" + key + "' (a letter, a digit or space)");
+      else
+        fail("unknown key '" + key + "' (a letter, a digit or space)");
     } else {
       fail("unknown event '" + type + "' (press, move, release, scroll, key)");
     }

@@ -13,13 +13,11 @@ namespace tsg {
 namespace {
 
 [[noreturn]] void fail(const std::string& what) {
-  throw std::runtime_error("headless rendering: " + what + " (EGL error 0x" +
-                           [] {
-                             char b[16];
-                             std::snprintf(b, sizeof b, "%x", unsigned(eglGetError()));
-                             return std::string(b);
-                           }() +
-                           "); it needs Mesa's EGL (libegl-mesa0, libgl1-mesa-dri)");
+  throw std::runtime_error("headless rendering: " + what + " (EGL error 0x" + [] {
+    char b[16];
+    std::snprintf(b, sizeof b, "%x", unsigned(eglGetError()));
+    return std::string(b);
+  }() + "); it needs Mesa's EGL (libegl-mesa0, libgl1-mesa-dri)");
 }
 
 EGLDisplay open_display() {
@@ -35,12 +33,11 @@ EGLDisplay open_display() {
 
 HeadlessContext::HeadlessContext(int width, int height) : width_(width), height_(height) {
   if (width < 1 || height < 1 || width > 16384 || height > 16384)
-    throw std::runtime_error("image size " + std::to_string(width) + "x" +
-                             std::to_string(height) + " is outside 1x1 ... 16384x16384");
+    throw std::runtime_error("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                             " is outside 1x1 ... 16384x16384");
   EGLDisplay display = open_display();
   EGLint major = 0, minor = 0;
-  if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor))
-    fail("no EGL display");
+  if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) fail("no EGL display");
   display_ = display;
   if (!eglBindAPI(EGL_OPENGL_API)) fail("EGL cannot bind desktop OpenGL");
   const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
@@ -49,9 +46,13 @@ HeadlessContext::HeadlessContext(int width, int height) : width_(width), height_
   EGLint configs = 0;
   if (!eglChooseConfig(display, config_attributes, &config, 1, &configs) || configs < 1)
     fail("no EGL configuration for OpenGL");
-  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 1,
+  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                       4,
+                                       EGL_CONTEXT_MINOR_VERSION,
+                                       1,
                                        EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                       EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+                                       EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                       EGL_NONE};
   EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
   if (context == EGL_NO_CONTEXT) fail("no OpenGL 4.1 core context");
   context_ = context;

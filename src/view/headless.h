@@ -14,7 +14,7 @@ class HeadlessContext {
   HeadlessContext(const HeadlessContext&) = delete;
   HeadlessContext& operator=(const HeadlessContext&) = delete;
 
-  Image read() const;  // what was drawn into the framebuffer
+  Image read() const;   // what was drawn into the framebuffer
   void finish() const;  // waits until drawing is done (for timing)
 
  private:

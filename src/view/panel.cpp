@@ -57,8 +57,10 @@ void Panel::draw(ViewSession& session) {
     if (ImGui::Button("screenshot (p)")) screenshot_requested = true;
   }
   if (!session.failure.empty())
-    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "The simulation failed: %s. Reset (x) to start "
-                       "again.", session.failure.c_str());
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1),
+                       "The simulation failed: %s. Reset (x) to start "
+                       "again.",
+                       session.failure.c_str());
   if (!message.empty()) ImGui::TextWrapped("%s", message.c_str());
   ImGui::End();
 }
@@ -66,7 +68,8 @@ void Panel::draw(ViewSession& session) {
 // Each hand's tracking and grip, and each haptic site's feedback as three bars (vibration
 // frequency, vibration amplitude, pressure; 0-255 as sent to the glove).
 void Panel::hands(ViewSession& session) {
-  if (session.has_mouse_hand()) ImGui::Checkbox("hand mode: the mouse moves the hand (h)", &session.hand_mode);
+  if (session.has_mouse_hand())
+    ImGui::Checkbox("hand mode: the mouse moves the hand (h)", &session.hand_mode);
   const HandsFrame& f = *session.hands_frame();
   for (std::size_t h = 0; h < 2; ++h) {
     if (!f.hands[h]) continue;
@@ -240,8 +243,7 @@ void Panel::draw_overlay(ViewSession& session, double frame_seconds, int width, 
     ImGui::Text("t = %.3g s", session.scene().units.time_s(double(session.cycle())));
   ImGui::End();
 
-  const double metres_per_pixel =
-      session.scene().units.length_m(session.camera.pixel_size(height));
+  const double metres_per_pixel = session.scene().units.length_m(session.camera.pixel_size(height));
   const ScaleBar bar = scale_bar(metres_per_pixel, 0.25 * width);
   ImDrawList* draw = ImGui::GetBackgroundDrawList();
   const float x0 = 20, y0 = float(height) - 30;

@@ -1,12 +1,13 @@
 // The Dear ImGui panel and overlay of the viewer window. The panel's widgets change the idle
-// simulation through ViewSession and controls.h, so a change lands between two cycles.
+// simulation through ViewSession and session/live_parameters.h, so that a change lands between
+// two cycles.
 #pragma once
 
 #include <map>
 #include <optional>
 #include <string>
 
-#include "view/controls.h"
+#include "session/live_parameters.h"
 #include "view/view_session.h"
 
 namespace tsg {

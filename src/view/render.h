@@ -12,23 +12,23 @@ namespace tsg {
 
 struct RenderOptions {
   ViewSettings settings;
-  std::string out;            // FILE.png; several pictures: FILE_0001.png, FILE_0002.png, ...
-  std::uint64_t frames = 1;   // frames run (each cycles_per_frame cycles, the first at cycle 0)
-  std::uint64_t every = 0;    // a picture of every K-th frame: frames K, 2K, ...; 0: the last
+  std::string out;           // FILE.png; several pictures: FILE_0001.png, FILE_0002.png, ...
+  std::uint64_t frames = 1;  // frames run (each cycles_per_frame cycles, the first at cycle 0)
+  std::uint64_t every = 0;   // a picture of every K-th frame: frames K, 2K, ...; 0: the last
   int width = 1280, height = 720;
-  bool structure = false;     // anchors and springs
+  bool structure = false;  // anchors and springs
   ColourBy colour = ColourBy::object;
-  bool video = true;          // with ffmpeg present and several pictures
+  bool video = true;  // with ffmpeg present and several pictures
 };
 
 struct RenderResult {
   std::vector<std::string> pictures;
-  std::string video;         // empty: none made
-  std::string gl;            // the OpenGL implementation
+  std::string video;  // empty: none made
+  std::string gl;     // the OpenGL implementation
   std::uint64_t frames = 0, cycles = 0;
-  double wall_s = 0;         // the frame loop
-  double simulate_s = 0;     // worker thread, running cycles (overlaps drawing)
-  double draw_s = 0;         // main thread: draw list, rendering, until the GPU finished
+  double wall_s = 0;      // the frame loop
+  double simulate_s = 0;  // worker thread, running cycles (overlaps drawing)
+  double draw_s = 0;      // main thread: draw list, rendering, until the GPU finished
 };
 
 // Throws std::runtime_error (no EGL, bad size or options) or what the simulation throws.

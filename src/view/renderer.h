@@ -26,8 +26,7 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Clears the viewport (0, 0, width, height) and draws, the eye at the origin of view space.
-  void draw(const DrawList& list, const Mat4& view, const Mat4& projection, int width,
-            int height);
+  void draw(const DrawList& list, const Mat4& view, const Mat4& projection, int width, int height);
 
  private:
   unsigned sphere_program_ = 0, line_program_ = 0;

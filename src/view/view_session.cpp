@@ -157,9 +157,12 @@ void ViewSession::handle(const InputEvent& e, int width, int height) {
       dragging_ = e.button;
       return;
     case InputType::move:
-      if (grab_) pull(e.x, e.y, width, height);
-      else if (dragging_ == MouseButton::left) camera.orbit(e.x - mouse_x_, e.y - mouse_y_);
-      else if (dragging_ == MouseButton::right) camera.pan(e.x - mouse_x_, e.y - mouse_y_, height);
+      if (grab_)
+        pull(e.x, e.y, width, height);
+      else if (dragging_ == MouseButton::left)
+        camera.orbit(e.x - mouse_x_, e.y - mouse_y_);
+      else if (dragging_ == MouseButton::right)
+        camera.pan(e.x - mouse_x_, e.y - mouse_y_, height);
       mouse_x_ = e.x, mouse_y_ = e.y;
       return;
     case InputType::release:
@@ -167,9 +170,7 @@ void ViewSession::handle(const InputEvent& e, int width, int height) {
       grab_.reset();
       dragging_.reset();
       return;
-    case InputType::scroll:
-      camera.zoom(e.x);
-      return;
+    case InputType::scroll: camera.zoom(e.x); return;
     case InputType::key:
       switch (e.key) {
         case 'a': structure = !structure; break;

@@ -14,20 +14,20 @@
 #include <string>
 #include <vector>
 
+#include "interact/procedural_hand.h"
 #include "io/xyz_trajectory.h"
 #include "scene/scene.h"
-#include "view/appearance.h"
-#include "view/camera.h"
-#include "view/events.h"
-#include "interact/procedural_hand.h"
 #include "session/clock.h"
 #include "session/live_run.h"
 #include "session/pacer.h"
+#include "view/appearance.h"
+#include "view/camera.h"
+#include "view/events.h"
 
 namespace tsg {
 
 struct ViewSettings {
-  std::string backend;                // empty: the scene's
+  std::string backend;  // empty: the scene's
   std::uint64_t cycles_per_frame = 10;
   // The frames cycles_per_frame is meant for; 0: the scene's hands frame rate with hands (so
   // that they move as in a replay), else 60.
@@ -36,8 +36,8 @@ struct ViewSettings {
   // frame period at its last measured speed (the interactive window; off where frames must be
   // reproducible).
   bool keep_frame_rate = false;
-  double trap_stiffness = 0.05;       // of the grab spring, simulation units
-  std::string out_dir = ".";          // screenshots and recordings
+  double trap_stiffness = 0.05;  // of the grab spring, simulation units
+  std::string out_dir = ".";     // screenshots and recordings
   // Particle hands (docs/haptics.md): a recording, procedural:push|pinch|sweep, or "mouse" (a
   // stand-in hand under the mouse in hand mode, key h); empty: none. The device their feedback
   // goes to: a serial port, log:FILE, sim, or empty for none.
@@ -66,7 +66,7 @@ class ViewSession {
   const std::optional<HandsFrame>& hands_frame() const { return live_.hands_frame(); }
   bool has_mouse_hand() const { return mouse_hand_ != nullptr; }
   bool hand_mode = false;
-  std::vector<std::string> hand_events;  // tracking and grab events, newest last
+  std::vector<std::string> hand_events;                    // tracking and grab events, newest last
   Simulation& simulation() { return live_.simulation(); }  // only between begin and end
   ViewSettings& settings() { return settings_; }
   const NodeState& state() const { return state_; }

@@ -3,9 +3,9 @@
 #include <epoxy/gl.h>
 // GLFW after epoxy, which provides the OpenGL declarations.
 #include <GLFW/glfw3.h>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <chrono>
@@ -76,10 +76,14 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
   if (action != GLFW_PRESS || ImGui::GetIO().WantCaptureKeyboard) return;
   InputEvent e;
   e.type = InputType::key;
-  if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z) e.key = char('a' + (key - GLFW_KEY_A));
-  else if (key >= GLFW_KEY_0 && key <= GLFW_KEY_9) e.key = char('0' + (key - GLFW_KEY_0));
-  else if (key == GLFW_KEY_SPACE) e.key = ' ';
-  else if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
+  if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z)
+    e.key = char('a' + (key - GLFW_KEY_A));
+  else if (key >= GLFW_KEY_0 && key <= GLFW_KEY_9)
+    e.key = char('0' + (key - GLFW_KEY_0));
+  else if (key == GLFW_KEY_SPACE)
+    e.key = ' ';
+  else if (key == GLFW_KEY_ESCAPE)
+    glfwSetWindowShouldClose(w, GLFW_TRUE);
   if (e.key) input_of(w).queue.push_back(e);
 }
 
@@ -104,8 +108,9 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
   const char* display = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
   if ((!display || !*display) && (!wayland || !*wayland))
-    throw DisplayError("no display (DISPLAY is not set): the viewer needs a window; "
-                       "render pictures without one with: tsg render SCENE --out DIR");
+    throw DisplayError(
+        "no display (DISPLAY is not set): the viewer needs a window; "
+        "render pictures without one with: tsg render SCENE --out DIR");
   if (!glfwInit())
     throw DisplayError("cannot open the display " + std::string(display ? display : "") + ": " +
                        glfw_error() + "; render without one with: tsg render SCENE --out DIR");
@@ -130,7 +135,7 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
   glfwSetCursorPosCallback(w.window, on_cursor);
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
-  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left behind
+  ImGui::GetIO().IniFilename = nullptr;          // no imgui.ini left behind
   ImGui_ImplGlfw_InitForOpenGL(w.window, true);  // chains to the callbacks above
   ImGui_ImplOpenGL3_Init("#version 410 core");
   w.imgui = true;
@@ -164,11 +169,13 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
     input.scale_x = ww > 0 ? double(fw) / ww : 1;
     input.scale_y = wh > 0 ? double(fh) / wh : 1;
     auto handle = [&](const InputEvent& e) {
-      if (e.type == InputType::key && e.key == 'p') panel.screenshot_requested = true;
-      else session.handle(e, fw, fh);
+      if (e.type == InputType::key && e.key == 'p')
+        panel.screenshot_requested = true;
+      else
+        session.handle(e, fw, fh);
     };
-    for (; next_event < options.events.size() &&
-           options.events[next_event].frame <= session.frame();
+    for (;
+         next_event < options.events.size() && options.events[next_event].frame <= session.frame();
          ++next_event)
       handle(options.events[next_event]);
     for (; !input.queue.empty(); input.queue.pop_front()) handle(input.queue.front());

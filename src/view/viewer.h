@@ -33,7 +33,7 @@ struct ViewerResult {
   NodeState state;
   Camera camera;
   int width = 0, height = 0;
-  double seconds = 0;                   // wall time of the frame loop
+  double seconds = 0;  // wall time of the frame loop
 };
 
 // Throws DisplayError (no display, OpenGL too old), or what the simulation throws.

@@ -4,9 +4,9 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -41,8 +41,8 @@ struct SplitResult {
 };
 
 SplitResult run_split(const std::string& args) {
-  const std::filesystem::path errors =
-      std::filesystem::temp_directory_path() / ("tsg_cli_stderr_" + std::to_string(::getpid()));
+  const std::filesystem::path errors = std::filesystem::temp_directory_path() /
+                                       ("tsg_cli_stderr_" + std::to_string(::getpid()));
   const Result r = run(args, errors.string());
   std::ifstream in(errors);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -51,15 +51,15 @@ SplitResult run_split(const std::string& args) {
 }
 
 std::filesystem::path temp_dir() {
-  auto dir = std::filesystem::temp_directory_path() /
-             ("tsg_cli_" + std::to_string(::getpid()));
+  auto dir = std::filesystem::temp_directory_path() / ("tsg_cli_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }
 
 TEST(Cli, DemoSaysWhatItDidAndWhereTheOutputsAre) {
   const auto dir = temp_dir() / "demo";
-  const Result r = run("demo --swarm-cycles 100 --bend-cycles 2000 --view-frames 3 --out " + dir.string());
+  const Result r = run("demo --swarm-cycles 100 --bend-cycles 2000 --view-frames 3 --out " +
+                       dir.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("128 objects, 12800 particles, 5632 anchors"), std::string::npos)
       << r.output;
@@ -67,7 +67,8 @@ TEST(Cli, DemoSaysWhatItDidAndWhereTheOutputsAre) {
   EXPECT_NE(r.output.find("and reference differ by at most"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("The simulated stick decoded 2160 of 2160 commands"), std::string::npos)
       << r.output;
-  for (const char* f : {"mt_swarm_128.xyz", "mt_swarm_128.csv", "cantilever.xyz", "cantilever.csv"}) {
+  for (const char* f :
+       {"mt_swarm_128.xyz", "mt_swarm_128.csv", "cantilever.xyz", "cantilever.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
     EXPECT_NE(r.output.find((dir / f).string()), std::string::npos) << f;
   }
@@ -96,8 +97,8 @@ TEST(Cli, BenchWritesTheDocumentedJson) {
       << "5 frames x 12 sites";
   for (std::size_t i = 0; i < 6; ++i) {
     const nlohmann::json& res = doc["results"][i];
-    for (const char* key : {"name", "backend", "nodes", "springs", "cycles", "cycles_per_s",
-                            "node_cycles_per_s"})
+    for (const char* key :
+         {"name", "backend", "nodes", "springs", "cycles", "cycles_per_s", "node_cycles_per_s"})
       EXPECT_TRUE(res.contains(key)) << key;
     EXPECT_GT(res["cycles"].get<double>(), 0);
     EXPECT_NEAR(res["node_cycles_per_s"].get<double>(),
@@ -118,8 +119,8 @@ TEST(Cli, RunWritesTrajectoryAndSummary) {
   ASSERT_EQ(r.status, 0) << r.output << r.errors;
   const nlohmann::json s = nlohmann::json::parse(r.output);  // stdout is the JSON alone
   EXPECT_NE(r.errors.find("Trajectory: "), std::string::npos) << "the text on stderr";
-  for (const char* key : {"nodes", "particles", "anchors", "springs", "cycles", "wall_s",
-                          "cycles_per_s"})
+  for (const char* key :
+       {"nodes", "particles", "anchors", "springs", "cycles", "wall_s", "cycles_per_s"})
     EXPECT_TRUE(s.contains(key)) << key;
   EXPECT_EQ(s["cycles"], 300);
   EXPECT_EQ(s["particles"], 100);
@@ -176,13 +177,15 @@ TEST(Cli, MechanicsJobsWriteTheirJsonKeys) {
   struct Job {
     std::string args, file;
     std::vector<std::string> keys;
-  } jobs[] = {
-      {"creep --n-sections 4 --section-length 5", "creep.json",
-       {"tau_load", "tau_recovery", "r2_load", "r2_recovery", "permanent_deformation"}},
-      {"calibrate --ei 1e-26", "calibrate.json",
-       {"params", "ei_target", "ei_measured", "relative_error"}},
-      {"stability --n-sections 4 --section-length 5 --kaa-values 0.1,1.2 --kap-values 0.1",
-       "stability.json", {"cells", "disagreements", "units"}}};
+  } jobs[] = {{"creep --n-sections 4 --section-length 5",
+               "creep.json",
+               {"tau_load", "tau_recovery", "r2_load", "r2_recovery", "permanent_deformation"}},
+              {"calibrate --ei 1e-26",
+               "calibrate.json",
+               {"params", "ei_target", "ei_measured", "relative_error"}},
+              {"stability --n-sections 4 --section-length 5 --kaa-values 0.1,1.2 --kap-values 0.1",
+               "stability.json",
+               {"cells", "disagreements", "units"}}};
   for (const Job& j : jobs) {
     const Result r = run(j.args + " --json " + (dir / j.file).string());
     ASSERT_EQ(r.status, 0) << j.args << "\n" << r.output;
@@ -192,7 +195,8 @@ TEST(Cli, MechanicsJobsWriteTheirJsonKeys) {
   }
   const Result far = run("calibrate --ei 1e-18 --fix-length");
   EXPECT_EQ(far.status, 2);
-  EXPECT_NE(far.output.find("outside what this formation reaches"), std::string::npos) << far.output;
+  EXPECT_NE(far.output.find("outside what this formation reaches"), std::string::npos)
+      << far.output;
   std::filesystem::remove_all(dir);
 }
 
@@ -206,13 +210,14 @@ TEST(Cli, PdbInfoAndCoarseGrainIntoARunnableScene) {
   EXPECT_EQ(j["length_unit"], "angstrom");
   const auto dir = temp_dir() / "pdb";
   std::filesystem::create_directories(dir);
-  const Result cg = run("pdb coarse-grain " + fixture + " --grains 3 --out " + (dir / "cg").string());
+  const Result cg = run("pdb coarse-grain " + fixture + " --grains 3 --out " +
+                        (dir / "cg").string());
   ASSERT_EQ(cg.status, 0) << cg.output;
   EXPECT_NE(cg.output.find("grain 2:"), std::string::npos) << cg.output;
   const auto scene = dir / "cg" / "tubulin_fragment_coarse.toml";  // the folder was created
   ASSERT_TRUE(std::filesystem::exists(scene)) << cg.output;
-  const SplitResult ran =
-      run_split("run " + scene.string() + " --cycles 50 --json - --out " + dir.string());
+  const SplitResult ran = run_split("run " + scene.string() + " --cycles 50 --json - --out " +
+                                    dir.string());
   ASSERT_EQ(ran.status, 0) << ran.errors;
   EXPECT_EQ(nlohmann::json::parse(ran.output)["particles"], 3);
   const Result bad = run("pdb info " + scene.string());
@@ -245,7 +250,8 @@ TEST(Cli, JsonDashIsTheJsonAloneOnStdout) {
 
 // sweep and stability take the filament flags and --units as the other jobs do.
 TEST(Cli, SweepAndStabilityTakeTheFilamentFlagsAndUnits) {
-  const SplitResult sweep = run_split("sweep --n-sections 5 --k-aa 0.2 --units simulation --json -");
+  const SplitResult sweep = run_split(
+      "sweep --n-sections 5 --k-aa 0.2 --units simulation --json -");
   ASSERT_EQ(sweep.status, 0) << sweep.errors;
   const nlohmann::json s = nlohmann::json::parse(sweep.output);
   EXPECT_EQ(s["units"], "simulation");
@@ -254,8 +260,9 @@ TEST(Cli, SweepAndStabilityTakeTheFilamentFlagsAndUnits) {
   ASSERT_FALSE(s["series"].empty());
   for (const nlohmann::json& series : s["series"])
     EXPECT_EQ(series["ei_si"], series["ei_sim"]) << "simulation units: EI in SI is EI_sim";
-  const SplitResult stab = run_split("stability --n-sections 4 --section-length 5 --kaa-values "
-                                     "0.1 --kap-values 0.1 --units simulation --json -");
+  const SplitResult stab = run_split(
+      "stability --n-sections 4 --section-length 5 --kaa-values "
+      "0.1 --kap-values 0.1 --units simulation --json -");
   ASSERT_EQ(stab.status, 0) << stab.errors;
   const nlohmann::json m = nlohmann::json::parse(stab.output);
   EXPECT_EQ(m["units"], "simulation");
@@ -310,7 +317,8 @@ TEST(Cli, HapticsReplayDrivesTheDeviceAndSummarises) {
                        "/hands_push.toml --device log:" + (dir / "glove.csv").string() +
                        " --json " + (dir / "replay.json").string());
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("tracking lost, the hand is frozen at 2.20 s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("tracking lost, the hand is frozen at 2.20 s"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("Latency from tracking sample"), std::string::npos) << r.output;
   std::ifstream json(dir / "replay.json");
   const nlohmann::json j = nlohmann::json::parse(json);
@@ -327,7 +335,8 @@ TEST(Cli, HapticsReplayDrivesTheDeviceAndSummarises) {
   EXPECT_EQ(tsg::read_recording((dir / "rec" / "sweep.hands").string()).size(), 41u);
   const Result bad_gesture = run("haptics generate wave --out " + (dir / "w").string());
   EXPECT_EQ(bad_gesture.status, 2);
-  EXPECT_NE(bad_gesture.output.find("known: push pinch sweep"), std::string::npos) << bad_gesture.output;
+  EXPECT_NE(bad_gesture.output.find("known: push pinch sweep"), std::string::npos)
+      << bad_gesture.output;
   std::ofstream(dir / "broken.hands") << "tsg-hands 1\nframe 0 right tracked\n1 2 3\n";
   const Result broken = run("haptics replay " + (dir / "broken.hands").string() + " " + ex +
                             "/hands_push.toml");
@@ -346,7 +355,8 @@ TEST(Cli, ListsBackends) {
   // Then cuda where it was built, saying why it cannot run when there is no device.
   EXPECT_EQ(r.output.substr(0, 14), "reference\ncpu\n") << r.output;
   const std::string cuda = r.output.substr(std::min<std::size_t>(14, r.output.size()));
-  EXPECT_TRUE(cuda.empty() || cuda == "cuda\n" || cuda.rfind("cuda (unavailable: no CUDA device", 0) == 0)
+  EXPECT_TRUE(cuda.empty() || cuda == "cuda\n" ||
+              cuda.rfind("cuda (unavailable: no CUDA device", 0) == 0)
       << r.output;
 }
 
@@ -397,9 +407,9 @@ TEST(Cli, BenchViewMeasuresTheRendererOnBothSwarms) {
   EXPECT_EQ(doc["results"][0]["name"], "view_mt_swarm_128");
   EXPECT_EQ(doc["results"][1]["name"], "view_mt_swarm_512");
   for (const auto& res : doc["results"])
-    for (const char* key : {"frames_per_s", "draw_ms_per_frame", "simulate_ms_per_frame",
-                            "paused_frames_per_s", "draw_alone_ms_per_frame",
-                            "simulate_alone_ms_per_cycle", "gl"})
+    for (const char* key :
+         {"frames_per_s", "draw_ms_per_frame", "simulate_ms_per_frame", "paused_frames_per_s",
+          "draw_alone_ms_per_frame", "simulate_alone_ms_per_cycle", "gl"})
       EXPECT_TRUE(res.contains(key)) << key;
   std::filesystem::remove(file);
 }

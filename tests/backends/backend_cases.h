@@ -45,8 +45,8 @@ inline std::vector<BackendCase> backends_except_reference() {
 }
 
 // For SetUp: GTEST_SKIP() << reason when the case cannot run here.
-#define TSG_SKIP_IF_UNAVAILABLE(c) \
-  do {                             \
+#define TSG_SKIP_IF_UNAVAILABLE(c)                                 \
+  do {                                                             \
     if (!(c).unavailable.empty()) GTEST_SKIP() << (c).unavailable; \
   } while (0)
 

@@ -35,9 +35,13 @@ struct HostDevice {
   template <class T>
   using Buffer = std::vector<T>;
   template <class T>
-  void upload(Buffer<T>& b, const std::vector<T>& host) { b = host; }
+  void upload(Buffer<T>& b, const std::vector<T>& host) {
+    b = host;
+  }
   template <class T>
-  void zero(Buffer<T>& b, std::size_t n) { b.assign(n, T{}); }
+  void zero(Buffer<T>& b, std::size_t n) {
+    b.assign(n, T{});
+  }
   template <class T>
   void download(std::vector<T>& host, const Buffer<T>& b, std::size_t n) const {
     host.assign(b.begin(), b.begin() + std::ptrdiff_t(n));

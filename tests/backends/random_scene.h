@@ -17,8 +17,8 @@ struct RandomScene {
 };
 
 struct SceneShape {
-  int edge = 7;             // lattice of edge^3 nodes, spacing 1
-  double jitter = 0.2;      // of lattice positions
+  int edge = 7;         // lattice of edge^3 nodes, spacing 1
+  double jitter = 0.2;  // of lattice positions
   double radius_min = 0.35;
   double radius_span = 0.15;
 };
@@ -35,8 +35,8 @@ inline RandomScene random_scene(std::uint64_t seed, SceneShape shape = {}) {
         const double j = shape.jitter;
         const Vec3d p{x + j * (u() - 0.5), y + j * (u() - 0.5), z + j * (u() - 0.5)};
         const bool anchor = u() < 0.15;
-        n.add(anchor ? NodeKind::anchor : NodeKind::particle, p, shape.radius_min + shape.radius_span * u(), 0,
-              u() < 0.03);
+        n.add(anchor ? NodeKind::anchor : NodeKind::particle, p,
+              shape.radius_min + shape.radius_span * u(), 0, u() < 0.03);
       }
   const std::size_t count = n.size();
   for (std::uint32_t i = 0; i < count; ++i) {

@@ -38,8 +38,8 @@ TEST_P(ClosedForm, SpringOscillationPeriodAndDecay) {
     Simulation sim = simulate(s, env);
     const double a = 1 - drag, K = 2 * k;
     const double rho = std::sqrt(a), theta = std::acos((1 + a - a * K) / (2 * rho));
-    const double A = stretch, B = (stretch * (1 - a * K) / rho - A * std::cos(theta)) /
-                                  std::sin(theta);
+    const double A = stretch,
+                 B = (stretch * (1 - a * K) / rho - A * std::cos(theta)) / std::sin(theta);
     const int cycles = 300;  // about 15 periods of 2 pi / theta = 19.8 cycles
     double worst = 0, previous = stretch;
     std::vector<double> crossings;  // the times where u changes sign, interpolated linearly
@@ -47,7 +47,8 @@ TEST_P(ClosedForm, SpringOscillationPeriodAndDecay) {
       sim.run(1);
       const NodeState st = sim.state();
       const double u = st.position[1].x - st.position[0].x - rest;
-      const double expected = std::pow(rho, n) * (A * std::cos(n * theta) + B * std::sin(n * theta));
+      const double expected = std::pow(rho, n) *
+                              (A * std::cos(n * theta) + B * std::sin(n * theta));
       worst = std::max(worst, std::abs(u - expected));
       if ((previous > 0) != (u > 0)) crossings.push_back(n - 1 + previous / (previous - u));
       previous = u;
@@ -115,7 +116,8 @@ double separation_energy_ratio(const BackendCase& backend, double overlap, doubl
   EXPECT_GT(st.position[1].x - st.position[0].x, 1.0) << "separated";
   EXPECT_EQ(st.position[0].y, 0.25);
   EXPECT_EQ(st.velocity[0].z, 0.0);
-  const double ke = 0.5 * (dot(st.velocity[0], st.velocity[0]) + dot(st.velocity[1], st.velocity[1]));
+  const double ke = 0.5 *
+                    (dot(st.velocity[0], st.velocity[0]) + dot(st.velocity[1], st.velocity[1]));
   return ke / contact_energy(r, 1.0, strength);
 }
 
@@ -127,8 +129,9 @@ TEST_P(ClosedForm, OverlappingParticlesSeparateSymmetricallyWithoutGainingEnergy
     EXPECT_LT(coarse, 1.04) << "overlap " << overlap;
     EXPECT_LT(std::abs(fine - 1), 0.7 * std::abs(coarse - 1)) << "first-order convergence";
     const Environment defaults;
-    EXPECT_LT(separation_energy_ratio(GetParam(), overlap, defaults.collision_strength,
-                                      defaults.drag), 1.0)
+    EXPECT_LT(
+        separation_energy_ratio(GetParam(), overlap, defaults.collision_strength, defaults.drag),
+        1.0)
         << "with the default drag and strength, overlap " << overlap;
   }
 }
@@ -163,7 +166,8 @@ TEST_P(ClosedForm, EquipartitionUnderBrownianForces) {
   for (double drag : {0.05, 0.5}) {
     System s;
     for (int i = 0; i < 512; ++i)
-      s.nodes.add(i % 2 ? NodeKind::anchor : NodeKind::particle, {double(i % 8), double(i / 8 % 8), double(i / 64)}, 0.0);
+      s.nodes.add(i % 2 ? NodeKind::anchor : NodeKind::particle,
+                  {double(i % 8), double(i / 8 % 8), double(i / 64)}, 0.0);
     Environment env;
     env.drag = drag;
     env.temperature = 2e-4;
@@ -187,7 +191,8 @@ TEST_P(ClosedForm, EquipartitionUnderBrownianForces) {
 // nor Brownian motion move it.
 TEST_P(ClosedForm, FixedNodeNeverMoves) {
   System s;
-  for (int i = 0; i < 10; ++i) s.nodes.add(NodeKind::particle, {i * 0.9, 0.5, -2.0}, 0.5, 0, i == 0);
+  for (int i = 0; i < 10; ++i)
+    s.nodes.add(NodeKind::particle, {i * 0.9, 0.5, -2.0}, 0.5, 0, i == 0);
   for (std::uint32_t i = 1; i < 10; ++i) s.add_spring(i - 1, i, 0.1);
   Environment env;
   env.temperature = 1e-3;
@@ -242,7 +247,7 @@ TEST_P(ClosedForm, FixedReactionsAndContactScale) {
     System s;
     s.nodes.add(NodeKind::particle, {0, 0, 0}, 0.5, 0, true);
     s.nodes.add(NodeKind::particle, {gap, 0, 0}, 0.5, 0, true);  // overlaps 0: no contact
-    s.nodes.add(NodeKind::particle, {0, gap, 0}, 0.5);            // overlaps 0: contact
+    s.nodes.add(NodeKind::particle, {0, gap, 0}, 0.5);           // overlaps 0: contact
     s.nodes.contact_scale[scale > 2 ? 2 : 0] = scale;
     s.springs.push_back({0, 1, rest, k, k, SpringRole::generic, SpringRole::generic});
     Environment env;
@@ -277,7 +282,8 @@ TEST_P(ClosedForm, SpringConstantsChangeBetweenCyclesForOneObjectAndRole) {
     const double y = 3.0 * object;
     const std::uint32_t a = s.nodes.add(NodeKind::anchor, {0, y, 0}, 0, object, true);
     const std::uint32_t b = s.nodes.add(NodeKind::anchor, {1, y, 0}, 0, object, true);
-    s.springs.push_back({a, b, 0.5, 0.1, 0.1, SpringRole::anchor_anchor, SpringRole::anchor_anchor});
+    s.springs.push_back(
+        {a, b, 0.5, 0.1, 0.1, SpringRole::anchor_anchor, SpringRole::anchor_anchor});
   }
   Simulation sim = simulate(s, Environment{});
   sim.run(1);
@@ -291,7 +297,8 @@ TEST_P(ClosedForm, SpringConstantsChangeBetweenCyclesForOneObjectAndRole) {
   EXPECT_NEAR(r[3].x, -0.4 * 0.5, 8 * eps());
   EXPECT_THROW(sim.set_spring_constants(0, SpringRole::anchor_anchor, -1), ParameterError);
   // Both objects and two roles in one pass (only anchor_anchor ends exist here).
-  EXPECT_EQ(sim.set_spring_constants({0, 1}, {SpringRole::anchor_anchor, SpringRole::bridge}, 0.2), 4u);
+  EXPECT_EQ(sim.set_spring_constants({0, 1}, {SpringRole::anchor_anchor, SpringRole::bridge}, 0.2),
+            4u);
   sim.run(1);
   for (const Vec3d& f : sim.fixed_reactions()) EXPECT_NEAR(std::abs(f.x), 0.2 * 0.5, 8 * eps());
 }

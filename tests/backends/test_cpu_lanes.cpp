@@ -3,8 +3,8 @@
 
 #include <cstring>
 
-#include "backends/random_scene.h"
 #include "backends/cpu_lanes.h"
+#include "backends/random_scene.h"
 #include "core/physics.h"
 
 namespace tsg {
@@ -21,8 +21,8 @@ TEST(SpringSlices, GatherEqualsTheRowSumsBitForBit) {
   for (const Vec3d& p : scene.system.nodes.position) x.push_back(Vec3f(p));
   const std::size_t count = x.size();
   x[5] = x[6];
-  scene.system.springs.push_back({5, 6, 0.5, 0.1, 0.1, SpringRole::particle_particle,
-                                  SpringRole::particle_particle});
+  scene.system.springs.push_back(
+      {5, 6, 0.5, 0.1, 0.1, SpringRole::particle_particle, SpringRole::particle_particle});
   std::vector<Vec3f> contact(count);
   for (std::size_t i = 0; i < count; ++i) contact[i] = {0.001f * float(i % 7), -1e-3f, 0};
   const auto rows = SpringAdjacency<float>::build(scene.system.springs, count);

@@ -9,12 +9,12 @@
 #include <algorithm>
 #include <cstring>
 
+#include "backends/bitwise.h"
 #include "backends/cuda_host_device.h"
 #include "backends/random_scene.h"
 #include "backends/registry.h"
 #include "core/error.h"
 #include "interact/haptic_device.h"
-#include "backends/bitwise.h"
 #include "model/chain_swarm.h"
 #include "session/hands_run.h"
 

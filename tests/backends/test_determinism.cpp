@@ -1,10 +1,9 @@
 // Same backend + same seed -> bitwise the same result, whatever the thread count.
 #include <gtest/gtest.h>
 
-
+#include "backends/bitwise.h"
 #include "backends/cpu.h"
 #include "backends/random_scene.h"
-#include "backends/bitwise.h"
 #include "model/chain_swarm.h"
 
 namespace tsg::test {

@@ -44,14 +44,16 @@ Pairs with_grid(const std::vector<Vec3<R>>& x, const std::vector<R>& r, std::uin
   for (std::uint32_t i = 0; i < x.size(); ++i) {
     std::int32_t c[3];
     g.coords(x[i], c);
-    for_each_neighbour_range(g, cells.start.data(), c, [&](std::uint32_t first, std::uint32_t last) {
-      for (std::uint32_t s = first; s < last; ++s) {
-        const std::uint32_t j = cells.member[s];
-        const Vec3<R> d = x[i] - x[j];
-        const R touch = r[i] + r[j];
-        if (j != i && dot(d, d) < touch * touch) p.insert({std::min(i, j), std::max(i, j)});
-      }
-    });
+    for_each_neighbour_range(g, cells.start.data(), c,
+                             [&](std::uint32_t first, std::uint32_t last) {
+                               for (std::uint32_t s = first; s < last; ++s) {
+                                 const std::uint32_t j = cells.member[s];
+                                 const Vec3<R> d = x[i] - x[j];
+                                 const R touch = r[i] + r[j];
+                                 if (j != i && dot(d, d) < touch * touch)
+                                   p.insert({std::min(i, j), std::max(i, j)});
+                               }
+                             });
   }
   return p;
 }
@@ -87,7 +89,7 @@ TEST(CellGrid, MatchesBruteForceInFloat) {
 }
 
 TEST(CellGrid, MatchesBruteForceWhenCellsAliasHeavily) {
-  check<double>(6, 27);   // a 3x3x3 grid: everything wraps
+  check<double>(6, 27);  // a 3x3x3 grid: everything wraps
   check<float>(7, 100);
 }
 
@@ -110,14 +112,16 @@ TEST(CellGrid, NeighbourRangesCoverTheTwentySevenCellsOnce) {
   sort_into_cells(cell_of, g.cell_count(), cells);
   for (const auto& at : {std::array<std::int32_t, 3>{2, 1, 1}, {0, 0, 0}, {4, 3, 2}, {1, 2, 0}}) {
     std::multiset<std::uint32_t> seen;
-    for_each_neighbour_range(g, cells.start.data(), at.data(), [&](std::uint32_t a, std::uint32_t b) {
-      for (std::uint32_t s = a; s < b; ++s) seen.insert(cells.member[s]);
-    });
+    for_each_neighbour_range(g, cells.start.data(), at.data(),
+                             [&](std::uint32_t a, std::uint32_t b) {
+                               for (std::uint32_t s = a; s < b; ++s) seen.insert(cells.member[s]);
+                             });
     std::multiset<std::uint32_t> expected;
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
-          expected.insert(g.index((at[0] + dx + 5) % 5, (at[1] + dy + 4) % 4, (at[2] + dz + 3) % 3));
+          expected.insert(
+              g.index((at[0] + dx + 5) % 5, (at[1] + dy + 4) % 4, (at[2] + dz + 3) % 3));
     EXPECT_EQ(seen, expected) << at[0] << "," << at[1] << "," << at[2];
   }
 }

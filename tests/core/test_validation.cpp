@@ -44,12 +44,15 @@ TEST(Validation, EnvironmentNamesTheBadParameter) {
   EXPECT_TRUE(mentions(env_error([](Environment& e) { e.drag = -0.1; }), "drag"));
   EXPECT_TRUE(mentions(env_error([&](Environment& e) { e.drag = nan; }), "drag"));
   EXPECT_TRUE(mentions(env_error([&](Environment& e) { e.gravity.y = nan; }), "gravity must be"));
-  EXPECT_TRUE(mentions(env_error([](Environment& e) { e.collision_strength = -1; }),
-                       "collision_strength"));
-  EXPECT_TRUE(mentions(env_error([](Environment& e) { e.contact_force_cap = 0; }),
-                       "contact_force_cap"));
+  EXPECT_TRUE(
+      mentions(env_error([](Environment& e) { e.collision_strength = -1; }), "collision_strength"));
+  EXPECT_TRUE(
+      mentions(env_error([](Environment& e) { e.contact_force_cap = 0; }), "contact_force_cap"));
   EXPECT_TRUE(mentions(env_error([](Environment& e) { e.temperature = -1; }), "temperature"));
-  EXPECT_TRUE(mentions(env_error([](Environment& e) { e.temperature = 1e-3; e.drag = 0; }),
+  EXPECT_TRUE(mentions(env_error([](Environment& e) {
+                         e.temperature = 1e-3;
+                         e.drag = 0;
+                       }),
                        "drag"));
   EXPECT_EQ(env_error([](Environment&) {}), "(no error)");
 }
@@ -61,10 +64,10 @@ TEST(Validation, SystemNamesTheBadNodeOrSpring) {
     return error_of([&] { validate(s); });
   };
   EXPECT_TRUE(mentions(sys_error([](System& s) { s.nodes.radius[1] = -0.5; }), "node 1: radius"));
-  EXPECT_TRUE(mentions(sys_error([](System& s) { s.nodes.position[0].z = NAN; }),
-                       "node 0: position"));
-  EXPECT_TRUE(mentions(sys_error([](System& s) { s.nodes.velocity[1].x = INFINITY; }),
-                       "node 1: velocity"));
+  EXPECT_TRUE(
+      mentions(sys_error([](System& s) { s.nodes.position[0].z = NAN; }), "node 0: position"));
+  EXPECT_TRUE(
+      mentions(sys_error([](System& s) { s.nodes.velocity[1].x = INFINITY; }), "node 1: velocity"));
   EXPECT_TRUE(mentions(sys_error([](System& s) { s.springs[0].b = 7; }), "spring 0 (0-7)"));
   EXPECT_TRUE(mentions(sys_error([](System& s) { s.springs[0].b = 0; }), "itself"));
   EXPECT_TRUE(mentions(sys_error([](System& s) { s.springs[0].rest = -1; }), "rest length"));

@@ -15,9 +15,12 @@ TEST(HapticRendering, PressureFrequencyAndAmplitudeFollowTheirCauses) {
   m.servo_interval_s = 0;
   m.servo_hysteresis = 0;
   HapticRenderer light(1, m), hard(1, m), slow(1, m), fast(1, m), smooth(1, m), rough(1, m);
-  EXPECT_GT(hard.frame(touch(0.04, 0.01, 30), 0).pressure, light.frame(touch(0.01, 0.01, 30), 0).pressure);
-  EXPECT_GT(fast.frame(touch(0.02, 0.04, 30), 0).frequency, slow.frame(touch(0.02, 0.01, 30), 0).frequency);
-  EXPECT_GT(rough.frame(touch(0.02, 0.01, 75), 0).amplitude, smooth.frame(touch(0.02, 0.01, 20), 0).amplitude);
+  EXPECT_GT(hard.frame(touch(0.04, 0.01, 30), 0).pressure,
+            light.frame(touch(0.01, 0.01, 30), 0).pressure);
+  EXPECT_GT(fast.frame(touch(0.02, 0.04, 30), 0).frequency,
+            slow.frame(touch(0.02, 0.01, 30), 0).frequency);
+  EXPECT_GT(rough.frame(touch(0.02, 0.01, 75), 0).amplitude,
+            smooth.frame(touch(0.02, 0.01, 20), 0).amplitude);
   HapticRenderer none(1, m);
   const HapticCommand off = none.frame({}, 0);
   EXPECT_EQ(off.frequency + off.amplitude + off.pressure, 0);

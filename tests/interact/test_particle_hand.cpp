@@ -34,7 +34,8 @@ TEST(ParticleHand, ParticlesSitOnTheBonesWithTheJointsRadii) {
     EXPECT_NEAR(s.nodes.radius[n], r, 1e-12);
   }
   // Every fingertip is a particle of its site, at the tip joint.
-  for (auto [site, tip] : {std::pair{index_site, index_tip}, {thumb_site, thumb_tip}, {little_site, little_tip}}) {
+  for (auto [site, tip] :
+       {std::pair{index_site, index_tip}, {thumb_site, thumb_tip}, {little_site, little_tip}}) {
     bool found = false;
     for (std::size_t m : hand.sites[site])
       found = found || norm(s.nodes.position[hand.nodes[m]] - open[tip].position * 100) < 1e-12;
@@ -42,7 +43,8 @@ TEST(ParticleHand, ParticlesSitOnTheBonesWithTheJointsRadii) {
   }
   // Neighbours on a bone are at most `spacing` radii apart, so a finger is a closed surface.
   for (std::size_t i = 1; i < hand.layout.size(); ++i)
-    if (hand.layout[i].from == hand.layout[i - 1].from && hand.layout[i].to == hand.layout[i - 1].to) {
+    if (hand.layout[i].from == hand.layout[i - 1].from &&
+        hand.layout[i].to == hand.layout[i - 1].to) {
       EXPECT_LE(norm(s.nodes.position[hand.nodes[i]] - s.nodes.position[hand.nodes[i - 1]]),
                 1.0 * s.nodes.radius[hand.nodes[i]] + 1e-9);
     }
@@ -53,7 +55,8 @@ TEST(ParticleHand, ParticlesSitOnTheBonesWithTheJointsRadii) {
 TEST(ParticleHand, FollowsAScriptedMotionExactly) {
   ProceduralSource source(gesture_script("sweep"));
   System s;
-  ParticleHand hand = add_particle_hand(s, Hand::right, source.sample(Hand::right, 0).skeleton, config, 0);
+  ParticleHand hand = add_particle_hand(s, Hand::right, source.sample(Hand::right, 0).skeleton,
+                                        config, 0);
   Simulation sim(s, make_backend("cpu", {1}), Environment{});
   const std::uint64_t cycles = 20;
   double worst = 0;
@@ -93,7 +96,8 @@ TEST(ParticleHand, PushesAFilamentAndIsNeverPushedBack) {
   // the filament's top is: 1 diameter into it.
   HandConfig c = config;
   c.origin = {0, 0, 0};
-  ParticleHand hand = add_particle_hand(b.system, Hand::right, source.sample(Hand::right, 0).skeleton, c, 1);
+  ParticleHand hand = add_particle_hand(b.system, Hand::right,
+                                        source.sample(Hand::right, 0).skeleton, c, 1);
   Environment env;
   env.drag = 0.05;
   Simulation sim(b.system, make_backend("cpu", {1}), env);
@@ -147,7 +151,8 @@ TEST(Grab, APinchMovesAFilamentEndAndReleasesIt) {
   const ObjectNodes f = add_tensegrity(s, p, CentreLine::straight({0, 0, -length}, {0, 0, 1}), 0);
   for (std::uint32_t a : f.anchor_sets.front()) s.nodes.fixed[a] = 1;
   ProceduralSource source(gesture_script("pinch"));
-  ParticleHand hand = add_particle_hand(s, Hand::right, source.sample(Hand::right, 0).skeleton, config, 1);
+  ParticleHand hand = add_particle_hand(s, Hand::right, source.sample(Hand::right, 0).skeleton,
+                                        config, 1);
   Environment env;
   env.drag = 0.1;
   Simulation sim(s, make_backend("cpu", {1}), env);
@@ -162,7 +167,8 @@ TEST(Grab, APinchMovesAFilamentEndAndReleasesIt) {
     grabbed = grabbed || !grabber.held().empty();
     if (!grabber.held().empty()) {
       EXPECT_EQ(grabber.gesture(), Gesture::pinch);
-      EXPECT_TRUE(std::find(grabber.held().begin(), grabber.held().end(), end) != grabber.held().end());
+      EXPECT_TRUE(std::find(grabber.held().begin(), grabber.held().end(), end) !=
+                  grabber.held().end());
     }
     follow(sim, hand, next, config, 40);
     sim.run(40);
@@ -190,8 +196,10 @@ TEST(ProceduralSource, RecordsReplayAndLoseTrackingWhereScripted) {
   ReplaySource replay(frames);
   EXPECT_NEAR(replay.duration_s(), 4.0, 1e-12);
   const TrackedHand again = replay.sample(Hand::right, 1.0);
-  EXPECT_LT(norm(again.skeleton[index_tip].position -
-                 ProceduralSource(gesture_script("push")).sample(Hand::right, 1.0).skeleton[index_tip].position),
+  EXPECT_LT(norm(again.skeleton[index_tip].position - ProceduralSource(gesture_script("push"))
+                                                          .sample(Hand::right, 1.0)
+                                                          .skeleton[index_tip]
+                                                          .position),
             1e-12);
   EXPECT_THROW(gesture_script("wave"), ParameterError);
 }
@@ -225,7 +233,8 @@ HapticSiteFrame feel(double depth, double slide, double b) {
     sim.run(cycles);
     NodeState st;
     const auto state = [&]() -> const NodeState& { return st = sim.state(); };
-    out = haptics.frame(sim, hand, sim.fixed_reactions(), state, b_factor, cycles, frame / 90.0)[index_site];
+    out = haptics.frame(sim, hand, sim.fixed_reactions(), state, b_factor, cycles,
+                        frame / 90.0)[index_site];
   }
   if (out.contact.touching) {
     EXPECT_EQ(out.touched, target);

@@ -14,7 +14,8 @@ namespace tsg::test {
 namespace {
 
 std::filesystem::path temp(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("tsg_track_" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("tsg_track_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir / name;
 }
@@ -58,8 +59,10 @@ TEST(Tracking, MalformedRecordingsNameTheirLine) {
       {"nohead.txt", "frame 0 right tracked\n" + joints},
       {"hand.txt", header + "frame 0 middle tracked\n" + joints},
       {"short.txt", header + "frame 0 right tracked\n0 0 0 0 0 0 1 0.01\n"},
-      {"letters.txt", header + "frame 0 right tracked\n" + std::string("0 0 x 0 0 0 1 0.01\n") + joints},
-      {"backwards.txt", header + "frame 1 right tracked\n" + joints + "frame 0.5 right tracked\n" + joints},
+      {"letters.txt",
+       header + "frame 0 right tracked\n" + std::string("0 0 x 0 0 0 1 0.01\n") + joints},
+      {"backwards.txt",
+       header + "frame 1 right tracked\n" + joints + "frame 0.5 right tracked\n" + joints},
       {"empty.txt", header}};
   for (const auto& [name, text] : cases) {
     const auto file = temp(name);

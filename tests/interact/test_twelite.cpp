@@ -18,8 +18,10 @@ namespace {
 TEST(Twelite, FramesMatchTheManualsExamples) {
   // Serial Communication App manual, format mode (ASCII), simple format: "HELLO" to the parent
   // (0x00) and as received from child 0x78.
-  EXPECT_EQ(encode_twelite_frame({0x00, 0x01, 0x48, 0x45, 0x4C, 0x4C, 0x4F}), ":000148454C4C4F8B\r\n");
-  EXPECT_EQ(encode_twelite_frame({0x78, 0x01, 0x48, 0x45, 0x4C, 0x4C, 0x4F}), ":780148454C4C4F13\r\n");
+  EXPECT_EQ(encode_twelite_frame({0x00, 0x01, 0x48, 0x45, 0x4C, 0x4C, 0x4F}),
+            ":000148454C4C4F8B\r\n");
+  EXPECT_EQ(encode_twelite_frame({0x78, 0x01, 0x48, 0x45, 0x4C, 0x4C, 0x4F}),
+            ":780148454C4C4F13\r\n");
   const auto decoded = decode_twelite_frame(":780148454C4C4F13\r\n");
   ASSERT_TRUE(decoded);
   EXPECT_EQ(*decoded, (std::vector<std::uint8_t>{0x78, 0x01, 0x48, 0x45, 0x4C, 0x4C, 0x4F}));
@@ -82,7 +84,8 @@ TEST(HapticDevice, MissingPortSaysWhatToDo) {
 }
 
 TEST(HapticDevice, LogDeviceWritesEveryCommandAtClose) {
-  const auto file = std::filesystem::temp_directory_path() / ("tsg_haptic_" + std::to_string(::getpid()) + ".csv");
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("tsg_haptic_" + std::to_string(::getpid()) + ".csv");
   {
     const auto log = open_log_device(file.string());
     EXPECT_TRUE(log->send({0x21, 10, 20, 30}, 0.5));
@@ -93,10 +96,11 @@ TEST(HapticDevice, LogDeviceWritesEveryCommandAtClose) {
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) lines.push_back(l);
   ASSERT_EQ(lines.size(), 3u);
-  EXPECT_EQ(lines[1], "0.5,33,10,20,30," + [] {
-    std::string f = encode_twelite_frame(haptic_payload({0x21, 10, 20, 30}));
-    return f.substr(0, f.size() - 2);
-  }());
+  EXPECT_EQ(
+      lines[1], "0.5,33,10,20,30," + [] {
+        std::string f = encode_twelite_frame(haptic_payload({0x21, 10, 20, 30}));
+        return f.substr(0, f.size() - 2);
+      }());
   std::filesystem::remove(file);
 }
 

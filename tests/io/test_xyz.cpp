@@ -34,7 +34,8 @@ TEST(XyzTrajectory, FramesParseAndAppearOnlyAtCommit) {
     ASSERT_EQ(std::stoi(count), 2);
     std::string comment;
     std::getline(in, comment);
-    EXPECT_NE(comment.find("Properties=species:S:1:pos:R:3:radius:R:1:object:I:1"), std::string::npos);
+    EXPECT_NE(comment.find("Properties=species:S:1:pos:R:3:radius:R:1:object:I:1"),
+              std::string::npos);
     EXPECT_NE(comment.find("cycle=" + std::to_string(frames * 10)), std::string::npos);
     EXPECT_NE(comment.find("diameter_m=2.4e-08"), std::string::npos) << comment;
     for (int i = 0; i < 2; ++i) {

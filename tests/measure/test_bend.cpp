@@ -14,7 +14,6 @@
 namespace tsg::test {
 namespace {
 
-
 // 1 %: the bound. The dynamic run stops when the estimated creep left is below 0.1 % of
 // y(L); the rest of the difference is the linearisation of the static solve (y/L = 1 %).
 // Eq. 25 and 28 by hand: F = 2 on the end of L = 10 deflecting it by 5 gives EI = 2000 / 15;

@@ -24,16 +24,17 @@ TEST(Creep, KelvinVoigtBothWaysLongerObjectsSlowerNoPermanentSet) {
     p.n_sections = sections;
     p.section_length = 5;
     const CreepResult r = creep(make_cantilever(p, 0, 1e-5), make_backend("cpu"));
-    std::printf("%u sections: tau %.0f / %.0f cycles, R^2 %.4f / %.4f, retardation %llu, "
-                "permanent %.2e\n",
-                sections, r.load.tau, r.recovery.tau, r.load.r2, r.recovery.r2,
-                (unsigned long long)r.retardation_cycles, r.permanent_deformation);
+    std::printf(
+        "%u sections: tau %.0f / %.0f cycles, R^2 %.4f / %.4f, retardation %llu, "
+        "permanent %.2e\n",
+        sections, r.load.tau, r.recovery.tau, r.load.r2, r.recovery.r2,
+        (unsigned long long)r.retardation_cycles, r.permanent_deformation);
     EXPECT_TRUE(r.converged);
     EXPECT_GE(r.load.r2, 0.95);  // the bound; measured >= 0.998
     EXPECT_GE(r.recovery.r2, 0.95);
     EXPECT_LT(std::abs(r.permanent_deformation), 0.01);
     EXPECT_NEAR(r.load.tau / r.recovery.tau, 1.0, 0.1);  // one solid, both ways
-    EXPECT_GT(r.retardation_cycles, previous);            // longer objects take longer
+    EXPECT_GT(r.retardation_cycles, previous);           // longer objects take longer
     previous = r.retardation_cycles;
     // The fitted curves follow the samples: the load's up to the release, the recovery's after.
     const std::vector<double> fit = fitted_deflection(r);
@@ -74,11 +75,13 @@ TEST(Calibrate, ReachesTargetsAsMeasuredDynamically) {
     const CalibrateResult r = calibrate(q);
     EXPECT_LT(std::abs(r.relative_error), 0.005);
     EXPECT_LT(r.stiffest_mode, r.limit);
-    const BendResult d =
-        bend_dynamic(make_small_deflection_cantilever(r.params), make_backend("cpu"));
-    std::printf("EI %.1e N m^2: section_length %u, k_ap %.4g, anchor distance %.4g; dynamic "
-                "error %+.3f %%\n", ei, r.params.section_length, r.params.k_ap,
-                r.params.anchor_distance, 100 * (d.ei_sim / q.ei_sim - 1));
+    const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params),
+                                      make_backend("cpu"));
+    std::printf(
+        "EI %.1e N m^2: section_length %u, k_ap %.4g, anchor distance %.4g; dynamic "
+        "error %+.3f %%\n",
+        ei, r.params.section_length, r.params.k_ap, r.params.anchor_distance,
+        100 * (d.ei_sim / q.ei_sim - 1));
     EXPECT_NEAR(d.ei_sim / q.ei_sim, 1.0, 0.01) << ei;
   }
 }
@@ -146,7 +149,9 @@ TEST(Sweep, ReproducesTheTrendsOfTheIndependentAnalysis) {
   const std::vector<SweepSeries> all = run_sweep(default_sweep_plan());
   const SweepSeries& kpp = at_defaults(all, "k_pp");
   EXPECT_LT(*std::max_element(kpp.ei_sim.begin(), kpp.ei_sim.end()) /
-                *std::min_element(kpp.ei_sim.begin(), kpp.ei_sim.end()) - 1, 1e-3);
+                    *std::min_element(kpp.ei_sim.begin(), kpp.ei_sim.end()) -
+                1,
+            1e-3);
   const SweepSeries& kaa = at_defaults(all, "k_aa");
   EXPECT_GT(kaa.fit.r2, 0.999);
   EXPECT_NEAR(kaa.fit.offset, 0.055, 0.01);  // EI ~ k_aa + 0.055
@@ -158,7 +163,8 @@ TEST(Sweep, ReproducesTheTrendsOfTheIndependentAnalysis) {
   EXPECT_LT(ns.fit.r2, 0.99);  // not linear: it saturates
   EXPECT_LT(ns.ei_sim.back() / ns.ei_sim.front(), 1.1);
   const SweepSeries& b = at_defaults(all, "bridge");
-  const auto peak = b.x[std::size_t(std::max_element(b.ei_sim.begin(), b.ei_sim.end()) - b.ei_sim.begin())];
+  const auto peak =
+      b.x[std::size_t(std::max_element(b.ei_sim.begin(), b.ei_sim.end()) - b.ei_sim.begin())];
   EXPECT_GE(peak, 3);  // about n_sections / 3 for 10 sections
   EXPECT_LE(peak, 5);
 }
@@ -174,9 +180,9 @@ namespace {
 // n_sections, which c3 stands in for by growing large).
 TEST(Fit, Eq31FormPredictsPointsLeftOut) {
   const FitReport r = fit_ei_to_study(run_sweep(default_sweep_plan()));
-  EXPECT_NEAR(r.f.c[2], 1.9, 0.15);   // anchor distance exponent
-  EXPECT_NEAR(r.f.c[4], 2.15, 0.15);  // section length exponent
-  EXPECT_NEAR(r.f.c[1], 0.055, 0.02); // k_aa offset
+  EXPECT_NEAR(r.f.c[2], 1.9, 0.15);    // anchor distance exponent
+  EXPECT_NEAR(r.f.c[4], 2.15, 0.15);   // section length exponent
+  EXPECT_NEAR(r.f.c[1], 0.055, 0.02);  // k_aa offset
   EXPECT_LT(r.held_out_mean_error, 0.1);
   EXPECT_GT(r.held_out, 20u);
 }
@@ -191,11 +197,10 @@ TEST(Parity, BackendDivergence) {
   const System system = build_chain_swarm(chains);
   Environment env;
   env.temperature = 1e-4;
-  EXPECT_EQ(backend_divergence(system, env, 100, make_backend("cpu", {1}),
-                               make_backend("cpu", {2})),
-            0);
-  const double apart =
-      backend_divergence(system, env, 100, make_backend("cpu"), make_backend("reference"));
+  EXPECT_EQ(
+      backend_divergence(system, env, 100, make_backend("cpu", {1}), make_backend("cpu", {2})), 0);
+  const double apart = backend_divergence(system, env, 100, make_backend("cpu"),
+                                          make_backend("reference"));
   EXPECT_GT(apart, 0);
   EXPECT_LT(apart, 1e-3);
 }

@@ -50,7 +50,9 @@ double turn(JointKind kind, Vec3d axis, double torque, std::uint64_t cycles) {
   const bool twist = std::abs(axis.x) > 0.5;
   Vec3d before;
   auto direction = [&](const NodeState& st) {
-    if (!twist) return normalized(st.position[pair.arm2.particles.back()] - st.position[pair.arm2.particles.front()]);
+    if (!twist)
+      return normalized(st.position[pair.arm2.particles.back()] -
+                        st.position[pair.arm2.particles.front()]);
     const auto& set = pair.arm2.anchor_sets.back();
     Vec3d c{};
     for (std::uint32_t a : set) c += st.position[a] * 0.25;
@@ -94,8 +96,8 @@ struct Response {
 Response response(JointKind kind, Vec3d axis) {
   const double torque = std::abs(axis.x) > 0.5 ? 2e-4 : 1e-2;
   const Response r{turn(kind, axis, torque, 4000), turn(kind, axis, torque, 8000)};
-  std::printf("joint %d, axis (%g %g %g): %.3f deg after 4000 cycles, %.3f after 8000\n",
-              int(kind), axis.x, axis.y, axis.z, r.early, r.late);
+  std::printf("joint %d, axis (%g %g %g): %.3f deg after 4000 cycles, %.3f after 8000\n", int(kind),
+              axis.x, axis.y, axis.z, r.early, r.late);
   return r;
 }
 

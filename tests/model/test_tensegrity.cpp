@@ -5,8 +5,8 @@
 #include <map>
 #include <set>
 
-#include "backends/reference.h"
 #include "backends/cpu.h"
+#include "backends/reference.h"
 #include "core/error.h"
 #include "core/simulation.h"
 #include "model/spring_compound.h"
@@ -26,58 +26,63 @@ TEST(Tensegrity, CountsAndWiringFollowTheParameters) {
   for (std::uint32_t n : {1u, 2u, 3u, 4u, 10u})
     for (std::uint32_t l : {1u, 2u, 5u, 10u})
       for (std::uint32_t b = 0; b < n; ++b)
-      for (bool brace : {false, true})
-      for (bool all : {false, true}) {
-        TensegrityParams p;
-        p.n_sections = n, p.section_length = l, p.bridge = b, p.twist_brace = brace;
-        p.bridge_all_corners = all;
-        System s;
-        const ObjectNodes obj = add_tensegrity(s, p, CentreLine::straight({}, {1, 0, 0}), 3);
-        const std::uint32_t sets = n + 1;
-        // Expected counts, from the definition (SPEC section 3), not from the builder.
-        EXPECT_EQ(obj.particles.size(), n * l);
-        EXPECT_EQ(obj.anchor_sets.size(), sets);
-        EXPECT_EQ(s.nodes.size(), n * l + 4 * sets);
-        auto roles = count_roles(s);
-        EXPECT_EQ((roles[{SpringRole::particle_particle, SpringRole::particle_particle}]), n * l - 1);
-        EXPECT_EQ((roles[{SpringRole::anchor_anchor, SpringRole::anchor_anchor}]), 6 * sets);
-        EXPECT_EQ((roles[{SpringRole::anchor_particle, SpringRole::particle_anchor}]), 8 * n * l);
-        EXPECT_EQ((roles[{SpringRole::bridge, SpringRole::bridge}]),
-                  b ? (all ? 16 : 4) * (sets - b) : 0);
-        EXPECT_EQ((roles[{SpringRole::brace, SpringRole::brace}]), brace ? 8 * n : 0);
-        const TensegrityCounts c = tensegrity_counts(p);
-        EXPECT_EQ(c.springs(), s.springs.size());
-        EXPECT_EQ(c.particles + c.anchors, s.nodes.size());
-        EXPECT_EQ(obj.spring_count, s.springs.size());
+        for (bool brace : {false, true})
+          for (bool all : {false, true}) {
+            TensegrityParams p;
+            p.n_sections = n, p.section_length = l, p.bridge = b, p.twist_brace = brace;
+            p.bridge_all_corners = all;
+            System s;
+            const ObjectNodes obj = add_tensegrity(s, p, CentreLine::straight({}, {1, 0, 0}), 3);
+            const std::uint32_t sets = n + 1;
+            // Expected counts, from the definition (SPEC section 3), not from the builder.
+            EXPECT_EQ(obj.particles.size(), n * l);
+            EXPECT_EQ(obj.anchor_sets.size(), sets);
+            EXPECT_EQ(s.nodes.size(), n * l + 4 * sets);
+            auto roles = count_roles(s);
+            EXPECT_EQ((roles[{SpringRole::particle_particle, SpringRole::particle_particle}]),
+                      n * l - 1);
+            EXPECT_EQ((roles[{SpringRole::anchor_anchor, SpringRole::anchor_anchor}]), 6 * sets);
+            EXPECT_EQ((roles[{SpringRole::anchor_particle, SpringRole::particle_anchor}]),
+                      8 * n * l);
+            EXPECT_EQ((roles[{SpringRole::bridge, SpringRole::bridge}]),
+                      b ? (all ? 16 : 4) * (sets - b) : 0);
+            EXPECT_EQ((roles[{SpringRole::brace, SpringRole::brace}]), brace ? 8 * n : 0);
+            const TensegrityCounts c = tensegrity_counts(p);
+            EXPECT_EQ(c.springs(), s.springs.size());
+            EXPECT_EQ(c.particles + c.anchors, s.nodes.size());
+            EXPECT_EQ(obj.spring_count, s.springs.size());
 
-        // Wiring: every particle feels 4 anchors of each of its two sets with k_ap; an anchor of
-        // set k feels the particles of the sections beside it, each with 1 / (their number).
-        std::map<std::uint32_t, std::set<std::uint32_t>> anchors_of_particle, particles_of_anchor;
-        std::map<std::uint32_t, double> k_pa;
-        for (const Spring& sp : s.springs)
-          if (sp.role_a == SpringRole::anchor_particle) {
-            EXPECT_EQ(s.nodes.kind[sp.a], NodeKind::particle);
-            EXPECT_EQ(s.nodes.kind[sp.b], NodeKind::anchor);
-            EXPECT_DOUBLE_EQ(sp.k_a, p.k_ap);
-            anchors_of_particle[sp.a].insert(sp.b);
-            particles_of_anchor[sp.b].insert(sp.a);
-            k_pa[sp.b] = sp.k_b;
+            // Wiring: every particle feels 4 anchors of each of its two sets with k_ap; an anchor
+            // of set k feels the particles of the sections beside it, each with 1 / (their number).
+            std::map<std::uint32_t, std::set<std::uint32_t>> anchors_of_particle,
+                particles_of_anchor;
+            std::map<std::uint32_t, double> k_pa;
+            for (const Spring& sp : s.springs)
+              if (sp.role_a == SpringRole::anchor_particle) {
+                EXPECT_EQ(s.nodes.kind[sp.a], NodeKind::particle);
+                EXPECT_EQ(s.nodes.kind[sp.b], NodeKind::anchor);
+                EXPECT_DOUBLE_EQ(sp.k_a, p.k_ap);
+                anchors_of_particle[sp.a].insert(sp.b);
+                particles_of_anchor[sp.b].insert(sp.a);
+                k_pa[sp.b] = sp.k_b;
+              }
+            for (std::uint32_t i : obj.particles) EXPECT_EQ(anchors_of_particle[i].size(), 8u);
+            for (std::uint32_t k = 0; k < sets; ++k)
+              for (std::uint32_t a : obj.anchor_sets[k]) {
+                const std::uint32_t sections = (k > 0) + (k < n);
+                const std::size_t joined = particles_of_anchor[a].size();
+                EXPECT_EQ(joined, sections * l) << "set " << k;
+                EXPECT_DOUBLE_EQ(k_pa[a], 1.0 / double(joined));
+                for (std::uint32_t i : particles_of_anchor[a]) {
+                  const std::uint32_t section = i /
+                                                l;  // particles are numbered from 0 along the chain
+                  EXPECT_TRUE(section + 1 == k || section == k)
+                      << "anchor set " << k << " particle " << i;
+                }
+                EXPECT_EQ(s.nodes.object[a], 3u);
+              }
+            ++cases;
           }
-        for (std::uint32_t i : obj.particles) EXPECT_EQ(anchors_of_particle[i].size(), 8u);
-        for (std::uint32_t k = 0; k < sets; ++k)
-          for (std::uint32_t a : obj.anchor_sets[k]) {
-            const std::uint32_t sections = (k > 0) + (k < n);
-            const std::size_t joined = particles_of_anchor[a].size();
-            EXPECT_EQ(joined, sections * l) << "set " << k;
-            EXPECT_DOUBLE_EQ(k_pa[a], 1.0 / double(joined));
-            for (std::uint32_t i : particles_of_anchor[a]) {
-              const std::uint32_t section = i / l;  // particles are numbered from 0 along the chain
-              EXPECT_TRUE(section + 1 == k || section == k) << "anchor set " << k << " particle " << i;
-            }
-            EXPECT_EQ(s.nodes.object[a], 3u);
-          }
-        ++cases;
-      }
   EXPECT_EQ(cases, 320);  // 4 section lengths x (1 + 2 + 3 + 4 + 10) bridges x 2 x 2 options
 }
 
@@ -136,22 +141,24 @@ TEST(SpringCompound, JoinsEveryPairWithinTheCutoff) {
   struct Case {
     std::array<std::uint32_t, 3> size;
     double cutoff;
-    std::size_t springs;  // counted by hand
-  } cases[] = {{{10, 1, 1}, 1.5, 9},      // chain: neighbours
-               {{10, 1, 1}, 2.5, 17},     // and next neighbours
-               {{3, 3, 1}, 1.5, 20},      // sheet: 6 + 6 edges, 8 diagonals of sqrt 2
-               {{2, 2, 2}, 1.5, 24},      // cube: 12 edges, 12 face diagonals
-               {{2, 2, 2}, 1.8, 28}};     // and the 4 body diagonals of sqrt 3
+    std::size_t springs;               // counted by hand
+  } cases[] = {{{10, 1, 1}, 1.5, 9},   // chain: neighbours
+               {{10, 1, 1}, 2.5, 17},  // and next neighbours
+               {{3, 3, 1}, 1.5, 20},   // sheet: 6 + 6 edges, 8 diagonals of sqrt 2
+               {{2, 2, 2}, 1.5, 24},   // cube: 12 edges, 12 face diagonals
+               {{2, 2, 2}, 1.8, 28}};  // and the 4 body diagonals of sqrt 3
   for (const Case& c : cases) {
     System s;
-    const ObjectNodes obj = add_spring_compound(s, lattice_points(c.size, 1.0), c.cutoff, 0.1, 0.5, 0);
+    const ObjectNodes obj = add_spring_compound(s, lattice_points(c.size, 1.0), c.cutoff, 0.1, 0.5,
+                                                0);
     EXPECT_EQ(obj.particles.size(), std::size_t(c.size[0] * c.size[1] * c.size[2]));
     EXPECT_EQ(s.springs.size(), c.springs) << c.size[0] << "x" << c.size[1] << "x" << c.size[2];
     EXPECT_EQ(s.nodes.size() - s.particle_count(), 0u);  // no anchors
   }
   System s;
   EXPECT_THROW(add_spring_compound(s, {}, 1.5, 0.1, 0.5, 0), ParameterError);
-  EXPECT_THROW(add_spring_compound(s, lattice_points({2, 1, 1}, 1.0), 0, 0.1, 0.5, 0), ParameterError);
+  EXPECT_THROW(add_spring_compound(s, lattice_points({2, 1, 1}, 1.0), 0, 0.1, 0.5, 0),
+               ParameterError);
 }
 
 double max_displacement(const System& s, const NodeState& now) {
@@ -181,8 +188,8 @@ TEST(Tensegrity, BuiltShapeIsInEquilibrium) {
       {{-15, 0, 0}, {15, 0, 0}},
       {{-8, 8, -12}, {1, -10, 14}},
       {{0, 0, 15}, {0, 0, -15}},
-      {{-16, 0, 0}, {-6, 4, 0}, {4, 0, 3}, {16, -2, 0}},       // smooth curve
-      {{-7, -8, -2}, {8, -8, -2}, {8, 7, -2}, {8, 7, 3}}};      // polyline with corners
+      {{-16, 0, 0}, {-6, 4, 0}, {4, 0, 3}, {16, -2, 0}},    // smooth curve
+      {{-7, -8, -2}, {8, -8, -2}, {8, 7, -2}, {8, 7, 3}}};  // polyline with corners
   for (std::size_t k = 0; k < paths.size(); ++k)
     for (bool brace : {false, true}) {
       TensegrityParams p;
@@ -238,9 +245,10 @@ std::pair<double, double> end_deflection(bool tensegrity) {
 TEST(Tensegrity, ResistsBendingFarMoreThanASpringCompound) {
   const auto [t80, t160] = end_deflection(true);
   const auto [c80, c160] = end_deflection(false);
-  std::printf("end deflection under 10 x 1e-6 after 80000 / 160000 cycles: tensegrity %.4g / "
-              "%.4g, spring compound %.4g / %.4g (ratio %.1f at 160000)\n",
-              t80, t160, c80, c160, c160 / t160);
+  std::printf(
+      "end deflection under 10 x 1e-6 after 80000 / 160000 cycles: tensegrity %.4g / "
+      "%.4g, spring compound %.4g / %.4g (ratio %.1f at 160000)\n",
+      t80, t160, c80, c160, c160 / t160);
   EXPECT_GT(t160, 0);
   EXPECT_LT(t160 - t80, 0.1 * t160);  // settled
   EXPECT_GT(c160, 1.8 * c80);         // still drifting

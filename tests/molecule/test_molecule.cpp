@@ -23,7 +23,8 @@ const std::filesystem::path fixtures = TSG_FIXTURES_DIR;
 const std::filesystem::path shared_1jff = TSG_SHARED_DATA_DIR "/1jff.pdb";
 
 std::filesystem::path write_temp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / ("tsg_mol_" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("tsg_mol_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / name, std::ios::binary) << text;
   return dir / name;
@@ -64,7 +65,8 @@ TEST(Molecule, TheTubulinDimer1JFF) {
   EXPECT_DOUBLE_EQ(s.b_max, 100.0);
   for (const char* ligand : {"GDP", "GTP", "TA1", "MG", "ZN"})  // TA1: taxol
     EXPECT_NE(std::find(s.hetero_groups.begin(), s.hetero_groups.end(), ligand),
-              s.hetero_groups.end()) << ligand;
+              s.hetero_groups.end())
+        << ligand;
 }
 
 TEST(Molecule, AltlocsHydrogensAndWatersByOption) {
@@ -88,13 +90,15 @@ TEST(Molecule, AltlocsHydrogensAndWatersByOption) {
 }
 
 TEST(Molecule, MalformedFilesGiveOneClearErrorEach) {
-  const std::string good = "ATOM      1  CA  GLY A   1      11.104   6.134  -6.504  1.00 20.00           C\n";
+  const std::string good =
+      "ATOM      1  CA  GLY A   1      11.104   6.134  -6.504  1.00 20.00           C\n";
   std::string garbage(400, '\0');
   std::mt19937 g(3);
   for (char& c : garbage) c = char(g() & 0xFF);
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"truncated.pdb", good + "ATOM      2  CA  GLY A   2      11.104   6.1\n"},
-      {"letters.pdb", good + "ATOM      2  CA  GLY A   2      11.1x4   6.134  -6.504  1.00 20.00           C\n"},
+      {"letters.pdb",
+       good + "ATOM      2  CA  GLY A   2      11.1x4   6.134  -6.504  1.00 20.00           C\n"},
       {"empty.pdb", ""},
       {"garbage.pdb", garbage},
       {"notgzip.pdb.gz", "this is not gzip data"},
@@ -186,8 +190,10 @@ void elasticity(const Molecule& m, std::uint32_t pulled_atom) {
   sim.remove_trap(trap);
   sim.run(4000);
   const double back = superposed_rmsd(sim.state().position, s.nodes.position);
-  std::printf("%zu atoms: rmsd alone %.2e, pulled %.4f, 4000 cycles after release %.5f (units "
-              "of 3.4 A)\n", m.atoms.size(), still, pulled, back);
+  std::printf(
+      "%zu atoms: rmsd alone %.2e, pulled %.4f, 4000 cycles after release %.5f (units "
+      "of 3.4 A)\n",
+      m.atoms.size(), still, pulled, back);
   EXPECT_LT(still, 1e-5);  // float round-off only
   EXPECT_GT(pulled, 0.01);
   EXPECT_LT(back, 0.01);

@@ -83,8 +83,9 @@ TEST(Scene, ErrorsNameFileLineAndKey) {
   e = error_of(std::string(minimal) + "[[trigger]]\ncycle = 5\nobject = \"mt\"\nshape = \"L\"\n");
   EXPECT_NE(e.find("has no shape 'L'"), std::string::npos) << e;
   // A random placement that cannot fit.
-  e = error_of("[[object]]\nname = \"a\"\nplacement = \"random\"\ncount = 50\nbox_min = [0, 0, 0]\n"
-               "box_max = [100, 3, 3]\n");
+  e = error_of(
+      "[[object]]\nname = \"a\"\nplacement = \"random\"\ncount = 50\nbox_min = [0, 0, 0]\n"
+      "box_max = [100, 3, 3]\n");
   EXPECT_NE(e.find("copies fit in the box"), std::string::npos) << e;
 }
 
@@ -93,7 +94,8 @@ TEST(Scene, EveryKeyHasOneTypeAndOneMeaning) {
   std::string e = error_of("[[object]]\nname = \"a\"\nhydrogens = true\n");
   EXPECT_NE(e.find("bad.toml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("a key of molecule objects; this object's type is tensegrity"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   e = error_of("[[object]]\nname = \"a\"\nk_spring = 0.2\n");
   EXPECT_NE(e.find("this object's type is tensegrity"), std::string::npos) << e;
   e = error_of("[[object]]\nname = \"a\"\ntype = \"spring_compound\"\nk_ap = 0.2\n");
@@ -111,7 +113,8 @@ TEST(Scene, EveryKeyHasOneTypeAndOneMeaning) {
   e = error_of("[[object]]\nname = \"a\"\ntype = \"molecule\"\nfile = \"x.pdb\"\nk = 6\n");
   EXPECT_NE(e.find("bad.toml:5:"), std::string::npos) << e;
   EXPECT_NE(e.find("is now 'grains'"), std::string::npos) << e;
-  e = error_of(std::string(minimal) + "[[object]]\nname = \"b\"\n[[joint]]\na = \"mt\"\n"
+  e = error_of(std::string(minimal) +
+               "[[object]]\nname = \"b\"\n[[joint]]\na = \"mt\"\n"
                "b = \"b\"\nk = 0.1\n");
   EXPECT_NE(e.find("is now 'k_spring'"), std::string::npos) << e;
   // Ranges come from the parameter tables, reported at the key.
@@ -125,16 +128,20 @@ TEST(Scene, EveryKeyHasOneTypeAndOneMeaning) {
 TEST(Scene, ParsingOnlyParses) {
   // An unreachable rigidity and a molecule file that is not there are found when the scene is
   // built, not when it is read; the errors still name file, line and key.
-  ParsedScene parsed = read_scene("[units]\npreset = \"microtubule\"\n[[object]]\nname = \"a\"\n"
-                                  "section_length = 10\nei = 1e-18\n", "later.toml");
+  ParsedScene parsed = read_scene(
+      "[units]\npreset = \"microtubule\"\n[[object]]\nname = \"a\"\n"
+      "section_length = 10\nei = 1e-18\n",
+      "later.toml");
   try {
     parsed.build();
     FAIL() << "built";
   } catch (const SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("later.toml:6:"), std::string::npos) << e.what();
   }
-  ParsedScene molecule = read_scene("[[object]]\nname = \"m\"\ntype = \"molecule\"\n"
-                                    "file = \"/nonexistent.pdb\"\n", "m.toml");
+  ParsedScene molecule = read_scene(
+      "[[object]]\nname = \"m\"\ntype = \"molecule\"\n"
+      "file = \"/nonexistent.pdb\"\n",
+      "m.toml");
   std::vector<std::string> told;
   try {
     molecule.build([&](const std::string& step) { told.push_back(step); });
@@ -164,8 +171,10 @@ TEST(Scene, TheDocumentedKeysAreTheTables) {
 }
 
 TEST(Scene, AnObjectMayAskForItsRigidity) {
-  const Scene s = parse_scene("[units]\npreset = \"microtubule\"\n[[object]]\nname = \"mt\"\n"
-                              "ei = 1e-26\n", "ei.toml");
+  const Scene s = parse_scene(
+      "[units]\npreset = \"microtubule\"\n[[object]]\nname = \"mt\"\n"
+      "ei = 1e-26\n",
+      "ei.toml");
   const ObjectNodes& mt = s.objects.at(0).nodes;
   EXPECT_EQ(mt.particles.size(), 100u);
   // The calibrated k_ap differs from the default and sits on the particles' anchor springs.
@@ -173,8 +182,9 @@ TEST(Scene, AnObjectMayAskForItsRigidity) {
   for (const Spring& sp : s.system.springs)
     if (sp.role_a == SpringRole::anchor_particle) k_ap = sp.k_a;
   EXPECT_GT(k_ap, 0.2);
-  const std::string e = error_of("[units]\npreset = \"microtubule\"\n[[object]]\nname = \"a\"\n"
-                                 "section_length = 10\nei = 1e-18\n");
+  const std::string e = error_of(
+      "[units]\npreset = \"microtubule\"\n[[object]]\nname = \"a\"\n"
+      "section_length = 10\nei = 1e-18\n");
   EXPECT_NE(e.find("bad.toml:6:"), std::string::npos) << e;
   EXPECT_NE(e.find("outside what this formation reaches"), std::string::npos) << e;
 }
@@ -192,8 +202,9 @@ TEST(Scene, MissingFileSaysWhich) {
 // with the file name and a line number. Nothing else escapes and nothing crashes.
 TEST(Scene, FuzzedExamplesGiveOneClearErrorEach) {
   std::mt19937 rng(12345);
-  const std::vector<std::string> junk = {"\"text\"", "-3", "1e400", "[1, 2]", "true", "{ a = 1 }",
-                                         "0", "-1e-9", "nan", "[[0, 0, 0]]", "99999999999"};
+  const std::vector<std::string> junk = {"\"text\"", "-3",          "1e400",      "[1, 2]",
+                                         "true",     "{ a = 1 }",   "0",          "-1e-9",
+                                         "nan",      "[[0, 0, 0]]", "99999999999"};
   int errors = 0, cases = 0;
   for (const auto& entry : std::filesystem::directory_iterator(examples)) {
     if (entry.path().extension() != ".toml") continue;
@@ -206,10 +217,10 @@ TEST(Scene, FuzzedExamplesGiveOneClearErrorEach) {
       while (m[i].find('=') == std::string::npos) i = (i + 1) % m.size();
       const std::string key = m[i].substr(0, m[i].find('='));
       switch (k % 4) {
-        case 0: m[i] = key + "= " + junk[rng() % junk.size()]; break;   // wrong type or range
-        case 1: m[i] = "x" + m[i]; break;                                 // unknown key
-        case 2: m.erase(m.begin() + std::ptrdiff_t(i)); break;           // missing value
-        case 3: m[i] = key; break;                                        // syntax
+        case 0: m[i] = key + "= " + junk[rng() % junk.size()]; break;  // wrong type or range
+        case 1: m[i] = "x" + m[i]; break;                              // unknown key
+        case 2: m.erase(m.begin() + std::ptrdiff_t(i)); break;         // missing value
+        case 3: m[i] = key; break;                                     // syntax
       }
       std::string text;
       for (const std::string& l : m) text += l + "\n";
@@ -286,18 +297,20 @@ TEST(Scene, ShapeTransformationFoldsIntoTheLAndBack) {
   EXPECT_GT(rms_strain(scene, bar, start, "L"), 0.1);  // the shapes differ
   run.advance(12000);                                  // folds at 3000
   const NodeState folded = run.simulation().state();
-  run.advance(8000);                                   // unfolds at 12000
+  run.advance(8000);  // unfolds at 12000
   const NodeState back = run.simulation().state();
-  std::printf("fold: rms strain against the L %.2e (arms at %.2f deg); back: against the "
-              "straight bar %.2e (arms at %.2f deg)\n",
-              rms_strain(scene, bar, folded, "L"), arm_angle(folded),
-              rms_strain(scene, bar, back, "initial"), arm_angle(back));
+  std::printf(
+      "fold: rms strain against the L %.2e (arms at %.2f deg); back: against the "
+      "straight bar %.2e (arms at %.2f deg)\n",
+      rms_strain(scene, bar, folded, "L"), arm_angle(folded),
+      rms_strain(scene, bar, back, "initial"), arm_angle(back));
   // 1e-3 diameters rms: the shapes differ by 0.25 rms; 9000 cycles are several creep times of
   // this 40-particle bar, which settles within 2000 cycles (measured).
   EXPECT_LT(rms_strain(scene, bar, folded, "L"), 1e-3);
   // The arms of the L as built along the path of fold_l.toml (its rounded corner leaves them at
   // about 92 degrees), within 0.1 degree.
-  const CentreLine l_path = CentreLine::path({{0, 0, 0}, {17, 0, 0}, {20, 3, 0}, {20, 25, 0}}, true);
+  const CentreLine l_path = CentreLine::path({{0, 0, 0}, {17, 0, 0}, {20, 3, 0}, {20, 25, 0}},
+                                             true);
   const double l_angle = std::acos(dot(normalized(l_path.point(9) - l_path.point(0)),
                                        normalized(l_path.point(39) - l_path.point(30)))) *
                          180.0 / 3.14159265358979323846;

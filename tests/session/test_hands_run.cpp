@@ -73,7 +73,8 @@ TEST(HandsRun, PinchLiftsTheFreeEndAndLetsGo) {
   EXPECT_NE(run.events()[1].find("released"), std::string::npos) << run.events()[1];
   run.scene_run().advance(20000);
   EXPECT_LT(std::abs(run.scene_run().simulation().state().position[end].y - y0),
-            0.5 * (highest - y0)) << "springs back once released";
+            0.5 * (highest - y0))
+      << "springs back once released";
 }
 
 TEST(HandsRun, SweepFeelsTheRoughFilamentAndKeepsFeedbackAcrossTheGap) {
@@ -88,7 +89,8 @@ TEST(HandsRun, SweepFeelsTheRoughFilamentAndKeepsFeedbackAcrossTheGap) {
     clock.next();
     const HandsFrame f = run.frame();
     const HapticSiteFrame& index = f.hands[1]->sites[index_site];
-    const double z = run.hand(Hand::right)->position[run.hand(Hand::right)->sites[index_site].back()].z;
+    const double z =
+        run.hand(Hand::right)->position[run.hand(Hand::right)->sites[index_site].back()].z;
     if (index.contact.touching) {
       ++touching_frames;
       speed = std::max(speed, index.contact.sliding_speed);
@@ -188,7 +190,8 @@ parts_right = [1, 2, 3, 4, 5, 0xFF]
 name = "a"
 n_sections = 2
 b_factor = 33
-)", "hands.toml");
+)",
+                              "hands.toml");
   EXPECT_EQ(s.hands.hand.scale, 50);
   EXPECT_EQ(s.hands.hand.origin, (Vec3d{1, 2, 3}));
   EXPECT_EQ(s.hands.cycles_per_frame, 7u);
@@ -207,7 +210,8 @@ b_factor = 33
   EXPECT_NE(error("[hands]\nscael = 3").find("did you mean 'scale'"), std::string::npos);
   EXPECT_NE(error("[hands]\nscale = -1").find("bad.toml:2"), std::string::npos);
   EXPECT_NE(error("[haptics]\nparts_left = [1, 2]").find("6 part IDs"), std::string::npos);
-  EXPECT_NE(error("[haptics]\nparts_left = [1, 2, 3, 4, 5, 256]").find("0 to 255"), std::string::npos);
+  EXPECT_NE(error("[haptics]\nparts_left = [1, 2, 3, 4, 5, 256]").find("0 to 255"),
+            std::string::npos);
   EXPECT_NE(error("[hands.grab]\npinch_open_m = 0.001").find("pinch_open_m"), std::string::npos);
   EXPECT_NE(error("[haptics]\nb_high = 1").find("b_high"), std::string::npos);
 }

@@ -59,7 +59,7 @@ TEST(Pacer, ALateFrameRunsTheFramesItMissedAndAVeryLateOneIsBounded) {
   EXPECT_EQ(pacer.tick().cycles, 30u);
   clock.next(4);
   EXPECT_EQ(pacer.tick().cycles, 40u);  // max_frames late: still all of it
-  clock.next(1000);  // the machine stalled
+  clock.next(1000);                     // the machine stalled
   const Tick late = pacer.tick();
   EXPECT_EQ(late.cycles, 40u);
   EXPECT_NEAR(late.dropped_s, 996 / 60.0, 1e-9);

@@ -9,8 +9,8 @@
 #include <unistd.h>
 
 #include "backends/registry.h"
+#include "session/live_parameters.h"
 #include "session/scene_run.h"
-#include "view/controls.h"
 #include "view/events.h"
 #include "view/headless.h"
 #include "view/image.h"
@@ -105,8 +105,9 @@ TEST(Events, ParseTheDocumentedFormat) {
     return std::string("no error");
   };
   EXPECT_EQ(message("1 press 10\n"), "e.txt:1: 'press' needs two pixel coordinates");
-  EXPECT_EQ(message("1 key a\n2 jump\n"), "e.txt:2: unknown event 'jump' (press, move, release, "
-                                          "scroll, key)");
+  EXPECT_EQ(message("1 key a\n2 jump\n"),
+            "e.txt:2: unknown event 'jump' (press, move, release, "
+            "scroll, key)");
   EXPECT_EQ(message("5 release\n4 release\n"), "e.txt:2: frame 4 comes after frame 5");
   EXPECT_EQ(message("1 key F1\n"), "e.txt:1: unknown key 'F1' (a letter, a digit or space)");
 }
@@ -122,7 +123,7 @@ TEST(Appearance, ColoursAndWhatIsDrawn) {
   state.position[end] = state.position[end] + Vec3d{0.1, 0, 0};
   state.velocity[end] = {0, 0.01, 0};
   const Rgb strained = node_colours(scene, state, ColourBy::strain)[end];
-  EXPECT_LT(strained[1], 0.6f);               // away from white (0.87) ...
+  EXPECT_LT(strained[1], 0.6f);                // away from white (0.87) ...
   EXPECT_GT(strained[0], strained[1] + 0.2f);  // ... towards red
   EXPECT_EQ(node_colours(scene, state, ColourBy::speed)[end], diverging(1));
 
@@ -145,7 +146,7 @@ TEST(Camera, ProjectionAndPixelRayAgree) {
   const Ray ray = pixel_ray(c, q->at(0), q->at(1), 400, 300);
   const Vec3d d = p - ray.origin;
   EXPECT_LT(norm(d - ray.direction * dot(d, ray.direction)), 1e-9);  // p lies on the ray
-  EXPECT_FALSE(project(c, c.eye() - c.forward(), 400, 300));          // behind the eye
+  EXPECT_FALSE(project(c, c.eye() - c.forward(), 400, 300));         // behind the eye
 }
 
 TEST(ScaleBar, RoundLengthsWithPrefixes) {
@@ -209,7 +210,8 @@ TEST(ViewSession, HandsAreDrawnAndFeelWhatTheyPress) {
   session.begin_frame();
   EXPECT_GT(pressed, 30);
   ASSERT_FALSE(session.hand_events.empty());
-  EXPECT_NE(session.hand_events[0].find("tracking lost"), std::string::npos) << session.hand_events[0];
+  EXPECT_NE(session.hand_events[0].find("tracking lost"), std::string::npos)
+      << session.hand_events[0];
   EXPECT_EQ(session.hands_frame()->commands_sent, 6u);
 }
 
@@ -341,7 +343,8 @@ TEST(Viewer, ReplayedDragPullsTheParticleInTheDragDirection) {
   const std::uint32_t node = scene.objects[0].nodes.particles[7];
   const Camera camera = frame_points(scene.system.nodes.position);  // the viewer's reset view
   const auto p = project(camera, scene.system.nodes.position[node], width, height);
-  std::string events = "1 press " + std::to_string(p->at(0)) + " " + std::to_string(p->at(1)) + "\n";
+  std::string events = "1 press " + std::to_string(p->at(0)) + " " + std::to_string(p->at(1)) +
+                       "\n";
   for (int k = 1; k <= 20; ++k)
     events += std::to_string(1 + k) + " move " + std::to_string(p->at(0) + 5 * k) + " " +
               std::to_string(p->at(1)) + "\n";
@@ -351,8 +354,8 @@ TEST(Viewer, ReplayedDragPullsTheParticleInTheDragDirection) {
   const Vec3d still = idle.state.position[node] - scene.system.nodes.position[node];
   EXPECT_EQ(pulled.cycle, idle.cycle);
   EXPECT_LT(norm(still), 1e-6);
-  EXPECT_GT(dot(moved, camera.right()), 1.0) << "moved " << moved.x << " " << moved.y << " "
-                                             << moved.z;
+  EXPECT_GT(dot(moved, camera.right()), 1.0)
+      << "moved " << moved.x << " " << moved.y << " " << moved.z;
   EXPECT_LT(std::abs(dot(moved, camera.up())), 0.3 * dot(moved, camera.right()));
 }
 
@@ -381,7 +384,8 @@ TEST(Viewer, KeyTRecordsATrajectory) {
 TEST(Viewer, ANumericalFailurePausesOnTheLastGoodState) {
   if (!have_display()) GTEST_SKIP() << "no display (DISPLAY unset); ./tsg test starts Xvfb";
   std::string text = filament_scene;
-  text += "k_pp = 20\nk_aa = 20\nk_ap = 20\n[object.load]\nend_particles = 5\nforce = [0, 1e-3, 0]\n";
+  text +=
+      "k_pp = 20\nk_aa = 20\nk_ap = 20\n[object.load]\nend_particles = 5\nforce = [0, 1e-3, 0]\n";
   const Scene scene = parse_scene(text, "unstable.toml");
   const ViewerResult r = view(scene, 200, "");
   EXPECT_EQ(r.frames, 200u);
@@ -407,9 +411,10 @@ TEST(Viewer, NoDisplayIsAClearError) {
 // The headless renderer against tests/fixtures/view_filament.png (made by this test with
 // TSG_UPDATE_REFERENCE=1, which is refused when CI is set). llvmpipe rasterises
 // deterministically; what may change between Mesa versions is the rounding of shader
-// arithmetic, which moves sphere edges by a pixel and shading by a level or two. So: a pixel differs when a channel differs by more than 24 of
-// 255, and at most 1 % of the pixels may differ (a wrong camera, a missing sphere, wrong
-// colours or lost depth order all change far more: the filament covers about 10 %).
+// arithmetic, which moves sphere edges by a pixel and shading by a level or two. So: a pixel
+// differs when a channel differs by more than 24 of 255, and at most 1 % of the pixels may differ
+// (a wrong camera, a missing sphere, wrong colours or lost depth order all change far more: the
+// filament covers about 10 %).
 TEST(Render, HeadlessPictureMatchesTheReference) {
   const Scene scene = parse_scene(filament_scene, "filament.toml");
   const auto dir = temp_dir();
@@ -425,8 +430,7 @@ TEST(Render, HeadlessPictureMatchesTheReference) {
     // In CI the reference is what the picture is checked against, never what it is made from.
     ASSERT_EQ(std::getenv("CI"), nullptr)
         << "TSG_UPDATE_REFERENCE is refused when CI is set: regenerate the reference locally";
-    std::filesystem::copy_file(o.out, reference,
-                               std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(o.out, reference, std::filesystem::copy_options::overwrite_existing);
   }
   const Image got = read_png(o.out), want = read_png(reference);
   ASSERT_EQ(got.width, want.width);
@@ -474,7 +478,8 @@ TEST(Render, SpheresCoverThePixelsTheirRaysHit) {
       int which = -1;
       for (int k = 0; k < 3; ++k) {
         const Vec3d c = Vec3d{spheres[k][0], spheres[k][1], spheres[k][2]} - ray.origin;
-        const double b = dot(c, ray.direction), disc = b * b - dot(c, c) + spheres[k][3] * spheres[k][3];
+        const double b = dot(c, ray.direction),
+                     disc = b * b - dot(c, c) + spheres[k][3] * spheres[k][3];
         if (disc > 0 && b - std::sqrt(disc) < nearest) nearest = b - std::sqrt(disc), which = k;
       }
       const std::uint8_t* p = image.pixel(x, y);

@@ -151,7 +151,7 @@ struct GatherSorted : BuildingBody<R> {
 template <class R>
 TSG_HD ListSource<R> list_source(const CycleData<R>& d) {
   const BuildState<R>& b = *d.build;
-  return {b.grid,          d.cell_start,   d.sorted, d.sorted_node, d.fixed,
+  return {b.grid,          d.cell_start,   d.sorted, d.sorted_node,         d.fixed,
           d.spring_offset, d.spring_other, d.skin,   b.excludes_bonded != 0};
 }
 
@@ -246,8 +246,8 @@ struct Integrate : RunningBody<R> {
     const CycleParams<R>& p = *d.params;
     const Vec3<R>* x_in = d.x[parity];
     const Vec3<R> xi = x_in[i];
-    const Vec3<R> f = add_springs(d.contact[i], xi, x_in, d.spring_other, d.spring_rest,
-                                  d.spring_k, d.spring_offset[i], d.spring_offset[i + 1]);
+    const Vec3<R> f = add_springs(d.contact[i], xi, x_in, d.spring_other, d.spring_rest, d.spring_k,
+                                  d.spring_offset[i], d.spring_offset[i + 1]);
     Vec3<R> x = xi, v = d.v[i];
     step_node(x, v, f, d.fixed[i] ? &d.reaction[d.fixed_slot[i]] : nullptr, p.keep,
               [&](Vec3<R>& g) {

@@ -39,8 +39,7 @@ void record_cycle(Exec& exec, const CycleData<R>& d, int parity) {
 // the same rows, now stored in full.
 template <class R, class Exec>
 void record_refill(Exec& exec, const CycleData<R>& d) {
-  if (d.members > 0 && d.max_radius > 0)
-    exec.for_each("list_rows", d.members, ListRow<R>{d, true});
+  if (d.members > 0 && d.max_radius > 0) exec.for_each("list_rows", d.members, ListRow<R>{d, true});
 }
 
 }  // namespace tsg::cuda

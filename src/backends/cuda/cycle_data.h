@@ -23,7 +23,7 @@ struct CycleParams {
 
 // Counters of one run, uploaded zeroed at its start and read back at its end.
 struct RunCounters {
-  unsigned long long cycle = 0;        // number of the next cycle (keys the Brownian kicks)
+  unsigned long long cycle = 0;  // number of the next cycle (keys the Brownian kicks)
   unsigned long long cycles_done = 0;
   unsigned long long contacts = 0, capped = 0, builds = 0;
   std::uint32_t bad_node = std::numeric_limits<std::uint32_t>::max();
@@ -57,13 +57,13 @@ struct CycleData {
   const R* radius = nullptr;
   const std::uint8_t* fixed = nullptr;
   const std::uint8_t* is_particle = nullptr;
-  const std::uint32_t* particles = nullptr;  // member -> node
-  const R* scale = nullptr;                  // per node contact scale, or null when all are 1
-  const std::uint32_t* fixed_slot = nullptr; // per node: a fixed node's index into reaction
-  Vec3<R>* reaction = nullptr;               // per fixed node: its forces, summed over the run
-  Vec3<R>* contact = nullptr;                // per node, written by the contact step
-  Vec3<R>* trap = nullptr;                   // per node, the traps' sum during a cycle
-  const Vec3<R>* external = nullptr;         // per node, or null for none
+  const std::uint32_t* particles = nullptr;      // member -> node
+  const R* scale = nullptr;                      // per node contact scale, or null when all are 1
+  const std::uint32_t* fixed_slot = nullptr;     // per node: a fixed node's index into reaction
+  Vec3<R>* reaction = nullptr;                   // per fixed node: its forces, summed over the run
+  Vec3<R>* contact = nullptr;                    // per node, written by the contact step
+  Vec3<R>* trap = nullptr;                       // per node, the traps' sum during a cycle
+  const Vec3<R>* external = nullptr;             // per node, or null for none
   const std::uint32_t* spring_offset = nullptr;  // CSR of core/adjacency.h
   const std::uint32_t* spring_other = nullptr;
   const R* spring_rest = nullptr;
@@ -77,12 +77,12 @@ struct CycleData {
   std::uint32_t* member_cell = nullptr;    // members
   std::uint32_t* sorted_member = nullptr;  // members, sorted by cell, by member within a cell
   std::uint32_t* sorted_node = nullptr;
-  SortedParticle<R>* sorted = nullptr;     // positions and radii at the build
-  Vec3<R>* x_build = nullptr;              // per node: position at the build (particles)
-  std::uint32_t* row_count = nullptr;      // members: full length of each neighbour row
-  std::uint32_t* row_node = nullptr;       // row_capacity x members, entry-major (coalesced)
+  SortedParticle<R>* sorted = nullptr;  // positions and radii at the build
+  Vec3<R>* x_build = nullptr;           // per node: position at the build (particles)
+  std::uint32_t* row_count = nullptr;   // members: full length of each neighbour row
+  std::uint32_t* row_node = nullptr;    // row_capacity x members, entry-major (coalesced)
   R* row_touch = nullptr;
-  std::uint32_t* scan_partial = nullptr;   // scratch of the exclusive scan
+  std::uint32_t* scan_partial = nullptr;  // scratch of the exclusive scan
   RunCounters* run = nullptr;
   BuildState<R>* build = nullptr;
   const CycleParams<R>* params = nullptr;

@@ -36,7 +36,9 @@ class ResidentBackend final : public Backend {
  public:
   ResidentBackend(Device device, std::string name, double skin,
                   std::uint32_t row_capacity = initial_row_capacity)
-      : dev_(std::move(device)), name_(std::move(name)), skin_(R(skin)),
+      : dev_(std::move(device)),
+        name_(std::move(name)),
+        skin_(R(skin)),
         row_capacity_(row_capacity) {}
 
   std::string name() const override { return name_; }
@@ -190,8 +192,7 @@ class ResidentBackend final : public Backend {
     dev_.upload(spring_k_, a.k);
   }
 
-  RunStatus run(const Environment& env, std::uint64_t first_cycle,
-                std::uint64_t cycles) override {
+  RunStatus run(const Environment& env, std::uint64_t first_cycle, std::uint64_t cycles) override {
     CycleParams<R> p;
     p.keep = R(1) - R(env.drag);
     p.kick = brownian_half_width(R(env.temperature), R(env.drag));
@@ -290,12 +291,12 @@ class ResidentBackend final : public Backend {
   std::string name_;
   R skin_;
   std::uint32_t row_capacity_;
-  std::uint32_t nodes_ = 0, members_ = 0, cell_capacity_ = 0, trap_groups_ = 0,
-                spring_entries_ = 0, fixed_count_ = 0;
+  std::uint32_t nodes_ = 0, members_ = 0, cell_capacity_ = 0, trap_groups_ = 0, spring_entries_ = 0,
+                fixed_count_ = 0;
   R max_radius_ = 0;
   int parity_ = 0;  // x_[parity_] holds the current positions
   bool built_ = false, list_excludes_ = false;
-  std::vector<Vec3<R>> external_host_;     // what external_ holds, to upload only changes
+  std::vector<Vec3<R>> external_host_;      // what external_ holds, to upload only changes
   std::vector<std::uint32_t> trap_layout_;  // group starts and nodes of the uploaded traps
   Buffer<Vec3<R>> x_[2], v_, contact_, trap_, external_, trap_target_, x_build_, reaction_;
   Buffer<Move<R>> moves_;

@@ -1,5 +1,6 @@
-// What the panel changes while the simulation runs, as plain functions on an idle Simulation so
-// that the panel and the tests take the same path: a tensegrity object's spring constants
+// Live parameter control: what a front-end (the viewer's panel, VR, a network client) changes
+// while the simulation runs, as plain functions on an idle Simulation so that every front-end
+// and the tests take the same path: a tensegrity object's spring constants
 // (Simulation::set_spring_constants, between two cycles, no restart) and what a set of
 // parameters implies: EI from the static solve (measure/bend.h) and the stiffest mode against
 // the stability limit of the update (measure/linear.h).

@@ -1,4 +1,4 @@
-#include "view/controls.h"
+#include "session/live_parameters.h"
 
 #include "core/error.h"
 #include "measure/bend.h"
