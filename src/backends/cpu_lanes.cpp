@@ -47,8 +47,7 @@ void add_slice_springs(const SpringSlices&, std::size_t, const Vec3f*, std::size
                        Vec3f*) {
   throw std::logic_error("add_slice_springs: this build has no AVX-512 lanes");
 }
-void step_free_slice(const LaneStep&, const SpringSlices&, std::size_t, std::uint32_t&,
-                     float&) {
+void step_free_slice(const LaneStep&, const SpringSlices&, std::size_t, std::uint32_t&, bool&) {
   throw std::logic_error("step_free_slice: this build has no AVX-512 lanes");
 }
 #endif

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/adjacency.h"
+#include "core/cycle_constants.h"
 #include "core/vec3.h"
 
 namespace tsg {
@@ -37,7 +38,7 @@ bool cpu_lanes_supported();
 void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x,
                        std::size_t node_count, const Vec3f* contact, Vec3f* out);
 
-// What the update of the nodes of a slice reads and writes: the cpu backend's arrays.
+// What the update of the nodes of a slice reads and writes: the cycle's arrays (CycleData).
 struct LaneStep {
   const Vec3f* x;
   const Vec3f* contact;
@@ -47,16 +48,15 @@ struct LaneStep {
   const std::uint8_t* is_particle;
   Vec3f* x_next;
   Vec3f* v;
-  float keep;
-  Vec3f gravity;
-  float kick;  // half width of the Brownian kicks (brownian_half_width), 0 for none
-  std::uint64_t seed, cycle;
+  CycleConstants<float> c;
+  std::uint64_t cycle;
+  float rebuild_move2;  // core/neighbour_list.h
 };
 
-// The nodes of slice s, all of them free and present, summed and updated as the cpu backend
-// updates one node (step_node, core/physics.h; Brownian kicks included); folds them into the
-// first bad node and the largest squared move of a particle since the list was built.
+// The nodes of slice s, all of them free and present, summed and updated as Integrate
+// (backends/cuda/bodies.h) updates one node; folds them into the first bad node and sets
+// `rebuild` when a particle among them calls for a rebuild of the neighbour list.
 void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t s,
-                     std::uint32_t& bad, float& moved2);
+                     std::uint32_t& bad, bool& rebuild);
 
 }  // namespace tsg

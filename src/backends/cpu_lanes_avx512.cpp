@@ -127,17 +127,17 @@ void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x
 }
 
 void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t s,
-                     std::uint32_t& bad, float& moved2) {
+                     std::uint32_t& bad, bool& rebuild) {
   const std::uint32_t first = std::uint32_t(s * SpringSlices::lanes);
   const __m512i node = nodes_from(first);
   Vec3<F16> x = gather(in.x, node), v = gather(in.v, node);
   const Vec3<F16> f = add_springs(slices, s, in.x, x, gather(in.contact, node));
-  const Vec3<F16> gravity{in.gravity.x, in.gravity.y, in.gravity.z};
-  step_node(x, v, f, static_cast<Vec3<F16>*>(nullptr), F16(in.keep), [&](Vec3<F16>& g) {
-    g += gather(in.trap, node) + gravity;
-    if (in.external) g += gather(in.external, node);
-    if (in.kick > 0)
-      g += brownian_kick(random_words_of(in.seed, U16(node), in.cycle), F16(in.kick));
+  const CycleConstants<float>& c = in.c;
+  step_node(x, v, f, static_cast<Vec3<F16>*>(nullptr), F16(c.keep), [&](Vec3<F16>& g) {
+    add_outside(
+        g, gather(in.trap, node), Vec3<F16>{c.gravity.x, c.gravity.y, c.gravity.z},
+        in.external != nullptr, [&] { return gather(in.external, node); }, c.kick > 0,
+        [&] { return brownian_kick(random_words_of(c.seed, U16(node), in.cycle), F16(c.kick)); });
   });
   scatter(in.x_next, node, x);
   scatter(in.v, node, v);
@@ -147,16 +147,14 @@ void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t
     const std::uint32_t i = first + std::uint32_t(__builtin_ctz(~ok & 0xFFFFu));
     bad = i < bad ? i : bad;
   }
+  // calls_for_rebuild (core/neighbour_list.h) on every lane: !(moved2 < rebuild_move2)
   const Vec3<F16> d = x - gather(in.x_build, node);
   const F16 d2 = dot(d, d);
   const __m128i flags = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in.is_particle + first));
   const __mmask16 particle =
       _mm512_test_epi32_mask(_mm512_cvtepu8_epi32(flags), _mm512_set1_epi32(0xFF));
-  const __mmask16 counted = particle & _mm512_cmp_ps_mask(d2.v, d2.v, _CMP_EQ_OQ);  // not NaN
-  if (counted) {
-    const float m = _mm512_mask_reduce_max_ps(counted, d2.v);
-    moved2 = m > moved2 ? m : moved2;
-  }
+  if (particle & _mm512_cmp_ps_mask(d2.v, _mm512_set1_ps(in.rebuild_move2), _CMP_NLT_UQ))
+    rebuild = true;
 }
 
 }  // namespace tsg

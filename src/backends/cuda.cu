@@ -307,6 +307,8 @@ class CudaDevice {
     check(cudaStreamSynchronize(stream_), "a kernel of the cycle");
   }
   std::size_t scan_scratch(std::size_t n) const { return blocks(n, scan_tile); }
+  bool entry_major_rows() const { return true; }
+  void prepare(std::size_t, const SpringAdjacency<float>&) {}
   std::string name() const { return cuda_device_name(); }
 
   void run_cycles(const cuda::CycleData<float>& d, int parity, std::uint64_t cycles) {
@@ -436,7 +438,6 @@ double cuda_peak_bandwidth() {
 std::unique_ptr<Backend> make_cuda_backend(double skin) {
   if (const std::string why = cuda_unavailable(); !why.empty())
     throw ParameterError(why + "; use --backend cpu");
-  require_positive("cuda backend: neighbour-list skin", skin);
   return std::make_unique<cuda::ResidentBackend<float, CudaDevice>>(CudaDevice{}, "cuda", skin);
 }
 

@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/cycle_constants.h"
 #include "core/physics.h"
 
 namespace tsg {
@@ -94,15 +95,15 @@ class ReferenceBackend final : public Backend {
     for (const Trap& t : external_.traps)
       trap_[t.node] += trap_force(n.position[t.node], t.target, t.stiffness);
 
-    const double keep = 1.0 - env.drag;
-    const double kick = brownian_half_width(env.temperature, env.drag);
+    const CycleConstants<double> c = cycle_constants<double>(env);
     std::size_t fixed_slot = 0;
     for (std::uint32_t i = 0; i < count; ++i) {
       step_node(n.position[i], n.velocity[i], force_[i],
-                n.fixed[i] ? &reactions_[fixed_slot++] : nullptr, keep, [&](Vec3d& f) {
-                  f += trap_[i] + env.gravity;
-                  if (!external_.force.empty()) f += external_.force[i];
-                  if (kick > 0) f += brownian_kick(env.seed, i, cycle, kick);
+                n.fixed[i] ? &reactions_[fixed_slot++] : nullptr, c.keep, [&](Vec3d& f) {
+                  add_outside(
+                      f, trap_[i], c.gravity, !external_.force.empty(),
+                      [&] { return external_.force[i]; }, c.kick > 0,
+                      [&] { return brownian_kick(c.seed, i, cycle, c.kick); });
                 });
       if (status.bad_node == RunStatus::no_node &&
           !(is_finite(n.position[i]) && is_finite(n.velocity[i])))

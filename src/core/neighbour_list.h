@@ -28,6 +28,22 @@ TSG_HD bool within_reach(Vec3<R> px, R pr, Vec3<R> qx, R qr, R skin) {
   return !(dot(d, d) >= cutoff * cutoff);
 }
 
+// The list stays complete while no particle has moved more than skin / 2 since its build; it is
+// rebuilt once one has moved 0.45 skin, which leaves a margin for rounding. The squared move
+// that calls for a rebuild:
+template <class R>
+TSG_HD R rebuild_move2(R skin) {
+  const R trigger = R(0.45) * skin;
+  return trigger * trigger;
+}
+
+// Whether a particle that moved by `moved` since the build calls for a rebuild (a move that is
+// not a number does).
+template <class R>
+TSG_HD bool calls_for_rebuild(Vec3<R> moved, R skin) {
+  return !(dot(moved, moved) < rebuild_move2(skin));
+}
+
 // Whether row k (particle node i) lists sorted member s (node j) once within reach: not itself,
 // not when both are fixed (neither would move), not when bonded if bonded pairs are excluded.
 TSG_HD bool listed_pair(std::uint32_t k, std::uint32_t s, std::uint32_t i, std::uint32_t j,

@@ -124,9 +124,20 @@ TSG_HD Vec3<R> add_springs(Vec3<R> f, Vec3<R> xi, const Vec3<R>* x, const std::u
   return f;
 }
 
+// What a free node feels from outside the system, added to f in the order of every backend: its
+// traps' pull plus gravity, then its constant force (`external()`, only if `has_external`),
+// then its Brownian kick (`kick()`, only if `kicked`), so that nothing absent is read or drawn.
+template <class R, class External, class Kick>
+TSG_HD void add_outside(Vec3<R>& f, Vec3<R> traps, Vec3<R> gravity, bool has_external,
+                        const External& external, bool kicked, const Kick& kick) {
+  f += traps + gravity;
+  if (has_external) f += external();
+  if (kicked) f += kick();
+}
+
 // One node's cycle once `f`, what it feels from other nodes (contacts and springs), is summed.
-// A free node adds the forces from outside (`outside(f)`: traps, gravity, constant forces,
-// Brownian kicks) and takes the update. A fixed node (`reaction` not null) is kinematic: f goes
+// A free node adds the forces from outside (`outside(f)`, which calls add_outside) and takes
+// the update. A fixed node (`reaction` not null) is kinematic: f goes
 // to its reaction and it moves by its own velocity, x <- x + v.
 template <class R, class Outside>
 TSG_HD void step_node(Vec3<R>& x, Vec3<R>& v, Vec3<R> f, Vec3<R>* reaction, R keep,

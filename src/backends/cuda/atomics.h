@@ -1,5 +1,6 @@
-// Atomics and order-preserving keys for the cuda backend's bodies: the hardware's atomics on
-// the device, plain operations on the host, where a launch is a serial loop (the tests).
+// Atomics and order-preserving keys for the cycle's bodies: the hardware's atomics on the
+// device, the compiler's (relaxed) on the host, where a launch is a loop that OpenMP may share
+// among threads (backends/host_device.h).
 #pragma once
 
 #include <cstdint>
@@ -9,14 +10,11 @@
 
 namespace tsg::cuda {
 
-// Atomics: the hardware's on the device; plain on the host, where the launch grid is a serial loop.
 TSG_HD std::uint32_t atomic_add(std::uint32_t* p, std::uint32_t v) {
 #if defined(__CUDA_ARCH__)
   return atomicAdd(p, v);
 #else
-  const std::uint32_t old = *p;
-  *p += v;
-  return old;
+  return __atomic_fetch_add(p, v, __ATOMIC_RELAXED);
 #endif
 }
 // Adds every calling thread's v to *p: on the device summed over the warp first, one atomic per
@@ -27,21 +25,35 @@ TSG_HD void warp_add(unsigned long long* p, std::uint32_t v) {
   const unsigned sum = __reduce_add_sync(mask, v);
   if (sum && int(threadIdx.x & 31u) == __ffs(int(mask)) - 1) atomicAdd(p, (unsigned long long)sum);
 #else
-  *p += v;
+  if (v) __atomic_fetch_add(p, (unsigned long long)v, __ATOMIC_RELAXED);
 #endif
 }
 TSG_HD void atomic_min(std::uint32_t* p, std::uint32_t v) {
 #if defined(__CUDA_ARCH__)
   atomicMin(p, v);
 #else
-  *p = v < *p ? v : *p;
+  std::uint32_t old = __atomic_load_n(p, __ATOMIC_RELAXED);
+  while (v < old && !__atomic_compare_exchange_n(p, &old, v, true, __ATOMIC_RELAXED,
+                                                  __ATOMIC_RELAXED)) {
+  }
 #endif
 }
 TSG_HD void atomic_max(std::uint32_t* p, std::uint32_t v) {
 #if defined(__CUDA_ARCH__)
   atomicMax(p, v);
 #else
-  *p = v > *p ? v : *p;
+  std::uint32_t old = __atomic_load_n(p, __ATOMIC_RELAXED);
+  while (v > old && !__atomic_compare_exchange_n(p, &old, v, true, __ATOMIC_RELAXED,
+                                                  __ATOMIC_RELAXED)) {
+  }
+#endif
+}
+// Sets a flag that threads may set at once (all to the same value).
+TSG_HD void atomic_set(std::uint32_t* p) {
+#if defined(__CUDA_ARCH__)
+  *p = 1;
+#else
+  __atomic_store_n(p, 1u, __ATOMIC_RELAXED);
 #endif
 }
 

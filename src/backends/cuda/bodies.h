@@ -1,7 +1,7 @@
-// The per-thread bodies of the cuda backend's kernels: one functor per kernel, called once per
-// thread index by a kernel launch on the device (cuda.cu) or by a loop over the launch grid on
-// the host (tests/backends/test_cuda_bodies.cpp), so everything but the launch itself is tested
-// on the CPU. All physics comes from core/physics.h, the grid from core/cell_grid.h.
+// The bodies of one cycle (cycle.h): one functor per step, called once per index by a kernel
+// launch on the device (cuda.cu), by OpenMP's threads on the host (the cpu backend, cpu.cpp)
+// or by a serial loop (tests/backends/cuda_host_device.h). All physics comes from
+// core/physics.h, the list's rules from core/neighbour_list.h, the grid from core/cell_grid.h.
 //
 // Every body first asks `active()`: the cycle is recorded once (a CUDA graph) and replayed, so
 // the steps that run only sometimes (the neighbour-list build, every step after a bad node) are
@@ -21,12 +21,17 @@
 
 namespace tsg::cuda {
 
-// Marks the neighbour list for a rebuild when particle i at x has moved 0.45 skin since it.
+// Marks the neighbour list for a rebuild when particle i, now at x, calls for one.
 template <class R>
 TSG_HD void check_moved(const CycleData<R>& d, std::uint32_t i, Vec3<R> x) {
-  const Vec3<R> moved = x - d.x_build[i];
-  const R trigger = R(0.45) * d.skin;
-  if (!(dot(moved, moved) < trigger * trigger)) d.build->rebuild = 1;
+  if (calls_for_rebuild(x - d.x_build[i], d.skin)) atomic_set(&d.build->rebuild);
+}
+
+// Where entry e of neighbour row k is stored: entry-major on the device (the rows of a warp's
+// threads side by side), row-major on the host (a row's entries in one run of memory).
+template <class R>
+TSG_HD std::size_t row_at(const CycleData<R>& d, std::uint32_t k, std::uint32_t e) {
+  return d.entry_major ? std::size_t(e) * d.members + k : std::size_t(k) * d.row_capacity + e;
 }
 
 template <class R>
@@ -165,8 +170,8 @@ struct ListRow {
     std::uint32_t count = 0;
     for_each_listed(list_source(d), k, [&](std::uint32_t node, R touch) {
       if (count < d.row_capacity) {
-        d.row_node[std::size_t(count) * d.members + k] = node;
-        d.row_touch[std::size_t(count) * d.members + k] = touch;
+        d.row_node[row_at(d, k, count)] = node;
+        d.row_touch[row_at(d, k, count)] = touch;
       }
       ++count;
     });
@@ -204,7 +209,7 @@ struct Contacts : RunningBody<R> {
     const std::uint32_t count = d.row_count[k];
     if (count <= d.row_capacity) {
       for (std::uint32_t e = 0; e < count; ++e) {
-        const std::size_t at = std::size_t(e) * d.members + k;
+        const std::size_t at = row_at(d, k, e);
         add(d.row_node[at], d.row_touch[at]);
       }
     } else {
@@ -243,7 +248,7 @@ struct Integrate : RunningBody<R> {
   int parity = 0;
   TSG_HD void operator()(std::uint32_t i) const {
     const CycleData<R>& d = this->d;
-    const CycleParams<R>& p = *d.params;
+    const CycleConstants<R>& p = *d.params;
     const Vec3<R>* x_in = d.x[parity];
     const Vec3<R> xi = x_in[i];
     const Vec3<R> f = add_springs(d.contact[i], xi, x_in, d.spring_other, d.spring_rest,
@@ -251,9 +256,10 @@ struct Integrate : RunningBody<R> {
     Vec3<R> x = xi, v = d.v[i];
     step_node(x, v, f, d.fixed[i] ? &d.reaction[d.fixed_slot[i]] : nullptr, p.keep,
               [&](Vec3<R>& g) {
-                g += (d.trap_groups ? d.trap[i] : Vec3<R>{}) + p.gravity;
-                if (d.external) g += d.external[i];
-                if (p.kick > 0) g += brownian_kick(p.seed, i, d.run->cycle, p.kick);
+                add_outside(
+                    g, d.trap_groups ? d.trap[i] : Vec3<R>{}, p.gravity, d.external != nullptr,
+                    [&] { return d.external[i]; }, p.kick > 0,
+                    [&] { return brownian_kick(p.seed, i, d.run->cycle, p.kick); });
               });
     d.x[1 - parity][i] = x;
     d.v[i] = v;

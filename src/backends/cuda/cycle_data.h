@@ -1,4 +1,4 @@
-// The cuda backend's resident state as the kernels see it: raw pointers into device memory
+// The resident state of a cycle (cycle.h) as its bodies see it: raw pointers into device memory
 // (or host memory, for the tests) and the small structs of parameters, counters and list state.
 #pragma once
 
@@ -7,19 +7,11 @@
 
 #include "backends/cuda/atomics.h"
 #include "core/cell_grid.h"
+#include "core/cycle_constants.h"
 #include "core/neighbour_list.h"
 #include "core/vec3.h"
 
 namespace tsg::cuda {
-
-// The environment as the kernels read it (uploaded before each run, never inside it).
-template <class R>
-struct CycleParams {
-  R keep = 1, kick = 0, strength = 0, cap = 0;
-  Vec3<R> gravity{};
-  std::uint64_t seed = 0;
-  std::uint32_t exclude_bonded = 0;
-};
 
 // Counters of one run, uploaded zeroed at its start and read back at its end.
 struct RunCounters {
@@ -49,6 +41,7 @@ struct CycleData {
   std::uint32_t cell_capacity = 0;       // most cells a grid may have
   std::uint32_t row_capacity = 0;        // neighbour entries stored per row; longer rows are
                                          // enumerated again from the cell list when used
+  std::uint32_t entry_major = 0;         // rows stored entry by entry (row_at, bodies.h)
   std::uint32_t trap_groups = 0;         // nodes with traps
   std::uint32_t spring_entries = 0;      // of the CSR (two per spring)
   R max_radius = 0, skin = 0;
@@ -85,7 +78,7 @@ struct CycleData {
   std::uint32_t* scan_partial = nullptr;   // scratch of the exclusive scan
   RunCounters* run = nullptr;
   BuildState<R>* build = nullptr;
-  const CycleParams<R>* params = nullptr;
+  const CycleConstants<R>* params = nullptr;  // the environment, uploaded before each run
 
   bool operator==(const CycleData&) const = default;
 };

@@ -1,12 +1,15 @@
 // A Backend whose whole state lives in the memory of a `Device` and whose cycles are
-// record_cycle (cycle.h) run by that device: the CUDA device in cuda.cu; the host, for tests of
-// everything but the launches. Uploads happen in load and in the setters, downloads in state()
-// and once per run (its counters); never inside the cycle loop.
+// record_cycle (cycle.h) run by that device: the CUDA device (cuda.cu, the cuda backend); the
+// host with OpenMP's threads (backends/host_device.h, the cpu backend); the host with a serial
+// loop (the tests of the bodies). Uploads happen in load and in the setters, downloads in
+// state() and once per run (its counters); never inside the cycle loop.
 //
 // A Device provides Buffer<T> (data, size), upload / zero / download (which size the buffer),
-// run_cycles(data, parity, cycles), refill(data), apply(n, body) (one launch, outside any
-// recording), scan_scratch(n), name() and step_times(). A device that records
-// launch sequences compares the CycleData it gets with the one it recorded for.
+// prepare(nodes, springs) (at load and when the springs change), run_cycles(data, parity,
+// cycles), refill(data), apply(n, body) (one launch, outside any recording), scan_scratch(n),
+// entry_major_rows() (the layout of the neighbour rows, bodies.h's row_at), name() and
+// step_times(). A device that records launch sequences compares the CycleData it gets with the
+// one it recorded for.
 #pragma once
 
 #include <algorithm>
@@ -19,6 +22,7 @@
 #include "backends/cuda/cycle.h"
 #include "core/adjacency.h"
 #include "core/backend.h"
+#include "core/error.h"
 
 namespace tsg::cuda {
 
@@ -37,7 +41,9 @@ class ResidentBackend final : public Backend {
   ResidentBackend(Device device, std::string name, double skin,
                   std::uint32_t row_capacity = initial_row_capacity)
       : dev_(std::move(device)), name_(std::move(name)), skin_(R(skin)),
-        row_capacity_(row_capacity) {}
+        row_capacity_(row_capacity) {
+    require_positive(name_ + " backend: neighbour-list skin", skin);
+  }
 
   std::string name() const override { return name_; }
   double epsilon() const override { return std::numeric_limits<R>::epsilon(); }
@@ -90,6 +96,7 @@ class ResidentBackend final : public Backend {
     dev_.upload(spring_rest_, springs.rest);
     dev_.upload(spring_k_, springs.k);
     spring_entries_ = std::uint32_t(springs.other.size());
+    dev_.prepare(count, springs);
     dev_.zero(cell_start_, std::size_t(cell_capacity_) + 1);
     dev_.zero(cell_fill_, cell_capacity_);
     dev_.zero(scan_partial_, dev_.scan_scratch(std::size_t(cell_capacity_) + 1));
@@ -188,18 +195,11 @@ class ResidentBackend final : public Backend {
     const SpringAdjacency<R> a = SpringAdjacency<R>::build(springs, nodes_);
     dev_.upload(spring_rest_, a.rest);
     dev_.upload(spring_k_, a.k);
+    dev_.prepare(nodes_, a);
   }
 
   RunStatus run(const Environment& env, std::uint64_t first_cycle,
                 std::uint64_t cycles) override {
-    CycleParams<R> p;
-    p.keep = R(1) - R(env.drag);
-    p.kick = brownian_half_width(R(env.temperature), R(env.drag));
-    p.strength = R(env.collision_strength);
-    p.cap = R(env.contact_force_cap);
-    p.gravity = convert<R>(env.gravity);
-    p.seed = env.seed;
-    p.exclude_bonded = env.exclude_bonded_contacts ? 1 : 0;
     RunCounters counters;
     counters.cycle = first_cycle;
     counters.force_rebuild = (built_ && env.exclude_bonded_contacts != list_excludes_) ? 1 : 0;
@@ -207,7 +207,7 @@ class ResidentBackend final : public Backend {
       list_excludes_ = env.exclude_bonded_contacts;
       built_ = true;  // the first cycle builds if nothing was built
     }
-    dev_.upload(params_, std::vector<CycleParams<R>>{p});
+    dev_.upload(params_, std::vector<CycleConstants<R>>{cycle_constants<R>(env)});
     dev_.upload(run_, std::vector<RunCounters>{counters});
     dev_.zero(reaction_, fixed_count_);
     dev_.run_cycles(data(), parity_, cycles);
@@ -244,6 +244,7 @@ class ResidentBackend final : public Backend {
     d.members = members_;
     d.cell_capacity = cell_capacity_;
     d.row_capacity = row_capacity_;
+    d.entry_major = dev_.entry_major_rows() ? 1 : 0;
     d.trap_groups = trap_groups_;
     d.spring_entries = spring_entries_;
     d.max_radius = max_radius_;
@@ -307,7 +308,7 @@ class ResidentBackend final : public Backend {
   Buffer<SortedParticle<R>> sorted_;
   Buffer<RunCounters> run_;
   Buffer<BuildState<R>> build_;
-  Buffer<CycleParams<R>> params_;
+  Buffer<CycleConstants<R>> params_;
 };
 
 }  // namespace tsg::cuda
