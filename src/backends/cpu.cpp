@@ -39,10 +39,11 @@ class CpuExec {
  public:
   CpuExec(int threads, bool lanes) : requested_(threads), lanes_(lanes) {}
 
-  void prepare(std::size_t nodes, const SpringAdjacency<R>& springs) {
+  void prepare(std::size_t nodes, std::span<const Spring> springs,
+               const SpringAdjacency<R>& adjacency) {
     threads_ = requested_ > 0 ? requested_ : automatic_threads(nodes);
     if constexpr (std::is_same_v<R, float>)
-      if (lanes_) slices_ = SpringSlices::build(springs, nodes);
+      if (lanes_) slices_ = SpringSlices::build(springs, adjacency, nodes);
   }
 
   template <class Body>
@@ -106,8 +107,8 @@ class CpuExec {
     }
   }
 
-  // Integrate over blocks of sixteen nodes: a block of free nodes on the lanes, any other node
-  // by the body itself.
+  // Integrate over blocks of sixteen nodes on the lanes: first every spring's stretch, then a
+  // block of free nodes updated on the lanes, any other block's nodes by the body's step.
   void integrate_on_lanes(std::size_t n, const cuda::Integrate<float>& body) {
     constexpr std::uint32_t lanes = SpringSlices::lanes;
     const std::size_t blocks = (n + lanes - 1) / lanes;
@@ -126,12 +127,17 @@ class CpuExec {
                         rebuild_move2(d.skin)};
       bool rebuild = false;
 #pragma omp for schedule(static)
+      for (std::size_t s = 0; s < blocks; ++s) stretch_slice(slices_, s, in.x, n);
+#pragma omp for schedule(static)
       for (std::size_t s = 0; s < blocks; ++s) {
         const std::uint32_t first = std::uint32_t(s * lanes);
         if (first + lanes <= n && !any_fixed(d.fixed + first)) {
           step_free_slice(in, slices_, s, d.run->bad_node, rebuild);
         } else {
-          for (std::uint32_t i = first; i < std::min<std::size_t>(n, first + lanes); ++i) b(i);
+          Vec3f f[lanes];
+          add_slice_springs(slices_, s, d.contact, n, f);
+          for (std::uint32_t i = first; i < std::min<std::size_t>(n, first + lanes); ++i)
+            b.step(i, f[i - first]);
         }
       }
       if (rebuild) cuda::atomic_set(&d.build->rebuild);
@@ -154,8 +160,7 @@ class CpuExec {
 template <class R>
 std::unique_ptr<Backend> make_cpu_backend(int threads, double skin, bool lanes) {
   lanes = lanes && std::is_same_v<R, float> && cpu_lanes_supported();
-  HostDevice<CpuExec<R>> device(CpuExec<R>(threads, lanes), lanes ? "host, AVX-512 lanes" : "host",
-                                false);
+  HostDevice<CpuExec<R>> device(CpuExec<R>(threads, lanes), lanes ? "host, AVX-512 lanes" : "host");
   return std::make_unique<cuda::ResidentBackend<R, HostDevice<CpuExec<R>>>>(
       std::move(device), std::is_same_v<R, float> ? "cpu" : "cpu (double)", skin);
 }

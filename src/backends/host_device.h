@@ -3,12 +3,13 @@
 // executor of the host: the cpu backend's OpenMP executor (cpu.cpp), or a serial one (the
 // tests run the cuda backend's bodies so, tests/backends/cuda_host_device.h).
 //
-// Besides cycle.h's three calls, such an executor provides prepare(nodes, springs), called
-// when a system is loaded and when its springs change (the cpu backend picks its threads and
-// slices the springs for its lanes there).
+// Besides cycle.h's three calls, such an executor provides prepare(nodes, springs, adjacency),
+// called when a system is loaded and when its springs change (the cpu backend picks its
+// threads and slices the springs for its lanes there).
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,9 +26,7 @@ class HostDevice {
   template <class T>
   using Buffer = std::vector<T>;
 
-  // entry_major: neighbour rows stored as the cuda device stores them (CycleData).
-  HostDevice(Exec exec, std::string name, bool entry_major)
-      : exec_(std::move(exec)), name_(std::move(name)), entry_major_(entry_major) {}
+  HostDevice(Exec exec, std::string name) : exec_(std::move(exec)), name_(std::move(name)) {}
 
   template <class T>
   void upload(Buffer<T>& b, const std::vector<T>& host) { b = host; }
@@ -38,13 +37,13 @@ class HostDevice {
     host.assign(b.begin(), b.begin() + std::ptrdiff_t(n));
   }
   std::size_t scan_scratch(std::size_t) const { return 0; }
-  bool entry_major_rows() const { return entry_major_; }
   std::string name() const { return name_; }
   std::vector<StepTime> step_times() const { return {}; }
 
   template <class R>
-  void prepare(std::size_t nodes, const SpringAdjacency<R>& springs) {
-    exec_.prepare(nodes, springs);
+  void prepare(std::size_t nodes, std::span<const Spring> springs,
+               const SpringAdjacency<R>& adjacency) {
+    exec_.prepare(nodes, springs, adjacency);
   }
   // Cycle by cycle, until a cycle leaves a bad node (the rest would do nothing).
   template <class R>
@@ -64,7 +63,6 @@ class HostDevice {
  private:
   Exec exec_;
   std::string name_;
-  bool entry_major_;
 };
 
 }  // namespace tsg

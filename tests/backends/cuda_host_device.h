@@ -1,8 +1,7 @@
 // The cuda backend's cycle (src/backends/cuda/cycle.h) with the host as its device
-// (backends/host_device.h) and a serial executor: each launch is a loop over the launch grid,
-// and the neighbour rows are stored as the cuda device stores them. What differs on a GPU is
-// only the launch, the reductions and the memory; everything the kernels compute is tested
-// through this.
+// (backends/host_device.h) and a serial executor: each launch is a loop over the launch grid.
+// What differs on a GPU is only the launch, the reductions and the memory; everything the
+// kernels compute is tested through this.
 #pragma once
 
 #include <memory>
@@ -17,7 +16,7 @@ namespace tsg::test {
 
 struct SerialExec {
   template <class R>
-  void prepare(std::size_t, const SpringAdjacency<R>&) {}
+  void prepare(std::size_t, std::span<const Spring>, const SpringAdjacency<R>&) {}
   template <class Body>
   void for_each(const char*, std::size_t n, const Body& body) {
     if (!body.active()) return;
@@ -39,7 +38,7 @@ template <class R>
 std::unique_ptr<Backend> make_cuda_bodies_on_host(
     std::uint32_t row_capacity = cuda::initial_row_capacity, double skin = default_skin) {
   return std::make_unique<cuda::ResidentBackend<R, HostDevice<SerialExec>>>(
-      HostDevice<SerialExec>(SerialExec{}, "host", true), "cuda bodies on the host", skin,
+      HostDevice<SerialExec>(SerialExec{}, "host"), "cuda bodies on the host", skin,
       row_capacity);
 }
 

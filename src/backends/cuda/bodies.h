@@ -27,11 +27,14 @@ TSG_HD void check_moved(const CycleData<R>& d, std::uint32_t i, Vec3<R> x) {
   if (calls_for_rebuild(x - d.x_build[i], d.skin)) atomic_set(&d.build->rebuild);
 }
 
-// Where entry e of neighbour row k is stored: entry-major on the device (the rows of a warp's
-// threads side by side), row-major on the host (a row's entries in one run of memory).
+// Where entry e of neighbour row k is stored: rows in tiles of 32, entry-major within a tile,
+// so that the same entry of a warp's 32 rows (on the device) or of the rows a thread takes in
+// turn (on the host) shares one run of memory, and short rows leave no stretch unread.
+inline constexpr std::uint32_t rows_per_tile = 32;
 template <class R>
 TSG_HD std::size_t row_at(const CycleData<R>& d, std::uint32_t k, std::uint32_t e) {
-  return d.entry_major ? std::size_t(e) * d.members + k : std::size_t(k) * d.row_capacity + e;
+  return (std::size_t(k / rows_per_tile) * d.row_capacity + e) * rows_per_tile +
+         k % rows_per_tile;
 }
 
 template <class R>
@@ -248,12 +251,15 @@ struct Integrate : RunningBody<R> {
   int parity = 0;
   TSG_HD void operator()(std::uint32_t i) const {
     const CycleData<R>& d = this->d;
+    const Vec3<R>* x = d.x[parity];
+    step(i, add_springs(d.contact[i], x[i], x, d.spring_other, d.spring_rest, d.spring_k,
+                        d.spring_offset[i], d.spring_offset[i + 1]));
+  }
+  // Node i's update once f, its contacts and springs, is summed.
+  TSG_HD void step(std::uint32_t i, Vec3<R> f) const {
+    const CycleData<R>& d = this->d;
     const CycleConstants<R>& p = *d.params;
-    const Vec3<R>* x_in = d.x[parity];
-    const Vec3<R> xi = x_in[i];
-    const Vec3<R> f = add_springs(d.contact[i], xi, x_in, d.spring_other, d.spring_rest,
-                                  d.spring_k, d.spring_offset[i], d.spring_offset[i + 1]);
-    Vec3<R> x = xi, v = d.v[i];
+    Vec3<R> x = d.x[parity][i], v = d.v[i];
     step_node(x, v, f, d.fixed[i] ? &d.reaction[d.fixed_slot[i]] : nullptr, p.keep,
               [&](Vec3<R>& g) {
                 add_outside(

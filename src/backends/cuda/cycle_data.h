@@ -41,7 +41,6 @@ struct CycleData {
   std::uint32_t cell_capacity = 0;       // most cells a grid may have
   std::uint32_t row_capacity = 0;        // neighbour entries stored per row; longer rows are
                                          // enumerated again from the cell list when used
-  std::uint32_t entry_major = 0;         // rows stored entry by entry (row_at, bodies.h)
   std::uint32_t trap_groups = 0;         // nodes with traps
   std::uint32_t spring_entries = 0;      // of the CSR (two per spring)
   R max_radius = 0, skin = 0;
@@ -73,7 +72,8 @@ struct CycleData {
   SortedParticle<R>* sorted = nullptr;     // positions and radii at the build
   Vec3<R>* x_build = nullptr;              // per node: position at the build (particles)
   std::uint32_t* row_count = nullptr;      // members: full length of each neighbour row
-  std::uint32_t* row_node = nullptr;       // row_capacity x members, entry-major (coalesced)
+  std::uint32_t* row_node = nullptr;       // row_capacity x members (rounded up to tiles), at
+                                           // row_at (bodies.h)
   R* row_touch = nullptr;
   std::uint32_t* scan_partial = nullptr;   // scratch of the exclusive scan
   RunCounters* run = nullptr;

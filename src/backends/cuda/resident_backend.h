@@ -5,10 +5,9 @@
 // state() and once per run (its counters); never inside the cycle loop.
 //
 // A Device provides Buffer<T> (data, size), upload / zero / download (which size the buffer),
-// prepare(nodes, springs) (at load and when the springs change), run_cycles(data, parity,
+// prepare(nodes, springs, adjacency) (at load and when the springs change), run_cycles(data, parity,
 // cycles), refill(data), apply(n, body) (one launch, outside any recording), scan_scratch(n),
-// entry_major_rows() (the layout of the neighbour rows, bodies.h's row_at), name() and
-// step_times(). A device that records launch sequences compares the CycleData it gets with the
+// name() and step_times(). A device that records launch sequences compares the CycleData it gets with the
 // one it recorded for.
 #pragma once
 
@@ -96,7 +95,7 @@ class ResidentBackend final : public Backend {
     dev_.upload(spring_rest_, springs.rest);
     dev_.upload(spring_k_, springs.k);
     spring_entries_ = std::uint32_t(springs.other.size());
-    dev_.prepare(count, springs);
+    dev_.prepare(count, system.springs, springs);
     dev_.zero(cell_start_, std::size_t(cell_capacity_) + 1);
     dev_.zero(cell_fill_, cell_capacity_);
     dev_.zero(scan_partial_, dev_.scan_scratch(std::size_t(cell_capacity_) + 1));
@@ -195,7 +194,7 @@ class ResidentBackend final : public Backend {
     const SpringAdjacency<R> a = SpringAdjacency<R>::build(springs, nodes_);
     dev_.upload(spring_rest_, a.rest);
     dev_.upload(spring_k_, a.k);
-    dev_.prepare(nodes_, a);
+    dev_.prepare(nodes_, springs, a);
   }
 
   RunStatus run(const Environment& env, std::uint64_t first_cycle,
@@ -234,8 +233,9 @@ class ResidentBackend final : public Backend {
   using Buffer = typename Device::template Buffer<T>;
 
   void allocate_rows() {
-    dev_.zero(row_node_, std::size_t(row_capacity_) * members_);
-    dev_.zero(row_touch_, std::size_t(row_capacity_) * members_);
+    const std::size_t tiles = (members_ + rows_per_tile - 1) / rows_per_tile;
+    dev_.zero(row_node_, std::size_t(row_capacity_) * rows_per_tile * tiles);
+    dev_.zero(row_touch_, std::size_t(row_capacity_) * rows_per_tile * tiles);
   }
 
   CycleData<R> data() {
@@ -244,7 +244,6 @@ class ResidentBackend final : public Backend {
     d.members = members_;
     d.cell_capacity = cell_capacity_;
     d.row_capacity = row_capacity_;
-    d.entry_major = dev_.entry_major_rows() ? 1 : 0;
     d.trap_groups = trap_groups_;
     d.spring_entries = spring_entries_;
     d.max_radius = max_radius_;
