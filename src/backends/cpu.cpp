@@ -39,11 +39,10 @@ class CpuExec {
  public:
   CpuExec(int threads, bool lanes) : requested_(threads), lanes_(lanes) {}
 
-  void prepare(std::size_t nodes, std::span<const Spring> springs,
-               const SpringAdjacency<R>& adjacency) {
+  void prepare(std::size_t nodes, std::span<const Spring>, const SpringAdjacency<R>& adjacency) {
     threads_ = requested_ > 0 ? requested_ : automatic_threads(nodes);
     if constexpr (std::is_same_v<R, float>)
-      if (lanes_) slices_ = SpringSlices::build(springs, adjacency, nodes);
+      if (lanes_) slices_ = SpringSlices::build(adjacency, nodes);
   }
 
   template <class Body>
@@ -107,8 +106,8 @@ class CpuExec {
     }
   }
 
-  // Integrate over blocks of sixteen nodes on the lanes: first every spring's stretch, then a
-  // block of free nodes updated on the lanes, any other block's nodes by the body's step.
+  // Integrate over blocks of sixteen nodes on the lanes: a block of free nodes updated on the
+  // lanes, any other block's springs summed on the lanes and its nodes updated by the body.
   void integrate_on_lanes(std::size_t n, const cuda::Integrate<float>& body) {
     constexpr std::uint32_t lanes = SpringSlices::lanes;
     const std::size_t blocks = (n + lanes - 1) / lanes;
@@ -127,15 +126,13 @@ class CpuExec {
                         rebuild_move2(d.skin)};
       bool rebuild = false;
 #pragma omp for schedule(static)
-      for (std::size_t s = 0; s < blocks; ++s) stretch_slice(slices_, s, in.x, n);
-#pragma omp for schedule(static)
       for (std::size_t s = 0; s < blocks; ++s) {
         const std::uint32_t first = std::uint32_t(s * lanes);
         if (first + lanes <= n && !any_fixed(d.fixed + first)) {
           step_free_slice(in, slices_, s, d.run->bad_node, rebuild);
         } else {
           Vec3f f[lanes];
-          add_slice_springs(slices_, s, d.contact, n, f);
+          add_slice_springs(slices_, s, in.x, n, d.contact, f);
           for (std::uint32_t i = first; i < std::min<std::size_t>(n, first + lanes); ++i)
             b.step(i, f[i - first]);
         }

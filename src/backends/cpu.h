@@ -1,9 +1,10 @@
-// The cpu backend: OpenMP over blocks of sixteen nodes, springs gathered per node from the CSR
-// adjacency, contacts from a neighbour list built with the sorted cell list, physics from
-// core/physics.h (the functions the cuda backend reuses). On processors with AVX-512 the float
-// backend runs blocks on sixteen SIMD lanes (backends/cpu_lanes.h), with the same bits.
-// Every parallel loop writes only its own node's entries and reductions are exact (integer
-// counts, min/max), so results are bitwise identical for any thread count.
+// The cpu backend: the one cycle (backends/cuda/cycle.h, the cuda backend's) on the host's cores,
+// each step a loop shared by OpenMP (CpuExec in cpu.cpp): contacts from a neighbour list built
+// with the sorted cell list, springs gathered per node from the CSR adjacency, physics from
+// core/physics.h. On processors with AVX-512 the float backend updates blocks of sixteen nodes
+// on SIMD lanes (backends/cpu_lanes.h), each spring's stretch computed once, with the same
+// bits. Every loop writes only its own index's entries and counts are added exactly, so results
+// are bitwise identical for any thread count.
 #pragma once
 
 #include <memory>
@@ -16,7 +17,7 @@ namespace tsg {
 // tests compare with the reference backend to separate algorithm errors from float rounding.
 // threads = 0 uses all available cores, or one for systems too small to gain from more
 // (automatic_threads in cpu.cpp). Contacts come from a Verlet neighbour list with the
-// given skin (diameters), rebuilt from the sorted cell list when a particle has moved 0.45 skin.
+// given skin (diameters), rebuilt when a particle has moved 0.45 skin (core/neighbour_list.h).
 // lanes = false keeps to the node-by-node code even where the processor has AVX-512 (the tests
 // run both).
 inline constexpr double default_skin = 0.8;

@@ -1,4 +1,4 @@
-// The cpu backend's lanes (backends/cpu_lanes.h) on AVX-512: core/physics.h's spring_stretch,
+// The cpu backend's lanes (backends/cpu_lanes.h) on AVX-512: core/physics.h's spring_force,
 // brownian_kick (with core/philox.h's generator) and step_node, instantiated for lane types of
 // sixteen floats and sixteen words. This file
 // alone is compiled with -mavx512f and -ffp-contract=off (src/CMakeLists.txt): every lane
@@ -87,27 +87,13 @@ __m512i nodes_from(std::uint32_t first) {
                           _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
 }
 
-// The nodes of slice s (the last node in the lanes past it).
-__m512i slice_nodes(std::size_t s, std::size_t node_count) {
-  return _mm512_min_epu32(nodes_from(std::uint32_t(s * SpringSlices::lanes)),
-                          _mm512_set1_epi32(int(node_count - 1)));
-}
-
-// f plus the springs of slice s, each k times the stretch its row wrote or read.
-Vec3<F16> add_springs(const SpringSlices& slices, std::size_t s, Vec3<F16> f) {
+// f plus the springs of slice s, whose nodes are at xi.
+Vec3<F16> add_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x, Vec3<F16> xi,
+                      Vec3<F16> f) {
   for (std::uint32_t e = slices.start[s]; e < slices.start[s + 1]; e += SpringSlices::lanes) {
-    Vec3<F16> stretch;
-    if (slices.reader[e / SpringSlices::lanes]) {
-      const __m512i at = _mm512_loadu_si512(slices.other.data() + e);
-      stretch = {F16(_mm512_i32gather_ps(at, slices.stretch_x.data(), 4)),
-                 F16(_mm512_i32gather_ps(at, slices.stretch_y.data(), 4)),
-                 F16(_mm512_i32gather_ps(at, slices.stretch_z.data(), 4))};
-    } else {
-      stretch = {F16(_mm512_loadu_ps(slices.stretch_x.data() + e)),
-                 F16(_mm512_loadu_ps(slices.stretch_y.data() + e)),
-                 F16(_mm512_loadu_ps(slices.stretch_z.data() + e))};
-    }
-    f += stretch * F16(_mm512_loadu_ps(slices.k.data() + e));
+    const __m512i other = _mm512_loadu_si512(slices.other.data() + e);
+    f += spring_force(xi, gather(x, other), F16(_mm512_loadu_ps(slices.rest.data() + e)),
+                      F16(_mm512_loadu_ps(slices.k.data() + e)));
   }
   return f;
 }
@@ -126,23 +112,13 @@ __mmask16 finite(F16 a) {  // a - a is 0 exactly when a is finite
 
 }  // namespace
 
-void stretch_slice(SpringSlices& slices, std::size_t s, const Vec3f* x, std::size_t node_count) {
-  const Vec3<F16> xi = gather(x, slice_nodes(s, node_count));
-  for (std::uint32_t e = slices.start[s]; e < slices.start[s + 1]; e += SpringSlices::lanes) {
-    if (slices.reader[e / SpringSlices::lanes]) continue;
-    const __m512i other = _mm512_loadu_si512(slices.other.data() + e);
-    const Vec3<F16> stretch =
-        spring_stretch(gather(x, other) - xi, F16(_mm512_loadu_ps(slices.rest.data() + e)));
-    _mm512_storeu_ps(slices.stretch_x.data() + e, stretch.x.v);
-    _mm512_storeu_ps(slices.stretch_y.data() + e, stretch.y.v);
-    _mm512_storeu_ps(slices.stretch_z.data() + e, stretch.z.v);
-  }
-}
-
-void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* contact,
-                       std::size_t node_count, Vec3f* out) {
+void add_slice_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x,
+                       std::size_t node_count, const Vec3f* contact, Vec3f* out) {
   constexpr std::uint32_t lanes = SpringSlices::lanes;
-  const Vec3<F16> f = add_springs(slices, s, gather(contact, slice_nodes(s, node_count)));
+  const __m512i node = _mm512_min_epu32(
+      nodes_from(std::uint32_t(s * lanes)),
+      _mm512_set1_epi32(int(node_count - 1)));
+  const Vec3<F16> f = add_springs(slices, s, x, gather(x, node), gather(contact, node));
   alignas(64) float c[3][lanes];
   _mm512_store_ps(c[0], f.x.v);
   _mm512_store_ps(c[1], f.y.v);
@@ -155,7 +131,7 @@ void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t
   const std::uint32_t first = std::uint32_t(s * SpringSlices::lanes);
   const __m512i node = nodes_from(first);
   Vec3<F16> x = gather(in.x, node), v = gather(in.v, node);
-  const Vec3<F16> f = add_springs(slices, s, gather(in.contact, node));
+  const Vec3<F16> f = add_springs(slices, s, in.x, x, gather(in.contact, node));
   const CycleConstants<float>& c = in.c;
   step_node(x, v, f, static_cast<Vec3<F16>*>(nullptr), F16(c.keep), [&](Vec3<F16>& g) {
     add_outside(

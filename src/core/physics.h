@@ -12,23 +12,14 @@
 
 namespace tsg {
 
-// A spring's stretch seen from one end, d (|d| - rest) / |d| for d from that end to the other:
-// what the end's spring constant scales into its force. Seen from the other end it is exactly
-// the negative (-d gives -d with the same length), up to the sign of a zero, which no force
-// sum can see; so a spring's geometry, its one square root and division, may be computed once
-// for both ends (backends/cpu_lanes.h). Coincident ends have no direction and give none.
-// Written without a branch, so that R may also be a SIMD lane type
-// (backends/cpu_lanes_avx512.cpp: sixteen nodes at once).
-template <class R>
-TSG_HD Vec3<R> spring_stretch(Vec3<R> d, R rest) {
-  const R len = norm(d);
-  return choose(len == R(0), Vec3<R>{}, d * ((len - rest) / len));
-}
-
 // Hooke spring felt by node i from node j: k (|d| - rest) d/|d|, d = x_j - x_i.
+// Coincident ends have no direction and give no force. Written without a branch, so that R may
+// also be a SIMD lane type (backends/cpu_lanes_avx512.cpp: sixteen nodes at once).
 template <class R>
 TSG_HD Vec3<R> spring_force(Vec3<R> xi, Vec3<R> xj, R rest, R k) {
-  return spring_stretch(xj - xi, rest) * k;
+  const Vec3<R> d = xj - xi;
+  const R len = norm(d);
+  return choose(len == R(0), Vec3<R>{}, d * (k * (len - rest) / len));
 }
 
 // Repulsive Lennard-Jones (the attractive part removed, WCA form), scaled so that it acts only

@@ -1,8 +1,6 @@
-// The cpu backend's lanes (AVX-512) give what the scalar physics gives, bit for bit: each
-// spring's stretch computed once, written by one end's row and read by the other's.
+// The cpu backend's lanes (AVX-512) give what the scalar physics gives, bit for bit.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstring>
 
 #include "backends/random_scene.h"
@@ -28,16 +26,15 @@ TEST(SpringSlices, GatherEqualsTheRowSumsBitForBit) {
   std::vector<Vec3f> contact(count);
   for (std::size_t i = 0; i < count; ++i) contact[i] = {0.001f * float(i % 7), -1e-3f, 0};
   const auto rows = SpringAdjacency<float>::build(scene.system.springs, count);
-  SpringSlices slices = SpringSlices::build(scene.system.springs, rows, count);
+  const SpringSlices slices = SpringSlices::build(rows, count);
   ASSERT_EQ(slices.slices(), (count + 15) / 16);
   ASSERT_NE(count % 16, 0u);
-  for (std::size_t s = 0; s < slices.slices(); ++s) stretch_slice(slices, s, x.data(), count);
 
   std::size_t padded = 0, differ = 0;
   for (std::size_t s = 0; s < slices.slices(); ++s) {
     const std::uint32_t width = (slices.start[s + 1] - slices.start[s]) / 16;
     Vec3f f[SpringSlices::lanes];
-    add_slice_springs(slices, s, contact.data(), count, f);
+    add_slice_springs(slices, s, x.data(), count, contact.data(), f);
     for (std::size_t i = s * 16; i < std::min(count, s * 16 + 16); ++i) {
       const Vec3f expected = add_springs(contact[i], x[i], x.data(), rows.other.data(),
                                          rows.rest.data(), rows.k.data(), rows.offset[i],
@@ -49,9 +46,6 @@ TEST(SpringSlices, GatherEqualsTheRowSumsBitForBit) {
   }
   EXPECT_EQ(differ, 0u);
   EXPECT_GT(padded, count / 2);  // most rows are shorter than their slice: padding is tested
-  const auto readers = std::count(slices.reader.begin(), slices.reader.end(), 1);
-  EXPECT_GT(readers, 0);  // rows that take their stretches from the other ends are tested
-  EXPECT_LT(std::size_t(readers), slices.reader.size());
 }
 
 }  // namespace

@@ -28,24 +28,28 @@ TSG_HD void warp_add(unsigned long long* p, std::uint32_t v) {
   if (v) __atomic_fetch_add(p, (unsigned long long)v, __ATOMIC_RELAXED);
 #endif
 }
+#if !defined(__CUDA_ARCH__)
+// *p = v where better(v, *p), by compare-and-swap.
+template <class Better>
+void fold_on_host(std::uint32_t* p, std::uint32_t v, Better better) {
+  std::uint32_t old = __atomic_load_n(p, __ATOMIC_RELAXED);
+  while (better(v, old) &&
+         !__atomic_compare_exchange_n(p, &old, v, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) {
+  }
+}
+#endif
 TSG_HD void atomic_min(std::uint32_t* p, std::uint32_t v) {
 #if defined(__CUDA_ARCH__)
   atomicMin(p, v);
 #else
-  std::uint32_t old = __atomic_load_n(p, __ATOMIC_RELAXED);
-  while (v < old && !__atomic_compare_exchange_n(p, &old, v, true, __ATOMIC_RELAXED,
-                                                  __ATOMIC_RELAXED)) {
-  }
+  fold_on_host(p, v, [](std::uint32_t a, std::uint32_t b) { return a < b; });
 #endif
 }
 TSG_HD void atomic_max(std::uint32_t* p, std::uint32_t v) {
 #if defined(__CUDA_ARCH__)
   atomicMax(p, v);
 #else
-  std::uint32_t old = __atomic_load_n(p, __ATOMIC_RELAXED);
-  while (v > old && !__atomic_compare_exchange_n(p, &old, v, true, __ATOMIC_RELAXED,
-                                                  __ATOMIC_RELAXED)) {
-  }
+  fold_on_host(p, v, [](std::uint32_t a, std::uint32_t b) { return a > b; });
 #endif
 }
 // Sets a flag that threads may set at once (all to the same value).

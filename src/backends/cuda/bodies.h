@@ -251,9 +251,8 @@ struct Integrate : RunningBody<R> {
   int parity = 0;
   TSG_HD void operator()(std::uint32_t i) const {
     const CycleData<R>& d = this->d;
-    const Vec3<R>* x = d.x[parity];
-    step(i, add_springs(d.contact[i], x[i], x, d.spring_other, d.spring_rest, d.spring_k,
-                        d.spring_offset[i], d.spring_offset[i + 1]));
+    step(i, add_springs(d.contact[i], d.x[parity][i], d.x[parity], d.spring_other,
+                        d.spring_rest, d.spring_k, d.spring_offset[i], d.spring_offset[i + 1]));
   }
   // Node i's update once f, its contacts and springs, is summed.
   TSG_HD void step(std::uint32_t i, Vec3<R> f) const {
