@@ -50,14 +50,8 @@ class CpuExec {
     if (!body.active()) return;
     if constexpr (std::is_same_v<Body, cuda::Integrate<float>>)
       if (lanes_) return integrate_on_lanes(n, body);
-    if (n < 2 || threads_ == 1) {
-      for (std::size_t i = 0; i < n; ++i) body(std::uint32_t(i));
-      return;
-    }
-    counted(body, [&](const Body& b) {
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) b(std::uint32_t(i));
-    });
+    if (n < 2 || threads_ == 1) return share(body, n);
+    counted(body, [&](const Body& b) { share(b, n); });
   }
 
   template <class Body>
@@ -83,6 +77,14 @@ class CpuExec {
   }
 
  private:
+  // body(i) for i < n, shared among the threads of the parallel region it is called in (if
+  // any), the body inlined: a call per index would cost about as much as a short contact row.
+  template <class Body>
+  [[gnu::flatten]] static void share(const Body& body, std::size_t n) {
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) body(std::uint32_t(i));
+  }
+
   // Runs loop(b) in a parallel region, b a copy of body counting into counters of its thread,
   // which are added to the run's after the loop.
   template <class Body, class Loop>

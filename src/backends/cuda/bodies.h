@@ -192,35 +192,47 @@ struct EndBuild : BuildingBody<R> {
 template <class R>
 struct Contacts : RunningBody<R> {
   int parity = 0;
+  struct Sum {
+    Vec3<R> f{};
+    std::uint32_t touching = 0, capped = 0;  // pairs, each counted at its lower node
+  };
   TSG_HD void operator()(std::uint32_t k) const {
     const CycleData<R>& d = this->d;
-    const Vec3<R>* x = d.x[parity];
     const std::uint32_t i = d.sorted_node[k];
-    const Vec3<R> xi = x[i];
-    const R strength = d.params->strength, cap = d.params->cap;
-    Vec3<R> f{};
-    std::uint32_t touching_pairs = 0, capped_pairs = 0;
-    auto add = [&](std::uint32_t j, R touch) {
-      bool touching, capped;
-      const R s = d.scale ? pair_strength(strength, d.scale[i], d.scale[j]) : strength;
-      f += contact_force(xi, x[j], i, j, touch, s, cap, touching, capped);
-      if (touching && i < j) {
-        ++touching_pairs;
-        capped_pairs += capped;
-      }
-    };
+    const Vec3<R> xi = d.x[parity][i];
     const std::uint32_t count = d.row_count[k];
+    Sum s;
     if (count <= d.row_capacity) {
       for (std::uint32_t e = 0; e < count; ++e) {
         const std::size_t at = row_at(d, k, e);
-        add(d.row_node[at], d.row_touch[at]);
+        add(s, i, xi, d.row_node[at], d.row_touch[at]);
       }
     } else {
-      for_each_listed(list_source(d), k, add);
+      s = listed_again(k, i, xi);
     }
-    d.contact[i] = f;
-    warp_add(&d.run->contacts, touching_pairs);
-    warp_add(&d.run->capped, capped_pairs);
+    d.contact[i] = s.f;
+    warp_add(&d.run->contacts, s.touching);
+    warp_add(&d.run->capped, s.capped);
+  }
+  // The contact of particle i, at xi, with node j (sum of radii `touch`) added to s.
+  TSG_HD void add(Sum& s, std::uint32_t i, Vec3<R> xi, std::uint32_t j, R touch) const {
+    const CycleData<R>& d = this->d;
+    const R strength = d.params->strength;
+    bool touching, capped;
+    s.f += contact_force(xi, d.x[parity][j], i, j, touch,
+                         d.scale ? pair_strength(strength, d.scale[i], d.scale[j]) : strength,
+                         d.params->cap, touching, capped);
+    if (touching && i < j) {
+      ++s.touching;
+      s.capped += capped;
+    }
+  }
+  // A row longer than the capacity: its neighbours enumerated again from the cell list.
+  TSG_HD Sum listed_again(std::uint32_t k, std::uint32_t i, Vec3<R> xi) const {
+    Sum s;
+    for_each_listed(list_source(this->d), k,
+                    [&](std::uint32_t j, R touch) { add(s, i, xi, j, touch); });
+    return s;
   }
 };
 
