@@ -2,9 +2,9 @@
 // each step a loop shared by OpenMP (CpuExec in cpu.cpp): contacts from a neighbour list built
 // with the sorted cell list, springs gathered per node from the CSR adjacency, physics from
 // core/physics.h. On processors with AVX-512 the float backend updates blocks of sixteen nodes
-// on SIMD lanes (backends/cpu_lanes.h), each spring's stretch computed once, with the same
-// bits. Every loop writes only its own index's entries and counts are added exactly, so results
-// are bitwise identical for any thread count.
+// on SIMD lanes (backends/cpu_lanes.h), with the same bits. Every loop writes only its own
+// index's entries and counts are added exactly, so results are bitwise identical for any
+// thread count.
 #pragma once
 
 #include <memory>

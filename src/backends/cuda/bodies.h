@@ -29,7 +29,7 @@ TSG_HD void check_moved(const CycleData<R>& d, std::uint32_t i, Vec3<R> x) {
 
 // Where entry e of neighbour row k is stored: rows in tiles of 32, entry-major within a tile,
 // so that the same entry of a warp's 32 rows (on the device) or of the rows a thread takes in
-// turn (on the host) shares one run of memory, and short rows leave no stretch unread.
+// turn (on the host) shares one run of memory.
 inline constexpr std::uint32_t rows_per_tile = 32;
 template <class R>
 TSG_HD std::size_t row_at(const CycleData<R>& d, std::uint32_t k, std::uint32_t e) {
