@@ -98,12 +98,37 @@ Vec3<F16> add_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x,
   return f;
 }
 
-void scatter(Vec3f* p, __m512i index, Vec3<F16> v) {
-  const __m512i at = _mm512_mullo_epi32(index, _mm512_set1_epi32(3));
-  float* base = &p->x;
-  _mm512_i32scatter_ps(base, at, v.x.v, 4);
-  _mm512_i32scatter_ps(base + 1, at, v.y.v, 4);
-  _mm512_i32scatter_ps(base + 2, at, v.z.v, 4);
+// The sixteen points p[0, 16) in lanes: their 48 floats read as three vectors a, b, c and each
+// coordinate picked out in two permutes (first from a and b, then the rest from c), instead of
+// a gather of sixteen loads.
+Vec3<F16> load_block(const Vec3f* p) {
+  const float* f = &p->x;
+  const __m512 a = _mm512_loadu_ps(f), b = _mm512_loadu_ps(f + 16), c = _mm512_loadu_ps(f + 32);
+  auto pick = [&](__m512i from_ab, __m512i from_c) {
+    return F16(_mm512_permutex2var_ps(_mm512_permutex2var_ps(a, from_ab, b), from_c, c));
+  };
+  return {pick(_mm512_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21, 24, 27, 30, 0, 0, 0, 0, 0),
+               _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 17, 20, 23, 26, 29)),
+          pick(_mm512_setr_epi32(1, 4, 7, 10, 13, 16, 19, 22, 25, 28, 31, 0, 0, 0, 0, 0),
+               _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 18, 21, 24, 27, 30)),
+          pick(_mm512_setr_epi32(2, 5, 8, 11, 14, 17, 20, 23, 26, 29, 0, 0, 0, 0, 0, 0),
+               _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 16, 19, 22, 25, 28, 31))};
+}
+
+// The inverse: the lanes' sixteen points written to p[0, 16) as three vectors of 48 floats,
+// each made of x and y first, then z.
+void store_block(Vec3f* p, Vec3<F16> v) {
+  float* f = &p->x;
+  auto put = [&](float* to, __m512i from_xy, __m512i from_z) {
+    _mm512_storeu_ps(
+        to, _mm512_permutex2var_ps(_mm512_permutex2var_ps(v.x.v, from_xy, v.y.v), from_z, v.z.v));
+  };
+  put(f, _mm512_setr_epi32(0, 16, 0, 1, 17, 0, 2, 18, 0, 3, 19, 0, 4, 20, 0, 5),
+      _mm512_setr_epi32(0, 1, 16, 3, 4, 17, 6, 7, 18, 9, 10, 19, 12, 13, 20, 15));
+  put(f + 16, _mm512_setr_epi32(21, 0, 6, 22, 0, 7, 23, 0, 8, 24, 0, 9, 25, 0, 10, 26),
+      _mm512_setr_epi32(0, 21, 2, 3, 22, 5, 6, 23, 8, 9, 24, 11, 12, 25, 14, 15));
+  put(f + 32, _mm512_setr_epi32(0, 11, 27, 0, 12, 28, 0, 13, 29, 0, 14, 30, 0, 15, 31, 0),
+      _mm512_setr_epi32(26, 1, 2, 27, 4, 5, 28, 7, 8, 29, 10, 11, 30, 13, 14, 31));
 }
 
 __mmask16 finite(F16 a) {  // a - a is 0 exactly when a is finite
@@ -130,17 +155,17 @@ void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t
                      std::uint32_t& bad, bool& rebuild) {
   const std::uint32_t first = std::uint32_t(s * SpringSlices::lanes);
   const __m512i node = nodes_from(first);
-  Vec3<F16> x = gather(in.x, node), v = gather(in.v, node);
-  const Vec3<F16> f = add_springs(slices, s, in.x, x, gather(in.contact, node));
+  Vec3<F16> x = load_block(in.x + first), v = load_block(in.v + first);
+  const Vec3<F16> f = add_springs(slices, s, in.x, x, load_block(in.contact + first));
   const CycleConstants<float>& c = in.c;
   step_node(x, v, f, static_cast<Vec3<F16>*>(nullptr), F16(c.keep), [&](Vec3<F16>& g) {
     add_outside(
-        g, gather(in.trap, node), Vec3<F16>{c.gravity.x, c.gravity.y, c.gravity.z},
-        in.external != nullptr, [&] { return gather(in.external, node); }, c.kick > 0,
+        g, load_block(in.trap + first), Vec3<F16>{c.gravity.x, c.gravity.y, c.gravity.z},
+        in.external != nullptr, [&] { return load_block(in.external + first); }, c.kick > 0,
         [&] { return brownian_kick(random_words_of(c.seed, U16(node), in.cycle), F16(c.kick)); });
   });
-  scatter(in.x_next, node, x);
-  scatter(in.v, node, v);
+  store_block(in.x_next + first, x);
+  store_block(in.v + first, v);
   const __mmask16 ok = finite(x.x) & finite(x.y) & finite(x.z) & finite(v.x) & finite(v.y) &
                        finite(v.z);
   if (ok != 0xFFFF) {
@@ -148,7 +173,7 @@ void step_free_slice(const LaneStep& in, const SpringSlices& slices, std::size_t
     bad = i < bad ? i : bad;
   }
   // calls_for_rebuild (core/neighbour_list.h) on every lane: !(moved2 < rebuild_move2)
-  const Vec3<F16> d = x - gather(in.x_build, node);
+  const Vec3<F16> d = x - load_block(in.x_build + first);
   const F16 d2 = dot(d, d);
   const __m128i flags = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in.is_particle + first));
   const __mmask16 particle =
