@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "backends/cpu_lanes.h"
 #include "backends/cuda/resident_backend.h"
@@ -31,18 +33,19 @@ int automatic_threads(std::size_t nodes) {
 // in contiguous blocks (schedule static). Every body writes only its own index's entries, or
 // adds with atomics to counts whose order does not matter (cell counts, then a sort); the
 // counters of a run are counted per thread and added after the loop. So the bits do not
-// depend on the thread count. Where the processor has the lanes (float on AVX-512,
-// backends/cpu_lanes.h), the update of a block of sixteen free nodes is a specialised body
-// with the bits of Integrate's.
+// depend on the thread count. Two bodies are specialised: the neighbour rows are stored one
+// after another (list_rows), and where the processor has the lanes (float on AVX-512,
+// backends/cpu_lanes.h) the update of a block of sixteen free nodes is done on them, with the
+// bits of Integrate's.
 template <class R>
 class CpuExec {
  public:
   CpuExec(int threads, bool lanes) : requested_(threads), lanes_(lanes) {}
 
-  void prepare(std::size_t nodes, std::span<const Spring>, const SpringAdjacency<R>& adjacency) {
+  void prepare(std::size_t nodes, const SpringAdjacency<R>& springs) {
     threads_ = requested_ > 0 ? requested_ : automatic_threads(nodes);
     if constexpr (std::is_same_v<R, float>)
-      if (lanes_) slices_ = SpringSlices::build(adjacency, nodes);
+      if (lanes_) slices_ = SpringSlices::build(springs, nodes);
   }
 
   template <class Body>
@@ -50,8 +53,9 @@ class CpuExec {
     if (!body.active()) return;
     if constexpr (std::is_same_v<Body, cuda::Integrate<float>>)
       if (lanes_) return integrate_on_lanes(n, body);
-    if (n < 2 || threads_ == 1) return share(body, n);
-    counted(body, [&](const Body& b) { share(b, n); });
+    if constexpr (std::is_same_v<Body, cuda::ListRow<R>>) return list_rows(n, body);
+    if constexpr (std::is_same_v<Body, cuda::Contacts<R>>) return shared(n, reading_rows(body));
+    shared(n, body);
   }
 
   template <class Body>
@@ -77,6 +81,12 @@ class CpuExec {
   }
 
  private:
+  template <class Body>
+  void shared(std::size_t n, const Body& body) {
+    if (n < 2 || threads_ == 1) return share(body, n);
+    counted(body, [&](const Body& b) { share(b, n); });
+  }
+
   // body(i) for i < n, shared among the threads of the parallel region it is called in (if
   // any), the body inlined: a call per index would cost about as much as a short contact row.
   template <class Body>
@@ -143,6 +153,56 @@ class CpuExec {
     });
   }
 
+  // ListRow's rows, stored one after another and each in full (the device's rows, a fixed
+  // number of entries apart, would waste the caches here): each thread lists a contiguous range
+  // of rows into its own buffer, and the buffers are joined in row order.
+  void list_rows(std::size_t members, const cuda::ListRow<R>& body) {
+    const ListSource<R> source = cuda::list_source(body.d);
+    std::uint32_t* count = body.d.row_count;
+    row_start_.resize(members + 1);
+    thread_rows_.resize(std::size_t(threads_));
+#pragma omp parallel num_threads(threads_)
+    {
+      const std::size_t t = std::size_t(omp_get_thread_num());
+      const std::size_t team = std::size_t(omp_get_num_threads());
+      const std::size_t k0 = members * t / team, k1 = members * (t + 1) / team;
+      Rows& out = thread_rows_[t];
+      out.node.clear();
+      out.touch.clear();
+      for (std::size_t k = k0; k < k1; ++k) {
+        row_start_[k] = std::uint32_t(out.node.size());  // in the buffer; made global below
+        for_each_listed(source, std::uint32_t(k), [&](std::uint32_t node, R touch) {
+          out.node.push_back(node);
+          out.touch.push_back(touch);
+        });
+        count[k] = std::uint32_t(out.node.size()) - row_start_[k];
+      }
+#pragma omp barrier
+      std::size_t base = 0;
+      for (std::size_t u = 0; u < t; ++u) base += thread_rows_[u].node.size();
+      for (std::size_t k = k0; k < k1; ++k) row_start_[k] += std::uint32_t(base);
+#pragma omp single
+      {
+        std::size_t total = 0;
+        for (std::size_t u = 0; u < team; ++u) total += thread_rows_[u].node.size();
+        row_node_.resize(total);
+        row_touch_.resize(total);
+        row_start_[members] = std::uint32_t(total);
+      }
+      std::copy(out.node.begin(), out.node.end(), row_node_.begin() + std::ptrdiff_t(base));
+      std::copy(out.touch.begin(), out.touch.end(), row_touch_.begin() + std::ptrdiff_t(base));
+    }
+  }
+
+  // The contacts' body reading the rows list_rows stored.
+  cuda::Contacts<R> reading_rows(cuda::Contacts<R> body) {
+    body.d.row_start = row_start_.data();
+    body.d.row_node = row_node_.data();
+    body.d.row_touch = row_touch_.data();
+    body.d.row_capacity = std::numeric_limits<std::uint32_t>::max();
+    return body;
+  }
+
   static bool any_fixed(const std::uint8_t* flags) {
     std::uint64_t w[2];
     std::memcpy(w, flags, sizeof w);
@@ -152,6 +212,14 @@ class CpuExec {
   int requested_, threads_ = 1;
   bool lanes_;
   SpringSlices slices_;  // float on AVX-512 only: the springs sliced for the lanes
+  struct Rows {
+    std::vector<std::uint32_t> node;
+    std::vector<R> touch;
+  };
+  std::vector<Rows> thread_rows_;  // scratch of list_rows
+  // The neighbour rows: row k's entries [row_start_[k], row_start_[k + 1]).
+  std::vector<std::uint32_t> row_start_, row_node_;
+  std::vector<R> row_touch_;
 };
 
 }  // namespace
@@ -161,7 +229,7 @@ std::unique_ptr<Backend> make_cpu_backend(int threads, double skin, bool lanes) 
   lanes = lanes && std::is_same_v<R, float> && cpu_lanes_supported();
   HostDevice<CpuExec<R>> device(CpuExec<R>(threads, lanes), lanes ? "host, AVX-512 lanes" : "host");
   return std::make_unique<cuda::ResidentBackend<R, HostDevice<CpuExec<R>>>>(
-      std::move(device), std::is_same_v<R, float> ? "cpu" : "cpu (double)", skin);
+      std::move(device), std::is_same_v<R, float> ? "cpu" : "cpu (double)", skin, 0);
 }
 
 template std::unique_ptr<Backend> make_cpu_backend<float>(int, double, bool);

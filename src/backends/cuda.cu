@@ -307,7 +307,7 @@ class CudaDevice {
     check(cudaStreamSynchronize(stream_), "a kernel of the cycle");
   }
   std::size_t scan_scratch(std::size_t n) const { return blocks(n, scan_tile); }
-  void prepare(std::size_t, std::span<const Spring>, const SpringAdjacency<float>&) {}
+  void prepare(std::size_t, const SpringAdjacency<float>&) {}
   std::string name() const { return cuda_device_name(); }
 
   void run_cycles(const cuda::CycleData<float>& d, int parity, std::uint64_t cycles) {

@@ -3,13 +3,12 @@
 // executor of the host: the cpu backend's OpenMP executor (cpu.cpp), or a serial one (the
 // tests run the cuda backend's bodies so, tests/backends/cuda_host_device.h).
 //
-// Besides cycle.h's three calls, such an executor provides prepare(nodes, springs, adjacency),
-// called when a system is loaded and when its springs change (the cpu backend picks its
-// threads and slices the springs for its lanes there).
+// Besides cycle.h's three calls, such an executor provides prepare(nodes, springs), called
+// when a system is loaded and when its springs change (the cpu backend picks its threads and
+// slices the springs for its lanes there).
 #pragma once
 
 #include <cstdint>
-#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,9 +40,8 @@ class HostDevice {
   std::vector<StepTime> step_times() const { return {}; }
 
   template <class R>
-  void prepare(std::size_t nodes, std::span<const Spring> springs,
-               const SpringAdjacency<R>& adjacency) {
-    exec_.prepare(nodes, springs, adjacency);
+  void prepare(std::size_t nodes, const SpringAdjacency<R>& springs) {
+    exec_.prepare(nodes, springs);
   }
   // Cycle by cycle, until a cycle leaves a bad node (the rest would do nothing).
   template <class R>

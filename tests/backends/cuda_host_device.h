@@ -16,7 +16,7 @@ namespace tsg::test {
 
 struct SerialExec {
   template <class R>
-  void prepare(std::size_t, std::span<const Spring>, const SpringAdjacency<R>&) {}
+  void prepare(std::size_t, const SpringAdjacency<R>&) {}
   template <class Body>
   void for_each(const char*, std::size_t n, const Body& body) {
     if (!body.active()) return;

@@ -27,14 +27,11 @@ TSG_HD void check_moved(const CycleData<R>& d, std::uint32_t i, Vec3<R> x) {
   if (calls_for_rebuild(x - d.x_build[i], d.skin)) atomic_set(&d.build->rebuild);
 }
 
-// Where entry e of neighbour row k is stored: rows in tiles of 32, entry-major within a tile,
-// so that the same entry of a warp's 32 rows (on the device) or of the rows a thread takes in
-// turn (on the host) shares one run of memory.
-inline constexpr std::uint32_t rows_per_tile = 32;
+// Where entry e of neighbour row k is stored: entry-major (a warp's rows side by side), or,
+// where a host's executor stores the rows one after another, from the row's start.
 template <class R>
 TSG_HD std::size_t row_at(const CycleData<R>& d, std::uint32_t k, std::uint32_t e) {
-  return (std::size_t(k / rows_per_tile) * d.row_capacity + e) * rows_per_tile +
-         k % rows_per_tile;
+  return d.row_start ? std::size_t(d.row_start[k]) + e : std::size_t(e) * d.members + k;
 }
 
 template <class R>

@@ -72,9 +72,10 @@ struct CycleData {
   SortedParticle<R>* sorted = nullptr;     // positions and radii at the build
   Vec3<R>* x_build = nullptr;              // per node: position at the build (particles)
   std::uint32_t* row_count = nullptr;      // members: full length of each neighbour row
-  std::uint32_t* row_node = nullptr;       // row_capacity x members (rounded up to tiles), at
-                                           // row_at (bodies.h)
+  std::uint32_t* row_node = nullptr;       // row_capacity x members, at row_at (bodies.h)
   R* row_touch = nullptr;
+  const std::uint32_t* row_start = nullptr;  // members + 1, where rows are stored one after
+                                             // another (the cpu backend's executor)
   std::uint32_t* scan_partial = nullptr;   // scratch of the exclusive scan
   RunCounters* run = nullptr;
   BuildState<R>* build = nullptr;

@@ -5,7 +5,7 @@
 // state() and once per run (its counters); never inside the cycle loop.
 //
 // A Device provides Buffer<T> (data, size), upload / zero / download (which size the buffer),
-// prepare(nodes, springs, adjacency) (at load and when the springs change), run_cycles(data, parity,
+// prepare(nodes, springs) (at load and when the springs change), run_cycles(data, parity,
 // cycles), refill(data), apply(n, body) (one launch, outside any recording), scan_scratch(n),
 // name() and step_times(). A device that records launch sequences compares the CycleData it gets with the
 // one it recorded for.
@@ -95,7 +95,7 @@ class ResidentBackend final : public Backend {
     dev_.upload(spring_rest_, springs.rest);
     dev_.upload(spring_k_, springs.k);
     spring_entries_ = std::uint32_t(springs.other.size());
-    dev_.prepare(count, system.springs, springs);
+    dev_.prepare(count, springs);
     dev_.zero(cell_start_, std::size_t(cell_capacity_) + 1);
     dev_.zero(cell_fill_, cell_capacity_);
     dev_.zero(scan_partial_, dev_.scan_scratch(std::size_t(cell_capacity_) + 1));
@@ -194,7 +194,7 @@ class ResidentBackend final : public Backend {
     const SpringAdjacency<R> a = SpringAdjacency<R>::build(springs, nodes_);
     dev_.upload(spring_rest_, a.rest);
     dev_.upload(spring_k_, a.k);
-    dev_.prepare(nodes_, springs, a);
+    dev_.prepare(nodes_, a);
   }
 
   RunStatus run(const Environment& env, std::uint64_t first_cycle,
@@ -233,9 +233,8 @@ class ResidentBackend final : public Backend {
   using Buffer = typename Device::template Buffer<T>;
 
   void allocate_rows() {
-    const std::size_t tiles = (members_ + rows_per_tile - 1) / rows_per_tile;
-    dev_.zero(row_node_, std::size_t(row_capacity_) * rows_per_tile * tiles);
-    dev_.zero(row_touch_, std::size_t(row_capacity_) * rows_per_tile * tiles);
+    dev_.zero(row_node_, std::size_t(row_capacity_) * members_);
+    dev_.zero(row_touch_, std::size_t(row_capacity_) * members_);
   }
 
   CycleData<R> data() {
