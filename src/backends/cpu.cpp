@@ -30,10 +30,10 @@ int automatic_threads(std::size_t nodes) {
 }
 
 // cycle.h's executor on the host's cores: each step a loop that OpenMP shares among the threads
-// in contiguous blocks (schedule static). Every body writes only its own index's entries, or
-// adds with atomics to counts whose order does not matter (cell counts, then a sort); the
-// counters of a run are counted per thread and added after the loop. So the bits do not
-// depend on the thread count. Two bodies are specialised: the neighbour rows are stored one
+// in contiguous blocks (schedule static). Every body writes only its own index's entries; the
+// counters of a run are counted per thread and added after the loop; the two steps of the cell
+// sort that count with atomic_add run on one thread (the host's atomics are plain). So the bits
+// do not depend on the thread count. Two bodies are specialised: the neighbour rows are stored one
 // after another (list_rows), and where the processor has the lanes (float on AVX-512,
 // backends/cpu_lanes.h) the update of a block of sixteen free nodes is done on them, with the
 // bits of Integrate's.
@@ -53,6 +53,9 @@ class CpuExec {
     if (!body.active()) return;
     if constexpr (std::is_same_v<Body, cuda::Integrate<float>>)
       if (lanes_) return integrate_on_lanes(n, body);
+    if constexpr (std::is_same_v<Body, cuda::CountCells<R>> ||
+                  std::is_same_v<Body, cuda::ScatterMembers<R>>)
+      return share(body, n);  // they count with atomic_add (cuda/atomics.h): one thread
     if constexpr (std::is_same_v<Body, cuda::ListRow<R>>) return list_rows(n, body);
     if constexpr (std::is_same_v<Body, cuda::Contacts<R>>) return shared(n, reading_rows(body));
     shared(n, body);
@@ -228,8 +231,9 @@ template <class R>
 std::unique_ptr<Backend> make_cpu_backend(int threads, double skin, bool lanes) {
   lanes = lanes && std::is_same_v<R, float> && cpu_lanes_supported();
   HostDevice<CpuExec<R>> device(CpuExec<R>(threads, lanes), lanes ? "host, AVX-512 lanes" : "host");
+  const std::uint32_t device_rows = 0;  // none: list_rows stores the rows
   return std::make_unique<cuda::ResidentBackend<R, HostDevice<CpuExec<R>>>>(
-      std::move(device), std::is_same_v<R, float> ? "cpu" : "cpu (double)", skin, 0);
+      std::move(device), std::is_same_v<R, float> ? "cpu" : "cpu (double)", skin, device_rows);
 }
 
 template std::unique_ptr<Backend> make_cpu_backend<float>(int, double, bool);

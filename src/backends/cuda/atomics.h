@@ -1,6 +1,7 @@
 // Atomics and order-preserving keys for the cycle's bodies: the hardware's atomics on the
-// device, the compiler's (relaxed) on the host, where a launch is a loop that OpenMP may share
-// among threads (backends/host_device.h).
+// device; on the host, where a launch is a loop that OpenMP may share among threads
+// (backends/host_device.h), plain operations where the executor sees to it that no two threads
+// meet.
 #pragma once
 
 #include <cstdint>
@@ -10,11 +11,15 @@
 
 namespace tsg::cuda {
 
+// On the host these are plain operations: the host's executors run the bodies that count with
+// atomic_add on one thread, and give every other thread its own run counters (cpu.cpp).
 TSG_HD std::uint32_t atomic_add(std::uint32_t* p, std::uint32_t v) {
 #if defined(__CUDA_ARCH__)
   return atomicAdd(p, v);
 #else
-  return __atomic_fetch_add(p, v, __ATOMIC_RELAXED);
+  const std::uint32_t old = *p;
+  *p += v;
+  return old;
 #endif
 }
 // Adds every calling thread's v to *p: on the device summed over the warp first, one atomic per
@@ -25,34 +30,24 @@ TSG_HD void warp_add(unsigned long long* p, std::uint32_t v) {
   const unsigned sum = __reduce_add_sync(mask, v);
   if (sum && int(threadIdx.x & 31u) == __ffs(int(mask)) - 1) atomicAdd(p, (unsigned long long)sum);
 #else
-  if (v) __atomic_fetch_add(p, (unsigned long long)v, __ATOMIC_RELAXED);
+  *p += v;
 #endif
 }
-#if !defined(__CUDA_ARCH__)
-// *p = v where better(v, *p), by compare-and-swap.
-template <class Better>
-void fold_on_host(std::uint32_t* p, std::uint32_t v, Better better) {
-  std::uint32_t old = __atomic_load_n(p, __ATOMIC_RELAXED);
-  while (better(v, old) &&
-         !__atomic_compare_exchange_n(p, &old, v, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) {
-  }
-}
-#endif
 TSG_HD void atomic_min(std::uint32_t* p, std::uint32_t v) {
 #if defined(__CUDA_ARCH__)
   atomicMin(p, v);
 #else
-  fold_on_host(p, v, [](std::uint32_t a, std::uint32_t b) { return a < b; });
+  *p = v < *p ? v : *p;
 #endif
 }
 TSG_HD void atomic_max(std::uint32_t* p, std::uint32_t v) {
 #if defined(__CUDA_ARCH__)
   atomicMax(p, v);
 #else
-  fold_on_host(p, v, [](std::uint32_t a, std::uint32_t b) { return a > b; });
+  *p = v > *p ? v : *p;
 #endif
 }
-// Sets a flag that threads may set at once (all to the same value).
+// Sets a flag that threads may set at once, on the host too.
 TSG_HD void atomic_set(std::uint32_t* p) {
 #if defined(__CUDA_ARCH__)
   *p = 1;

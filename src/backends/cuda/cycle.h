@@ -1,6 +1,7 @@
-// One cycle of the cuda backend as a sequence of launches over the bodies of bodies.h, written
-// once for any executor: the device's (kernel launches into a stream that a CUDA graph
-// captures, cuda.cu) and the host's (serial loops over the launch grid, for the tests).
+// One cycle as a sequence of launches over the bodies of bodies.h, written once for any
+// executor: the device's (kernel launches into a stream that a CUDA graph captures, cuda.cu,
+// the cuda backend), the host's cores' (loops shared by OpenMP, cpu.cpp, the cpu backend) and a
+// serial one (loops over the launch grid, tests/backends/cuda_host_device.h).
 //
 // An executor provides
 //   for_each(name, n, body)          body(i) for i < n, if body.active()
