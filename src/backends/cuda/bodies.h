@@ -96,12 +96,15 @@ struct PlanGrid : BuildingBody<R> {
   }
 };
 
-// Cell c (of cell_capacity + 1): count and fill pointer to zero.
+// Cell c (of cell_capacity + 1): count and fill pointer to zero, for the cells of this build's
+// grid and the end of the last (what lies beyond is scanned but never read).
 template <class R>
 struct ClearCells : BuildingBody<R> {
   TSG_HD void operator()(std::uint32_t c) const {
+    const std::uint32_t cells = this->d.build->grid.cell_count();
+    if (c > cells) return;
     this->d.cell_start[c] = 0;
-    if (c < this->d.cell_capacity) this->d.cell_fill[c] = 0;
+    if (c < cells) this->d.cell_fill[c] = 0;
   }
 };
 
