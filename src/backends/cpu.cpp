@@ -33,10 +33,10 @@ int automatic_threads(std::size_t nodes) {
 // in contiguous blocks (schedule static). Every body writes only its own index's entries; the
 // counters of a run are counted per thread and added after the loop; the two steps of the cell
 // sort that count with atomic_add run on one thread (the host's atomics are plain). So the bits
-// do not depend on the thread count. Two bodies are specialised: the neighbour rows are stored one
-// after another (list_rows), and where the processor has the lanes (float on AVX-512,
-// backends/cpu_lanes.h) the update of a block of sixteen free nodes is done on them, with the
-// bits of Integrate's.
+// do not depend on the thread count. Two steps are specialised: the neighbour rows are stored
+// one after another (list_rows) and the contacts read them so, and where the processor has the
+// lanes (float on AVX-512, backends/cpu_lanes.h) the update of a block of sixteen free nodes
+// is done on them, with the bits of Integrate's.
 template <class R>
 class CpuExec {
  public:

@@ -7,8 +7,8 @@
 // A Device provides Buffer<T> (data, size), upload / zero / download (which size the buffer),
 // prepare(nodes, springs) (at load and when the springs change), run_cycles(data, parity,
 // cycles), refill(data), apply(n, body) (one launch, outside any recording), scan_scratch(n),
-// name() and step_times(). A device that records launch sequences compares the CycleData it gets with the
-// one it recorded for.
+// name() and step_times(). A device that records launch sequences compares the CycleData it
+// gets with the one it recorded for.
 #pragma once
 
 #include <algorithm>
