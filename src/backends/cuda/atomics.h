@@ -1,5 +1,7 @@
-// Atomics and order-preserving keys for the cuda backend's bodies: the hardware's atomics on
-// the device, plain operations on the host, where a launch is a serial loop (the tests).
+// Atomics and order-preserving keys for the cycle's bodies: the hardware's atomics on the
+// device; on the host, where a launch is a loop that OpenMP may share among threads
+// (backends/host_device.h), plain operations where the executor sees to it that no two threads
+// meet.
 #pragma once
 
 #include <cstdint>
@@ -9,7 +11,8 @@
 
 namespace tsg::cuda {
 
-// Atomics: the hardware's on the device; plain on the host, where the launch grid is a serial loop.
+// On the host these are plain operations: the host's executors run the bodies that count with
+// atomic_add on one thread, and give every other thread its own run counters (cpu.cpp).
 TSG_HD std::uint32_t atomic_add(std::uint32_t* p, std::uint32_t v) {
 #if defined(__CUDA_ARCH__)
   return atomicAdd(p, v);
@@ -42,6 +45,14 @@ TSG_HD void atomic_max(std::uint32_t* p, std::uint32_t v) {
   atomicMax(p, v);
 #else
   *p = v > *p ? v : *p;
+#endif
+}
+// Sets a flag that threads may set at once, on the host too.
+TSG_HD void atomic_set(std::uint32_t* p) {
+#if defined(__CUDA_ARCH__)
+  *p = 1;
+#else
+  __atomic_store_n(p, 1u, __ATOMIC_RELAXED);
 #endif
 }
 

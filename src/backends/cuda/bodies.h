@@ -1,7 +1,7 @@
-// The per-thread bodies of the cuda backend's kernels: one functor per kernel, called once per
-// thread index by a kernel launch on the device (cuda.cu) or by a loop over the launch grid on
-// the host (tests/backends/test_cuda_bodies.cpp), so everything but the launch itself is tested
-// on the CPU. All physics comes from core/physics.h, the grid from core/cell_grid.h.
+// The bodies of one cycle (cycle.h): one functor per step, called once per index by a kernel
+// launch on the device (cuda.cu), by OpenMP's threads on the host (the cpu backend, cpu.cpp)
+// or by a serial loop (tests/backends/cuda_host_device.h). All physics comes from
+// core/physics.h, the list's rules from core/neighbour_list.h, the grid from core/cell_grid.h.
 //
 // Every body first asks `active()`: the cycle is recorded once (a CUDA graph) and replayed, so
 // the steps that run only sometimes (the neighbour-list build, every step after a bad node) are
@@ -21,12 +21,17 @@
 
 namespace tsg::cuda {
 
-// Marks the neighbour list for a rebuild when particle i at x has moved 0.45 skin since it.
+// Marks the neighbour list for a rebuild when particle i, now at x, calls for one.
 template <class R>
 TSG_HD void check_moved(const CycleData<R>& d, std::uint32_t i, Vec3<R> x) {
-  const Vec3<R> moved = x - d.x_build[i];
-  const R trigger = R(0.45) * d.skin;
-  if (!(dot(moved, moved) < trigger * trigger)) d.build->rebuild = 1;
+  if (calls_for_rebuild(x - d.x_build[i], d.skin)) atomic_set(&d.build->rebuild);
+}
+
+// Where entry e of neighbour row k is stored: entry-major (a warp's rows side by side), or,
+// where a host's executor stores the rows one after another, from the row's start.
+template <class R>
+TSG_HD std::size_t row_at(const CycleData<R>& d, std::uint32_t k, std::uint32_t e) {
+  return d.row_start ? std::size_t(d.row_start[k]) + e : std::size_t(e) * d.members + k;
 }
 
 template <class R>
@@ -91,12 +96,15 @@ struct PlanGrid : BuildingBody<R> {
   }
 };
 
-// Cell c (of cell_capacity + 1): count and fill pointer to zero.
+// Cell c (of cell_capacity + 1): count and fill pointer to zero, for the cells of this build's
+// grid and the end of the last (what lies beyond is scanned but never read).
 template <class R>
 struct ClearCells : BuildingBody<R> {
   TSG_HD void operator()(std::uint32_t c) const {
+    const std::uint32_t cells = this->d.build->grid.cell_count();
+    if (c > cells) return;
     this->d.cell_start[c] = 0;
-    if (c < this->d.cell_capacity) this->d.cell_fill[c] = 0;
+    if (c < cells) this->d.cell_fill[c] = 0;
   }
 };
 
@@ -165,8 +173,8 @@ struct ListRow {
     std::uint32_t count = 0;
     for_each_listed(list_source(d), k, [&](std::uint32_t node, R touch) {
       if (count < d.row_capacity) {
-        d.row_node[std::size_t(count) * d.members + k] = node;
-        d.row_touch[std::size_t(count) * d.members + k] = touch;
+        d.row_node[row_at(d, k, count)] = node;
+        d.row_touch[row_at(d, k, count)] = touch;
       }
       ++count;
     });
@@ -184,35 +192,47 @@ struct EndBuild : BuildingBody<R> {
 template <class R>
 struct Contacts : RunningBody<R> {
   int parity = 0;
+  struct Sum {
+    Vec3<R> f{};
+    std::uint32_t touching = 0, capped = 0;  // pairs, each counted at its lower node
+  };
   TSG_HD void operator()(std::uint32_t k) const {
     const CycleData<R>& d = this->d;
-    const Vec3<R>* x = d.x[parity];
     const std::uint32_t i = d.sorted_node[k];
-    const Vec3<R> xi = x[i];
-    const R strength = d.params->strength, cap = d.params->cap;
-    Vec3<R> f{};
-    std::uint32_t touching_pairs = 0, capped_pairs = 0;
-    auto add = [&](std::uint32_t j, R touch) {
-      bool touching, capped;
-      const R s = d.scale ? pair_strength(strength, d.scale[i], d.scale[j]) : strength;
-      f += contact_force(xi, x[j], i, j, touch, s, cap, touching, capped);
-      if (touching && i < j) {
-        ++touching_pairs;
-        capped_pairs += capped;
-      }
-    };
+    const Vec3<R> xi = d.x[parity][i];
     const std::uint32_t count = d.row_count[k];
+    Sum s;
     if (count <= d.row_capacity) {
       for (std::uint32_t e = 0; e < count; ++e) {
-        const std::size_t at = std::size_t(e) * d.members + k;
-        add(d.row_node[at], d.row_touch[at]);
+        const std::size_t at = row_at(d, k, e);
+        add(s, i, xi, d.row_node[at], d.row_touch[at]);
       }
     } else {
-      for_each_listed(list_source(d), k, add);
+      s = listed_again(k, i, xi);
     }
-    d.contact[i] = f;
-    warp_add(&d.run->contacts, touching_pairs);
-    warp_add(&d.run->capped, capped_pairs);
+    d.contact[i] = s.f;
+    warp_add(&d.run->contacts, s.touching);
+    warp_add(&d.run->capped, s.capped);
+  }
+  // The contact of particle i, at xi, with node j (sum of radii `touch`) added to s.
+  TSG_HD void add(Sum& s, std::uint32_t i, Vec3<R> xi, std::uint32_t j, R touch) const {
+    const CycleData<R>& d = this->d;
+    const R strength = d.params->strength;
+    bool touching, capped;
+    s.f += contact_force(xi, d.x[parity][j], i, j, touch,
+                         d.scale ? pair_strength(strength, d.scale[i], d.scale[j]) : strength,
+                         d.params->cap, touching, capped);
+    if (touching && i < j) {
+      ++s.touching;
+      s.capped += capped;
+    }
+  }
+  // A row longer than the capacity: its neighbours enumerated again from the cell list.
+  TSG_HD Sum listed_again(std::uint32_t k, std::uint32_t i, Vec3<R> xi) const {
+    Sum s;
+    for_each_listed(list_source(this->d), k,
+                    [&](std::uint32_t j, R touch) { add(s, i, xi, j, touch); });
+    return s;
   }
 };
 
@@ -243,17 +263,20 @@ struct Integrate : RunningBody<R> {
   int parity = 0;
   TSG_HD void operator()(std::uint32_t i) const {
     const CycleData<R>& d = this->d;
-    const CycleParams<R>& p = *d.params;
-    const Vec3<R>* x_in = d.x[parity];
-    const Vec3<R> xi = x_in[i];
-    const Vec3<R> f = add_springs(d.contact[i], xi, x_in, d.spring_other, d.spring_rest, d.spring_k,
-                                  d.spring_offset[i], d.spring_offset[i + 1]);
-    Vec3<R> x = xi, v = d.v[i];
+    step(i, add_springs(d.contact[i], d.x[parity][i], d.x[parity], d.spring_other, d.spring_rest,
+                        d.spring_k, d.spring_offset[i], d.spring_offset[i + 1]));
+  }
+  // Node i's update once f, its contacts and springs, is summed.
+  TSG_HD void step(std::uint32_t i, Vec3<R> f) const {
+    const CycleData<R>& d = this->d;
+    const CycleConstants<R>& p = *d.params;
+    Vec3<R> x = d.x[parity][i], v = d.v[i];
     step_node(x, v, f, d.fixed[i] ? &d.reaction[d.fixed_slot[i]] : nullptr, p.keep,
               [&](Vec3<R>& g) {
-                g += (d.trap_groups ? d.trap[i] : Vec3<R>{}) + p.gravity;
-                if (d.external) g += d.external[i];
-                if (p.kick > 0) g += brownian_kick(p.seed, i, d.run->cycle, p.kick);
+                add_outside(
+                    g, d.trap_groups ? d.trap[i] : Vec3<R>{}, p.gravity, d.external != nullptr,
+                    [&] { return d.external[i]; }, p.kick > 0,
+                    [&] { return brownian_kick(p.seed, i, d.run->cycle, p.kick); });
               });
     d.x[1 - parity][i] = x;
     d.v[i] = v;

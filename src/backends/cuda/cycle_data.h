@@ -1,4 +1,4 @@
-// The cuda backend's resident state as the kernels see it: raw pointers into device memory
+// The resident state of a cycle (cycle.h) as its bodies see it: raw pointers into device memory
 // (or host memory, for the tests) and the small structs of parameters, counters and list state.
 #pragma once
 
@@ -7,19 +7,11 @@
 
 #include "backends/cuda/atomics.h"
 #include "core/cell_grid.h"
+#include "core/cycle_constants.h"
 #include "core/neighbour_list.h"
 #include "core/vec3.h"
 
 namespace tsg::cuda {
-
-// The environment as the kernels read it (uploaded before each run, never inside it).
-template <class R>
-struct CycleParams {
-  R keep = 1, kick = 0, strength = 0, cap = 0;
-  Vec3<R> gravity{};
-  std::uint64_t seed = 0;
-  std::uint32_t exclude_bonded = 0;
-};
 
 // Counters of one run, uploaded zeroed at its start and read back at its end.
 struct RunCounters {
@@ -80,12 +72,14 @@ struct CycleData {
   SortedParticle<R>* sorted = nullptr;  // positions and radii at the build
   Vec3<R>* x_build = nullptr;           // per node: position at the build (particles)
   std::uint32_t* row_count = nullptr;   // members: full length of each neighbour row
-  std::uint32_t* row_node = nullptr;    // row_capacity x members, entry-major (coalesced)
+  std::uint32_t* row_node = nullptr;    // row_capacity x members, at row_at (bodies.h)
   R* row_touch = nullptr;
-  std::uint32_t* scan_partial = nullptr;  // scratch of the exclusive scan
+  const std::uint32_t* row_start = nullptr;  // members + 1, where rows are stored one after
+                                             // another (the cpu backend's executor)
+  std::uint32_t* scan_partial = nullptr;     // scratch of the exclusive scan
   RunCounters* run = nullptr;
   BuildState<R>* build = nullptr;
-  const CycleParams<R>* params = nullptr;
+  const CycleConstants<R>* params = nullptr;  // the environment, uploaded before each run
 
   bool operator==(const CycleData&) const = default;
 };
