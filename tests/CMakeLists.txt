@@ -57,7 +57,7 @@ target_compile_definitions(tsg_scene_tests PRIVATE
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
                            TSG_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 
-tsg_test(tsg_session_tests
+tsg_test(tsg_session_tests THREADS
   session/test_hands_run.cpp
   session/test_live_run.cpp
   session/test_pacer.cpp

@@ -11,7 +11,7 @@ const ParameterTable<Environment>& parameters<Environment>() {
       "environment",
       {{"drag", &E::drag, "per cycle", from_to(0, 1).open_above(),
         "k_drag: the fraction of its velocity a node loses each cycle"},
-       {"gravity", &E::gravity, "diameters/cycle^2", finite,
+       {"gravity", &E::gravity, "diameters/cycle^2", any_finite,
         "velocity added to every free node each cycle"},
        {"collision_strength", &E::collision_strength, "force/diameter", non_negative,
         "contact stiffness at first touch"},
@@ -20,7 +20,7 @@ const ParameterTable<Environment>& parameters<Environment>() {
        {"temperature", &E::temperature, "kT (simulation energy)", non_negative,
         "Brownian forces when > 0"},
        {"seed", &E::seed, "", non_negative, "key of the Brownian forces"},
-       {"exclude_bonded_contacts", &E::exclude_bonded_contacts, "", finite,
+       {"exclude_bonded_contacts", &E::exclude_bonded_contacts, "", any_finite,
         "no contact force between two nodes joined by a spring (chain neighbours touch by "
         "construction)"}}};
   return table;

@@ -34,7 +34,7 @@ struct Range {
   std::string text() const;  // "> 0", ">= 0", "in [0, 1)", "from 1 to 255", "finite"
   constexpr Range open_above() const { return {min, max, min_open, true}; }
 };
-inline constexpr Range finite{};
+inline constexpr Range any_finite{};  // every finite value
 inline constexpr Range positive{0, HUGE_VAL, true, false};
 inline constexpr Range non_negative{0, HUGE_VAL, false, false};
 inline constexpr Range at_least_one{1, HUGE_VAL, false, false};

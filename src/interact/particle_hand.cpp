@@ -60,7 +60,7 @@ const ParameterTable<HandConfig>& parameters<HandConfig>() {
       "hands",
       {{"scale", &H::scale, "diameters/m", positive,
         "simulation lengths per metre of tracking space"},
-       {"origin", &H::origin, "diameters", finite,
+       {"origin", &H::origin, "diameters", any_finite,
         "where the tracking origin lies in the simulation"},
        {"size", &H::size, "", positive, "particle radius = joint radius x scale x size"},
        {"contact_scale", &H::contact_scale, "", non_negative,

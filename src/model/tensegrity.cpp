@@ -25,9 +25,9 @@ const ParameterTable<TensegrityParams>& parameters<TensegrityParams>() {
        {"bridge", &T::bridge, "sets", non_negative,
         "each anchor joined to its match this many sets further on (below n_sections)"},
        {"radius", &T::particle_radius, "diameters", positive, "particle radius"},
-       {"twist_brace", &T::twist_brace, "", finite,
+       {"twist_brace", &T::twist_brace, "", any_finite,
         "X-bracing between neighbouring anchor sets: torsional stiffness (not in the thesis)"},
-       {"bridge_all_corners", &T::bridge_all_corners, "", finite,
+       {"bridge_all_corners", &T::bridge_all_corners, "", any_finite,
         "each anchor bridged to all four anchors of the bridged set (Fig. 18's other reading)"}}};
   return table;
 }

@@ -18,8 +18,9 @@ template <>
 const ParameterTable<ReadOptions>& parameters<ReadOptions>() {
   static const ParameterTable<ReadOptions> table{
       "object: molecule",
-      {{"hydrogens", &ReadOptions::hydrogens, "", finite, "keep hydrogen (and deuterium) atoms"},
-       {"waters", &ReadOptions::waters, "", finite, "keep water molecules"}}};
+      {{"hydrogens", &ReadOptions::hydrogens, "", any_finite,
+        "keep hydrogen (and deuterium) atoms"},
+       {"waters", &ReadOptions::waters, "", any_finite, "keep water molecules"}}};
   return table;
 }
 

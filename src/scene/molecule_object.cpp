@@ -20,14 +20,14 @@ const ParameterTable<MoleculeSource>& parameters<MoleculeSource>() {
       {{"file",
         &MoleculeSource::file,
         "",
-        finite,
+        any_finite,
         "PDB or mmCIF, plain or gzipped, relative to the scene file",
         {},
         true},
        {"model",
         &MoleculeSource::model,
         "",
-        finite,
+        any_finite,
         "atomic (a particle per atom) or coarse (k-means grains)",
         {"atomic", "coarse"}}}};
   return table;
