@@ -23,15 +23,26 @@ struct Result {
   std::string output;
 };
 
-// stderr goes where `errors` says: with stdout ("&1") or into a file.
-Result run(const std::string& args, const std::string& errors = "&1") {
-  const std::string command = std::string(TSG_BINARY) + " " + args + " 2>" + errors;
+Result run_command(const std::string& command) {
   FILE* p = popen(command.c_str(), "r");
   std::string out;
   char buf[4096];
   while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// stderr goes where `errors` says: with stdout ("&1") or into a file.
+Result run(const std::string& args, const std::string& errors = "&1") {
+  return run_command(std::string(TSG_BINARY) + " " + args + " 2>" + errors);
+}
+
+// A job that draws loads Mesa's OpenGL driver, which leaks 112 bytes when it is unloaded at
+// exit; LeakSanitizer cannot name the unloaded library to ignore only that, so the sanitizer
+// build checks no leaks in these jobs (tests/CMakeLists.txt, OPENGL).
+Result run_drawing(const std::string& args) {
+  return run_command("LSAN_OPTIONS=detect_leaks=0 " + std::string(TSG_BINARY) + " " + args +
+                     " 2>&1");
 }
 
 // The same with stdout alone in `output` and stderr in `errors` (for --json -).
@@ -59,7 +70,8 @@ std::filesystem::path temp_dir() {
 
 TEST(Cli, DemoSaysWhatItDidAndWhereTheOutputsAre) {
   const auto dir = temp_dir() / "demo";
-  const Result r = run("demo --swarm-cycles 100 --bend-cycles 2000 --view-frames 3 --out " + dir.string());
+  const Result r = run_drawing("demo --swarm-cycles 100 --bend-cycles 2000 --view-frames 3 --out " +
+                               dir.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("128 objects, 12800 particles, 5632 anchors"), std::string::npos)
       << r.output;
@@ -378,9 +390,9 @@ TEST(Cli, ViewAndRenderSayWhatIsWrong) {
 TEST(Cli, RenderWritesThePicture) {
   const auto dir = temp_dir();
   const std::string out = (dir / "pictures" / "mt_swarm_128.png").string();
-  const Result r = run("render " + std::string(TSG_EXAMPLES_DIR) +
-                       "/mt_swarm_128.toml --frames 2 --size 64x36 --out " +
-                       (dir / "pictures").string());
+  const Result r = run_drawing("render " + std::string(TSG_EXAMPLES_DIR) +
+                               "/mt_swarm_128.toml --frames 2 --size 64x36 --out " +
+                               (dir / "pictures").string());
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("1 picture: " + out), std::string::npos) << r.output;
   EXPECT_TRUE(std::filesystem::exists(out));
@@ -389,7 +401,7 @@ TEST(Cli, RenderWritesThePicture) {
 
 TEST(Cli, BenchViewMeasuresTheRendererOnBothSwarms) {
   const auto file = temp_dir() / "bench_view.json";
-  const Result r = run("bench --view --quick --json " + file.string());
+  const Result r = run_drawing("bench --view --quick --json " + file.string());
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(file);
   const nlohmann::json doc = nlohmann::json::parse(in);
