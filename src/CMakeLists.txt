@@ -3,15 +3,17 @@ add_library(tsg_core
   core/environment.cpp
   core/parameters.cpp
   core/simulation.cpp
-  core/system.cpp)
+  core/system.cpp
+  core/units.cpp)
 target_include_directories(tsg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(tsg_backends
   backends/cpu.cpp
+  backends/overdamped.cpp
   backends/reference.cpp
   backends/registry.cpp
   backends/cpu_lanes.cpp)
-target_link_libraries(tsg_backends PUBLIC tsg_core PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(tsg_backends PUBLIC tsg_core PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
 # The cpu backend's spring gather on AVX-512, chosen at run time (backends/cpu_lanes.h). No
 # fused multiply-adds there either, so that it rounds as the scalar code does. (GCC 12 warns of
 # uninitialised values inside its own AVX-512 headers, bug 105593: those warnings are off there.)
@@ -38,8 +40,7 @@ add_library(tsg_model
   model/joint.cpp
   model/placement.cpp
   model/spring_compound.cpp
-  model/tensegrity.cpp
-  model/units.cpp)
+  model/tensegrity.cpp)
 target_link_libraries(tsg_model PUBLIC tsg_core)
 
 add_library(tsg_molecule

@@ -1,5 +1,4 @@
 // tsg bench: engine throughput on chain swarms and the thesis's swarm scenes, as JSON.
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -8,6 +7,8 @@
 #include <functional>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -89,6 +90,18 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
                       {"goal_cycles_per_s", sw.goal}}});
     if (quick) break;
   }
+  // Real microtubules in physical time: the goal is twice what Cytosim reaches on this kind of
+  // machine for the same scene (about 0.034 simulated s per wall s, one core, dt = 1 ms).
+  if (!quick && wanted("overdamped_swarm")) {
+    const std::string file = std::string(TSG_EXAMPLES_DIR) + "/overdamped_swarm.toml";
+    Scene scene = load_scene(file);
+    cases.push_back({"overdamped_swarm",
+                     std::move(scene.system),
+                     scene.environment,
+                     {{"scene", file},
+                      {"time_step_s", scene.environment.time_step},
+                      {"goal_simulated_s_per_wall_s", 0.07}}});
+  }
   // The tubulin dimer 1JFF as an atomic model (6702 particles), when the shared data is here.
   const std::string pdb = std::string(TSG_EXAMPLES_DIR) + "/../../shared/data/1jff.pdb";
   if (!quick && wanted("molecule_1jff_atomic") && std::filesystem::exists(pdb)) {
@@ -108,6 +121,16 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
     chains("swarm_" + std::to_string(std::uint64_t(count) * len), count, 0.1);
   }
   return cases;
+}
+
+// The process's resident memory now (Linux: /proc/self/statm), in bytes; 0 where unknown.
+double resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long size = 0, resident = 0;
+  const int read = std::fscanf(f, "%lu %lu", &size, &resident);
+  std::fclose(f);
+  return read == 2 ? double(resident) * double(sysconf(_SC_PAGESIZE)) : 0;
 }
 
 // Per-step times of a backend that measures them (cuda with TSG_CUDA_PROFILE=1), with the
@@ -137,8 +160,11 @@ nlohmann::json step_times(const Backend& backend) {
 nlohmann::json run_case(const BenchCase& c, const std::string& backend, int threads,
                         double min_seconds) {
   const std::size_t nodes = c.system.nodes.size(), springs = c.system.springs.size();
+  const double rss_before = resident_bytes();
   Simulation sim(c.system, make_backend(backend, {threads}), c.env);
-  sim.run(300);  // warm up: relax the overlaps of the random start, first-touch memory
+  sim.run(c.env.overdamped() ? 20 : 300);  // warm up: relax the overlaps of the random start,
+                                           // first-touch memory (and the solver's patterns)
+  const double memory_per_node = (resident_bytes() - rss_before) / double(nodes);
   std::uint64_t cycles = 0, contacts = 0, capped = 0, builds = 0, batch = 5;
   const auto t0 = std::chrono::steady_clock::now();
   double wall = 0;
@@ -170,6 +196,8 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
     r["step_times"] = steps;  // measured without graphs: cycles_per_s is not the graph rate
     r["profiled"] = true;
   }
+  if (c.env.overdamped()) r["simulated_seconds_per_wall_second"] = cps * c.env.time_step;
+  r["resident_bytes_per_node"] = memory_per_node;  // the simulation's growth of the process
   r.update(c.about);
   return r;
 }

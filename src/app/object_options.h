@@ -10,8 +10,8 @@
 #include <type_traits>
 
 #include "core/parameters.h"
+#include "core/units.h"
 #include "model/tensegrity.h"
-#include "model/units.h"
 
 namespace tsg {
 

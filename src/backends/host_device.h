@@ -53,6 +53,11 @@ class HostDevice {
     for (std::uint64_t c = 0; c < cycles && !d.run->stopped; ++c, parity ^= 1)
       cuda::record_cycle(exec_, d, parity);
   }
+  // The first half of an overdamped cycle (cuda/cycle.h: record_explicit_forces).
+  template <class R>
+  void explicit_forces(const cuda::CycleData<R>& d, int parity) {
+    cuda::record_explicit_forces(exec_, d, parity);
+  }
   template <class R>
   void refill(const cuda::CycleData<R>& d) {
     cuda::record_refill(exec_, d);

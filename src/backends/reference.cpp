@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include "backends/overdamped.h"
 #include "core/cycle_constants.h"
 #include "core/physics.h"
 
@@ -24,12 +25,14 @@ class ReferenceBackend final : public Backend {
     system_ = system;
     force_.assign(system.nodes.size(), {});
     trap_.assign(system.nodes.size(), {});
+    step_.assign(system.nodes.size(), {});
     external_ = {};
     bonded_.clear();
     for (const Spring& s : system.springs) bonded_.push_back(ordered(s.a, s.b));
     std::sort(bonded_.begin(), bonded_.end());
     fixed_count_ = std::size_t(std::count(system.nodes.fixed.begin(), system.nodes.fixed.end(), 1));
     reactions_.assign(fixed_count_, {});
+    overdamped_.load(system);
   }
 
   void set_external(const ExternalForces& external) override { external_ = external; }
@@ -45,7 +48,10 @@ class ReferenceBackend final : public Backend {
 
   std::vector<Vec3d> fixed_reactions() const override { return reactions_; }
 
-  void update_springs(const std::vector<Spring>& springs) override { system_.springs = springs; }
+  void update_springs(const std::vector<Spring>& springs) override {
+    system_.springs = springs;
+    overdamped_.update_springs(springs);
+  }
 
   RunStatus run(const Environment& env, std::uint64_t first_cycle, std::uint64_t cycles) override {
     RunStatus status;
@@ -68,9 +74,14 @@ class ReferenceBackend final : public Backend {
     const std::size_t count = n.size();
     std::fill(force_.begin(), force_.end(), Vec3d{});
 
+    // The overdamped step sums the free nodes' springs itself (implicitly): here only the
+    // fixed ones', for their reactions.
+    const bool overdamped = env.overdamped();
     for (const Spring& s : system_.springs) {
-      force_[s.a] += spring_force(n.position[s.a], n.position[s.b], s.rest, s.k_a);
-      force_[s.b] += spring_force(n.position[s.b], n.position[s.a], s.rest, s.k_b);
+      if (!overdamped || n.fixed[s.a])
+        force_[s.a] += spring_force(n.position[s.a], n.position[s.b], s.rest, s.k_a);
+      if (!overdamped || n.fixed[s.b])
+        force_[s.b] += spring_force(n.position[s.b], n.position[s.a], s.rest, s.k_b);
     }
 
     for (std::uint32_t i = 0; i < count; ++i) {
@@ -96,6 +107,7 @@ class ReferenceBackend final : public Backend {
       trap_[t.node] += trap_force(n.position[t.node], t.target, t.stiffness);
 
     const CycleConstants<double> c = cycle_constants<double>(env);
+    if (overdamped) return overdamped_cycle(env, cycle, c, status);
     std::size_t fixed_slot = 0;
     for (std::uint32_t i = 0; i < count; ++i) {
       step_node(n.position[i], n.velocity[i], force_[i],
@@ -111,7 +123,33 @@ class ReferenceBackend final : public Backend {
     }
   }
 
+  // Free nodes: the forces from outside beside their contacts, then one overdamped step;
+  // fixed nodes: their reactions, then their kinematic move.
+  void overdamped_cycle(const Environment& env, std::uint64_t cycle,
+                        const CycleConstants<double>& c, RunStatus& status) {
+    Nodes& n = system_.nodes;
+    for (std::uint32_t i = 0; i < n.size(); ++i)
+      if (!n.fixed[i])
+        add_outside(
+            force_[i], trap_[i], c.gravity, !external_.force.empty(),
+            [&] { return external_.force[i]; }, false, [] { return Vec3d{}; });
+    const std::uint32_t bad = overdamped_.step(overdamped_constants(env, system_.units), cycle,
+                                               n.position, force_, step_);
+    std::size_t fixed_slot = 0;
+    for (std::uint32_t i = 0; i < n.size(); ++i) {
+      if (n.fixed[i]) {
+        reactions_[fixed_slot++] += force_[i];
+        n.position[i] += n.velocity[i];
+      } else {
+        n.velocity[i] = step_[i];
+      }
+    }
+    status.bad_node = std::min(status.bad_node, bad);
+  }
+
   System system_;
+  OverdampedStep overdamped_;
+  std::vector<Vec3d> step_;  // per node: the overdamped step's displacement
   ExternalForces external_;
   std::vector<Vec3d> force_, trap_;  // per node: other nodes' forces; traps
   std::vector<NodePair> bonded_;

@@ -6,6 +6,7 @@
 
 #include "core/environment.h"
 #include "core/physics.h"
+#include "core/units.h"
 
 namespace tsg {
 
@@ -30,6 +31,28 @@ CycleConstants<R> cycle_constants(const Environment& env) {
   c.gravity = env.gravity.operator Vec3<R>();  // by name: nvcc 13 reads Vec3<R>(v) otherwise
   c.seed = env.seed;
   c.exclude_bonded = env.exclude_bonded_contacts ? 1 : 0;
+  return c;
+}
+
+// The environment as the overdamped step reads it, in simulation units of length and force and
+// in seconds (docs/model.md): a node's drag coefficient is viscosity x its drag length.
+struct OverdampedConstants {
+  double time_step = 0;     // s
+  double kT = 0;            // simulation energy
+  double viscosity = 0;     // force s / diameter^2
+  double implicitness = 1;  // theta of the particles' rows
+  std::uint64_t seed = 0;   // key of the random displacements
+};
+
+inline constexpr double boltzmann_j_per_k = 1.380649e-23;
+
+inline OverdampedConstants overdamped_constants(const Environment& env, const Units& u) {
+  OverdampedConstants c;
+  c.time_step = env.time_step;
+  c.kT = boltzmann_j_per_k * env.temperature_kelvin / u.energy_j(1);
+  c.viscosity = env.viscosity * u.diameter_m * u.diameter_m / u.force_n(1);
+  c.implicitness = env.implicitness;
+  c.seed = env.seed;
   return c;
 }
 

@@ -9,7 +9,14 @@ const ParameterTable<Environment>& parameters<Environment>() {
   using E = Environment;
   static const ParameterTable<E> table{
       "environment",
-      {{"drag", &E::drag, "per cycle", from_to(0, 1).open_above(),
+      {{"dynamics",
+        &E::dynamics,
+        "",
+        any_finite,
+        "thesis: the thesis's update in simulation units; overdamped: Brownian dynamics in "
+        "physical time (viscosity, temperature_kelvin, time_step)",
+        {"thesis", "overdamped"}},
+       {"drag", &E::drag, "per cycle", from_to(0, 1).open_above(),
         "k_drag: the fraction of its velocity a node loses each cycle"},
        {"gravity", &E::gravity, "diameters/cycle^2", any_finite,
         "velocity added to every free node each cycle"},
@@ -22,13 +29,32 @@ const ParameterTable<Environment>& parameters<Environment>() {
        {"seed", &E::seed, "", non_negative, "key of the Brownian forces"},
        {"exclude_bonded_contacts", &E::exclude_bonded_contacts, "", any_finite,
         "no contact force between two nodes joined by a spring (chain neighbours touch by "
-        "construction)"}}};
+        "construction)"},
+       {"viscosity", &E::viscosity, "Pa s", positive,
+        "overdamped: viscosity of the liquid (water 1e-3, cytoplasm about 0.1)"},
+       {"temperature_kelvin", &E::temperature_kelvin, "K", non_negative,
+        "overdamped: temperature of the liquid (Brownian motion when > 0)"},
+       {"time_step", &E::time_step, "s", positive, "overdamped: physical time of one cycle"},
+       {"implicitness", &E::implicitness, "", from_to(0.5, 1),
+        "overdamped: theta of the particles' semi-implicit step (0.5 keeps the thermal "
+        "fluctuations of every mode at any time step, 1 damps the fast ones: docs/model.md)"}}};
   return table;
 }
 
 void validate(const Environment& e) {
   check_ranges(e, "environment: ");
-  if (e.temperature > 0 && !(e.drag > 0))
+  if (e.overdamped() && e.temperature > 0)
+    throw ParameterError(
+        "environment: temperature is kT of the thesis's dynamics; the overdamped dynamics "
+        "takes temperature_kelvin, got temperature = " +
+        number(e.temperature));
+  if (!e.overdamped() && e.temperature_kelvin > 0)
+    throw ParameterError(
+        "environment: temperature_kelvin is read by the overdamped dynamics (dynamics = "
+        "\"overdamped\"); the thesis's takes temperature (kT in simulation units), got "
+        "temperature_kelvin = " +
+        number(e.temperature_kelvin));
+  if (!e.overdamped() && e.temperature > 0 && !(e.drag > 0))
     throw ParameterError(
         "environment: drag must be > 0 when temperature > 0 (Brownian forces "
         "balance the drag), got " +

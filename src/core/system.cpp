@@ -1,6 +1,7 @@
 #include "core/system.h"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "core/error.h"
@@ -29,6 +30,7 @@ std::uint32_t Nodes::add(NodeKind k, Vec3d x, double r, std::uint32_t object_id,
   fixed.push_back(is_fixed ? 1 : 0);
   object.push_back(object_id);
   contact_scale.push_back(1.0);
+  drag_length.push_back(k == NodeKind::particle ? 6 * std::numbers::pi * r : 0.0);
   return std::uint32_t(position.size() - 1);
 }
 
@@ -46,7 +48,9 @@ std::size_t System::particle_count() const {
 
 namespace {
 std::string vec(Vec3d v) {
-  return "(" + number(v.x) + ", " + number(v.y) + ", " + number(v.z) + ")";
+  std::string s = "(";  // appended, not added: GCC 12 warns of a false overlap (-Wrestrict)
+  s.append(number(v.x)).append(", ").append(number(v.y)).append(", ").append(number(v.z));
+  return s.append(")");
 }
 }  // namespace
 
@@ -54,7 +58,8 @@ void validate(const System& s) {
   const Nodes& n = s.nodes;
   const std::size_t count = n.size();
   if (n.velocity.size() != count || n.radius.size() != count || n.kind.size() != count ||
-      n.fixed.size() != count || n.object.size() != count || n.contact_scale.size() != count)
+      n.fixed.size() != count || n.object.size() != count || n.contact_scale.size() != count ||
+      n.drag_length.size() != count)
     throw ParameterError("nodes: the per-node arrays have different lengths");
   if (count > std::size_t(UINT32_MAX)) throw ParameterError("nodes: more than 2^32 - 1 nodes");
   for (std::size_t i = 0; i < count; ++i) {
@@ -68,6 +73,9 @@ void validate(const System& s) {
     if (!std::isfinite(n.contact_scale[i]) || n.contact_scale[i] < 0)
       throw ParameterError(node + "contact scale must be finite and >= 0, got " +
                            number(n.contact_scale[i]));
+    if (!std::isfinite(n.drag_length[i]) || n.drag_length[i] < 0)
+      throw ParameterError(node + "drag length must be finite and >= 0, got " +
+                           number(n.drag_length[i]));
     if (n.kind[i] != NodeKind::particle && n.kind[i] != NodeKind::anchor)
       throw ParameterError(node + "kind must be particle or anchor");
   }

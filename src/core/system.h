@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/units.h"
 #include "core/vec3.h"
 
 namespace tsg {
@@ -49,6 +50,11 @@ struct Nodes {
   // Contact strength factor: a contact between i and j has strength
   // collision_strength * max(contact_scale[i], contact_scale[j]) (hands touch harder).
   std::vector<double> contact_scale;
+  // Drag per unit viscosity, in diameters (the overdamped dynamics: drag coefficient
+  // gamma_i = viscosity x drag_length_i x diameter). A particle starts with Stokes's 6 pi r, an
+  // anchor with 0 (it follows its springs quasi-statically); the filament builder gives every
+  // particle its share of the slender rod's drag (docs/model.md).
+  std::vector<double> drag_length;
 
   std::size_t size() const { return position.size(); }
   // Appends a node at rest and returns its index.
@@ -59,6 +65,7 @@ struct Nodes {
 struct System {
   Nodes nodes;
   std::vector<Spring> springs;
+  Units units;  // what one length, mass and cycle are in SI (the overdamped dynamics needs it)
 
   std::uint32_t add_spring(std::uint32_t a, std::uint32_t b, double k,
                            SpringRole role = SpringRole::generic);  // rest = current distance
@@ -66,8 +73,8 @@ struct System {
 };
 
 // Throws ParameterError naming the first invalid node or spring (negative or non-finite radius,
-// non-finite position or velocity, negative or non-finite contact scale, spring to itself or out of
-// range, negative rest length, non-finite constant, arrays of different lengths).
+// non-finite position or velocity, negative or non-finite contact scale or drag, spring to itself
+// or out of range, negative rest length, non-finite constant, arrays of different lengths).
 void validate(const System& system);
 
 // Positions and velocities: what a backend hands back.

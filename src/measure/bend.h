@@ -11,9 +11,9 @@
 
 #include "core/backend.h"
 #include "core/system.h"
+#include "core/units.h"
 #include "model/object.h"
 #include "model/tensegrity.h"
-#include "model/units.h"
 
 namespace tsg {
 

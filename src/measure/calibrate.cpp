@@ -52,6 +52,15 @@ double beam_like_distance(TensegrityParams p) {
   return lo;
 }
 
+// EI is linear in k_ap: one step by ratio, repeated for round-off.
+void set_k_ap(TensegrityParams& p, double ei_sim, double tolerance) {
+  for (int it = 0; it < 4; ++it) {
+    const double ei = measure(p).ei_sim;
+    if (std::abs(ei / ei_sim - 1) < 0.1 * tolerance) break;
+    p.k_ap *= ei_sim / ei;
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -86,8 +95,19 @@ Reach reach(const TensegrityParams& p, bool fix_distance, double bound) {
 CalibrateResult calibrate(const CalibrateRequest& q) {
   require_positive("calibrate: the target EI", q.ei_sim);
   validate(q.start);
-  const double bound = q.margin * stability_limit(q.drag);
   CalibrateResult r;
+  if (!q.stability_limited) {
+    r.params = q.start;
+    set_k_ap(r.params, q.ei_sim, q.tolerance);
+    r.ei_sim = measure(r.params).ei_sim;
+    r.relative_error = r.ei_sim / q.ei_sim - 1;
+    r.stiffest_mode = mode(r.params);
+    r.limit = HUGE_VAL;
+    r.ei_min = 0;
+    r.ei_max = HUGE_VAL;
+    return r;
+  }
+  const double bound = q.margin * stability_limit(q.drag);
   r.limit = stability_limit(q.drag);
   TensegrityParams p = q.start;
   Reach range = reach(p, q.fix_anchor_distance, bound);
@@ -144,11 +164,7 @@ CalibrateResult calibrate(const CalibrateRequest& q) {
     p.anchor_distance = hi;  // EI there is just above the target: k_ap comes down to it
     p.k_ap = up ? stable_k_ap(p, bound) : k_ap_floor;
   }
-  for (int it = 0; it < 4; ++it) {  // EI is linear in k_ap: one step, repeated for round-off
-    const double ei = measure(p).ei_sim;
-    if (std::abs(ei / q.ei_sim - 1) < 0.1 * q.tolerance) break;
-    p.k_ap *= q.ei_sim / ei;
-  }
+  set_k_ap(p, q.ei_sim, q.tolerance);
   r.params = p;
   r.ei_sim = measure(p).ei_sim;
   r.relative_error = r.ei_sim / q.ei_sim - 1;

@@ -15,6 +15,9 @@ struct CalibrateRequest {
   bool fix_anchor_distance = false;  // otherwise it is chosen when k_ap alone cannot reach
   bool fix_length = false;  // otherwise longer sections are taken when the target is above the
                             // ceiling of the given length
+  // The thesis's update is stable only below a stiffest mode (measure/linear.h); the
+  // overdamped dynamics has no such limit: then k_ap alone sets EI, at the given formation.
+  bool stability_limited = true;
   double drag = Environment{}.drag;  // the stability limit depends on it
   double margin = 0.9;               // stiffest mode kept below margin x the limit
   double tolerance = 0.005;          // relative error of the static EI
@@ -28,7 +31,8 @@ struct CalibrateResult {
   double ei_min = 0, ei_max = 0;  // the reachable range at this formation
 };
 
-// k_ap scales EI exactly (SPEC section 8), so it is set by ratio; when it would leave the
+// k_ap scales EI exactly (SPEC section 8), so it is set by ratio. Without the stability limit
+// that is all (any k_ap > 0 is allowed). With it, when it would leave the
 // stable region (or fall below 1e-3) the anchor distance is moved instead, between 0.5 and the
 // distance where the profile departs from Eq. 28 by 2 % (beyond it the object no longer bends
 // like a beam). A target above what the given length reaches lengthens the sections (unless

@@ -26,6 +26,7 @@ void append(System& system, const System& part, ObjectNodes& obj) {
   n.fixed.insert(n.fixed.end(), m.fixed.begin(), m.fixed.end());
   n.object.insert(n.object.end(), m.object.begin(), m.object.end());
   n.contact_scale.insert(n.contact_scale.end(), m.contact_scale.begin(), m.contact_scale.end());
+  n.drag_length.insert(n.drag_length.end(), m.drag_length.begin(), m.drag_length.end());
   obj.first_spring += system.springs.size();
   for (Spring sp : part.springs) {
     sp.a += offset;

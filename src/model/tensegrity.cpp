@@ -1,6 +1,7 @@
 #include "model/tensegrity.h"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "core/error.h"
@@ -17,6 +18,9 @@ const ParameterTable<TensegrityParams>& parameters<TensegrityParams>() {
         "anchor-anchor springs (in a set, the bridges and braces)"},
        {"k_ap", &T::k_ap, "force/diameter", positive,
         "anchor-to-particle springs, as felt by the particle"},
+       {"k_pa", &T::k_pa, "force/diameter", non_negative,
+        "the same springs as felt by the anchor; 0: 1 / (particles its set joins), the thesis's "
+        "Eq. 17 (the overdamped dynamics takes one value for all: docs/model.md)"},
        {"anchor_distance", &T::anchor_distance, "diameters", positive,
         "anchor to the centre of its set"},
        {"n_sections", &T::n_sections, "", from_to(1, 1e6), "number of sections"},
@@ -44,6 +48,7 @@ std::vector<SpringRole> spring_roles(std::string_view key) {
   if (key == "k_pp") return {SpringRole::particle_particle};
   if (key == "k_aa") return {SpringRole::anchor_anchor, SpringRole::bridge, SpringRole::brace};
   if (key == "k_ap") return {SpringRole::anchor_particle};
+  if (key == "k_pa") return {SpringRole::particle_anchor};
   return {};
 }
 
@@ -58,6 +63,12 @@ TensegrityCounts tensegrity_counts(const TensegrityParams& p) {
   c.bridges = p.bridge > 0 ? (p.bridge_all_corners ? 16 : 4) * (sets - p.bridge) : 0;
   c.braces = p.twist_brace ? 8 * n : 0;
   return c;
+}
+
+double rod_drag_length(double length, double diameter) {
+  const double p = length / diameter;
+  const double end_correction = 0.312 + 0.565 / p - 0.100 / (p * p);
+  return 3 * std::numbers::pi * length / (std::log(p) + end_correction);
 }
 
 double tensegrity_length(const TensegrityParams& p) {
@@ -80,6 +91,9 @@ ObjectNodes add_tensegrity(System& system, const TensegrityParams& p, const Cent
   for (std::uint32_t i = 0; i < count; ++i)
     obj.particles.push_back(
         nodes.add(NodeKind::particle, line.point(double(i)), p.particle_radius, object_id));
+  // The particles share the drag of a rod of the chain's length and diameter.
+  const double share = rod_drag_length(double(count), 2 * p.particle_radius) / double(count);
+  for (std::uint32_t i : obj.particles) nodes.drag_length[i] = share;
   for (std::uint32_t i = 1; i < count; ++i)
     system.add_spring(obj.particles[i - 1], obj.particles[i], p.k_pp,
                       SpringRole::particle_particle);
@@ -106,7 +120,7 @@ ObjectNodes add_tensegrity(System& system, const TensegrityParams& p, const Cent
     // k_pa = 1 / (particles joined to that anchor) (thesis Eq. 17).
     const std::uint32_t first = s == 0 ? 0 : (s - 1) * p.section_length;
     const std::uint32_t last = s == p.n_sections ? count : (s + 1) * p.section_length;
-    const double k_pa = 1.0 / double(last - first);
+    const double k_pa = p.k_pa > 0 ? p.k_pa : 1.0 / double(last - first);
     for (int c = 0; c < 4; ++c)
       for (std::uint32_t i = first; i < last; ++i) {
         const std::uint32_t k = system.add_spring(obj.particles[i], set[c], p.k_ap,

@@ -14,9 +14,10 @@
 namespace tsg {
 
 struct TensegrityParams {
-  double k_pp = 0.1;             // particle - particle (the chain)
-  double k_aa = 0.1;             // anchor - anchor (in a set, and the bridges)
-  double k_ap = 0.1;             // felt by a particle from an anchor
+  double k_pp = 0.1;  // particle - particle (the chain)
+  double k_aa = 0.1;  // anchor - anchor (in a set, and the bridges)
+  double k_ap = 0.1;  // felt by a particle from an anchor
+  double k_pa = 0;    // felt by an anchor from a particle; 0: 1 / (particles its set joins), Eq. 17
   double anchor_distance = 2.0;  // anchor to the centre of its set, diameters
   std::uint32_t n_sections = 10;
   std::uint32_t section_length = 10;  // particles per section
@@ -59,6 +60,13 @@ TensegrityCounts tensegrity_counts(const TensegrityParams& p);
 // Length of the filament from the first to the last particle centre: n_sections
 // section_length - 1 diameters.
 double tensegrity_length(const TensegrityParams& p);
+
+// The drag of a rigid rod of this length and diameter per unit viscosity (a length: gamma =
+// viscosity x this), averaged over the directions of motion: 3 pi L / (ln p + nu), p = L / d,
+// nu = 0.312 + 0.565/p - 0.100/p^2 (Tirado & Garcia de la Torre 1979, J. Chem. Phys. 71:2581;
+// valid for p from 2 to 30 and the slender-body limit beyond). The overdamped dynamics gives
+// each particle of a filament an equal share of it (docs/model.md).
+double rod_drag_length(double length, double diameter);
 
 // Builds the filament along `line` (particle i at arc length i), every spring at its built
 // length, so the object starts in equilibrium in its built shape. Throws ParameterError when a

@@ -20,6 +20,7 @@ class CentreLine;
 struct SceneContext {
   std::string file;  // the scene file (relative paths start from its folder)
   Units units;
+  bool overdamped = false;  // the scene's dynamics (calibration has no stability limit then)
 };
 
 // One [[object]]'s own part, read from its type's keys and built when the scene is built.

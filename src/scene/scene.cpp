@@ -215,7 +215,7 @@ std::unique_ptr<ParsedScene::Parts> read_parts(std::unique_ptr<ParsedScene::Part
   const std::vector<Table> objects = top.array_of_tables("object");
   if (objects.empty())
     top.fail(p->root.source(), "the scene has no objects; add an [[object]] table");
-  const SceneContext context{p->file, s.units};
+  const SceneContext context{p->file, s.units, s.environment.overdamped()};
   for (const Table& t : objects) p->objects.push_back(read_object(t, *p, context));
   for (const Table& t : top.array_of_tables("joint"))
     p->joints.push_back(read_entry<JointSpec>(t, {{"k", "'k_spring' (the spring constant)"}}));
@@ -361,6 +361,7 @@ ParsedScene::~ParsedScene() = default;
 Scene ParsedScene::build(const SceneProgress& progress) {
   Parts& p = *parts_;
   Scene s = p.head;
+  s.system.units = s.units;
   for (ObjectEntry& e : p.objects) build_object(e, s, progress);
   for (const auto& e : p.joints) build_joint(e, s);
   for (const auto& e : p.triggers) build_trigger(e, s);

@@ -12,12 +12,12 @@
 #include "core/environment.h"
 #include "core/error.h"
 #include "core/system.h"
+#include "core/units.h"
 #include "interact/grab.h"
 #include "interact/haptic_rendering.h"
 #include "interact/particle_hand.h"
 #include "model/object.h"
 #include "model/tensegrity.h"
-#include "model/units.h"
 
 namespace tsg {
 

@@ -25,8 +25,12 @@ namespace {
 
 class TensegrityBuilder : public ObjectBuilder {
  public:
-  TensegrityBuilder(const Table& t, const SceneContext& c) : t_(t), units_(c.units) {
+  TensegrityBuilder(const Table& t, const SceneContext& c)
+      : t_(t), units_(c.units), overdamped_(c.overdamped) {
     read_fields(t, params_);
+    // One k_pa for every set keeps the network's forces those of an energy (docs/model.md):
+    // the overdamped dynamics' thermal fluctuations need it.
+    if (overdamped_ && !t.has("k_pa")) params_.k_pa = 0.5 / double(params_.section_length);
     t.checked([&] { validate(params_); });
     read_fields(t, target_);
     if (t.has("ei") && t.has("k_ap"))
@@ -39,6 +43,7 @@ class TensegrityBuilder : public ObjectBuilder {
     q.start = params_;
     q.fix_anchor_distance = t_.has("anchor_distance");
     q.fix_length = t_.has("n_sections") || t_.has("section_length");
+    q.stability_limited = !overdamped_;
     q.ei_sim = target_.ei / units_.flexural_rigidity_si(1.0);
     if (progress) progress(t_.where + ": calibrating to EI = " + number(target_.ei) + " N m^2");
     try {
@@ -63,6 +68,7 @@ class TensegrityBuilder : public ObjectBuilder {
  private:
   Table t_;
   Units units_;
+  bool overdamped_;
   TensegrityParams params_;
   TensegrityTarget target_;
 };

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "core/simulation.h"
+#include "core/units.h"
 #include "model/tensegrity.h"
-#include "model/units.h"
 
 namespace tsg {
 

@@ -6,10 +6,10 @@
 
 #include "backends/registry.h"
 #include "core/error.h"
+#include "core/units.h"
 #include "measure/baseline.h"
 #include "measure/bend.h"
 #include "measure/calibrate.h"
-#include "model/units.h"
 
 namespace tsg::test {
 namespace {

@@ -4,6 +4,7 @@
 
 #include "backends/registry.h"
 #include "core/error.h"
+#include "core/units.h"
 #include "measure/calibrate.h"
 #include "measure/creep.h"
 #include "measure/fit.h"
@@ -12,7 +13,6 @@
 #include "measure/stability.h"
 #include "measure/sweep.h"
 #include "model/chain_swarm.h"
-#include "model/units.h"
 
 namespace tsg::test {
 namespace {

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "backends/registry.h"
+#include "core/units.h"
 #include "model/centre_line.h"
-#include "model/units.h"
 #include "scene/key_docs.h"
 #include "scene/scene.h"
 #include "session/scene_run.h"

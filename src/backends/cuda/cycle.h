@@ -13,8 +13,9 @@
 
 namespace tsg::cuda {
 
+// The neighbour list (rebuilt when due), the contacts and the traps of a cycle.
 template <class R, class Exec>
-void record_cycle(Exec& exec, const CycleData<R>& d, int parity) {
+void record_contacts_and_traps(Exec& exec, const CycleData<R>& d, int parity) {
   if (d.members > 0 && d.max_radius > 0) {
     exec.for_each("begin_build", 1, BeginBuild<R>{{d}});
     exec.bounds("bounds", d.members, MemberPosition<R>{{d}, parity}, d.build);
@@ -31,9 +32,25 @@ void record_cycle(Exec& exec, const CycleData<R>& d, int parity) {
     exec.for_each("contacts", d.members, Contacts<R>{{d}, parity});
   }
   if (d.trap_groups) exec.for_each("traps", d.trap_groups, Traps<R>{{d}, parity});
+}
+
+// One cycle of the thesis's update.
+template <class R, class Exec>
+void record_cycle(Exec& exec, const CycleData<R>& d, int parity) {
+  record_contacts_and_traps(exec, d, parity);
   exec.for_each("integrate", d.nodes, Integrate<R>{{d}, parity});
   if (d.trap_groups) exec.for_each("clear_traps", d.trap_groups, ClearTraps<R>{{d}});
   exec.for_each("end_cycle", 1, EndCycle<R>{{d}});
+}
+
+// The first half of an overdamped cycle: every force but the free nodes' springs into
+// explicit_force, and the fixed nodes' reactions and kinematic moves. The overdamped step
+// (backends/overdamped.h) follows, then Displace and EndCycle.
+template <class R, class Exec>
+void record_explicit_forces(Exec& exec, const CycleData<R>& d, int parity) {
+  record_contacts_and_traps(exec, d, parity);
+  exec.for_each("explicit_forces", d.nodes, ExplicitForces<R>{{d}, parity});
+  if (d.trap_groups) exec.for_each("clear_traps", d.trap_groups, ClearTraps<R>{{d}});
 }
 
 // Rewrites every neighbour row from the last build's cell list (after the row capacity grew):

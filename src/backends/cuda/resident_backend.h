@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "backends/cuda/cycle.h"
+#include "backends/overdamped.h"
 #include "core/adjacency.h"
 #include "core/backend.h"
 #include "core/error.h"
@@ -116,6 +117,9 @@ class ResidentBackend final : public Backend {
     trap_layout_.clear();
     parity_ = 0;
     built_ = false;
+    overdamped_.load(system);
+    units_ = system.units;
+    solved_.clear();
   }
 
   void set_external(const ExternalForces& e) override {
@@ -197,6 +201,7 @@ class ResidentBackend final : public Backend {
     dev_.upload(spring_rest_, a.rest);
     dev_.upload(spring_k_, a.k);
     dev_.prepare(nodes_, a);
+    overdamped_.update_springs(springs);
   }
 
   RunStatus run(const Environment& env, std::uint64_t first_cycle, std::uint64_t cycles) override {
@@ -210,7 +215,11 @@ class ResidentBackend final : public Backend {
     dev_.upload(params_, std::vector<CycleConstants<R>>{cycle_constants<R>(env)});
     dev_.upload(run_, std::vector<RunCounters>{counters});
     dev_.zero(reaction_, fixed_count_);
-    dev_.run_cycles(data(), parity_, cycles);
+    if (env.overdamped())
+      run_overdamped(env, cycles);
+    else
+      dev_.run_cycles(data(), parity_, cycles);
+    if (!env.overdamped() && cycles > 0) solved_.clear();  // the positions moved on here
     std::vector<RunCounters> done;
     dev_.download(done, run_, 1);
     const RunCounters& c = done[0];
@@ -230,6 +239,42 @@ class ResidentBackend final : public Backend {
   }
 
  private:
+  // Cycles of the overdamped dynamics: the explicit forces on the device, the step on the host
+  // (its positions in double, kept between runs while nothing else moves the free nodes), the
+  // positions back. Host devices only: the step's sparse solves have no device version yet.
+  void run_overdamped(const Environment& env, std::uint64_t cycles) {
+    if constexpr (requires(Device & dv, const CycleData<R>& d) { dv.explicit_forces(d, 0); }) {
+      if (explicit_.size() != nodes_) dev_.zero(explicit_, nodes_);
+      if (solved_.empty()) {
+        solved_.resize(nodes_);
+        for (std::uint32_t i = 0; i < nodes_; ++i) solved_[i] = convert<double>(x_[parity_][i]);
+      }
+      force_.resize(nodes_);
+      step_.resize(nodes_);
+      const OverdampedConstants k = overdamped_constants(env, units_);
+      CycleData<R> d = data();
+      RunCounters& run = run_[0];
+      int parity = parity_;
+      for (std::uint64_t c = 0; c < cycles && !run.stopped; ++c, parity ^= 1) {
+        dev_.explicit_forces(d, parity);
+        for (std::uint32_t i = 0; i < nodes_; ++i) {
+          force_[i] = convert<double>(explicit_[i]);
+          if (fixed_[i]) solved_[i] = convert<double>(x_[parity][i]);
+        }
+        const std::uint32_t bad = overdamped_.step(k, run.cycle, solved_, force_, step_);
+        dev_.apply(nodes_, Displace<R>{{d}, parity, solved_.data(), step_.data()});
+        run.bad_node = std::min(run.bad_node, bad);
+        dev_.apply(1, EndCycle<R>{{d}});
+      }
+    } else {
+      (void)env;
+      (void)cycles;
+      throw ParameterError(name_ +
+                           " backend: the overdamped dynamics runs on the cpu and reference "
+                           "backends (its sparse solves are on the host); use --backend cpu");
+    }
+  }
+
   template <class T>
   using Buffer = typename Device::template Buffer<T>;
 
@@ -260,6 +305,7 @@ class ResidentBackend final : public Backend {
     d.reaction = reaction_.data();
     d.contact = contact_.data();
     d.trap = trap_.data();
+    d.explicit_force = explicit_.size() ? explicit_.data() : nullptr;
     d.external = external_host_.empty() ? nullptr : external_.data();
     d.spring_offset = spring_offset_.data();
     d.spring_other = spring_other_.data();
@@ -297,7 +343,8 @@ class ResidentBackend final : public Backend {
   bool built_ = false, list_excludes_ = false;
   std::vector<Vec3<R>> external_host_;      // what external_ holds, to upload only changes
   std::vector<std::uint32_t> trap_layout_;  // group starts and nodes of the uploaded traps
-  Buffer<Vec3<R>> x_[2], v_, contact_, trap_, external_, trap_target_, x_build_, reaction_;
+  Buffer<Vec3<R>> x_[2], v_, contact_, trap_, external_, trap_target_, x_build_, reaction_,
+      explicit_;
   Buffer<Move<R>> moves_;
   Buffer<R> radius_, scale_, spring_rest_, spring_k_, trap_k_, row_touch_;
   Buffer<std::uint8_t> fixed_, is_particle_;
@@ -308,6 +355,9 @@ class ResidentBackend final : public Backend {
   Buffer<RunCounters> run_;
   Buffer<BuildState<R>> build_;
   Buffer<CycleConstants<R>> params_;
+  OverdampedStep overdamped_;
+  Units units_;
+  std::vector<Vec3d> solved_, force_, step_;  // the overdamped step's positions, forces, steps
 };
 
 }  // namespace tsg::cuda

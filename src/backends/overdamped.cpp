@@ -1,0 +1,255 @@
+#include "backends/overdamped.h"
+
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <numeric>
+#include <string>
+
+#include "core/error.h"
+#include "core/philox.h"
+#include "core/physics.h"
+
+namespace tsg {
+namespace {
+
+constexpr std::uint32_t no_node = std::numeric_limits<std::uint32_t>::max();
+
+// A node without drag (an anchor) follows its springs within each step: its rows are force
+// balance, K dx = F, held only by this fraction of its own stiffness (the constants it feels)
+// on the diagonal, so that the free spin of an anchor set (a zero mode of K) stays determined.
+// It must be far below the stiffness of the filament's softest bending mode as the anchor
+// feels it (a few 1e-4 of its own at 100 particles, less where k_ap >> k_pa): a drag of 1e-3 of
+// a particle's, tried first, slowed the real microtubule's bending 36-fold (docs/model.md).
+constexpr double anchor_regularisation = 1e-9;
+
+// Three independent standard normal numbers from a node's words in a cycle (Box-Muller on the
+// exact (0, 1) floats of philox.h; tails cut at 5.8 sigma by their 24 bits).
+Vec3d gaussian3(const Philox4& w) {
+  constexpr double two_pi = 6.283185307179586;
+  const double r1 = std::sqrt(-2 * std::log(open_unit<double>(w.v[0])));
+  const double r2 = std::sqrt(-2 * std::log(open_unit<double>(w.v[2])));
+  const double a1 = two_pi * open_unit<double>(w.v[1]);
+  const double a2 = two_pi * open_unit<double>(w.v[3]);
+  return {r1 * std::cos(a1), r1 * std::sin(a1), r2 * std::cos(a2)};
+}
+
+// Where the nine entries of one 3x3 block lie in the matrix's values.
+using Block = std::array<std::ptrdiff_t, 9>;
+
+struct SpringEnd {
+  std::uint32_t spring;
+  bool is_b;             // the end felt is spring.b (else spring.a)
+  std::uint32_t row;     // local node of the end felt
+  Block diagonal;        // its own block
+  Block off = {};        // the block coupling it to the other end, if that end is free
+  bool coupled = false;  // the other end is free (in the component)
+};
+
+struct Component {
+  std::vector<std::uint32_t> nodes;  // free nodes, increasing
+  std::vector<SpringEnd> ends;
+  std::vector<Block> drag_block;  // per local node: its diagonal block
+  std::vector<double> gamma;      // per local node: drag length (0: an anchor)
+  std::vector<std::uint8_t> own_drag;
+  std::vector<double> stiffness;  // per local node: the constants it feels, this step
+  Eigen::SparseMatrix<double> A;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  Eigen::VectorXd b, u;
+};
+
+// Union-find over the free nodes joined by springs.
+std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+Block block_at(Eigen::SparseMatrix<double>& A, Eigen::Index row, Eigen::Index col) {
+  Block b;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) b[3 * r + c] = &A.coeffRef(row + r, col + c) - A.valuePtr();
+  return b;
+}
+
+// K's block of one spring end: the derivative of the force it feels by the other end's
+// position, k [P + max(0, 1 - rest/len)(I - P)], P the projector on the spring. The transverse
+// term of a compressed spring (negative) is left out, so that the matrix stays well posed.
+std::array<double, 9> spring_block(Vec3d d, double rest, double k) {
+  const double len = norm(d);
+  std::array<double, 9> m{};
+  if (len == 0) return m;
+  const double e[3] = {d.x / len, d.y / len, d.z / len};
+  const double t = std::max(0.0, 1 - rest / len);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m[3 * r + c] = k * ((1 - t) * e[r] * e[c] + (r == c ? t : 0));
+  return m;
+}
+
+}  // namespace
+
+struct OverdampedStep::Impl {
+  std::vector<Spring> springs;
+  std::vector<double> drag_length;
+  std::vector<std::uint8_t> fixed;
+  std::deque<Component> components;  // a deque: SparseLU cannot move
+  bool analysed = false;
+
+  void analyse() {
+    const std::size_t n = fixed.size();
+    std::vector<std::uint32_t> parent(n);
+    std::iota(parent.begin(), parent.end(), 0u);
+    for (const Spring& s : springs)
+      if (!fixed[s.a] && !fixed[s.b]) parent[find(parent, s.a)] = find(parent, s.b);
+    std::vector<std::uint32_t> index_of_root(n, no_node), local(n, no_node), component_of(n);
+    components.clear();
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (fixed[i]) continue;
+      const std::uint32_t r = find(parent, i);
+      if (index_of_root[r] == no_node) {
+        index_of_root[r] = std::uint32_t(components.size());
+        components.emplace_back();
+      }
+      Component& c = components[index_of_root[r]];
+      component_of[i] = index_of_root[r];
+      local[i] = std::uint32_t(c.nodes.size());
+      c.nodes.push_back(i);
+    }
+    for (std::uint32_t s = 0; s < springs.size(); ++s)
+      for (bool is_b : {false, true}) {
+        const std::uint32_t i = is_b ? springs[s].b : springs[s].a;
+        const std::uint32_t j = is_b ? springs[s].a : springs[s].b;
+        if (fixed[i]) continue;
+        SpringEnd e{};
+        e.spring = s;
+        e.is_b = is_b;
+        e.row = local[i];
+        e.coupled = !fixed[j];
+        components[component_of[i]].ends.push_back(e);
+      }
+    for (Component& c : components) {
+      const auto size = Eigen::Index(3 * c.nodes.size());
+      std::vector<Eigen::Triplet<double>> t;
+      auto pattern = [&](std::uint32_t r, std::uint32_t col) {
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) t.emplace_back(3 * r + a, 3 * col + b, 1.0);
+      };
+      for (std::uint32_t l = 0; l < c.nodes.size(); ++l) pattern(l, l);
+      for (const SpringEnd& e : c.ends) {
+        const Spring& s = springs[e.spring];
+        if (e.coupled) pattern(e.row, local[e.is_b ? s.a : s.b]);
+      }
+      c.A.resize(size, size);
+      c.A.setFromTriplets(t.begin(), t.end());
+      c.A.makeCompressed();
+      for (std::uint32_t l = 0; l < c.nodes.size(); ++l)
+        c.drag_block.push_back(block_at(c.A, 3 * l, 3 * l));
+      for (SpringEnd& e : c.ends) {
+        const Spring& s = springs[e.spring];
+        e.diagonal = block_at(c.A, 3 * e.row, 3 * e.row);
+        if (e.coupled) e.off = block_at(c.A, 3 * e.row, 3 * local[e.is_b ? s.a : s.b]);
+      }
+      bool any = false;
+      for (std::uint32_t i : c.nodes) {
+        c.gamma.push_back(drag_length[i]);
+        c.own_drag.push_back(drag_length[i] > 0);
+        any = any || drag_length[i] > 0;
+      }
+      if (!any)
+        throw ParameterError("overdamped dynamics: node " + std::to_string(c.nodes[0]) +
+                             " and the nodes joined to it have no drag (drag length 0): "
+                             "nothing holds them in a liquid");
+      c.stiffness.resize(c.nodes.size());
+      c.lu.analyzePattern(c.A);
+      c.b.resize(size);
+    }
+    analysed = true;
+  }
+
+  // One component's step; returns false when its solve fails or leaves it non-finite.
+  bool step(Component& c, const OverdampedConstants& k, std::uint64_t cycle,
+            std::vector<Vec3d>& x, const std::vector<Vec3d>& f, std::vector<Vec3d>& dx) {
+    double* value = c.A.valuePtr();
+    std::fill(value, value + c.A.nonZeros(), 0.0);
+    std::fill(c.stiffness.begin(), c.stiffness.end(), 0.0);
+    for (const SpringEnd& e : c.ends) {
+      const Spring& s = springs[e.spring];
+      c.stiffness[e.row] += e.is_b ? s.k_b : s.k_a;
+    }
+    for (std::uint32_t l = 0; l < c.nodes.size(); ++l) {
+      const std::uint32_t i = c.nodes[l];
+      const double gamma = k.viscosity * c.gamma[l];
+      const double diagonal =
+          c.own_drag[l] ? gamma / k.time_step : anchor_regularisation * c.stiffness[l];
+      for (int a = 0; a < 3; ++a) value[c.drag_block[l][4 * a]] = diagonal;
+      Vec3d force = f[i];
+      if (c.own_drag[l] && k.kT > 0)
+        force += gaussian3(random_words(k.seed, i, cycle, 1)) *
+                 std::sqrt(2 * k.kT * gamma / k.time_step);
+      c.b.segment<3>(3 * l) << force.x, force.y, force.z;
+    }
+    for (const SpringEnd& e : c.ends) {
+      const Spring& s = springs[e.spring];
+      const std::uint32_t i = e.is_b ? s.b : s.a, j = e.is_b ? s.a : s.b;
+      const double k_i = e.is_b ? s.k_b : s.k_a;
+      const double theta = c.own_drag[e.row] ? k.implicitness : 1.0;
+      const Vec3d fs = spring_force(x[i], x[j], s.rest, k_i);
+      c.b.segment<3>(3 * e.row) += Eigen::Vector3d(fs.x, fs.y, fs.z);
+      const std::array<double, 9> m = spring_block(x[j] - x[i], s.rest, theta * k_i);
+      for (int q = 0; q < 9; ++q) {
+        value[e.diagonal[q]] += m[q];
+        if (e.coupled) value[e.off[q]] -= m[q];
+      }
+    }
+    c.lu.factorize(c.A);
+    if (c.lu.info() != Eigen::Success) return false;
+    c.u = c.lu.solve(c.b);
+    bool finite = true;
+    for (std::uint32_t l = 0; l < c.nodes.size(); ++l) {
+      const std::uint32_t i = c.nodes[l];
+      dx[i] = {c.u[3 * l], c.u[3 * l + 1], c.u[3 * l + 2]};
+      x[i] += dx[i];
+      finite = finite && is_finite(x[i]);
+    }
+    return finite;
+  }
+};
+
+OverdampedStep::OverdampedStep() : impl_(std::make_unique<Impl>()) {}
+OverdampedStep::~OverdampedStep() = default;
+OverdampedStep::OverdampedStep(OverdampedStep&&) noexcept = default;
+OverdampedStep& OverdampedStep::operator=(OverdampedStep&&) noexcept = default;
+
+void OverdampedStep::load(const System& system) {
+  impl_->springs = system.springs;
+  impl_->drag_length = system.nodes.drag_length;
+  impl_->fixed = system.nodes.fixed;
+  impl_->components.clear();
+  impl_->analysed = false;
+}
+
+void OverdampedStep::update_springs(const std::vector<Spring>& springs) {
+  for (std::size_t s = 0; s < springs.size(); ++s) {
+    impl_->springs[s].rest = springs[s].rest;
+    impl_->springs[s].k_a = springs[s].k_a;
+    impl_->springs[s].k_b = springs[s].k_b;
+  }
+}
+
+std::uint32_t OverdampedStep::step(const OverdampedConstants& c, std::uint64_t cycle,
+                                   std::vector<Vec3d>& x, const std::vector<Vec3d>& f,
+                                   std::vector<Vec3d>& dx) {
+  if (!impl_->analysed) impl_->analyse();
+  std::deque<Component>& parts = impl_->components;
+  std::uint32_t bad = no_node;
+  // Components are independent: each thread takes whole ones, so the result does not depend on
+  // the threads.
+#pragma omp parallel for schedule(dynamic, 1) reduction(min : bad)
+  for (std::size_t p = 0; p < parts.size(); ++p)
+    if (!impl_->step(parts[p], c, cycle, x, f, dx)) bad = std::min(bad, parts[p].nodes[0]);
+  return bad;
+}
+
+}  // namespace tsg

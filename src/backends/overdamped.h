@@ -1,0 +1,50 @@
+// The overdamped dynamics' step (docs/model.md), shared by the reference and cpu backends: each
+// connected spring network of free nodes (a component: an object, or objects joined by joints)
+// is advanced by one semi-implicit step
+//
+//     (Gamma / dt + Theta K(x)) dx = F_springs(x) + F_explicit + xi
+//
+// with Gamma the nodes' drag coefficients, K the springs linearised at the current shape, Theta
+// the implicitness of each row (the environment's for a node with drag, 1 for an anchor), and
+// xi the thermal force of variance 2 kT gamma_i / dt per component. Springs are summed here in
+// double; contacts, traps, hands and constant forces arrive as F_explicit from the backend's
+// cycle. Components are independent and solved in parallel, each by a sparse LU whose pattern
+// is analysed once.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/cycle_constants.h"
+#include "core/system.h"
+
+namespace tsg {
+
+class OverdampedStep {
+ public:
+  OverdampedStep();
+  ~OverdampedStep();
+  OverdampedStep(OverdampedStep&&) noexcept;
+  OverdampedStep& operator=(OverdampedStep&&) noexcept;
+
+  // The springs, nodes and drag of the system; throws ParameterError for a component with no
+  // drag at all (nothing would hold it). Components are found and analysed at the first step.
+  void load(const System& system);
+  // New rest lengths and constants (same springs).
+  void update_springs(const std::vector<Spring>& springs);
+
+  // One step: x holds every node's position (free ones are advanced, fixed ones only read), f
+  // the explicit forces on the free nodes; dx receives each free node's displacement. Returns
+  // the first node of a component whose solve failed or left it non-finite, else
+  // RunStatus-style no_node (UINT32_MAX).
+  std::uint32_t step(const OverdampedConstants& c, std::uint64_t cycle, std::vector<Vec3d>& x,
+                     const std::vector<Vec3d>& f, std::vector<Vec3d>& dx);
+
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tsg
