@@ -70,7 +70,7 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
       {"cycles_per_s", double(total.cycles) / r.wall_s},
       {"contacts_per_cycle", total.cycles ? double(total.contacts) / double(total.cycles) : 0.0},
       {"capped_contacts", total.capped_contacts}};
-  if (scene.units.real_time) summary["simulated_time_s"] = scene.units.time_s(double(total.cycles));
+  if (scene.physical_time()) summary["simulated_time_s"] = scene.time_s(total.cycles);
   if (!r.trajectory.empty())
     summary["trajectory"] = {
         {"file", r.trajectory}, {"frames", r.trajectory_frames}, {"format", "extended XYZ"}};
@@ -87,8 +87,7 @@ void print_summary(const nlohmann::json& s) {
               s["backend"].get<std::string>().c_str(), s["wall_s"].get<double>(),
               s["cycles_per_s"].get<double>());
   if (s.contains("simulated_time_s"))
-    std::printf(" (%.3g s of real time in %s units)", s["simulated_time_s"].get<double>(),
-                s["units"].get<std::string>().c_str());
+    std::printf(" (%.3g s of physical time)", s["simulated_time_s"].get<double>());
   std::printf(".\n");
   if (s.contains("trajectory"))
     std::printf("Trajectory: %s (%llu frames, extended XYZ: opens in VMD and OVITO)\n",

@@ -169,8 +169,8 @@ struct OverdampedStep::Impl {
   }
 
   // One component's step; returns false when its solve fails or leaves it non-finite.
-  bool step(Component& c, const OverdampedConstants& k, std::uint64_t cycle,
-            std::vector<Vec3d>& x, const std::vector<Vec3d>& f, std::vector<Vec3d>& dx) {
+  bool step(Component& c, const OverdampedConstants& k, std::uint64_t cycle, std::vector<Vec3d>& x,
+            const std::vector<Vec3d>& f, std::vector<Vec3d>& dx) {
     double* value = c.A.valuePtr();
     std::fill(value, value + c.A.nonZeros(), 0.0);
     std::fill(c.stiffness.begin(), c.stiffness.end(), 0.0);
@@ -181,8 +181,8 @@ struct OverdampedStep::Impl {
     for (std::uint32_t l = 0; l < c.nodes.size(); ++l) {
       const std::uint32_t i = c.nodes[l];
       const double gamma = k.viscosity * c.gamma[l];
-      const double diagonal =
-          c.own_drag[l] ? gamma / k.time_step : anchor_regularisation * c.stiffness[l];
+      const double diagonal = c.own_drag[l] ? gamma / k.time_step
+                                            : anchor_regularisation * c.stiffness[l];
       for (int a = 0; a < 3; ++a) value[c.drag_block[l][4 * a]] = diagonal;
       Vec3d force = f[i];
       if (c.own_drag[l] && k.kT > 0)

@@ -41,7 +41,6 @@ class OverdampedStep {
   std::uint32_t step(const OverdampedConstants& c, std::uint64_t cycle, std::vector<Vec3d>& x,
                      const std::vector<Vec3d>& f, std::vector<Vec3d>& dx);
 
-
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -83,6 +83,14 @@ struct Scene {
   std::uint64_t cycles = 1000;
   std::string backend = "cpu";
   int threads = 0;
+
+  // The physical time of a cycle count: the time step of the overdamped dynamics, or the
+  // units' cycle time; whether it is physical at all (else it is in cycles).
+  double time_s(std::uint64_t cycle) const {
+    return environment.overdamped() ? double(cycle) * environment.time_step
+                                    : units.time_s(double(cycle));
+  }
+  bool physical_time() const { return environment.overdamped() || units.real_time; }
 };
 
 // Told what heavy step of building a scene runs (calibration, k-means), for a terminal.

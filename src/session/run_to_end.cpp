@@ -61,12 +61,12 @@ EndResult run_to_end(const Scene& scene, std::unique_ptr<Backend> backend, std::
     const bool row = observables && (c % out.observables_every == 0 || c == cycles);
     if (!frame && !row) return;
     const NodeState state = sim.state();
-    if (frame) trajectory->frame(scene.system, state, c, scene.units.time_s(double(c)));
+    if (frame) trajectory->frame(scene.system, state, c, scene.time_s(c));
     if (row) {
       const Observables o = observe(state, scene.system);
       char line[200];
       std::snprintf(line, sizeof line, "%llu,%.9g,%.9g,%.9g,%llu,%llu\n", (unsigned long long)c,
-                    scene.units.time_s(double(c)), o.kinetic_temperature, o.max_speed,
+                    scene.time_s(c), o.kinetic_temperature, o.max_speed,
                     (unsigned long long)last.contacts, (unsigned long long)last.capped_contacts);
       observables->write(line);
     }

@@ -239,8 +239,8 @@ void Panel::draw_overlay(ViewSession& session, double frame_seconds, int width, 
               session.paused ? " (paused)" : "");
   ImGui::Text("%zu nodes (%zu particles), %zu springs", system.nodes.size(),
               system.particle_count(), system.springs.size());
-  if (session.scene().units.real_time)
-    ImGui::Text("t = %.3g s", session.scene().units.time_s(double(session.cycle())));
+  if (session.scene().physical_time())
+    ImGui::Text("t = %.3g s", session.scene().time_s(session.cycle()));
   ImGui::End();
 
   const double metres_per_pixel = session.scene().units.length_m(session.camera.pixel_size(height));

@@ -71,8 +71,7 @@ void ViewSession::begin_frame() {
   if (sim.cycle() != cycle_ || frame_ == 0) {
     state_ = sim.state();
     cycle_ = sim.cycle();
-    if (recording_)
-      recording_->frame(scene().system, state_, cycle_, scene().units.time_s(double(cycle_)));
+    if (recording_) recording_->frame(scene().system, state_, cycle_, scene().time_s(cycle_));
   }
 }
 

@@ -79,8 +79,7 @@ TEST_P(Overdamped, AFreeBeadDiffusesWithStokesEinstein) {
   System s;
   s.units = microtubule_units();
   for (int i = 0; i < 1000; ++i)
-    s.nodes.add(NodeKind::particle, {10.0 * (i % 10), 10.0 * (i / 10 % 10), 10.0 * (i / 100)},
-                0.5);
+    s.nodes.add(NodeKind::particle, {10.0 * (i % 10), 10.0 * (i / 10 % 10), 10.0 * (i / 100)}, 0.5);
   const Environment env = overdamped(300, 1e-6);
   Simulation sim = simulate(s, env);
   double sum = 0;
@@ -149,8 +148,7 @@ TEST_P(Overdamped, AClampedEndFluctuatesAsEquipartitionSays) {
     sum += u.y * u.y + u.z * u.z;
   }
   const double measured = sum / (2.0 * steps);
-  EXPECT_NEAR(measured / (kT * t.compliance), 1.0, 0.05)
-      << "tau_1 " << t.tau1 << " s, kT " << kT;
+  EXPECT_NEAR(measured / (kT * t.compliance), 1.0, 0.05) << "tau_1 " << t.tau1 << " s, kT " << kT;
 }
 
 // A clamped filament bent by a load on its end and released relaxes in its first mode with

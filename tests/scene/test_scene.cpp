@@ -255,8 +255,10 @@ TEST(Scene, EveryExampleRunsShort) {
     }
     const Scene scene = load_scene(entry.path());
     SceneRun run(scene, make_backend(scene.backend));
-    const RunReport r = run.advance(200);
-    EXPECT_EQ(r.cycles, 200u);
+    // An overdamped step (sparse solves) costs about a hundred of the thesis's cycles.
+    const std::uint64_t cycles = scene.environment.overdamped() ? 5 : 200;
+    const RunReport r = run.advance(cycles);
+    EXPECT_EQ(r.cycles, cycles);
     ++count;
   }
   EXPECT_GE(count, 7);
