@@ -83,7 +83,8 @@ add_library(tsg_measure
   measure/parity.cpp
   measure/stability.cpp
   measure/superpose.cpp
-  measure/sweep.cpp)
+  measure/sweep.cpp
+  measure/thermal.cpp)
 target_link_libraries(tsg_measure PUBLIC tsg_model tsg_core Eigen3::Eigen)
 
 # What runs a scene over time, between scene and the front-ends (docs/architecture.md): scene

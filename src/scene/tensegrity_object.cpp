@@ -30,7 +30,7 @@ class TensegrityBuilder : public ObjectBuilder {
     read_fields(t, params_);
     // One k_pa for every set keeps the network's forces those of an energy (docs/model.md):
     // the overdamped dynamics' thermal fluctuations need it.
-    if (overdamped_ && !t.has("k_pa")) params_.k_pa = 0.5 / double(params_.section_length);
+    if (overdamped_ && !t.has("k_pa")) params_.k_pa = uniform_k_pa(params_);
     t.checked([&] { validate(params_); });
     read_fields(t, target_);
     if (t.has("ei") && t.has("k_ap"))
