@@ -10,6 +10,7 @@ add_executable(tsg
   mechanics.cpp
   pdb.cpp
   report.cpp
+  thermal.cpp
   run.cpp
   view.cpp)
 target_link_libraries(tsg PRIVATE tsg_backends tsg_model tsg_session tsg_scene tsg_measure tsg_molecule tsg_interact tsg_io tsg_view CLI11::CLI11

@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   tsg::add_view_commands(app);
   tsg::add_haptics_command(app);
   tsg::add_keys_command(app);
+  tsg::add_thermal_command(app);
   app.add_subcommand("backends", "List the backends in this build")->callback([] {
     for (const std::string& name : tsg::backend_names()) {
       const std::string why = tsg::backend_unavailable(name);

@@ -88,8 +88,8 @@ Diffusion bead_diffusion(const BackendFactory& backend, const Environment& given
   }
   const double m = s.units.diameter_m;
   d.measured_m2_per_s = sum / double(d.samples) * m * m / (2 * time_step);
-  d.expected_m2_per_s =
-      boltzmann_j_per_k * env.temperature_kelvin / (6 * std::numbers::pi * env.viscosity * 0.5 * m);
+  d.expected_m2_per_s = boltzmann_j_per_k * env.temperature_kelvin /
+                        (6 * std::numbers::pi * env.viscosity * 0.5 * m);
   return d;
 }
 

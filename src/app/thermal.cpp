@@ -1,0 +1,120 @@
+// tsg thermal: the overdamped dynamics checked against physics at full size (docs/validation.md):
+// a free bead's diffusion, the end fluctuation of a clamped filament and of the real microtubule,
+// and a clamped filament's relaxation after release. Measured beside expected, in SI.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "app/jobs.h"
+#include "app/output.h"
+#include "backends/registry.h"
+#include "core/cycle_constants.h"
+#include "measure/calibrate.h"
+#include "measure/thermal.h"
+
+namespace tsg {
+namespace {
+
+struct Options {
+  std::string backend = "cpu";
+  std::string json;
+  bool quick = false;
+};
+
+TensegrityParams filament(std::uint32_t sections, std::uint32_t section_length) {
+  TensegrityParams p;
+  p.n_sections = sections;
+  p.section_length = section_length;
+  return p;
+}
+
+void line(const char* check, double measured, double expected, const char* unit) {
+  std::printf("%-34s %12.4g %12.4g %-6s %8.3f\n", check, measured, expected, unit,
+              measured / expected);
+}
+
+nlohmann::json filament_json(const ClampedFilament& f) {
+  return {{"length_m", f.length_m},
+          {"ei_n_m2", f.ei_n_m2},
+          {"compliance_m_per_n", f.compliance},
+          {"zeta_pa_s", f.zeta_pa_s},
+          {"tau1_s", f.tau1_s}};
+}
+
+nlohmann::json fluctuation_json(const EndFluctuation& f) {
+  return {{"filament", filament_json(f.filament)},
+          {"time_step_s", f.time_step_s},
+          {"kT_j", f.kT_j},
+          {"steps", f.steps},
+          {"measured_m2", f.measured_m2},
+          {"expected_m2", f.expected_m2},
+          {"ratio", f.measured_m2 / f.expected_m2},
+          {"mean_strain", f.mean_strain}};
+}
+
+void run(const Options& o) {
+  const BackendFactory backend = [&] { return make_backend(o.backend); };
+  const std::uint32_t scale = o.quick ? 10 : 1;
+  nlohmann::json doc = {{"backend", o.backend}, {"implicitness", 0.5}};
+  std::printf("%-34s %12s %12s %-6s %8s\n", "check", "measured", "expected", "unit", "ratio");
+
+  const Diffusion d = bead_diffusion(backend, liquid(1e-3, 300), 1000, 500 / scale, 1e-6);
+  line("bead diffusion D (water, 300 K)", d.measured_m2_per_s, d.expected_m2_per_s, "m^2/s");
+  doc["bead_diffusion"] = {{"radius_m", 12e-9},
+                           {"viscosity_pa_s", 1e-3},
+                           {"temperature_k", 300},
+                           {"samples", d.samples},
+                           {"measured_m2_per_s", d.measured_m2_per_s},
+                           {"expected_m2_per_s", d.expected_m2_per_s}};
+
+  const EndFluctuation f = end_fluctuation(backend, filament(10, 10), liquid(1e-3, 0),
+                                           200000 / scale, 10, 0.005);
+  line("clamped end <y^2> (10 x 10)", f.measured_m2, f.expected_m2, "m^2");
+  doc["end_fluctuation"] = fluctuation_json(f);
+
+  const Relaxation r = released_cantilever(backend, filament(12, 10), liquid(1e-3, 0));
+  line("release tau_1 (12 x 10)", r.measured_tau_s, r.filament.tau1_s, "s");
+  doc["relaxation"] = {{"filament", filament_json(r.filament)},
+                       {"measured_tau_s", r.measured_tau_s}};
+
+  const Units units = microtubule_units();
+  CalibrateRequest q;
+  q.start = filament(10, 10);
+  q.start.k_pa = uniform_k_pa(q.start);
+  q.fix_anchor_distance = q.fix_length = true;
+  q.stability_limited = false;
+  q.ei_sim = 2.2e-23 / units.flexural_rigidity_si(1);
+  const CalibrateResult c = calibrate(q);
+  const EndFluctuation m =
+      end_fluctuation(backend, c.params, liquid(1e-3, 300), 200000 / scale, 10);
+  line("real microtubule <y^2> (2.4 um)", m.measured_m2, m.expected_m2, "m^2");
+  std::printf("  calibrated: k_ap %.4g, anchor distance %g diameters, EI %.3g N m^2; mean "
+              "spring strain %.2g %%\n",
+              c.params.k_ap, c.params.anchor_distance, units.flexural_rigidity_si(c.ei_sim),
+              100 * m.mean_strain);
+  doc["real_microtubule"] = fluctuation_json(m);
+  doc["real_microtubule"]["calibrated"] = {
+      {"k_ap", c.params.k_ap},
+      {"k_pa", c.params.k_pa},
+      {"anchor_distance", c.params.anchor_distance},
+      {"ei_n_m2", units.flexural_rigidity_si(c.ei_sim)}};
+  write_json(o.json, doc);
+}
+
+}  // namespace
+
+void add_thermal_command(CLI::App& app) {
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "thermal",
+      "Check the overdamped dynamics against physics: diffusion, equipartition, relaxation, the "
+      "real microtubule (docs/validation.md)");
+  cmd->add_option("--backend", opt->backend, "reference or cpu")->capture_default_str();
+  cmd->add_flag("--quick", opt->quick, "A tenth of the samples (a few seconds)");
+  add_json_option(cmd, opt->json, "the measurements");
+  cmd->callback([opt] { run(*opt); });
+}
+
+}  // namespace tsg
