@@ -87,19 +87,19 @@ void run(const Options& o) {
   q.stability_limited = false;
   q.ei_sim = 2.2e-23 / units.flexural_rigidity_si(1);
   const CalibrateResult c = calibrate(q);
-  const EndFluctuation m =
-      end_fluctuation(backend, c.params, liquid(1e-3, 300), 200000 / scale, 10);
+  const EndFluctuation m = end_fluctuation(backend, c.params, liquid(1e-3, 300), 200000 / scale,
+                                           10);
   line("real microtubule <y^2> (2.4 um)", m.measured_m2, m.expected_m2, "m^2");
-  std::printf("  calibrated: k_ap %.4g, anchor distance %g diameters, EI %.3g N m^2; mean "
-              "spring strain %.2g %%\n",
-              c.params.k_ap, c.params.anchor_distance, units.flexural_rigidity_si(c.ei_sim),
-              100 * m.mean_strain);
+  std::printf(
+      "  calibrated: k_ap %.4g, anchor distance %g diameters, EI %.3g N m^2; mean "
+      "spring strain %.2g %%\n",
+      c.params.k_ap, c.params.anchor_distance, units.flexural_rigidity_si(c.ei_sim),
+      100 * m.mean_strain);
   doc["real_microtubule"] = fluctuation_json(m);
-  doc["real_microtubule"]["calibrated"] = {
-      {"k_ap", c.params.k_ap},
-      {"k_pa", c.params.k_pa},
-      {"anchor_distance", c.params.anchor_distance},
-      {"ei_n_m2", units.flexural_rigidity_si(c.ei_sim)}};
+  doc["real_microtubule"]["calibrated"] = {{"k_ap", c.params.k_ap},
+                                           {"k_pa", c.params.k_pa},
+                                           {"anchor_distance", c.params.anchor_distance},
+                                           {"ei_n_m2", units.flexural_rigidity_si(c.ei_sim)}};
   write_json(o.json, doc);
 }
 

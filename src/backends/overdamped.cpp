@@ -1,5 +1,6 @@
 #include "backends/overdamped.h"
 
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <array>
@@ -42,11 +43,12 @@ using Block = std::array<std::ptrdiff_t, 9>;
 
 struct SpringEnd {
   std::uint32_t spring;
-  bool is_b;             // the end felt is spring.b (else spring.a)
-  std::uint32_t row;     // local node of the end felt
-  Block diagonal;        // its own block
-  Block off = {};        // the block coupling it to the other end, if that end is free
-  bool coupled = false;  // the other end is free (in the component)
+  bool is_b;                    // the end felt is spring.b (else spring.a)
+  std::uint32_t row;            // local node of the end felt
+  Block diagonal;               // its own block
+  Block off = {};               // the block coupling it to the other end, if that end is free
+  bool coupled = false;         // the other end is free (in the component)
+  std::uint32_t other_row = 0;  // local node of the other end, when coupled
 };
 
 struct Component {
@@ -56,8 +58,14 @@ struct Component {
   std::vector<double> gamma;      // per local node: drag length (0: an anchor)
   std::vector<std::uint8_t> own_drag;
   std::vector<double> stiffness;  // per local node: the constants it feels, this step
+  // A spanning tree of the network (breadth first from local node 0): each other node's end
+  // towards its parent, in an order where the parent comes first.
+  std::vector<std::uint32_t> tree_order, tree_end;
+  std::vector<double> scale;  // per local node: its rows' factor that makes A symmetric
   Eigen::SparseMatrix<double> A;
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> llt;
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  bool lu_analysed = false;
   Eigen::VectorXd b, u;
 };
 
@@ -127,6 +135,7 @@ struct OverdampedStep::Impl {
         e.is_b = is_b;
         e.row = local[i];
         e.coupled = !fixed[j];
+        e.other_row = e.coupled ? local[j] : 0;
         components[component_of[i]].ends.push_back(e);
       }
     for (Component& c : components) {
@@ -162,10 +171,58 @@ struct OverdampedStep::Impl {
                              " and the nodes joined to it have no drag (drag length 0): "
                              "nothing holds them in a liquid");
       c.stiffness.resize(c.nodes.size());
-      c.lu.analyzePattern(c.A);
+      spanning_tree(c);
+      c.llt.analyzePattern(c.A);
       c.b.resize(size);
     }
     analysed = true;
+  }
+
+  static void spanning_tree(Component& c) {
+    std::vector<std::vector<std::uint32_t>> ends_of(c.nodes.size());
+    for (std::uint32_t e = 0; e < c.ends.size(); ++e)
+      if (c.ends[e].coupled) ends_of[c.ends[e].other_row].push_back(e);  // ends felt from it
+    std::vector<std::uint8_t> seen(c.nodes.size(), 0);
+    c.tree_end.assign(c.nodes.size(), 0);
+    c.tree_order = {0};
+    seen[0] = 1;
+    for (std::size_t q = 0; q < c.tree_order.size(); ++q)
+      for (std::uint32_t e : ends_of[c.tree_order[q]])
+        if (!seen[c.ends[e].row]) {
+          seen[c.ends[e].row] = 1;
+          c.tree_end[c.ends[e].row] = e;
+          c.tree_order.push_back(c.ends[e].row);
+        }
+    c.scale.resize(c.nodes.size());
+  }
+
+  // Row factors s_i with s_i theta_i k_i = s_j theta_j k_j for every spring (k_i the constant
+  // node i feels): they exist when the forces have an energy after scaling (the overdamped
+  // dynamics' tensegrity objects, with one k_pa: docs/model.md), and then s A is symmetric
+  // positive definite and Cholesky solves it. Found along the spanning tree, checked on every
+  // spring; false (LU then) where they do not exist.
+  bool symmetric_scales(Component& c, const OverdampedConstants& k) const {
+    const auto felt = [&](const SpringEnd& e, bool own) {
+      const Spring& s = springs[e.spring];
+      return (own == e.is_b) ? s.k_b : s.k_a;  // own: the end's node; else the other node
+    };
+    const auto theta = [&](std::uint32_t l) { return c.own_drag[l] ? k.implicitness : 1.0; };
+    c.scale[0] = 1;
+    for (std::size_t q = 1; q < c.tree_order.size(); ++q) {
+      const std::uint32_t l = c.tree_order[q];
+      const SpringEnd& e = c.ends[c.tree_end[l]];
+      const double mine = theta(l) * felt(e, true), theirs = theta(e.other_row) * felt(e, false);
+      if (!(mine > 0 && theirs > 0)) return false;
+      c.scale[l] = c.scale[e.other_row] * theirs / mine;
+    }
+    if (c.tree_order.size() != c.nodes.size()) return false;
+    for (const SpringEnd& e : c.ends) {
+      if (!e.coupled) continue;
+      const double mine = c.scale[e.row] * theta(e.row) * felt(e, true);
+      const double theirs = c.scale[e.other_row] * theta(e.other_row) * felt(e, false);
+      if (!(std::abs(mine - theirs) <= 1e-12 * std::max(mine, theirs))) return false;
+    }
+    return true;
   }
 
   // One component's step; returns false when its solve fails or leaves it non-finite.
@@ -203,9 +260,28 @@ struct OverdampedStep::Impl {
         if (e.coupled) value[e.off[q]] -= m[q];
       }
     }
+    if (symmetric_scales(c, k)) {
+      const int* row = c.A.innerIndexPtr();
+      for (Eigen::Index n = 0; n < c.A.nonZeros(); ++n) value[n] *= c.scale[row[n] / 3];
+      for (Eigen::Index r = 0; r < c.b.size(); ++r) c.b[r] *= c.scale[r / 3];
+      c.llt.factorize(c.A);
+      if (c.llt.info() == Eigen::Success) {
+        c.u = c.llt.solve(c.b);
+        return advance(c, x, dx);
+      }
+    }
+    if (!c.lu_analysed) {
+      c.lu.analyzePattern(c.A);
+      c.lu_analysed = true;
+    }
     c.lu.factorize(c.A);
     if (c.lu.info() != Eigen::Success) return false;
     c.u = c.lu.solve(c.b);
+    return advance(c, x, dx);
+  }
+
+  // The component's nodes moved by the solution; false when one became non-finite.
+  static bool advance(Component& c, std::vector<Vec3d>& x, std::vector<Vec3d>& dx) {
     bool finite = true;
     for (std::uint32_t l = 0; l < c.nodes.size(); ++l) {
       const std::uint32_t i = c.nodes[l];
@@ -246,7 +322,7 @@ std::uint32_t OverdampedStep::step(const OverdampedConstants& c, std::uint64_t c
   std::uint32_t bad = no_node;
   // Components are independent: each thread takes whole ones, so the result does not depend on
   // the threads.
-#pragma omp parallel for schedule(dynamic, 1) reduction(min : bad)
+#pragma omp parallel for schedule(dynamic, 1) reduction(min : bad) if (parts.size() > 1)
   for (std::size_t p = 0; p < parts.size(); ++p)
     if (!impl_->step(parts[p], c, cycle, x, f, dx)) bad = std::min(bad, parts[p].nodes[0]);
   return bad;
