@@ -51,7 +51,7 @@ TEST_P(Overdamped, AFreeBeadDiffusesWithStokesEinstein) {
 // at its end settles where the static solve of measure/linear.h puts it (the thesis's
 // dynamics' static bend, tests/measure). Both solve the same linear problem at small
 // deflection (1 % of L), so they agree to the geometric nonlinearity left at that deflection,
-// well below 1e-3 of y(L).
+// well below 1e-3 of y(L). Its k_pa is the thesis's (per set): no energy, the step's LU path.
 TEST_P(Overdamped, ACantileverSettlesAtTheStaticSolve) {
   Cantilever c = make_small_deflection_cantilever(filament(3, 5), 1);
   c.system.units = microtubule_units();
