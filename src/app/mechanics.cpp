@@ -93,7 +93,7 @@ void add_calibrate(CLI::App& app) {
     CalibrateRequest q;
     double ei = 3.7e-24;
     std::string units = "microtubule", json, backend = "cpu";
-    bool verify = false;
+    bool verify = false, overdamped = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("calibrate",
@@ -107,28 +107,45 @@ void add_calibrate(CLI::App& app) {
   cmd->add_flag("--fix-length", opt->q.fix_length,
                 "Keep --sections x --section-length; otherwise longer sections are taken when "
                 "the target is above what this length reaches");
+  cmd->add_flag("--overdamped", opt->overdamped,
+                "For the overdamped dynamics: no stability limit (k_ap alone sets EI at the "
+                "given formation and anchor distance) and one k_pa for every set unless "
+                "--k-pa is given (docs/model.md)");
   cmd->add_flag("--verify", opt->verify, "Also measure the result with a dynamic bend");
   cmd->add_option("--backend", opt->backend, "Backend for --verify")->capture_default_str();
   add_json_option(cmd, opt->json, "the results");
   cmd->callback([opt] {
     const Units u = units_named(opt->units);
     opt->q.ei_sim = opt->ei / u.flexural_rigidity_si(1.0);
+    if (opt->overdamped) {
+      if (opt->verify)
+        throw CLI::ValidationError("--verify",
+                                   "the dynamic bend is the thesis's update, which these "
+                                   "parameters are not stable in; --overdamped takes the "
+                                   "static solve's EI, as the overdamped dynamics settles to it");
+      opt->q.stability_limited = false;
+      if (!(opt->q.start.k_pa > 0)) opt->q.start.k_pa = uniform_k_pa(opt->q.start);
+    }
     const CalibrateResult r = calibrate(opt->q);
-    std::printf(
-        "EI target %.4g N m^2 = EI_sim %.6g; static EI_sim %.6g (%+.2e); stiffest mode "
-        "%.3f of limit %.3f\n",
-        opt->ei, opt->q.ei_sim, r.ei_sim, r.relative_error, r.stiffest_mode, r.limit);
-    nlohmann::json doc = {
-        {"params", parameters_json(r.params)},
-        {"ei_target", opt->ei},
-        {"ei_target_sim", opt->q.ei_sim},
-        {"ei_measured", u.flexural_rigidity_si(r.ei_sim)},
-        {"ei_measured_sim", r.ei_sim},
-        {"relative_error", r.relative_error},
-        {"method", "static"},
-        {"stiffest_mode", r.stiffest_mode},
-        {"stability_limit", r.limit},
-        {"reachable_ei", {u.flexural_rigidity_si(r.ei_min), u.flexural_rigidity_si(r.ei_max)}}};
+    std::printf("EI target %.4g N m^2 = EI_sim %.6g; static EI_sim %.6g (%+.2e); ", opt->ei,
+                opt->q.ei_sim, r.ei_sim, r.relative_error);
+    if (opt->overdamped)
+      std::printf("stiffest mode %.4g (no stability limit: overdamped)\n", r.stiffest_mode);
+    else
+      std::printf("stiffest mode %.3f of limit %.3f\n", r.stiffest_mode, r.limit);
+    nlohmann::json doc = {{"params", parameters_json(r.params)},
+                          {"ei_target", opt->ei},
+                          {"ei_target_sim", opt->q.ei_sim},
+                          {"ei_measured", u.flexural_rigidity_si(r.ei_sim)},
+                          {"ei_measured_sim", r.ei_sim},
+                          {"relative_error", r.relative_error},
+                          {"method", "static"},
+                          {"stiffest_mode", r.stiffest_mode},
+                          {"dynamics", opt->overdamped ? "overdamped" : "thesis"}};
+    if (!opt->overdamped) {
+      doc["stability_limit"] = r.limit;
+      doc["reachable_ei"] = {u.flexural_rigidity_si(r.ei_min), u.flexural_rigidity_si(r.ei_max)};
+    }
     if (opt->verify) {
       const BendResult d = bend_dynamic(make_small_deflection_cantilever(r.params),
                                         make_backend(opt->backend));
@@ -141,7 +158,9 @@ void add_calibrate(CLI::App& app) {
       doc["method"] = "dynamic";
       doc["ei_static_sim"] = r.ei_sim;
     }
-    std::printf("\nScene snippet:\n%s", toml_snippet(r.params).c_str());
+    std::printf("\nScene snippet%s:\n%s",
+                opt->overdamped ? " (with [environment] dynamics = \"overdamped\")" : "",
+                toml_snippet(r.params).c_str());
     write_json(opt->json, doc);
   });
 }

@@ -211,6 +211,25 @@ TEST(Cli, MechanicsJobsWriteTheirJsonKeys) {
   std::filesystem::remove_all(dir);
 }
 
+// The real microtubule for the overdamped dynamics: no stability limit, k_ap alone at the
+// default anchor distance (2 diameters), one k_pa for every set; the dynamic check refused.
+TEST(Cli, CalibrateForTheOverdampedDynamicsReachesTheRealMicrotubule) {
+  const auto file = temp_dir() / "calibrate_overdamped.json";
+  const Result r = run("calibrate --ei 2.2e-23 --overdamped --json " + file.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(file);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  EXPECT_EQ(doc["dynamics"], "overdamped");
+  EXPECT_NEAR(doc["ei_measured"].get<double>() / 2.2e-23, 1.0, 0.005);  // the tolerance asked
+  EXPECT_EQ(doc["params"]["anchor_distance"].get<double>(), 2.0);
+  EXPECT_EQ(doc["params"]["k_pa"].get<double>(), 0.05);  // 1 / (2 section_length)
+  EXPECT_EQ(doc["params"]["section_length"].get<int>(), 10);
+  std::filesystem::remove(file);
+  const Result verify = run("calibrate --ei 2.2e-23 --overdamped --verify");
+  EXPECT_EQ(verify.status, 2);
+  EXPECT_NE(verify.output.find("--verify"), std::string::npos) << verify.output;
+}
+
 TEST(Cli, PdbInfoAndCoarseGrainIntoARunnableScene) {
   const std::string fixture = std::string(TSG_FIXTURES_DIR) + "/tubulin_fragment.pdb";
   const SplitResult info = run_split("pdb info " + fixture + " --json -");
