@@ -71,11 +71,11 @@ TEST_P(Overdamped, ACantileverSettlesAtTheStaticSolve) {
 // Equipartition for a linear network of forces with an energy (one k_pa for every set): the end
 // of a clamped filament fluctuates with <y^2> = kT x its compliance = L^3 kT / (3 EI) in each
 // transverse direction. kT is set so that the end's rms deflection is 0.5 % of L (the linear
-// regime); dt = tau_1 / 4 with theta = 1/2. Measured with 200,000 steps, <y^2> is 2.8 % low at
-// this step (0.7 % at tau_1 / 10, 7.5 % at tau_1: docs/model.md). Here 30,000 steps of
-// correlation exp(-1/4) give about 3,700 independent samples per direction, a relative
-// standard deviation of the mean square of 1.6 % in the two directions together: the
-// issue's 5 % is the bias plus 1.4 of those.
+// regime); dt = tau_1 / 4 with theta = 1/2. Measured with 100,000 steps, <y^2> is 3.7 % low at
+// this step (docs/model.md: 3.9 % at tau_1 / 10, 7.5 % at tau_1; +-1.4 %). Here 30,000 steps
+// of correlation exp(-1/4) give about 3,700 independent samples per direction, a relative
+// standard deviation of the mean square of 1.6 % in the two directions together; this seed
+// gives 0.978. The 5 % is about the bias plus one of those: a test at its limit.
 TEST_P(Overdamped, AClampedEndFluctuatesAsEquipartitionSays) {
   if (!statistical()) GTEST_SKIP() << "statistical: the reference and cpu backends run it";
   const EndFluctuation f = end_fluctuation(GetParam().make, filament(3, 5), liquid(1e-3, 0), 30000,
