@@ -25,8 +25,8 @@ ObjectPrediction predict(const TensegrityParams& p, const Units& units) {
   return r;
 }
 
-bool is_stable(const ObjectPrediction& p, double drag) {
-  return p.stiffest_mode < stability_limit(drag);
+bool is_stable(const ObjectPrediction& p, const Environment& env) {
+  return env.overdamped() || p.stiffest_mode < stability_limit(env.drag);
 }
 
 void set_object_parameter(Simulation& sim, const std::vector<std::uint32_t>& objects,

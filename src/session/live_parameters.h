@@ -29,8 +29,10 @@ struct ObjectPrediction {
   double stiffest_mode = 0;      // of the filament clamped at one end
 };
 ObjectPrediction predict(const TensegrityParams& p, const Units& units);
-// Whether the update is stable for these parameters at this drag (stiffest mode below the limit).
-bool is_stable(const ObjectPrediction& p, double drag);
+// Whether the dynamics is stable for these parameters: the thesis's update at the environment's
+// drag when the stiffest mode is below the limit; the overdamped dynamics always (its step is
+// implicit in the springs).
+bool is_stable(const ObjectPrediction& p, const Environment& env);
 
 // Gives `value` to parameter `parameter` of the objects (ids) in the running simulation, from
 // the next cycle on, in one pass. Throws ParameterError for a value that is not finite and > 0.

@@ -192,7 +192,8 @@ void Panel::object(ViewSession& session) {
     return;
   }
   ImGui::Checkbox(("every " + objects[k].name).c_str(), &all_copies_);
-  const double drag = session.simulation().environment().drag;
+  const Environment& env = session.simulation().environment();
+  const double drag = env.drag;
   for (const ObjectParameter& parameter : live_parameters()) {
     double value = session.params[k].*parameter.field;
     if (!ImGui::InputDouble(parameter.name, &value, 0, 0, "%.5g",
@@ -201,15 +202,18 @@ void Panel::object(ViewSession& session) {
     TensegrityParams proposed = session.params[k];
     proposed.*parameter.field = value;
     const ObjectPrediction next = predict(proposed, session.scene().units);
-    if (is_stable(prediction(session, k), drag) && !is_stable(next, drag))
+    if (is_stable(prediction(session, k), env) && !is_stable(next, env))
       pending_ = Pending{k, &parameter, value, next};
     else
       apply(session, k, parameter, value);
   }
   const ObjectPrediction& now = prediction(session, k);
   ImGui::Text("EI = %.3g N m^2 (%.4g sim.)", now.ei_si, now.ei_sim);
-  ImGui::Text("stiffest mode %.3g, limit %.3g", now.stiffest_mode, stability_limit(drag));
-  if (!is_stable(now, drag))
+  if (env.overdamped())
+    ImGui::Text("stiffest mode %.3g (overdamped: no stability limit)", now.stiffest_mode);
+  else
+    ImGui::Text("stiffest mode %.3g, limit %.3g", now.stiffest_mode, stability_limit(drag));
+  if (!is_stable(now, env))
     ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "Beyond the stability limit: expect vibration.");
   if (pending_ && pending_->object == k) {
     ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1),

@@ -286,9 +286,14 @@ TEST(Controls, StiffnessRaisesRigidityAndCanCrossTheStabilityLimit) {
   const ObjectPrediction stiff = predict(p, units);
   EXPECT_GT(stiff.ei_sim, 1.5 * soft.ei_sim);
   EXPECT_NEAR(stiff.ei_si, units.flexural_rigidity_si(stiff.ei_sim), 1e-12 * stiff.ei_si);
-  EXPECT_TRUE(is_stable(soft, 0.05));
+  Environment thesis;
+  thesis.drag = 0.05;
+  EXPECT_TRUE(is_stable(soft, thesis));
   p.k_ap = p.k_aa = 10;
-  EXPECT_FALSE(is_stable(predict(p, units), 0.05));
+  EXPECT_FALSE(is_stable(predict(p, units), thesis));
+  Environment overdamped = thesis;  // its step is implicit in the springs: no limit
+  overdamped.dynamics = "overdamped";
+  EXPECT_TRUE(is_stable(predict(p, units), overdamped));
 }
 
 TEST(Viewer, ScreenshotShowsParticlesWhereTheCameraProjectsThem) {
