@@ -123,10 +123,10 @@ void add_calibrate(CLI::App& app) {
                                    "the dynamic bend is the thesis's update, which these "
                                    "parameters are not stable in; --overdamped takes the "
                                    "static solve's EI, as the overdamped dynamics settles to it");
-      opt->q.stability_limited = false;
-      if (!(opt->q.start.k_pa > 0)) opt->q.start.k_pa = uniform_k_pa(opt->q.start);
     }
-    const CalibrateResult r = calibrate(opt->q);
+    const CalibrateResult r = opt->overdamped ? calibrate_overdamped(opt->q.start, opt->q.ei_sim,
+                                                                     opt->q.tolerance)
+                                              : calibrate(opt->q);
     std::printf("EI target %.4g N m^2 = EI_sim %.6g; static EI_sim %.6g (%+.2e); ", opt->ei,
                 opt->q.ei_sim, r.ei_sim, r.relative_error);
     if (opt->overdamped)

@@ -116,13 +116,8 @@ void run(const Options& o) {
                        {"measured_tau_s", r.measured_tau_s}};
 
   const Units units = microtubule_units();
-  CalibrateRequest q;
-  q.start = filament(10, 10);
-  q.start.k_pa = uniform_k_pa(q.start);
-  q.fix_anchor_distance = q.fix_length = true;
-  q.stability_limited = false;
-  q.ei_sim = 2.2e-23 / units.flexural_rigidity_si(1);
-  const CalibrateResult c = calibrate(q);
+  const CalibrateResult c = calibrate_overdamped(filament(10, 10),
+                                                 2.2e-23 / units.flexural_rigidity_si(1));
   const EndFluctuation m = end_fluctuation(backend, c.params, liquid(1e-3, 300), 200000 / scale,
                                            10);
   line("real microtubule <y^2> (2.4 um)", m.measured_m2, m.expected_m2, "m^2");

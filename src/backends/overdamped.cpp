@@ -55,8 +55,7 @@ struct Component {
   std::vector<std::uint32_t> nodes;  // free nodes, increasing
   std::vector<SpringEnd> ends;
   std::vector<Block> drag_block;  // per local node: its diagonal block
-  std::vector<double> gamma;      // per local node: drag length (0: an anchor)
-  std::vector<std::uint8_t> own_drag;
+  std::vector<double> gamma;      // per local node: drag length (0: an anchor, no drag)
   std::vector<double> stiffness;  // per local node: the constants it feels, this step
   // A spanning tree of the network (breadth first from local node 0): each other node's end
   // towards its parent, in an order where the parent comes first.
@@ -163,7 +162,6 @@ struct OverdampedStep::Impl {
       bool any = false;
       for (std::uint32_t i : c.nodes) {
         c.gamma.push_back(drag_length[i]);
-        c.own_drag.push_back(drag_length[i] > 0);
         any = any || drag_length[i] > 0;
       }
       if (!any)
@@ -206,7 +204,7 @@ struct OverdampedStep::Impl {
       const Spring& s = springs[e.spring];
       return (own == e.is_b) ? s.k_b : s.k_a;  // own: the end's node; else the other node
     };
-    const auto theta = [&](std::uint32_t l) { return c.own_drag[l] ? k.implicitness : 1.0; };
+    const auto theta = [&](std::uint32_t l) { return c.gamma[l] > 0 ? k.implicitness : 1.0; };
     c.scale[0] = 1;
     for (std::size_t q = 1; q < c.tree_order.size(); ++q) {
       const std::uint32_t l = c.tree_order[q];
@@ -238,11 +236,11 @@ struct OverdampedStep::Impl {
     for (std::uint32_t l = 0; l < c.nodes.size(); ++l) {
       const std::uint32_t i = c.nodes[l];
       const double gamma = k.viscosity * c.gamma[l];
-      const double diagonal = c.own_drag[l] ? gamma / k.time_step
-                                            : anchor_regularisation * c.stiffness[l];
+      const double diagonal = gamma > 0 ? gamma / k.time_step
+                                        : anchor_regularisation * c.stiffness[l];
       for (int a = 0; a < 3; ++a) value[c.drag_block[l][4 * a]] = diagonal;
       Vec3d force = f[i];
-      if (c.own_drag[l] && k.kT > 0)
+      if (gamma > 0 && k.kT > 0)
         force += gaussian3(random_words(k.seed, i, cycle, 1)) *
                  std::sqrt(2 * k.kT * gamma / k.time_step);
       c.b.segment<3>(3 * l) << force.x, force.y, force.z;
@@ -251,7 +249,7 @@ struct OverdampedStep::Impl {
       const Spring& s = springs[e.spring];
       const std::uint32_t i = e.is_b ? s.b : s.a, j = e.is_b ? s.a : s.b;
       const double k_i = e.is_b ? s.k_b : s.k_a;
-      const double theta = c.own_drag[e.row] ? k.implicitness : 1.0;
+      const double theta = c.gamma[e.row] > 0 ? k.implicitness : 1.0;
       const Vec3d fs = spring_force(x[i], x[j], s.rest, k_i);
       c.b.segment<3>(3 * e.row) += Eigen::Vector3d(fs.x, fs.y, fs.z);
       const std::array<double, 9> m = spring_block(x[j] - x[i], s.rest, theta * k_i);

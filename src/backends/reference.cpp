@@ -137,12 +137,11 @@ class ReferenceBackend final : public Backend {
                                                n.position, force_, step_);
     std::size_t fixed_slot = 0;
     for (std::uint32_t i = 0; i < n.size(); ++i) {
-      if (n.fixed[i]) {
-        reactions_[fixed_slot++] += force_[i];
-        n.position[i] += n.velocity[i];
-      } else {
+      if (n.fixed[i])
+        step_node(n.position[i], n.velocity[i], force_[i], &reactions_[fixed_slot++], c.keep,
+                  [](Vec3d&) {});
+      else
         n.velocity[i] = step_[i];
-      }
     }
     status.bad_node = std::min(status.bad_node, bad);
   }

@@ -176,6 +176,16 @@ CalibrateResult calibrate(const CalibrateRequest& q) {
   return r;
 }
 
+CalibrateResult calibrate_overdamped(const TensegrityParams& start, double ei_sim,
+                                     double tolerance) {
+  CalibrateRequest q;
+  q.start = overdamped_params(start);
+  q.ei_sim = ei_sim;
+  q.tolerance = tolerance;
+  q.stability_limited = false;
+  return calibrate(q);
+}
+
 std::string toml_snippet(const TensegrityParams& p) {
   return "[[object]]\nname = \"microtubule\"\ntype = \"tensegrity\"\n" + toml_lines(p);
 }

@@ -40,6 +40,11 @@ struct CalibrateResult {
 // the target lies outside.
 CalibrateResult calibrate(const CalibrateRequest& request);
 
+// For the overdamped dynamics: the start as overdamped_params makes it, without the stability
+// limit (k_ap alone, at the start's formation and anchor distance).
+CalibrateResult calibrate_overdamped(const TensegrityParams& start, double ei_sim,
+                                     double tolerance = CalibrateRequest{}.tolerance);
+
 // The [[object]] lines a scene uses for these parameters.
 std::string toml_snippet(const TensegrityParams& p);
 

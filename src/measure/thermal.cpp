@@ -17,13 +17,6 @@ double kelvin_for(double kT_sim, const Units& u) {
   return kT_sim * u.energy_j(1) / boltzmann_j_per_k;
 }
 
-// The filament in the overdamped dynamics' units, with one k_pa for every set when none is
-// given (as a scene's tensegrity object takes it).
-TensegrityParams overdamped_params(TensegrityParams p) {
-  if (!(p.k_pa > 0)) p.k_pa = uniform_k_pa(p);
-  return p;
-}
-
 Cantilever physical_cantilever(const TensegrityParams& p) {
   Cantilever c = make_cantilever(overdamped_params(p), 1, 1e-4);
   c.system.units = microtubule_units();

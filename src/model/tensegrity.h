@@ -43,9 +43,13 @@ void validate(const TensegrityParams& p);
 // chain, k_aa the sets, bridges and braces, k_ap the anchor-to-particle ends; none for others.
 std::vector<SpringRole> spring_roles(std::string_view key);
 
-// The one k_pa of every set that the overdamped dynamics takes when none is given: the inner
-// sets' Eq. 17 value, 1 / (2 section_length). With it the forces have an energy (docs/model.md).
-inline double uniform_k_pa(const TensegrityParams& p) { return 0.5 / double(p.section_length); }
+// The filament as the overdamped dynamics takes it: unless k_pa > 0 is given, one k_pa for every
+// set, the inner sets' Eq. 17 value 1 / (2 section_length). With it the forces have an energy
+// (docs/model.md).
+inline TensegrityParams overdamped_params(TensegrityParams p) {
+  if (!(p.k_pa > 0)) p.k_pa = 0.5 / double(p.section_length);
+  return p;
+}
 
 // The springs a filament has, by role: a function of the parameters alone.
 struct TensegrityCounts {

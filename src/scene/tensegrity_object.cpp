@@ -17,7 +17,8 @@ const ParameterTable<TensegrityTarget>& parameters<TensegrityTarget>() {
       "object: tensegrity",
       {{"ei", &TensegrityTarget::ei, "N m^2", non_negative,
         "flexural rigidity to calibrate to instead of giving k_ap (0: none); the anchor distance "
-        "too unless given, longer sections unless n_sections or section_length is given"}}};
+        "too unless given, longer sections unless n_sections or section_length is given "
+        "(overdamped dynamics: k_ap alone)"}}};
   return table;
 }
 
@@ -30,7 +31,7 @@ class TensegrityBuilder : public ObjectBuilder {
     read_fields(t, params_);
     // One k_pa for every set keeps the network's forces those of an energy (docs/model.md):
     // the overdamped dynamics' thermal fluctuations need it.
-    if (overdamped_ && !t.has("k_pa")) params_.k_pa = uniform_k_pa(params_);
+    if (overdamped_) params_ = overdamped_params(params_);
     t.checked([&] { validate(params_); });
     read_fields(t, target_);
     if (t.has("ei") && t.has("k_ap"))
@@ -43,11 +44,10 @@ class TensegrityBuilder : public ObjectBuilder {
     q.start = params_;
     q.fix_anchor_distance = t_.has("anchor_distance");
     q.fix_length = t_.has("n_sections") || t_.has("section_length");
-    q.stability_limited = !overdamped_;
     q.ei_sim = target_.ei / units_.flexural_rigidity_si(1.0);
     if (progress) progress(t_.where + ": calibrating to EI = " + number(target_.ei) + " N m^2");
     try {
-      params_ = calibrate(q).params;
+      params_ = (overdamped_ ? calibrate_overdamped(q.start, q.ei_sim) : calibrate(q)).params;
     } catch (const ParameterError& e) {
       t_.fail_key("ei", e.what());
     }

@@ -108,14 +108,10 @@ TEST_P(Overdamped, AReleasedCantileverRelaxesWithTheFirstModeTime) {
 TEST_P(Overdamped, TheRealMicrotubuleIsPossible) {
   if (GetParam().label != "cpu") GTEST_SKIP() << "a statistical test: run on the cpu backend";
   const Units units = microtubule_units();
-  CalibrateRequest q;
-  q.start = filament(2, 10);
-  q.start.k_pa = uniform_k_pa(q.start);
-  q.fix_anchor_distance = q.fix_length = true;
-  q.stability_limited = false;
-  q.ei_sim = 2.2e-23 / units.flexural_rigidity_si(1);
-  const CalibrateResult calibrated = calibrate(q);
-  EXPECT_NEAR(units.flexural_rigidity_si(calibrated.ei_sim), 2.2e-23, 2.2e-23 * q.tolerance);
+  const CalibrateResult calibrated = calibrate_overdamped(filament(2, 10),
+                                                          2.2e-23 / units.flexural_rigidity_si(1));
+  EXPECT_NEAR(units.flexural_rigidity_si(calibrated.ei_sim), 2.2e-23,
+              2.2e-23 * CalibrateRequest{}.tolerance);
   EXPECT_LE(calibrated.params.anchor_distance, 5.0);
   const EndFluctuation f = end_fluctuation(GetParam().make, calibrated.params, liquid(1e-3, 300),
                                            60000, 10);

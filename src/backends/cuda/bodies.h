@@ -286,28 +286,17 @@ struct Integrate : RunningBody<R> {
 };
 
 // The overdamped dynamics' forces on node i besides its springs (which its step sums
-// implicitly): contacts, traps, gravity and constant force. A fixed node takes its cycle as in
-// Integrate: its springs and contacts into its reaction, then its kinematic move.
+// implicitly): contacts, traps, gravity and constant force. A fixed node takes Integrate's
+// cycle: its springs and contacts into its reaction, then its kinematic move.
 template <class R>
 struct ExplicitForces : RunningBody<R> {
   int parity = 0;
   TSG_HD void operator()(std::uint32_t i) const {
     const CycleData<R>& d = this->d;
-    const CycleConstants<R>& p = *d.params;
+    if (d.fixed[i]) return Integrate<R>{{d}, parity}(i);
     Vec3<R> f = d.contact[i];
-    const Vec3<R> x = d.x[parity][i];
-    if (d.fixed[i]) {
-      d.reaction[d.fixed_slot[i]] += add_springs(f, x, d.x[parity], d.spring_other, d.spring_rest,
-                                                 d.spring_k, d.spring_offset[i],
-                                                 d.spring_offset[i + 1]);
-      const Vec3<R> moved = x + d.v[i];
-      d.x[1 - parity][i] = moved;
-      if (!is_finite(moved)) atomic_min(&d.run->bad_node, i);
-      if (d.is_particle[i]) check_moved(d, i, moved);
-      return;
-    }
     add_outside(
-        f, d.trap_groups ? d.trap[i] : Vec3<R>{}, p.gravity, d.external != nullptr,
+        f, d.trap_groups ? d.trap[i] : Vec3<R>{}, d.params->gravity, d.external != nullptr,
         [&] { return d.external[i]; }, false, [] { return Vec3<R>{}; });
     d.explicit_force[i] = f;
   }
