@@ -126,4 +126,19 @@ target_link_libraries(tsg_view PUBLIC tsg_session tsg_scene tsg_measure tsg_io t
                       PRIVATE tsg_backends PkgConfig::epoxy glfw PkgConfig::imgui PNG::PNG
                       Threads::Threads)
 
+# VR (docs/vr.md): OpenXR through Debian's loader, the OpenGL binding on the viewer's GLX
+# context. Nothing below depends on it.
+add_library(tsg_xr
+  xr/controls.cpp
+  xr/frame_budget.cpp
+  xr/hand_tracking.cpp
+  xr/headset_hands.cpp
+  xr/openxr_session.cpp
+  xr/room.cpp
+  xr/stereo.cpp
+  xr/vr_run.cpp)
+target_link_libraries(tsg_xr PUBLIC tsg_view tsg_session tsg_interact OpenXR::headers
+                      PRIVATE tsg_backends OpenXR::openxr_loader PkgConfig::epoxy glfw X11::X11
+                      Threads::Threads)
+
 add_subdirectory(app)

@@ -101,3 +101,7 @@ target_link_libraries(tsg_view_tests PRIVATE tsg_view)
 target_compile_definitions(tsg_view_tests PRIVATE
                            TSG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+tsg_test(tsg_xr_tests
+  xr/test_xr.cpp)
+target_link_libraries(tsg_xr_tests PRIVATE tsg_xr)

@@ -12,8 +12,9 @@ add_executable(tsg
   report.cpp
   thermal.cpp
   run.cpp
-  view.cpp)
-target_link_libraries(tsg PRIVATE tsg_backends tsg_model tsg_session tsg_scene tsg_measure tsg_molecule tsg_interact tsg_io tsg_view CLI11::CLI11
+  view.cpp
+  vr.cpp)
+target_link_libraries(tsg PRIVATE tsg_backends tsg_model tsg_session tsg_scene tsg_measure tsg_molecule tsg_interact tsg_io tsg_view tsg_xr CLI11::CLI11
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(tsg PRIVATE TSG_VERSION="${PROJECT_VERSION}"
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"

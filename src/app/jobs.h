@@ -16,5 +16,6 @@ void add_haptics_command(CLI::App& app);     // haptics replay, haptics generate
 void add_view_commands(CLI::App& app);       // view, render
 void add_keys_command(CLI::App& app);
 void add_thermal_command(CLI::App& app);  // the overdamped dynamics against physics
+void add_vr_command(CLI::App& app);       // a scene in a headset (OpenXR)
 
 }  // namespace tsg

@@ -51,6 +51,11 @@ void LiveRun::finish() {
   if (hands_ended) hands_frame_ = hands_->end_frame(last_report_);
 }
 
+bool LiveRun::ready() {
+  std::lock_guard lock(mutex_);
+  return !busy_;
+}
+
 void LiveRun::work() {
   std::unique_lock lock(mutex_);
   for (;;) {
@@ -65,10 +70,10 @@ void LiveRun::work() {
     } catch (...) {
       error = std::current_exception();
     }
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto t1 = std::chrono::steady_clock::now();
     lock.lock();
-    batch_seconds_ = seconds;
+    batch_seconds_ = std::chrono::duration<double>(t1 - t0).count();
+    batch_end_ = t1;
     error_ = error;
     busy_ = false;
     done_.notify_all();

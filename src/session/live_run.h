@@ -4,6 +4,7 @@
 // and draws what it read: drawing and simulating overlap.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <memory>
@@ -34,6 +35,9 @@ class LiveRun {
   // Waits for the batch in flight; rethrows what it threw (e.g. NumericalError). Afterwards the
   // simulation is idle until the next start.
   void finish();
+  // Whether the batch in flight is done (finish() then returns at once): a caller that must
+  // not wait (the headset's frame) draws the last snapshot until it is.
+  bool ready();
   // Only between finish() and start().
   Simulation& simulation() { return scene_run().simulation(); }
   // The scene that runs: with hands, the scene and the hands' particles.
@@ -45,6 +49,8 @@ class LiveRun {
   void reset();
 
   double last_batch_seconds() const { return batch_seconds_; }  // wall time of the last batch
+  // When the last batch ended (steady clock; read after finish()).
+  std::chrono::steady_clock::time_point last_batch_end() const { return batch_end_; }
 
  private:
   void work();
@@ -66,6 +72,7 @@ class LiveRun {
   bool busy_ = false, quit_ = false;
   std::exception_ptr error_;
   double batch_seconds_ = 0;
+  std::chrono::steady_clock::time_point batch_end_{};
   std::thread worker_;
 };
 

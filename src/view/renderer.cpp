@@ -25,14 +25,15 @@ out vec3 v_point;
 void main() {
   vec2 corner = vec2((gl_VertexID & 1) == 0 ? -1.0 : 1.0, (gl_VertexID & 2) == 0 ? -1.0 : 1.0);
   vec3 c = (view * vec4(sphere.xyz, 1.0)).xyz;
+  // The view may carry a uniform scale (a headset's placement of the scene in the room).
+  float r = sphere.w * length(view[0].xyz);
   float d = length(c);
   // The silhouette's half-width at the centre's depth is r d / sqrt(d^2 - r^2) on the axis;
   // off the axis it stretches outwards by up to d / |z|. The ray-cast trims the quad exactly.
-  float s = sphere.w * d / sqrt(max(d * d - sphere.w * sphere.w, 1e-6)) *
-            d / max(-c.z, 0.2 * d) * 1.02;
+  float s = r * d / sqrt(max(d * d - r * r, 1e-6)) * d / max(-c.z, 0.2 * d) * 1.02;
   vec3 p = c + vec3(corner * s, 0.0);
   v_centre = c;
-  v_radius = sphere.w;
+  v_radius = r;
   v_colour = colour;
   v_point = p;
   gl_Position = projection * vec4(p, 1.0);
