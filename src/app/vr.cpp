@@ -22,15 +22,17 @@ void add_vr_command(CLI::App& app) {
     VrOptions vr;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* cmd = app.add_subcommand("vr", "Run a scene in a VR headset through OpenXR (docs/vr.md)");
+  CLI::App* cmd = app.add_subcommand("vr",
+                                     "Run a scene in a VR headset through OpenXR (docs/vr.md)");
   cmd->add_option("scene", o->scene, "Scene file (TOML, see docs/scenes.md)")->required();
   cmd->add_option("--backend", o->vr.backend, "Backend instead of the scene's");
   cmd->add_option("--hands", o->vr.hands,
                   "What drives the particle hands: openxr (hand tracking, else the controllers), "
                   "controllers, recording:FILE or procedural:push|pinch|sweep")
       ->capture_default_str();
-  cmd->add_option("--haptic-device", o->vr.haptic_device,
-                  "The glove the hands' feedback also goes to: a serial port, log:FILE.csv, or sim");
+  cmd->add_option(
+      "--haptic-device", o->vr.haptic_device,
+      "The glove the hands' feedback also goes to: a serial port, log:FILE.csv, or sim");
   cmd->add_option("--scale", o->vr.scale,
                   "fit (the scene 1 m long), hands (the scene's [hands] mapping) or a "
                   "magnification, room metres per real metre (4e5: 2.4 um appears 0.96 m)")
@@ -45,8 +47,8 @@ void add_vr_command(CLI::App& app) {
   add_json_option(cmd, o->json, "the frame times, cycles, latencies and events");
   cmd->callback([o] {
     const Scene scene = load_scene(o->scene, terminal_progress());
-    const VrReport r =
-        run_vr(scene, o->vr, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+    const VrReport r = run_vr(
+        scene, o->vr, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
     std::fprintf(stderr,
                  "%llu frames (%llu drawn, %llu not to be drawn), frame %.2f ms mean, %.2f ms "
                  "p99; %.1f cycles per frame; hands moved %.1f ms after their tracking sample\n",

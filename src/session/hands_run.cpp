@@ -39,6 +39,7 @@ HandsRun::HandsRun(Scene scene, TrackingSource& source, std::unique_ptr<Backend>
   for (Hand h : {Hand::left, Hand::right}) {
     if (!source_.present(h)) continue;
     const TrackedHand start = source_.sample(h, 0);
+    tracked_[std::size_t(h)] = start.tracked;  // a hand not yet seen is not "lost" at once
     const auto id = std::uint32_t(scene_.objects.size() + hand_objects_.size());
     hands_[std::size_t(h)] = add_particle_hand(scene_.system, h, start.skeleton, setup.hand, id);
     hand_objects_.push_back(id);

@@ -24,10 +24,11 @@ double frame_rate_hz(const Scene& scene, const ViewSettings& settings) {
   return settings.hands.empty() ? 60 : scene.hands.frame_rate_hz;
 }
 
-ViewSession::ViewSession(const Scene& scene, ViewSettings settings, const Clock& clock)
+ViewSession::ViewSession(const Scene& scene, ViewSettings settings, const Clock& clock,
+                         std::unique_ptr<TrackingSource> hands)
     : params(scene_params(scene)),
       settings_(std::move(settings)),
-      hands_(open_tracking_source(settings_.hands)),
+      hands_(hands ? std::move(hands) : open_tracking_source(settings_.hands)),
       mouse_hand_(dynamic_cast<PointerSource*>(hands_.get())),
       device_(open_haptic_device(settings_.haptic_device)),
       live_(scene, scene_backend(scene, settings_.backend), clock, hands_.get(), device_.get()),
@@ -50,14 +51,17 @@ void ViewSession::reset_simulation() {
   failure.clear();
 }
 
-void ViewSession::begin_frame() {
+bool ViewSession::begin_frame() {
+  if (!settings_.wait_for_batch && !live_.ready()) return false;
+  last_batch_cycles_ = 0;
   try {
     live_.finish();
   } catch (const NumericalError& e) {
     failure = e.what();
     paused = true;
   }
-  if (!failure.empty()) return;
+  if (!failure.empty()) return true;
+  last_batch_cycles_ = cycles_in_flight_;
   if (cycles_in_flight_ && live_.last_batch_seconds() > 0) {
     cycles_per_second_ = double(cycles_in_flight_) / live_.last_batch_seconds();
     simulation_seconds_ += live_.last_batch_seconds();
@@ -73,16 +77,16 @@ void ViewSession::begin_frame() {
     cycle_ = sim.cycle();
     if (recording_) recording_->frame(scene().system, state_, cycle_, scene().time_s(cycle_));
   }
+  return true;
 }
 
-void ViewSession::end_frame() {
+void ViewSession::end_frame(std::uint64_t most) {
   ++frame_;
   pacer_.set_cycles_per_frame(settings_.cycles_per_frame);
   if (failure.empty() && !paused) {
-    std::uint64_t most = UINT64_MAX;
     if (settings_.keep_frame_rate && cycles_per_second_ > 0)
-      most = std::max(std::uint64_t(1),
-                      std::uint64_t(cycles_per_second_ * pacer_.frame_period_s()));
+      most = std::min(most, std::max(std::uint64_t(1),
+                                     std::uint64_t(cycles_per_second_ * pacer_.frame_period_s())));
     cycles_in_flight_ = pacer_.tick(most).cycles;
   } else {  // a pause owes nothing when it ends; a step is one frame's cycles
     pacer_.restart();

@@ -1,13 +1,17 @@
 // Everything the viewer does apart from the window and the panel's widgets: the live run, the
 // camera, what is shown, mouse and key input (orbit, pan, zoom, grab-and-pull through a trap
 // spring), pause / step / reset and trajectory recording. The window (viewer.h), the headless
-// renderer (render.h) and the tests drive it the same way, one frame at a time:
-//   begin_frame()  wait for the batch in flight, read the state (the snapshot that is drawn)
+// renderer (render.h), the headset (xr/vr_run.h) and the tests drive it the same way, one frame
+// at a time:
+//   begin_frame()  take the batch in flight (the window waits for it; the headset, which never
+//                  waits, goes on drawing the last snapshot while it runs), read the state (the
+//                  snapshot that is drawn)
 //   handle(...)    input; the panel changes the idle simulation here as well
 //   end_frame()    start the next batch: cycles_per_frame cycles per 1 / frame_rate of the
 //                  clock's time since the last frame (session/pacer.h), then draw the snapshot
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -42,6 +46,9 @@ struct ViewSettings {
   // stand-in hand under the mouse in hand mode, key h); empty: none. The device their feedback
   // goes to: a serial port, log:FILE, sim, or empty for none.
   std::string hands, haptic_device;
+  // Whether begin_frame waits for the batch in flight (the window, headless pictures, tests) or
+  // returns at once while it runs (the headset).
+  bool wait_for_batch = true;
 };
 
 // settings.frame_rate_hz, or what 0 stands for.
@@ -51,13 +58,18 @@ class ViewSession {
  public:
   // `clock` paces the simulation and the hands' tracking: the window's wall time, or whole
   // frames (scripted and headless runs, tests).
-  ViewSession(const Scene& scene, ViewSettings settings, const Clock& clock);
+  // `hands`, when given, drives the particle hands instead of settings.hands (the headset's).
+  ViewSession(const Scene& scene, ViewSettings settings, const Clock& clock,
+              std::unique_ptr<TrackingSource> hands = nullptr);
 
-  // A NumericalError of the batch (e.g. constants past the stability limit) is kept in
-  // `failure`: the session pauses, shows the last good state and runs nothing until reset.
-  void begin_frame();
+  // Returns false, changing nothing, when the batch in flight still runs (only without
+  // wait_for_batch); handle() and end_frame() then wait for a later frame. A NumericalError of
+  // the batch (e.g. constants past the stability limit) is kept in `failure`: the session
+  // pauses, shows the last good state and runs nothing until reset.
+  bool begin_frame();
   void handle(const InputEvent& event, int width, int height);
-  void end_frame();
+  // `most`: at most this many cycles in the next batch (the headset's frame budget).
+  void end_frame(std::uint64_t most = UINT64_MAX);
 
   // The scene that runs: with hands, its hand particles added after the objects.
   const Scene& scene() const { return live_.scene(); }
@@ -74,6 +86,11 @@ class ViewSession {
   std::uint64_t frame() const { return frame_; }
   double cycles_per_second() const { return cycles_per_second_; }
   double simulation_seconds() const { return simulation_seconds_; }  // worker, all batches
+  // The batch begin_frame took: its cycles, wall time and end (steady clock).
+  std::uint64_t last_batch_cycles() const { return last_batch_cycles_; }
+  double last_batch_seconds() const { return live_.last_batch_seconds(); }
+  std::chrono::steady_clock::time_point last_batch_end() const { return live_.last_batch_end(); }
+  TrackingSource* hands() { return hands_.get(); }
   DrawList draw_list() const;
 
   Camera camera;
@@ -112,7 +129,7 @@ class ViewSession {
   LiveRun live_;
   Pacer pacer_;
   NodeState state_;
-  std::uint64_t cycle_ = 0, frame_ = 0, cycles_in_flight_ = 0;
+  std::uint64_t cycle_ = 0, frame_ = 0, cycles_in_flight_ = 0, last_batch_cycles_ = 0;
   double cycles_per_second_ = 0, simulation_seconds_ = 0;
   bool step_ = false;
   std::optional<Grab> grab_;

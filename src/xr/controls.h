@@ -14,9 +14,9 @@ namespace tsg {
 
 // The actions, each on both hands (subaction paths /user/hand/left and /user/hand/right).
 enum class VrControl { aim, grip, grab, squeeze, menu, vibrate };
-inline constexpr std::array<VrControl, 6> vr_controls{VrControl::aim,     VrControl::grip,
-                                                      VrControl::grab,    VrControl::squeeze,
-                                                      VrControl::menu,    VrControl::vibrate};
+inline constexpr std::array<VrControl, 6> vr_controls{VrControl::aim,  VrControl::grip,
+                                                      VrControl::grab, VrControl::squeeze,
+                                                      VrControl::menu, VrControl::vibrate};
 enum class VrControlKind { pose, boolean, scalar, vibration };
 struct VrControlInfo {
   const char* name;  // the action's name (lower case, as OpenXR wants)

@@ -40,8 +40,8 @@ TrackedHand to_tracked_hand(const XrHandJointLocationEXT (&joints)[XR_HAND_JOINT
     s[j].position = now.to_scene(Vec3d{p.position.x, p.position.y, p.position.z}) * k;
     s[j].radius = joints[j].radius * r;
     if (valid(j, orientation))
-      s[j].orientation =
-          now.orientation_in_scene(Quat{p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w});
+      s[j].orientation = now.orientation_in_scene(
+          Quat{p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w});
   }
   // The nearest ancestor valid in `bit`, or none (palm and wrist both invalid in it; their
   // positions are valid here).

@@ -36,7 +36,8 @@ void check(XrInstance instance, XrResult r, const char* call) {
 // Where the loader looks for the active runtime (OpenXR loader, Linux).
 std::string runtime_help() {
   const char* json = std::getenv("XR_RUNTIME_JSON");
-  std::string s = std::string("XR_RUNTIME_JSON is ") + (json ? std::string("'") + json + "'" : "unset");
+  std::string s = std::string("XR_RUNTIME_JSON is ") +
+                  (json ? std::string("'") + json + "'" : "unset");
   std::vector<std::string> files{"/etc/xdg/openxr/1/active_runtime.json"};
   if (const char* home = std::getenv("HOME"))
     files.insert(files.begin(), std::string(home) + "/.config/openxr/1/active_runtime.json");
@@ -170,8 +171,7 @@ void OpenXrSession::create_session(const GlxContext& gl) {
   const XrVersion ours = XR_MAKE_VERSION(epoxy_gl_version() / 10, epoxy_gl_version() % 10, 0);
   if (ours < needs.minApiVersionSupported)
     throw OpenXrUnavailable("the OpenXR runtime needs OpenGL " +
-                            std::to_string(XR_VERSION_MAJOR(needs.minApiVersionSupported)) +
-                            "." +
+                            std::to_string(XR_VERSION_MAJOR(needs.minApiVersionSupported)) + "." +
                             std::to_string(XR_VERSION_MINOR(needs.minApiVersionSupported)) +
                             ", the context has " + std::to_string(epoxy_gl_version() / 10) + "." +
                             std::to_string(epoxy_gl_version() % 10));
@@ -203,9 +203,8 @@ void OpenXrSession::create_session(const GlxContext& gl) {
         "xrCreateReferenceSpace");
 
   check(instance_,
-        xrEnumerateEnvironmentBlendModes(instance_, system_,
-                                         XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0, &count,
-                                         nullptr),
+        xrEnumerateEnvironmentBlendModes(
+            instance_, system_, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0, &count, nullptr),
         "xrEnumerateEnvironmentBlendModes");
   std::vector<XrEnvironmentBlendMode> blends(count);
   check(instance_,
@@ -219,9 +218,8 @@ void OpenXrSession::create_session(const GlxContext& gl) {
 void OpenXrSession::create_swapchains() {
   std::uint32_t count = 0;
   check(instance_,
-        xrEnumerateViewConfigurationViews(instance_, system_,
-                                          XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0, &count,
-                                          nullptr),
+        xrEnumerateViewConfigurationViews(
+            instance_, system_, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0, &count, nullptr),
         "xrEnumerateViewConfigurationViews");
   std::vector<XrViewConfigurationView> views(count, {XR_TYPE_VIEW_CONFIGURATION_VIEW});
   check(instance_,
@@ -249,8 +247,9 @@ void OpenXrSession::create_swapchains() {
   // read as sRGB, so the headset shows what the desktop window shows.
   const std::int64_t colour = first_of({GL_SRGB8_ALPHA8, GL_RGBA8});
   if (!colour) throw OpenXrError("the runtime offers no RGBA8 or SRGB8_ALPHA8 swapchain");
-  const std::int64_t depth =
-      depth_ ? first_of({GL_DEPTH_COMPONENT24, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT16}) : 0;
+  const std::int64_t depth = depth_ ? first_of({GL_DEPTH_COMPONENT24, GL_DEPTH_COMPONENT32F,
+                                                GL_DEPTH_COMPONENT16})
+                                    : 0;
   depth_ = depth != 0;
 
   const auto make = [&](std::int64_t format, XrSwapchainUsageFlags usage) {
@@ -277,8 +276,8 @@ void OpenXrSession::create_swapchains() {
     return chain;
   };
   for (int eye = 0; eye < 2; ++eye) {
-    colour_[eye] =
-        make(colour, XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT | XR_SWAPCHAIN_USAGE_SAMPLED_BIT);
+    colour_[eye] = make(colour,
+                        XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT | XR_SWAPCHAIN_USAGE_SAMPLED_BIT);
     if (depth_) depth_chain_[eye] = make(depth, XR_SWAPCHAIN_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
   }
 }
@@ -299,10 +298,10 @@ void OpenXrSession::create_actions() {
     XrActionCreateInfo a{XR_TYPE_ACTION_CREATE_INFO};
     std::strcpy(a.actionName, i.name);
     std::strcpy(a.localizedActionName, i.localized);
-    a.actionType = i.kind == VrControlKind::pose        ? XR_ACTION_TYPE_POSE_INPUT
-                   : i.kind == VrControlKind::boolean   ? XR_ACTION_TYPE_BOOLEAN_INPUT
-                   : i.kind == VrControlKind::scalar    ? XR_ACTION_TYPE_FLOAT_INPUT
-                                                        : XR_ACTION_TYPE_VIBRATION_OUTPUT;
+    a.actionType = i.kind == VrControlKind::pose      ? XR_ACTION_TYPE_POSE_INPUT
+                   : i.kind == VrControlKind::boolean ? XR_ACTION_TYPE_BOOLEAN_INPUT
+                   : i.kind == VrControlKind::scalar  ? XR_ACTION_TYPE_FLOAT_INPUT
+                                                      : XR_ACTION_TYPE_VIBRATION_OUTPUT;
     a.countSubactionPaths = 2;
     a.subactionPaths = hand_paths_.data();
     check(instance_, xrCreateAction(action_set_, &a, &actions_[std::size_t(c)]), "xrCreateAction");
@@ -344,8 +343,8 @@ void OpenXrSession::create_actions() {
   if (!hands.supportsHandTracking) return;
   auto create = get_proc<PFN_xrCreateHandTrackerEXT>(instance_, "xrCreateHandTrackerEXT");
   locate_hand_joints_ = get_proc<PFN_xrLocateHandJointsEXT>(instance_, "xrLocateHandJointsEXT");
-  destroy_hand_tracker_ =
-      get_proc<PFN_xrDestroyHandTrackerEXT>(instance_, "xrDestroyHandTrackerEXT");
+  destroy_hand_tracker_ = get_proc<PFN_xrDestroyHandTrackerEXT>(instance_,
+                                                                "xrDestroyHandTrackerEXT");
   for (int h = 0; h < 2; ++h) {
     XrHandTrackerCreateInfoEXT t{XR_TYPE_HAND_TRACKER_CREATE_INFO_EXT};
     t.hand = h == 0 ? XR_HAND_LEFT_EXT : XR_HAND_RIGHT_EXT;
@@ -361,7 +360,8 @@ std::string OpenXrSession::current_profile(Hand hand) const {
     return "";
   char buf[XR_MAX_PATH_LENGTH] = {};
   std::uint32_t n = 0;
-  if (XR_FAILED(xrPathToString(instance_, state.interactionProfile, sizeof buf, &n, buf))) return "";
+  if (XR_FAILED(xrPathToString(instance_, state.interactionProfile, sizeof buf, &n, buf)))
+    return "";
   return buf;
 }
 
@@ -424,8 +424,8 @@ std::optional<std::array<EyeView, 2>> OpenXrSession::views(XrTime time) {
   XrView views[2] = {{XR_TYPE_VIEW}, {XR_TYPE_VIEW}};
   std::uint32_t n = 0;
   check(instance_, xrLocateViews(session_, &info, &state, 2, &n, views), "xrLocateViews");
-  constexpr XrViewStateFlags both =
-      XR_VIEW_STATE_POSITION_VALID_BIT | XR_VIEW_STATE_ORIENTATION_VALID_BIT;
+  constexpr XrViewStateFlags both = XR_VIEW_STATE_POSITION_VALID_BIT |
+                                    XR_VIEW_STATE_ORIENTATION_VALID_BIT;
   if (n != 2 || (state.viewStateFlags & both) != both) return std::nullopt;
   std::array<EyeView, 2> out;
   for (int eye = 0; eye < 2; ++eye)
@@ -458,8 +458,9 @@ void OpenXrSession::release(int eye) {
   }
 }
 
-void OpenXrSession::end_frame(const Frame& frame, const std::optional<std::array<EyeView, 2>>& drawn,
-                              double near_m, double far_m) {
+void OpenXrSession::end_frame(const Frame& frame,
+                              const std::optional<std::array<EyeView, 2>>& drawn, double near_m,
+                              double far_m) {
   XrCompositionLayerProjectionView views[2] = {{XR_TYPE_COMPOSITION_LAYER_PROJECTION_VIEW},
                                                {XR_TYPE_COMPOSITION_LAYER_PROJECTION_VIEW}};
   XrCompositionLayerDepthInfoKHR depths[2] = {{XR_TYPE_COMPOSITION_LAYER_DEPTH_INFO_KHR},
@@ -509,8 +510,8 @@ void OpenXrSession::sync_actions() {
 std::optional<Pose> OpenXrSession::locate(XrSpace space, XrTime time) {
   XrSpaceLocation location{XR_TYPE_SPACE_LOCATION};
   check(instance_, xrLocateSpace(space, base_, time, &location), "xrLocateSpace");
-  constexpr XrSpaceLocationFlags both =
-      XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
+  constexpr XrSpaceLocationFlags both = XR_SPACE_LOCATION_POSITION_VALID_BIT |
+                                        XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
   if ((location.locationFlags & both) != both) return std::nullopt;
   return to_pose(location.pose);
 }

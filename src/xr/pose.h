@@ -24,9 +24,7 @@ inline Quat multiply(const Quat& a, const Quat& b) {
 }
 inline Quat conjugate(const Quat& q) { return {-q[0], -q[1], -q[2], q[3]}; }
 // The rotation by `angle` radians about the room's vertical (+y).
-inline Quat yaw_rotation(double angle) {
-  return {0, std::sin(angle / 2), 0, std::cos(angle / 2)};
-}
+inline Quat yaw_rotation(double angle) { return {0, std::sin(angle / 2), 0, std::cos(angle / 2)}; }
 // v rotated by the unit quaternion q.
 inline Vec3d rotate(const Quat& q, Vec3d v) {
   const Vec3d u{q[0], q[1], q[2]};

@@ -44,10 +44,22 @@ Quat RoomPlacement::orientation_in_scene(const Quat& room) const {
 Mat4 RoomPlacement::matrix() const {
   const double s = metres_per_unit, c = std::cos(yaw) * s, n = std::sin(yaw) * s;
   // Columns: the images of the scene's x, y, z axes, then the offset.
-  return {float(c),        0, float(-n),       0,  //
-          0,               float(s), 0,        0,  //
-          float(n),        0, float(c),        0,  //
-          float(offset.x), float(offset.y), float(offset.z), 1};
+  return {float(c),
+          0,
+          float(-n),
+          0,  //
+          0,
+          float(s),
+          0,
+          0,  //
+          float(n),
+          0,
+          float(c),
+          0,  //
+          float(offset.x),
+          float(offset.y),
+          float(offset.z),
+          1};
 }
 
 RoomPlacement hands_placement(const HandConfig& hands, Vec3d at) {
@@ -68,8 +80,7 @@ RoomPlacement magnified_placement(const std::vector<Vec3d>& points, double magni
   return centred(magnification * length_m, centre_of(points), at);
 }
 
-RoomPlacement recentred(const RoomPlacement& p, Vec3d centre, const Pose& head,
-                        double distance_m) {
+RoomPlacement recentred(const RoomPlacement& p, Vec3d centre, const Pose& head, double distance_m) {
   // The head's forward direction (-z) flattened onto the floor.
   Vec3d forward = rotate(head.orientation, Vec3d{0, 0, -1});
   forward.y = 0;

@@ -16,7 +16,7 @@ namespace tsg {
 
 // Where the scene's centre (or the hands table's tracking origin) starts, room metres: in front
 // of a user standing at the origin and looking along -z, at a table's height.
-inline constexpr Vec3d table_point{0, 1.1, -0.45};
+inline constexpr Vec3d table_point{0, 1.3, -0.6};
 
 struct RoomPlacement {
   double metres_per_unit = 1;  // room metres per simulation length
@@ -26,7 +26,7 @@ struct RoomPlacement {
   Vec3d to_room(Vec3d scene) const;
   Vec3d to_scene(Vec3d room) const;
   Quat orientation_in_scene(const Quat& room) const;  // turned into the scene's axes
-  Mat4 matrix() const;                    // scene -> room, column-major
+  Mat4 matrix() const;                                // scene -> room, column-major
 };
 
 // The hands table's mapping (simulation = origin + scale x tracking), its tracking origin at

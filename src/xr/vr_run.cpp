@@ -15,11 +15,10 @@
 #include "core/error.h"
 #include "interact/haptic_device.h"
 #include "session/clock.h"
-#include "session/live_run.h"
-#include "session/pacer.h"
 #include "session/scene_backend.h"
 #include "view/appearance.h"
 #include "view/renderer.h"
+#include "view/view_session.h"
 #include "view/viewer.h"
 #include "xr/frame_budget.h"
 #include "xr/hand_tracking.h"
@@ -67,8 +66,7 @@ struct Window {
     window = glfwCreateWindow(width, height, "tsg vr (left eye)", nullptr, nullptr);
     if (!window) {
       glfwTerminate();
-      throw DisplayError("no OpenGL 4.1 core context (GLX) on the display " +
-                         std::string(display));
+      throw DisplayError("no OpenGL 4.1 core context (GLX) on the display " + std::string(display));
     }
     glfwMakeContextCurrent(window);
     glfwSwapInterval(0);  // the runtime paces the frames
@@ -148,9 +146,10 @@ RoomPlacement first_placement(const Scene& scene, const std::string& scale) {
   char* end = nullptr;
   const double s = std::strtod(scale.c_str(), &end);
   if (scale.empty() || *end || !(std::isfinite(s) && s > 0))
-    throw ParameterError("--scale must be fit, hands or a magnification > 0 (room metres per "
-                         "real metre, e.g. 4e5), got '" +
-                         scale + "'");
+    throw ParameterError(
+        "--scale must be fit, hands or a magnification > 0 (room metres per "
+        "real metre, e.g. 4e5), got '" +
+        scale + "'");
   return magnified_placement(particles, s, scene.units.diameter_m);
 }
 
@@ -187,15 +186,22 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
     const std::string recording = "recording:";
     source = open_tracking_source(o.hands.rfind(recording, 0) == 0
                                       ? o.hands.substr(recording.size())
-                                      : o.hands.rfind("procedural:", 0) == 0 ? o.hands : "");
+                                  : o.hands.rfind("procedural:", 0) == 0 ? o.hands
+                                                                         : "");
     if (!source)
-      throw ParameterError("--hands must be openxr, controllers, recording:FILE or "
-                           "procedural:NAME, got '" +
-                           o.hands + "'");
+      throw ParameterError(
+          "--hands must be openxr, controllers, recording:FILE or "
+          "procedural:NAME, got '" +
+          o.hands + "'");
   }
-  if (o.cycles_per_frame) scene.hands.cycles_per_frame = *o.cycles_per_frame;
-  std::unique_ptr<HapticDevice> glove = open_haptic_device(o.haptic_device);
-  const BackendFactory backend = scene_backend(scene, o.backend);
+  // The scene's hands pace: cycles_per_frame cycles per 1 / frame_rate of display time.
+  ViewSettings settings;
+  settings.backend = o.backend;
+  settings.haptic_device = o.haptic_device;
+  settings.cycles_per_frame = o.cycles_per_frame.value_or(scene.hands.cycles_per_frame);
+  settings.frame_rate_hz = scene.hands.frame_rate_hz;
+  settings.wait_for_batch = false;
+  settings.out_dir = o.out_dir;
 
   Window window(o.mirror, 960, 540);
   const GlxContext glx = window.glx();
@@ -203,11 +209,8 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
   std::array<EyeTarget, 2> eyes;
 
   ManualClock clock;
-  Pacer pacer(clock, 1 / scene.hands.frame_rate_hz, scene.hands.cycles_per_frame);
   CycleBudget budget(1 / 90.0);
-  std::unique_ptr<LiveRun> live;
-  NodeState state;
-  std::uint64_t in_flight = 0;
+  std::unique_ptr<ViewSession> session;  // made at the first frame, once the hands are seen
   Steady::time_point sampled{}, in_flight_sampled{};
   std::vector<double> frame_ms, render_ms, hands_ms, haptic_ms;
   report.held = {0, 0};
@@ -241,8 +244,9 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
     report.base_space = xr->base_space();
     report.eye_width = xr->eye_width(), report.eye_height = xr->eye_height();
     const bool tracked_hands = headset_hands && xr->hand_tracking();
-    report.hands = !headset_hands ? o.hands : tracked_hands ? "openxr hand tracking"
-                                                            : "controllers (pointer hands)";
+    report.hands = !headset_hands  ? o.hands
+                   : tracked_hands ? "openxr hand tracking"
+                                   : "controllers (pointer hands)";
     if (o.hands == "openxr" && !tracked_hands)
       event("the runtime has no XR_EXT_hand_tracking: the controllers drive pointer hands");
     if (o.depth && !xr->depth())
@@ -287,20 +291,20 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
           const std::size_t k = std::size_t(h);
           const ControllerInput c = xr->controller(h, frame.display_time);
           if (c.grip && c.squeeze > 0.5f) (k ? grips_now.right : grips_now.left) = c.grip->position;
-          if (c.menu_pressed && live) {
+          if (c.menu_pressed && session) {
             const Pose head = xr->head(frame.display_time).value_or(Pose{{0, 1.6, 0}});
-            placement = recentred(placement, centre_of(state, scene.system.nodes,
-                                                       scene.system.nodes.size()),
-                                  head);
+            placement = recentred(
+                placement,
+                centre_of(session->state(), scene.system.nodes, scene.system.nodes.size()), head);
             event("recentred");
           }
           if (!headset) continue;
           if (tracked_hands) {
             const std::optional<HandJoints> j = xr->hand_joints(h, frame.display_time);
             if (j) {
-              const TrackedHand t =
-                  to_tracked_hand(j->joints, j->active, placement,
-                                  headset->start_metres_per_unit(), headset->hand(h).skeleton);
+              const TrackedHand t = to_tracked_hand(j->joints, j->active, placement,
+                                                    headset->start_metres_per_unit(),
+                                                    headset->hand(h).skeleton);
               if (t.tracked || hand_tracked[k]) headset->set(h, t);
               hand_tracked[k] = t.tracked;
             }
@@ -317,26 +321,16 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
         grips_before = grips_now;
 
         // The simulation: take a finished batch, start the next; never wait for one.
-        if (!live) {
-          live = std::make_unique<LiveRun>(scene, backend, clock, source.get(), glove.get());
-          pacer.restart();
-          state = live->simulation().state();
+        if (!session) {
+          session = std::make_unique<ViewSession>(scene, settings, clock, std::move(source));
+          session->structure = false;
         }
-        if (report.failure.empty() && live->ready()) {
-          bool fresh = in_flight > 0;
-          try {
-            live->finish();
-          } catch (const NumericalError& e) {
-            report.failure = e.what();
-            event(std::string("the simulation failed: ") + e.what() + "; it stays paused");
-            fresh = false;
-          }
-          if (fresh) {
+        if (session->begin_frame()) {
+          if (const std::uint64_t cycles = session->last_batch_cycles()) {
             ++report.frames_with_new_state;
-            budget.batch_done(in_flight, live->last_batch_seconds());
-            hands_ms.push_back(ms_since(in_flight_sampled, live->last_batch_end()));
-            state = live->simulation().state();
-            if (const auto& hf = live->hands_frame()) {
+            budget.batch_done(cycles, session->last_batch_seconds());
+            hands_ms.push_back(ms_since(in_flight_sampled, session->last_batch_end()));
+            if (const auto& hf = session->hands_frame()) {
               report.glove_commands += hf->commands_sent;
               for (Hand h : {Hand::left, Hand::right}) {
                 const auto& hand = hf->hands[std::size_t(h)];
@@ -351,19 +345,16 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
                 }
               }
             }
-            if (LiveRun* l = live.get(); l->hands())
-              for (const std::string& e : l->hands()->events()) event(e);
-            if (live->hands()) live->hands()->events().clear();
           }
-          in_flight = 0;
-          if (report.failure.empty()) {
-            const Tick tick = pacer.tick(budget.cycles());
-            in_flight = tick.cycles;
-            in_flight_sampled = sampled;
-            report.cycles += in_flight;
-            if (in_flight) ++report.batches;
-            live->start(in_flight);
+          for (const std::string& e : session->hand_events) event(e);
+          session->hand_events.clear();
+          if (!session->failure.empty() && report.failure.empty()) {
+            report.failure = session->failure;
+            event("the simulation failed: " + report.failure + "; it stays paused");
           }
+          session->end_frame(budget.cycles());
+          in_flight_sampled = sampled;
+          ++report.batches;
         }
 
         // Both eyes from the last finished snapshot.
@@ -371,9 +362,7 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
         if (frame.should_render) views = xr->views(frame.display_time);
         if (views) {
           const Steady::time_point r0 = Steady::now();
-          const DrawList list = make_draw_list(
-              live->scene().system, state,
-              node_colours(live->scene(), state, ColourBy::object), false);
+          const DrawList list = session->draw_list();
           for (int eye = 0; eye < 2; ++eye) {
             const auto [colour, depth] = xr->acquire(eye);
             eyes[eye].bind(colour, depth, xr->eye_width(), xr->eye_height());
@@ -415,12 +404,11 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
       std::this_thread::sleep_for(std::chrono::duration<double>(o.retry_s));
     }
   }
-  if (live && report.failure.empty()) {
-    try {
-      live->finish();
-    } catch (const NumericalError& e) {
-      report.failure = e.what();
-    }
+  if (session) {
+    session->settings().wait_for_batch = true;
+    session->begin_frame();  // the batch in flight
+    report.cycles = session->cycle();
+    if (report.failure.empty()) report.failure = session->failure;
   }
   report.simulated_s = last_clock_s;
   report.frame_ms = summarise(frame_ms);

@@ -17,17 +17,18 @@
 namespace tsg {
 
 struct VrOptions {
-  std::string backend;          // empty: the scene's
+  std::string backend;           // empty: the scene's
   std::string hands = "openxr";  // openxr | controllers | recording:FILE | procedural:NAME
-  std::string haptic_device;    // the glove: a serial port, log:FILE, sim; empty: none
+  std::string haptic_device;     // the glove: a serial port, log:FILE, sim; empty: none
   // "fit" (the scene's bounding box 1 m long), "hands" (the scene's [hands] mapping: recorded
   // hands reach the same places), or a magnification (room metres per real metre).
   std::string scale = "fit";
-  std::optional<std::uint64_t> frames;   // stop after this many frames (empty: until exit)
+  std::optional<std::uint64_t> frames;            // stop after this many frames (empty: until exit)
   std::optional<std::uint64_t> cycles_per_frame;  // empty: the scene's hands table's
-  bool mirror = false;                   // show the left eye in a desktop window
-  bool depth = true;                     // submit depth where the runtime takes it
-  double retry_s = 0.5;                  // between tries when the headset or runtime is away
+  bool mirror = false;                            // show the left eye in a desktop window
+  bool depth = true;                              // submit depth where the runtime takes it
+  double retry_s = 0.5;            // between tries when the headset or runtime is away
+  std::string out_dir = "out/vr";  // recordings started from the panel
 };
 
 struct Percentiles {
@@ -45,9 +46,9 @@ struct VrReport {
   std::uint64_t cycles = 0, batches = 0, sessions = 0, sessions_lost = 0;
   std::uint64_t vibrations = 0;  // xrApplyHapticFeedback calls
   std::uint64_t glove_commands = 0;
-  Percentiles frame_ms;             // from one xrWaitFrame's return to the next
-  Percentiles render_ms;            // both eyes drawn (glFinish included)
-  Percentiles hands_latency_ms;     // tracking sample -> the batch that moved the hand particles ended
+  Percentiles frame_ms;          // from one xrWaitFrame's return to the next
+  Percentiles render_ms;         // both eyes drawn (glFinish included)
+  Percentiles hands_latency_ms;  // tracking sample -> the batch that moved the hand particles ended
   Percentiles haptic_latency_ms;    // tracking sample -> the haptic command sent for its batch
   double cycles_per_frame = 0;      // mean
   double simulated_s = 0;           // clock time the scene ran (the scene's pace)
