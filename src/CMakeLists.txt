@@ -136,9 +136,10 @@ add_library(tsg_xr
   xr/openxr_session.cpp
   xr/room.cpp
   xr/stereo.cpp
+  xr/vr_panel.cpp
   xr/vr_run.cpp)
 target_link_libraries(tsg_xr PUBLIC tsg_view tsg_session tsg_interact OpenXR::headers
-                      PRIVATE tsg_backends OpenXR::openxr_loader PkgConfig::epoxy glfw X11::X11
+                      PRIVATE tsg_backends OpenXR::openxr_loader PkgConfig::epoxy glfw PkgConfig::imgui X11::X11
                       Threads::Threads)
 
 add_subdirectory(app)

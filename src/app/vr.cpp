@@ -81,6 +81,7 @@ void add_vr_command(CLI::App& app) {
                          {"sessions", r.sessions},
                          {"sessions_lost", r.sessions_lost},
                          {"events", r.events},
+                         {"paused", r.paused},
                          {"failure", r.failure}});
     if (!r.failure.empty()) throw NumericalError(r.failure, 0, 0);
   });

@@ -247,39 +247,45 @@ void OpenXrSession::create_swapchains() {
   // read as sRGB, so the headset shows what the desktop window shows.
   const std::int64_t colour = first_of({GL_SRGB8_ALPHA8, GL_RGBA8});
   if (!colour) throw OpenXrError("the runtime offers no RGBA8 or SRGB8_ALPHA8 swapchain");
+  colour_format_ = colour;
   const std::int64_t depth = depth_ ? first_of({GL_DEPTH_COMPONENT24, GL_DEPTH_COMPONENT32F,
                                                 GL_DEPTH_COMPONENT16})
                                     : 0;
   depth_ = depth != 0;
 
-  const auto make = [&](std::int64_t format, XrSwapchainUsageFlags usage) {
-    XrSwapchainCreateInfo info{XR_TYPE_SWAPCHAIN_CREATE_INFO};
-    info.usageFlags = usage;
-    info.format = format;
-    info.sampleCount = 1;
-    info.width = std::uint32_t(width_);
-    info.height = std::uint32_t(height_);
-    info.faceCount = 1;
-    info.arraySize = 1;
-    info.mipCount = 1;
-    Chain chain;
-    check(instance_, xrCreateSwapchain(session_, &info, &chain.handle), "xrCreateSwapchain");
-    std::uint32_t n = 0;
-    check(instance_, xrEnumerateSwapchainImages(chain.handle, 0, &n, nullptr),
-          "xrEnumerateSwapchainImages");
-    std::vector<XrSwapchainImageOpenGLKHR> images(n, {XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR});
-    check(instance_,
-          xrEnumerateSwapchainImages(chain.handle, n, &n,
-                                     reinterpret_cast<XrSwapchainImageBaseHeader*>(images.data())),
-          "xrEnumerateSwapchainImages");
-    for (const auto& image : images) chain.images.push_back(image.image);
-    return chain;
-  };
   for (int eye = 0; eye < 2; ++eye) {
-    colour_[eye] = make(colour,
-                        XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT | XR_SWAPCHAIN_USAGE_SAMPLED_BIT);
-    if (depth_) depth_chain_[eye] = make(depth, XR_SWAPCHAIN_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
+    colour_[eye] = make_chain(
+        colour, XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT | XR_SWAPCHAIN_USAGE_SAMPLED_BIT, width_,
+        height_);
+    if (depth_)
+      depth_chain_[eye] = make_chain(depth, XR_SWAPCHAIN_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, width_,
+                                     height_);
   }
+}
+
+OpenXrSession::Chain OpenXrSession::make_chain(std::int64_t format, XrSwapchainUsageFlags usage,
+                                               int width, int height) {
+  XrSwapchainCreateInfo info{XR_TYPE_SWAPCHAIN_CREATE_INFO};
+  info.usageFlags = usage;
+  info.format = format;
+  info.sampleCount = 1;
+  info.width = std::uint32_t(width);
+  info.height = std::uint32_t(height);
+  info.faceCount = 1;
+  info.arraySize = 1;
+  info.mipCount = 1;
+  Chain chain;
+  check(instance_, xrCreateSwapchain(session_, &info, &chain.handle), "xrCreateSwapchain");
+  std::uint32_t n = 0;
+  check(instance_, xrEnumerateSwapchainImages(chain.handle, 0, &n, nullptr),
+        "xrEnumerateSwapchainImages");
+  std::vector<XrSwapchainImageOpenGLKHR> images(n, {XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR});
+  check(instance_,
+        xrEnumerateSwapchainImages(chain.handle, n, &n,
+                                   reinterpret_cast<XrSwapchainImageBaseHeader*>(images.data())),
+        "xrEnumerateSwapchainImages");
+  for (const auto& image : images) chain.images.push_back(image.image);
+  return chain;
 }
 
 void OpenXrSession::create_actions() {
@@ -435,39 +441,60 @@ std::optional<std::array<EyeView, 2>> OpenXrSession::views(XrTime time) {
   return out;
 }
 
+unsigned OpenXrSession::next_image(Chain& chain) {
+  if (chain.handle == XR_NULL_HANDLE) return 0;
+  XrSwapchainImageAcquireInfo acquire{XR_TYPE_SWAPCHAIN_IMAGE_ACQUIRE_INFO};
+  check(instance_, xrAcquireSwapchainImage(chain.handle, &acquire, &chain.acquired),
+        "xrAcquireSwapchainImage");
+  XrSwapchainImageWaitInfo wait{XR_TYPE_SWAPCHAIN_IMAGE_WAIT_INFO};
+  wait.timeout = XR_INFINITE_DURATION;
+  check(instance_, xrWaitSwapchainImage(chain.handle, &wait), "xrWaitSwapchainImage");
+  return chain.images.at(chain.acquired);
+}
+
+void OpenXrSession::release_image(Chain& chain) {
+  if (chain.handle == XR_NULL_HANDLE) return;
+  XrSwapchainImageReleaseInfo release{XR_TYPE_SWAPCHAIN_IMAGE_RELEASE_INFO};
+  check(instance_, xrReleaseSwapchainImage(chain.handle, &release), "xrReleaseSwapchainImage");
+}
+
 std::pair<unsigned, unsigned> OpenXrSession::acquire(int eye) {
-  const auto next = [&](Chain& chain) -> unsigned {
-    if (chain.handle == XR_NULL_HANDLE) return 0;
-    XrSwapchainImageAcquireInfo acquire{XR_TYPE_SWAPCHAIN_IMAGE_ACQUIRE_INFO};
-    check(instance_, xrAcquireSwapchainImage(chain.handle, &acquire, &chain.acquired),
-          "xrAcquireSwapchainImage");
-    XrSwapchainImageWaitInfo wait{XR_TYPE_SWAPCHAIN_IMAGE_WAIT_INFO};
-    wait.timeout = XR_INFINITE_DURATION;
-    check(instance_, xrWaitSwapchainImage(chain.handle, &wait), "xrWaitSwapchainImage");
-    return chain.images.at(chain.acquired);
-  };
-  const unsigned colour = next(colour_[eye]);
-  return {colour, next(depth_chain_[eye])};
+  const unsigned colour = next_image(colour_[eye]);
+  return {colour, next_image(depth_chain_[eye])};
 }
 
 void OpenXrSession::release(int eye) {
-  for (Chain* chain : {&colour_[eye], &depth_chain_[eye]}) {
-    if (chain->handle == XR_NULL_HANDLE) continue;
-    XrSwapchainImageReleaseInfo release{XR_TYPE_SWAPCHAIN_IMAGE_RELEASE_INFO};
-    check(instance_, xrReleaseSwapchainImage(chain->handle, &release), "xrReleaseSwapchainImage");
+  release_image(colour_[eye]);
+  release_image(depth_chain_[eye]);
+}
+
+unsigned OpenXrSession::acquire_quad(int width, int height) {
+  if (quad_.handle == XR_NULL_HANDLE) {
+    quad_ = make_chain(colour_format_,
+                       XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT | XR_SWAPCHAIN_USAGE_SAMPLED_BIT,
+                       width, height);
+    quad_width_ = width, quad_height_ = height;
   }
+  return next_image(quad_);
+}
+
+void OpenXrSession::release_quad() {
+  release_image(quad_);
+  quad_ready_ = true;
 }
 
 void OpenXrSession::end_frame(const Frame& frame,
                               const std::optional<std::array<EyeView, 2>>& drawn, double near_m,
-                              double far_m) {
+                              double far_m, const std::optional<QuadLayer>& quad) {
   XrCompositionLayerProjectionView views[2] = {{XR_TYPE_COMPOSITION_LAYER_PROJECTION_VIEW},
                                                {XR_TYPE_COMPOSITION_LAYER_PROJECTION_VIEW}};
   XrCompositionLayerDepthInfoKHR depths[2] = {{XR_TYPE_COMPOSITION_LAYER_DEPTH_INFO_KHR},
                                               {XR_TYPE_COMPOSITION_LAYER_DEPTH_INFO_KHR}};
   XrCompositionLayerProjection layer{XR_TYPE_COMPOSITION_LAYER_PROJECTION};
-  const XrCompositionLayerBaseHeader* layers[1] = {
-      reinterpret_cast<const XrCompositionLayerBaseHeader*>(&layer)};
+  XrCompositionLayerQuad panel{XR_TYPE_COMPOSITION_LAYER_QUAD};
+  const XrCompositionLayerBaseHeader* layers[2] = {
+      reinterpret_cast<const XrCompositionLayerBaseHeader*>(&layer),
+      reinterpret_cast<const XrCompositionLayerBaseHeader*>(&panel)};
   XrFrameEndInfo end{XR_TYPE_FRAME_END_INFO};
   end.displayTime = frame.display_time;
   end.environmentBlendMode = blend_;
@@ -493,6 +520,16 @@ void OpenXrSession::end_frame(const Frame& frame,
     layer.views = views;
     end.layerCount = 1;
     end.layers = layers;
+    if (quad && quad_ready_) {
+      panel.layerFlags = XR_COMPOSITION_LAYER_BLEND_TEXTURE_SOURCE_ALPHA_BIT;
+      panel.space = base_;
+      panel.eyeVisibility = XR_EYE_VISIBILITY_BOTH;
+      panel.subImage.swapchain = quad_.handle;
+      panel.subImage.imageRect = {{0, 0}, {quad_width_, quad_height_}};
+      panel.pose = to_xr(quad->pose);
+      panel.size = {float(quad->width_m), float(quad->height_m)};
+      end.layerCount = 2;
+    }
   }
   check(instance_, xrEndFrame(session_, &end), "xrEndFrame");
 }

@@ -67,6 +67,11 @@ struct ControllerInput {
   bool menu_pressed = false;  // went down since the last sync
 };
 
+struct QuadLayer {
+  Pose pose;  // room
+  double width_m = 0, height_m = 0;
+};
+
 struct HandJoints {
   bool active = false;
   XrHandJointLocationEXT joints[XR_HAND_JOINT_COUNT_EXT]{};
@@ -107,9 +112,13 @@ class OpenXrSession {
   // The eye's next swapchain images (OpenGL texture names; depth 0 without depth).
   std::pair<unsigned, unsigned> acquire(int eye);
   void release(int eye);
-  // Submits the projection layer of `drawn` views (none: zero layers).
+  // The panel's quad layer: its swapchain (made on first use), the next image to draw into.
+  unsigned acquire_quad(int width, int height);
+  void release_quad();
+  // Submits the projection layer of `drawn` views (none: zero layers) and, when given and its
+  // swapchain has an image, the quad layer in front of it.
   void end_frame(const Frame& frame, const std::optional<std::array<EyeView, 2>>& drawn,
-                 double near_m, double far_m);
+                 double near_m, double far_m, const std::optional<QuadLayer>& quad = {});
 
   void sync_actions();
   ControllerInput controller(Hand hand, XrTime time);
@@ -123,6 +132,10 @@ class OpenXrSession {
   void create_session(const GlxContext& gl);
   void create_swapchains();
   void create_actions();
+  struct Chain;
+  Chain make_chain(std::int64_t format, XrSwapchainUsageFlags usage, int width, int height);
+  unsigned next_image(Chain& chain);
+  void release_image(Chain& chain);
   std::optional<Pose> locate(XrSpace space, XrTime time);
 
   XrInstance instance_ = XR_NULL_HANDLE;
@@ -141,6 +154,10 @@ class OpenXrSession {
     std::uint32_t acquired = 0;
   };
   std::array<Chain, 2> colour_{}, depth_chain_{};
+  Chain quad_;
+  int quad_width_ = 0, quad_height_ = 0;
+  bool quad_ready_ = false;  // an image released: the layer can be shown
+  std::int64_t colour_format_ = 0;
   XrActionSet action_set_ = XR_NULL_HANDLE;
   std::array<XrAction, vr_controls.size()> actions_{};
   std::array<XrPath, 2> hand_paths_{};

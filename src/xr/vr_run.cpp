@@ -24,6 +24,7 @@
 #include "xr/hand_tracking.h"
 #include "xr/headset_hands.h"
 #include "xr/openxr_session.h"
+#include "xr/vr_panel.h"
 
 namespace tsg {
 namespace {
@@ -207,6 +208,7 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
   const GlxContext glx = window.glx();
   Renderer renderer;
   std::array<EyeTarget, 2> eyes;
+  VrPanel panel;
 
   ManualClock clock;
   CycleBudget budget(1 / 90.0);
@@ -287,9 +289,14 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
         // Input at the display time.
         xr->sync_actions();
         Grips grips_now;
+        const std::array<ControllerInput, 2> controllers{
+            xr->controller(Hand::left, frame.display_time),
+            xr->controller(Hand::right, frame.display_time)};
+        const Quad quad = panel_quad(controllers[0].grip, VrPanel::width_m, VrPanel::height_m);
+        const bool on_panel = panel.point(quad, controllers[1].aim, controllers[1].grab > 0.5f);
         for (Hand h : {Hand::left, Hand::right}) {
           const std::size_t k = std::size_t(h);
-          const ControllerInput c = xr->controller(h, frame.display_time);
+          const ControllerInput& c = controllers[k];
           if (c.grip && c.squeeze > 0.5f) (k ? grips_now.right : grips_now.left) = c.grip->position;
           if (c.menu_pressed && session) {
             const Pose head = xr->head(frame.display_time).value_or(Pose{{0, 1.6, 0}});
@@ -311,7 +318,8 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
           } else if (c.aim) {
             // The pointer hand's index tip 3 cm ahead of the controller along its aim.
             const Vec3d tip = c.aim->position + rotate(c.aim->orientation, Vec3d{0, 0, -0.03});
-            headset->point(h, placement, tip, c.grab > 0.5f);
+            // The trigger belongs to the panel while the right ray points at it.
+            headset->point(h, placement, tip, c.grab > 0.5f && !(on_panel && h == Hand::right));
           } else {
             headset->lose(h);
           }
@@ -352,6 +360,10 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
             report.failure = session->failure;
             event("the simulation failed: " + report.failure + "; it stays paused");
           }
+          // The panel changes the idle simulation: drawn only between a batch and the next.
+          panel.draw(*session, xr->acquire_quad(VrPanel::width_px, VrPanel::height_px),
+                     frame.period_s);
+          xr->release_quad();
           session->end_frame(budget.cycles());
           in_flight_sampled = sampled;
           ++report.batches;
@@ -388,7 +400,8 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
         } else {
           ++report.frames_not_rendered;
         }
-        xr->end_frame(frame, views, near_m, far_m);
+        xr->end_frame(frame, views, near_m, far_m,
+                      QuadLayer{quad.pose, quad.width_m, quad.height_m});
         if (o.mirror) {
           glfwSwapBuffers(window.window);
           glfwPollEvents();
@@ -408,6 +421,7 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
     session->settings().wait_for_batch = true;
     session->begin_frame();  // the batch in flight
     report.cycles = session->cycle();
+    report.paused = session->paused;
     if (report.failure.empty()) report.failure = session->failure;
   }
   report.simulated_s = last_clock_s;

@@ -55,6 +55,7 @@ struct VrReport {
   std::vector<std::size_t> held;    // per hand (left, right): the most particles held at once
   std::vector<std::string> events;  // session, tracking and grab events, in order
   std::string failure;              // a numerical failure of the simulation (it then pauses)
+  bool paused = false;              // at the end (the panel's pause)
 };
 
 // Throws DisplayError (no X display or OpenGL 4.1), OpenXrUnavailable (no runtime: the message
