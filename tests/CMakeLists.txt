@@ -102,6 +102,14 @@ target_compile_definitions(tsg_view_tests PRIVATE
                            TSG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
-tsg_test(tsg_xr_tests
-  xr/test_xr.cpp)
-target_link_libraries(tsg_xr_tests PRIVATE tsg_xr)
+# VR above the OpenXR API, and `tsg vr` end to end through Debian's loader against our test
+# runtime (a module found through the manifest XR_RUNTIME_JSON names; tests/xr/runtime).
+add_subdirectory(xr/runtime)
+tsg_test(tsg_xr_tests OPENGL
+  xr/test_xr.cpp
+  xr/test_vr_runtime.cpp)
+target_link_libraries(tsg_xr_tests PRIVATE tsg_xr nlohmann_json::nlohmann_json)
+target_compile_definitions(tsg_xr_tests PRIVATE TSG_BINARY="$<TARGET_FILE:tsg>"
+                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+                           TSG_XR_TEST_RUNTIME_JSON="${CMAKE_CURRENT_BINARY_DIR}/xr/runtime/tsg_test_runtime.json")
+add_dependencies(tsg_xr_tests tsg tsg_xr_test_runtime)

@@ -1,7 +1,7 @@
 #include "xr/vr_panel.h"
 
-#include <epoxy/gl.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <epoxy/gl.h>
 #include <imgui.h>
 
 #include <cfloat>
@@ -17,8 +17,8 @@ std::optional<std::array<double, 2>> quad_pixel(const Quad& quad, const Pose& ai
   if (std::abs(facing) < 1e-9) return std::nullopt;
   const double t = dot(quad.pose.position - aim.position, normal) / facing;
   if (t <= 0) return std::nullopt;
-  const Vec3d local =
-      rotate(conjugate(quad.pose.orientation), aim.position + direction * t - quad.pose.position);
+  const Vec3d local = rotate(conjugate(quad.pose.orientation),
+                             aim.position + direction * t - quad.pose.position);
   const double u = local.x / quad.width_m + 0.5, v = 0.5 - local.y / quad.height_m;
   if (u < 0 || u > 1 || v < 0 || v > 1) return std::nullopt;
   return std::array<double, 2>{u * width, v * height};
@@ -78,7 +78,7 @@ void VrPanel::draw(ViewSession& session, unsigned texture, double frame_s) {
   ImGui_ImplOpenGL3_NewFrame();
   ImGui::NewFrame();
   panel_.draw(session);  // its window 340 x 560 at (10, 10): the texture's size less a margin
-  if (mouse_) {  // where the ray points
+  if (mouse_) {          // where the ray points
     ImGui::GetForegroundDrawList()->AddCircleFilled(io.MousePos, 5, IM_COL32(255, 220, 80, 255));
   }
   ImGui::Render();

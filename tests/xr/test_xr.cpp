@@ -109,9 +109,9 @@ TEST(Room, RecentringPutsTheSceneInFrontOfTheHead) {
   const RoomPlacement p = recentred(fitted_placement({{0, 0, 0}, {100, 0, 0}}), {50, 0, 0}, head);
   EXPECT_NEAR(norm(p.to_room({50, 0, 0}) - Vec3d{0.5, 1.4, 2}), 0, 1e-9);
   // The scene's -z now points away from the user, along -x.
-  EXPECT_NEAR(norm(p.to_room({50, 0, -1}) - p.to_room({50, 0, 0}) -
-                   Vec3d{-p.metres_per_unit, 0, 0}),
-              0, 1e-9);
+  EXPECT_NEAR(
+      norm(p.to_room({50, 0, -1}) - p.to_room({50, 0, 0}) - Vec3d{-p.metres_per_unit, 0, 0}), 0,
+      1e-9);
 }
 
 TEST(Room, GripsDragTurnAndScaleWithTheSceneUnderThem) {
@@ -143,8 +143,7 @@ void locate(const HandSkeleton& s, XrHandJointLocationEXT (&out)[XR_HAND_JOINT_C
                            XR_SPACE_LOCATION_ORIENTATION_VALID_BIT |
                            XR_SPACE_LOCATION_POSITION_TRACKED_BIT |
                            XR_SPACE_LOCATION_ORIENTATION_TRACKED_BIT;
-    out[j].pose.position = {float(s[j].position.x), float(s[j].position.y),
-                            float(s[j].position.z)};
+    out[j].pose.position = {float(s[j].position.x), float(s[j].position.y), float(s[j].position.z)};
     out[j].pose.orientation = {float(s[j].orientation[0]), float(s[j].orientation[1]),
                                float(s[j].orientation[2]), float(s[j].orientation[3])};
     out[j].radius = float(s[j].radius);
@@ -180,19 +179,21 @@ TEST(HandTracking, InvalidJointsBorrowFromTheirAncestorsAndALostHandFreezes) {
   const HandSkeleton now = procedural_hand(Hand::left, {0.2, 0.1, 0});  // moved by (0.2, 0.1, 0)
   XrHandJointLocationEXT joints[XR_HAND_JOINT_COUNT_EXT]{};
   locate(now, joints);
-  joints[index_tip].locationFlags = 0;           // position and orientation lost
-  joints[index_distal].locationFlags &= ~XrSpaceLocationFlags(XR_SPACE_LOCATION_ORIENTATION_VALID_BIT);
+  joints[index_tip].locationFlags = 0;  // position and orientation lost
+  joints[index_distal].locationFlags &= ~XrSpaceLocationFlags(
+      XR_SPACE_LOCATION_ORIENTATION_VALID_BIT);
   TrackedHand t = to_tracked_hand(joints, true, p, 1, last);
   ASSERT_TRUE(t.tracked);
   // The tip keeps its offset from its nearest valid ancestor (the distal joint) of last time.
-  EXPECT_NEAR(norm(t.skeleton[index_tip].position -
-                   (now[index_distal].position + last[index_tip].position -
-                    last[index_distal].position)),
-              0, 1e-6);
+  EXPECT_NEAR(
+      norm(t.skeleton[index_tip].position -
+           (now[index_distal].position + last[index_tip].position - last[index_distal].position)),
+      0, 1e-6);
   EXPECT_EQ(t.skeleton[index_tip].radius, last[index_tip].radius);
   // Orientations from the nearest ancestor with a valid one (the intermediate joint).
   for (int k = 0; k < 4; ++k) {
-    EXPECT_NEAR(t.skeleton[index_distal].orientation[k], now[index_intermediate].orientation[k], 1e-6);
+    EXPECT_NEAR(t.skeleton[index_distal].orientation[k], now[index_intermediate].orientation[k],
+                1e-6);
     EXPECT_NEAR(t.skeleton[index_tip].orientation[k], now[index_intermediate].orientation[k], 1e-6);
   }
   // A joint never seen sits on its ancestor.
@@ -231,8 +232,7 @@ TEST(Controls, EveryProfileBindsAimGripGrabAndVibrationOnBothHands) {
     for (const char* hand : {"/user/hand/left/", "/user/hand/right/"})
       for (VrControl c : {VrControl::aim, VrControl::grip, VrControl::grab, VrControl::vibrate}) {
         bool found = false;
-        for (const VrBinding& b : p.bindings)
-          found |= b.control == c && b.path.rfind(hand, 0) == 0;
+        for (const VrBinding& b : p.bindings) found |= b.control == c && b.path.rfind(hand, 0) == 0;
         EXPECT_TRUE(found) << p.profile << " " << hand << info(c).name;
       }
     std::set<std::string> paths;
