@@ -16,9 +16,11 @@ double smoothed(double average, double value) {
 
 }  // namespace
 
-CycleBudget::CycleBudget(double period_s, double share) : period_s_(period_s), share_(share) {
+CycleBudget::CycleBudget(double period_s, double share, double floor)
+    : period_s_(period_s), share_(share), floor_(floor) {
   set_period(period_s);
-  if (!(share > 0 && share <= 1)) throw ParameterError("the frame's share must be in (0, 1]");
+  if (!(share > 0 && share <= 1 && floor > 0 && floor <= share))
+    throw ParameterError("the frame's shares must satisfy 0 < floor <= share <= 1");
 }
 
 void CycleBudget::set_period(double period_s) {
@@ -28,8 +30,9 @@ void CycleBudget::set_period(double period_s) {
 }
 
 void CycleBudget::batch_done(std::uint64_t cycles, double wall_s) {
-  if (cycles == 0 || !(wall_s >= 0)) return;
-  per_cycle_s_ = smoothed(per_cycle_s_, wall_s / double(cycles));
+  if (cycles == 0 || !(wall_s > 0)) return;
+  last_cycles_ = cycles;
+  last_wall_s_ = wall_s;
 }
 
 void CycleBudget::rendered(double wall_s) {
@@ -37,9 +40,11 @@ void CycleBudget::rendered(double wall_s) {
 }
 
 std::uint64_t CycleBudget::cycles() const {
-  if (per_cycle_s_ <= 0) return 1;
-  const double free_s = share_ * period_s_ - render_s_;
-  const double n = std::floor(free_s / per_cycle_s_);
+  if (last_cycles_ == 0) return 1;
+  const double free_s = std::max(share_ * period_s_ - render_s_, floor_ * period_s_);
+  const double last = double(last_cycles_);
+  const double n = std::clamp(std::floor(last * free_s / last_wall_s_), std::floor(last / 2),
+                              2 * last + 1);
   return n < 1 ? 1 : n > 1e9 ? 1000000000 : std::uint64_t(n);
 }
 

@@ -271,20 +271,34 @@ TEST(Controls, TheStrongestSiteVibratesTheController) {
 TEST(FrameBudget, CyclesFillWhatRenderingLeavesOfThePeriod) {
   CycleBudget b(1 / 90.0);
   EXPECT_EQ(b.cycles(), 1u);  // nothing measured yet
-  b.batch_done(100, 0.01);    // 0.1 ms per cycle
+  b.batch_done(100, 0.01);    // 100 cycles in 10 ms
   b.rendered(0.003);
-  // 0.8 x 11.11 ms - 3 ms = 5.89 ms: 58 cycles of 0.1 ms.
+  // 0.8 x 11.11 ms - 3 ms = 5.89 ms free: 100 x 5.89 / 10 = 58.9 cycles.
   EXPECT_EQ(b.cycles(), 58u);
-  // Slower cycles lower it, smoothed with weight 1/4: 0.1 + (0.5 - 0.1) / 4 = 0.2 ms.
-  b.batch_done(10, 0.005);
-  EXPECT_NEAR(b.seconds_per_cycle(), 2e-4, 1e-12);
-  EXPECT_EQ(b.cycles(), 29u);
-  // Rendering alone over the period: still one cycle per batch, the simulation never stops.
+  // A batch that fitted well grows the next, at most to twice and one.
+  b.batch_done(10, 0.0001);
+  EXPECT_EQ(b.cycles(), 21u);
+  // A fixed cost per batch (2 ms) and 0.1 ms a cycle: the scaling settles where the batch fits.
+  std::uint64_t n = 1;
+  for (int i = 0; i < 30; ++i) {
+    b.batch_done(n, 0.002 + 1e-4 * double(n));
+    n = b.cycles();
+  }
+  EXPECT_NEAR(double(n), (0.8 / 90 - 0.003 - 0.002) / 1e-4, 1.0);  // 38.9
+  // Rendering alone over the period: the simulation keeps a quarter of it, 2.78 ms.
   for (int i = 0; i < 40; ++i) b.rendered(0.02);
+  for (int i = 0; i < 30; ++i) {
+    b.batch_done(n, 0.002 + 1e-4 * double(n));
+    n = b.cycles();
+  }
+  EXPECT_NEAR(double(n), (0.25 / 90 - 0.002) / 1e-4, 1.0);  // 7.8
+  // Cycles slower than the whole period: one per batch, the simulation never stops.
+  for (int i = 0; i < 10; ++i) b.batch_done(b.cycles(), 1.0 * double(b.cycles()));
   EXPECT_EQ(b.cycles(), 1u);
   b.set_period(1 / 60.0);  // the runtime changed its rate
   EXPECT_THROW(b.set_period(0), ParameterError);
   EXPECT_THROW(CycleBudget(1 / 90.0, 0), ParameterError);
+  EXPECT_THROW(CycleBudget(1 / 90.0, 0.5, 0.6), ParameterError);
 }
 
 }  // namespace
