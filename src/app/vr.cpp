@@ -1,6 +1,7 @@
 // tsg vr: a scene in a headset through OpenXR (docs/vr.md).
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 
 #include "app/jobs.h"
 #include "app/output.h"
@@ -43,9 +44,13 @@ void add_vr_command(CLI::App& app) {
   cmd->add_option("--frames", o->vr.frames, "Stop after this many frames")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--mirror", o->vr.mirror, "Show the left eye in a desktop window");
+  cmd->add_option("--screenshot", o->vr.screenshot,
+                  "PNG of the last frame's two eyes side by side (the scene, without the panel)");
   cmd->add_flag("!--no-depth", o->vr.depth, "Submit no depth layer");
   add_json_option(cmd, o->json, "the frame times, cycles, latencies and events");
   cmd->callback([o] {
+    if (!o->vr.screenshot.empty() && !o->vr.frames)
+      throw std::runtime_error("--screenshot needs --frames (the picture is of the last frame)");
     const Scene scene = load_scene(o->scene, terminal_progress());
     const VrReport r = run_vr(
         scene, o->vr, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });

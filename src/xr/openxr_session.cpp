@@ -6,6 +6,7 @@
 #define XR_USE_PLATFORM_XLIB
 #define XR_USE_GRAPHICS_API_OPENGL
 #include <openxr/openxr_platform.h>
+#include <openxr/openxr_reflection.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -18,17 +19,22 @@
 namespace tsg {
 namespace {
 
-std::string result_name(XrInstance instance, XrResult r) {
-  char name[XR_MAX_RESULT_STRING_SIZE] = {};
-  if (instance == XR_NULL_HANDLE || xrResultToString(instance, r, name) != XR_SUCCESS)
-    return "XrResult " + std::to_string(int(r));
-  return name;
+// The result's name from the headers' reflection list (xrResultToString needs an instance).
+std::string result_name(XrResult r) {
+  switch (r) {
+#define TSG_XR_RESULT_NAME(name, value) \
+  case name: return #name;
+    XR_LIST_ENUM_XrResult(TSG_XR_RESULT_NAME)
+#undef TSG_XR_RESULT_NAME
+            default : return "XrResult " +
+                      std::to_string(int(r));
+  }
 }
 
 // Throws for a failed call: SessionLost for the losses a caller recovers from.
-void check(XrInstance instance, XrResult r, const char* call) {
+void check(XrResult r, const char* call) {
   if (XR_SUCCEEDED(r)) return;
-  const std::string what = std::string(call) + ": " + result_name(instance, r);
+  const std::string what = std::string(call) + ": " + result_name(r);
   if (r == XR_ERROR_SESSION_LOST || r == XR_ERROR_INSTANCE_LOST) throw SessionLost(what);
   throw OpenXrError(what);
 }
@@ -53,7 +59,7 @@ std::string runtime_help() {
 template <class T>
 T get_proc(XrInstance instance, const char* name) {
   PFN_xrVoidFunction f = nullptr;
-  check(instance, xrGetInstanceProcAddr(instance, name, &f), name);
+  check(xrGetInstanceProcAddr(instance, name, &f), name);
   return reinterpret_cast<T>(f);
 }
 
@@ -109,12 +115,10 @@ void OpenXrSession::create_instance(const XrSetup& setup) {
   const XrResult r = xrEnumerateInstanceExtensionProperties(nullptr, 0, &count, nullptr);
   if (r == XR_ERROR_RUNTIME_UNAVAILABLE || r == XR_ERROR_RUNTIME_FAILURE ||
       r == XR_ERROR_INSTANCE_LOST)
-    throw OpenXrUnavailable("no OpenXR runtime (" + result_name(XR_NULL_HANDLE, r) +
-                            "): " + runtime_help());
-  check(XR_NULL_HANDLE, r, "xrEnumerateInstanceExtensionProperties");
+    throw OpenXrUnavailable("no OpenXR runtime (" + result_name(r) + "): " + runtime_help());
+  check(r, "xrEnumerateInstanceExtensionProperties");
   std::vector<XrExtensionProperties> offered(count, {XR_TYPE_EXTENSION_PROPERTIES});
-  check(XR_NULL_HANDLE,
-        xrEnumerateInstanceExtensionProperties(nullptr, count, &count, offered.data()),
+  check(xrEnumerateInstanceExtensionProperties(nullptr, count, &count, offered.data()),
         "xrEnumerateInstanceExtensionProperties");
   const auto has = [&](const char* name) {
     return std::any_of(offered.begin(), offered.end(), [&](const XrExtensionProperties& e) {
@@ -142,13 +146,12 @@ void OpenXrSession::create_instance(const XrSetup& setup) {
   const XrResult created = xrCreateInstance(&info, &instance_);
   if (created == XR_ERROR_RUNTIME_UNAVAILABLE || created == XR_ERROR_RUNTIME_FAILURE) {
     instance_ = XR_NULL_HANDLE;
-    throw OpenXrUnavailable("no OpenXR runtime (" + result_name(XR_NULL_HANDLE, created) +
-                            "): " + runtime_help());
+    throw OpenXrUnavailable("no OpenXR runtime (" + result_name(created) + "): " + runtime_help());
   }
-  check(XR_NULL_HANDLE, created, "xrCreateInstance");
+  check(created, "xrCreateInstance");
 
   XrInstanceProperties props{XR_TYPE_INSTANCE_PROPERTIES};
-  check(instance_, xrGetInstanceProperties(instance_, &props), "xrGetInstanceProperties");
+  check(xrGetInstanceProperties(instance_, &props), "xrGetInstanceProperties");
   runtime_ = std::string(props.runtimeName) + " " +
              std::to_string(XR_VERSION_MAJOR(props.runtimeVersion)) + "." +
              std::to_string(XR_VERSION_MINOR(props.runtimeVersion)) + "." +
@@ -160,14 +163,14 @@ void OpenXrSession::create_instance(const XrSetup& setup) {
   if (found == XR_ERROR_FORM_FACTOR_UNAVAILABLE)
     throw NoHeadset("the OpenXR runtime (" + runtime_ +
                     ") sees no headset: connect it, put it on or wake it up");
-  check(instance_, found, "xrGetSystem");
+  check(found, "xrGetSystem");
 }
 
 void OpenXrSession::create_session(const GlxContext& gl) {
   auto requirements = get_proc<PFN_xrGetOpenGLGraphicsRequirementsKHR>(
       instance_, "xrGetOpenGLGraphicsRequirementsKHR");
   XrGraphicsRequirementsOpenGLKHR needs{XR_TYPE_GRAPHICS_REQUIREMENTS_OPENGL_KHR};
-  check(instance_, requirements(instance_, system_, &needs), "xrGetOpenGLGraphicsRequirementsKHR");
+  check(requirements(instance_, system_, &needs), "xrGetOpenGLGraphicsRequirementsKHR");
   const XrVersion ours = XR_MAKE_VERSION(epoxy_gl_version() / 10, epoxy_gl_version() % 10, 0);
   if (ours < needs.minApiVersionSupported)
     throw OpenXrUnavailable("the OpenXR runtime needs OpenGL " +
@@ -185,30 +188,26 @@ void OpenXrSession::create_session(const GlxContext& gl) {
   XrSessionCreateInfo info{XR_TYPE_SESSION_CREATE_INFO};
   info.next = &binding;
   info.systemId = system_;
-  check(instance_, xrCreateSession(instance_, &info, &session_), "xrCreateSession");
+  check(xrCreateSession(instance_, &info, &session_), "xrCreateSession");
 
   std::uint32_t count = 0;
-  check(instance_, xrEnumerateReferenceSpaces(session_, 0, &count, nullptr),
-        "xrEnumerateReferenceSpaces");
+  check(xrEnumerateReferenceSpaces(session_, 0, &count, nullptr), "xrEnumerateReferenceSpaces");
   std::vector<XrReferenceSpaceType> spaces(count);
-  check(instance_, xrEnumerateReferenceSpaces(session_, count, &count, spaces.data()),
+  check(xrEnumerateReferenceSpaces(session_, count, &count, spaces.data()),
         "xrEnumerateReferenceSpaces");
   stage_ = std::find(spaces.begin(), spaces.end(), XR_REFERENCE_SPACE_TYPE_STAGE) != spaces.end();
   XrReferenceSpaceCreateInfo space{XR_TYPE_REFERENCE_SPACE_CREATE_INFO};
   space.poseInReferenceSpace = identity_pose();
   space.referenceSpaceType = stage_ ? XR_REFERENCE_SPACE_TYPE_STAGE : XR_REFERENCE_SPACE_TYPE_LOCAL;
-  check(instance_, xrCreateReferenceSpace(session_, &space, &base_), "xrCreateReferenceSpace");
+  check(xrCreateReferenceSpace(session_, &space, &base_), "xrCreateReferenceSpace");
   space.referenceSpaceType = XR_REFERENCE_SPACE_TYPE_VIEW;
-  check(instance_, xrCreateReferenceSpace(session_, &space, &view_space_),
-        "xrCreateReferenceSpace");
+  check(xrCreateReferenceSpace(session_, &space, &view_space_), "xrCreateReferenceSpace");
 
-  check(instance_,
-        xrEnumerateEnvironmentBlendModes(
+  check(xrEnumerateEnvironmentBlendModes(
             instance_, system_, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0, &count, nullptr),
         "xrEnumerateEnvironmentBlendModes");
   std::vector<XrEnvironmentBlendMode> blends(count);
-  check(instance_,
-        xrEnumerateEnvironmentBlendModes(instance_, system_,
+  check(xrEnumerateEnvironmentBlendModes(instance_, system_,
                                          XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, count, &count,
                                          blends.data()),
         "xrEnumerateEnvironmentBlendModes");
@@ -217,13 +216,11 @@ void OpenXrSession::create_session(const GlxContext& gl) {
 
 void OpenXrSession::create_swapchains() {
   std::uint32_t count = 0;
-  check(instance_,
-        xrEnumerateViewConfigurationViews(
+  check(xrEnumerateViewConfigurationViews(
             instance_, system_, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0, &count, nullptr),
         "xrEnumerateViewConfigurationViews");
   std::vector<XrViewConfigurationView> views(count, {XR_TYPE_VIEW_CONFIGURATION_VIEW});
-  check(instance_,
-        xrEnumerateViewConfigurationViews(instance_, system_,
+  check(xrEnumerateViewConfigurationViews(instance_, system_,
                                           XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, count, &count,
                                           views.data()),
         "xrEnumerateViewConfigurationViews");
@@ -233,10 +230,9 @@ void OpenXrSession::create_swapchains() {
   width_ = int(views[0].recommendedImageRectWidth);
   height_ = int(views[0].recommendedImageRectHeight);
 
-  check(instance_, xrEnumerateSwapchainFormats(session_, 0, &count, nullptr),
-        "xrEnumerateSwapchainFormats");
+  check(xrEnumerateSwapchainFormats(session_, 0, &count, nullptr), "xrEnumerateSwapchainFormats");
   std::vector<std::int64_t> formats(count);
-  check(instance_, xrEnumerateSwapchainFormats(session_, count, &count, formats.data()),
+  check(xrEnumerateSwapchainFormats(session_, count, &count, formats.data()),
         "xrEnumerateSwapchainFormats");
   const auto first_of = [&](std::initializer_list<std::int64_t> wanted) -> std::int64_t {
     for (std::int64_t w : wanted)
@@ -275,13 +271,11 @@ OpenXrSession::Chain OpenXrSession::make_chain(std::int64_t format, XrSwapchainU
   info.arraySize = 1;
   info.mipCount = 1;
   Chain chain;
-  check(instance_, xrCreateSwapchain(session_, &info, &chain.handle), "xrCreateSwapchain");
+  check(xrCreateSwapchain(session_, &info, &chain.handle), "xrCreateSwapchain");
   std::uint32_t n = 0;
-  check(instance_, xrEnumerateSwapchainImages(chain.handle, 0, &n, nullptr),
-        "xrEnumerateSwapchainImages");
+  check(xrEnumerateSwapchainImages(chain.handle, 0, &n, nullptr), "xrEnumerateSwapchainImages");
   std::vector<XrSwapchainImageOpenGLKHR> images(n, {XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR});
-  check(instance_,
-        xrEnumerateSwapchainImages(chain.handle, n, &n,
+  check(xrEnumerateSwapchainImages(chain.handle, n, &n,
                                    reinterpret_cast<XrSwapchainImageBaseHeader*>(images.data())),
         "xrEnumerateSwapchainImages");
   for (const auto& image : images) chain.images.push_back(image.image);
@@ -291,14 +285,14 @@ OpenXrSession::Chain OpenXrSession::make_chain(std::int64_t format, XrSwapchainU
 void OpenXrSession::create_actions() {
   const auto path = [&](const std::string& s) {
     XrPath p = XR_NULL_PATH;
-    check(instance_, xrStringToPath(instance_, s.c_str(), &p), "xrStringToPath");
+    check(xrStringToPath(instance_, s.c_str(), &p), "xrStringToPath");
     return p;
   };
   hand_paths_ = {path("/user/hand/left"), path("/user/hand/right")};
   XrActionSetCreateInfo set{XR_TYPE_ACTION_SET_CREATE_INFO};
   std::strcpy(set.actionSetName, "tsg");
   std::strcpy(set.localizedActionSetName, "Tensegrity");
-  check(instance_, xrCreateActionSet(instance_, &set, &action_set_), "xrCreateActionSet");
+  check(xrCreateActionSet(instance_, &set, &action_set_), "xrCreateActionSet");
   for (VrControl c : vr_controls) {
     const VrControlInfo& i = info(c);
     XrActionCreateInfo a{XR_TYPE_ACTION_CREATE_INFO};
@@ -310,7 +304,7 @@ void OpenXrSession::create_actions() {
                                                       : XR_ACTION_TYPE_VIBRATION_OUTPUT;
     a.countSubactionPaths = 2;
     a.subactionPaths = hand_paths_.data();
-    check(instance_, xrCreateAction(action_set_, &a, &actions_[std::size_t(c)]), "xrCreateAction");
+    check(xrCreateAction(action_set_, &a, &actions_[std::size_t(c)]), "xrCreateAction");
   }
   // Each profile on its own: a runtime that does not know one refuses only that one.
   for (const VrProfileBindings& p : suggested_bindings()) {
@@ -327,15 +321,15 @@ void OpenXrSession::create_actions() {
   XrSessionActionSetsAttachInfo attach{XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO};
   attach.countActionSets = 1;
   attach.actionSets = &action_set_;
-  check(instance_, xrAttachSessionActionSets(session_, &attach), "xrAttachSessionActionSets");
+  check(xrAttachSessionActionSets(session_, &attach), "xrAttachSessionActionSets");
   for (int h = 0; h < 2; ++h) {
     XrActionSpaceCreateInfo s{XR_TYPE_ACTION_SPACE_CREATE_INFO};
     s.subactionPath = hand_paths_[h];
     s.poseInActionSpace = identity_pose();
     s.action = actions_[std::size_t(VrControl::aim)];
-    check(instance_, xrCreateActionSpace(session_, &s, &aim_spaces_[h]), "xrCreateActionSpace");
+    check(xrCreateActionSpace(session_, &s, &aim_spaces_[h]), "xrCreateActionSpace");
     s.action = actions_[std::size_t(VrControl::grip)];
-    check(instance_, xrCreateActionSpace(session_, &s, &grip_spaces_[h]), "xrCreateActionSpace");
+    check(xrCreateActionSpace(session_, &s, &grip_spaces_[h]), "xrCreateActionSpace");
   }
 
   // Hand tracking, when the extension is on and the system tracks hands.
@@ -345,7 +339,7 @@ void OpenXrSession::create_actions() {
   XrSystemHandTrackingPropertiesEXT hands{XR_TYPE_SYSTEM_HAND_TRACKING_PROPERTIES_EXT};
   XrSystemProperties props{XR_TYPE_SYSTEM_PROPERTIES};
   props.next = &hands;
-  check(instance_, xrGetSystemProperties(instance_, system_, &props), "xrGetSystemProperties");
+  check(xrGetSystemProperties(instance_, system_, &props), "xrGetSystemProperties");
   if (!hands.supportsHandTracking) return;
   auto create = get_proc<PFN_xrCreateHandTrackerEXT>(instance_, "xrCreateHandTrackerEXT");
   locate_hand_joints_ = get_proc<PFN_xrLocateHandJointsEXT>(instance_, "xrLocateHandJointsEXT");
@@ -355,7 +349,7 @@ void OpenXrSession::create_actions() {
     XrHandTrackerCreateInfoEXT t{XR_TYPE_HAND_TRACKER_CREATE_INFO_EXT};
     t.hand = h == 0 ? XR_HAND_LEFT_EXT : XR_HAND_RIGHT_EXT;
     t.handJointSet = XR_HAND_JOINT_SET_DEFAULT_EXT;
-    check(instance_, create(session_, &t, &hand_trackers_[h]), "xrCreateHandTrackerEXT");
+    check(create(session_, &t, &hand_trackers_[h]), "xrCreateHandTrackerEXT");
   }
 }
 
@@ -376,7 +370,7 @@ bool OpenXrSession::poll(std::vector<std::string>& events) {
     XrEventDataBuffer event{XR_TYPE_EVENT_DATA_BUFFER};
     const XrResult r = xrPollEvent(instance_, &event);
     if (r == XR_EVENT_UNAVAILABLE) return true;
-    check(instance_, r, "xrPollEvent");
+    check(r, "xrPollEvent");
     switch (event.type) {
       case XR_TYPE_EVENT_DATA_INSTANCE_LOSS_PENDING:
         throw SessionLost("the OpenXR instance is about to be lost");
@@ -394,11 +388,11 @@ bool OpenXrSession::poll(std::vector<std::string>& events) {
         if (state_ == XR_SESSION_STATE_READY) {
           XrSessionBeginInfo begin{XR_TYPE_SESSION_BEGIN_INFO};
           begin.primaryViewConfigurationType = XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO;
-          check(instance_, xrBeginSession(session_, &begin), "xrBeginSession");
+          check(xrBeginSession(session_, &begin), "xrBeginSession");
           running_ = true;
         } else if (state_ == XR_SESSION_STATE_STOPPING) {
           running_ = false;
-          check(instance_, xrEndSession(session_), "xrEndSession");
+          check(xrEndSession(session_), "xrEndSession");
         } else if (state_ == XR_SESSION_STATE_EXITING) {
           return false;
         } else if (state_ == XR_SESSION_STATE_LOSS_PENDING) {
@@ -414,9 +408,9 @@ bool OpenXrSession::poll(std::vector<std::string>& events) {
 OpenXrSession::Frame OpenXrSession::begin_frame() {
   XrFrameWaitInfo wait{XR_TYPE_FRAME_WAIT_INFO};
   XrFrameState state{XR_TYPE_FRAME_STATE};
-  check(instance_, xrWaitFrame(session_, &wait, &state), "xrWaitFrame");
+  check(xrWaitFrame(session_, &wait, &state), "xrWaitFrame");
   XrFrameBeginInfo begin{XR_TYPE_FRAME_BEGIN_INFO};
-  check(instance_, xrBeginFrame(session_, &begin), "xrBeginFrame");
+  check(xrBeginFrame(session_, &begin), "xrBeginFrame");
   return {state.predictedDisplayTime, double(state.predictedDisplayPeriod) * 1e-9,
           state.shouldRender == XR_TRUE};
 }
@@ -429,7 +423,7 @@ std::optional<std::array<EyeView, 2>> OpenXrSession::views(XrTime time) {
   XrViewState state{XR_TYPE_VIEW_STATE};
   XrView views[2] = {{XR_TYPE_VIEW}, {XR_TYPE_VIEW}};
   std::uint32_t n = 0;
-  check(instance_, xrLocateViews(session_, &info, &state, 2, &n, views), "xrLocateViews");
+  check(xrLocateViews(session_, &info, &state, 2, &n, views), "xrLocateViews");
   constexpr XrViewStateFlags both = XR_VIEW_STATE_POSITION_VALID_BIT |
                                     XR_VIEW_STATE_ORIENTATION_VALID_BIT;
   if (n != 2 || (state.viewStateFlags & both) != both) return std::nullopt;
@@ -444,18 +438,18 @@ std::optional<std::array<EyeView, 2>> OpenXrSession::views(XrTime time) {
 unsigned OpenXrSession::next_image(Chain& chain) {
   if (chain.handle == XR_NULL_HANDLE) return 0;
   XrSwapchainImageAcquireInfo acquire{XR_TYPE_SWAPCHAIN_IMAGE_ACQUIRE_INFO};
-  check(instance_, xrAcquireSwapchainImage(chain.handle, &acquire, &chain.acquired),
+  check(xrAcquireSwapchainImage(chain.handle, &acquire, &chain.acquired),
         "xrAcquireSwapchainImage");
   XrSwapchainImageWaitInfo wait{XR_TYPE_SWAPCHAIN_IMAGE_WAIT_INFO};
   wait.timeout = XR_INFINITE_DURATION;
-  check(instance_, xrWaitSwapchainImage(chain.handle, &wait), "xrWaitSwapchainImage");
+  check(xrWaitSwapchainImage(chain.handle, &wait), "xrWaitSwapchainImage");
   return chain.images.at(chain.acquired);
 }
 
 void OpenXrSession::release_image(Chain& chain) {
   if (chain.handle == XR_NULL_HANDLE) return;
   XrSwapchainImageReleaseInfo release{XR_TYPE_SWAPCHAIN_IMAGE_RELEASE_INFO};
-  check(instance_, xrReleaseSwapchainImage(chain.handle, &release), "xrReleaseSwapchainImage");
+  check(xrReleaseSwapchainImage(chain.handle, &release), "xrReleaseSwapchainImage");
 }
 
 std::pair<unsigned, unsigned> OpenXrSession::acquire(int eye) {
@@ -531,7 +525,7 @@ void OpenXrSession::end_frame(const Frame& frame,
       end.layerCount = 2;
     }
   }
-  check(instance_, xrEndFrame(session_, &end), "xrEndFrame");
+  check(xrEndFrame(session_, &end), "xrEndFrame");
 }
 
 void OpenXrSession::sync_actions() {
@@ -541,12 +535,12 @@ void OpenXrSession::sync_actions() {
   sync.activeActionSets = &active;
   const XrResult r = xrSyncActions(session_, &sync);
   if (r == XR_SESSION_NOT_FOCUSED) return;  // inputs stay idle while another app has focus
-  check(instance_, r, "xrSyncActions");
+  check(r, "xrSyncActions");
 }
 
 std::optional<Pose> OpenXrSession::locate(XrSpace space, XrTime time) {
   XrSpaceLocation location{XR_TYPE_SPACE_LOCATION};
-  check(instance_, xrLocateSpace(space, base_, time, &location), "xrLocateSpace");
+  check(xrLocateSpace(space, base_, time, &location), "xrLocateSpace");
   constexpr XrSpaceLocationFlags both = XR_SPACE_LOCATION_POSITION_VALID_BIT |
                                         XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
   if ((location.locationFlags & both) != both) return std::nullopt;
@@ -561,13 +555,13 @@ ControllerInput OpenXrSession::controller(Hand hand, XrTime time) {
   const auto pose_active = [&](VrControl c) {
     get.action = actions_[std::size_t(c)];
     XrActionStatePose state{XR_TYPE_ACTION_STATE_POSE};
-    check(instance_, xrGetActionStatePose(session_, &get, &state), "xrGetActionStatePose");
+    check(xrGetActionStatePose(session_, &get, &state), "xrGetActionStatePose");
     return state.isActive == XR_TRUE;
   };
   const auto scalar = [&](VrControl c) {
     get.action = actions_[std::size_t(c)];
     XrActionStateFloat state{XR_TYPE_ACTION_STATE_FLOAT};
-    check(instance_, xrGetActionStateFloat(session_, &get, &state), "xrGetActionStateFloat");
+    check(xrGetActionStateFloat(session_, &get, &state), "xrGetActionStateFloat");
     return state.isActive ? state.currentState : 0.0f;
   };
   if (pose_active(VrControl::aim)) in.aim = locate(aim_spaces_[h], time);
@@ -576,7 +570,7 @@ ControllerInput OpenXrSession::controller(Hand hand, XrTime time) {
   in.squeeze = scalar(VrControl::squeeze);
   get.action = actions_[std::size_t(VrControl::menu)];
   XrActionStateBoolean menu{XR_TYPE_ACTION_STATE_BOOLEAN};
-  check(instance_, xrGetActionStateBoolean(session_, &get, &menu), "xrGetActionStateBoolean");
+  check(xrGetActionStateBoolean(session_, &get, &menu), "xrGetActionStateBoolean");
   in.menu_pressed = menu.isActive && menu.changedSinceLastSync && menu.currentState;
   return in;
 }
@@ -591,7 +585,7 @@ std::optional<HandJoints> OpenXrSession::hand_joints(Hand hand, XrTime time) {
   XrHandJointLocationsEXT locations{XR_TYPE_HAND_JOINT_LOCATIONS_EXT};
   locations.jointCount = XR_HAND_JOINT_COUNT_EXT;
   locations.jointLocations = out.joints;
-  check(instance_, locate_hand_joints_(tracker, &info, &locations), "xrLocateHandJointsEXT");
+  check(locate_hand_joints_(tracker, &info, &locations), "xrLocateHandJointsEXT");
   out.active = locations.isActive == XR_TRUE;
   return out;
 }
@@ -604,7 +598,7 @@ void OpenXrSession::vibrate(Hand hand, const Vibration& v, XrDuration duration_n
   info.subactionPath = hand_paths_[std::size_t(hand)];
   bool& on = vibrating_[std::size_t(hand)];
   if (v.amplitude <= 0) {
-    if (on) check(instance_, xrStopHapticFeedback(session_, &info), "xrStopHapticFeedback");
+    if (on) check(xrStopHapticFeedback(session_, &info), "xrStopHapticFeedback");
     on = false;
     return;
   }
@@ -613,8 +607,7 @@ void OpenXrSession::vibrate(Hand hand, const Vibration& v, XrDuration duration_n
   vibration.amplitude = v.amplitude;
   vibration.frequency = v.frequency_hz > 0 ? v.frequency_hz : XR_FREQUENCY_UNSPECIFIED;
   vibration.duration = duration_ns;
-  check(instance_,
-        xrApplyHapticFeedback(session_, &info,
+  check(xrApplyHapticFeedback(session_, &info,
                               reinterpret_cast<const XrHapticBaseHeader*>(&vibration)),
         "xrApplyHapticFeedback");
 }

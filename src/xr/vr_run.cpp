@@ -17,6 +17,7 @@
 #include "session/clock.h"
 #include "session/scene_backend.h"
 #include "view/appearance.h"
+#include "view/image.h"
 #include "view/renderer.h"
 #include "view/view_session.h"
 #include "view/viewer.h"
@@ -209,6 +210,7 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
   Renderer renderer;
   std::array<EyeTarget, 2> eyes;
   VrPanel panel;
+  std::array<Image, 2> eye_images;  // the last frame's, for the screenshot
 
   ManualClock clock;
   CycleBudget budget(1 / 90.0);
@@ -390,6 +392,8 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
                                 GL_COLOR_BUFFER_BIT, GL_LINEAR);
             }
             glFinish();
+            if (!o.screenshot.empty() && o.frames && report.frames + 1 == *o.frames)
+              eye_images[eye] = read_pixels(xr->eye_width(), xr->eye_height());
             xr->release(eye);
           }
           glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -423,6 +427,16 @@ VrReport run_vr(const Scene& scene_in, const VrOptions& o,
     report.cycles = session->cycle();
     report.paused = session->paused;
     if (report.failure.empty()) report.failure = session->failure;
+  }
+  if (!o.screenshot.empty() && eye_images[0].width > 0) {
+    Image both{eye_images[0].width * 2, eye_images[0].height, {}};
+    both.rgba.resize(std::size_t(both.width) * both.height * 4);
+    for (int eye = 0; eye < 2; ++eye)
+      for (int y = 0; y < both.height; ++y)
+        std::copy_n(eye_images[eye].pixel(0, y), std::size_t(eye_images[eye].width) * 4,
+                    both.rgba.begin() +
+                        (std::size_t(y) * both.width + eye * eye_images[0].width) * 4);
+    write_png(o.screenshot, both);
   }
   report.simulated_s = last_clock_s;
   report.frame_ms = summarise(frame_ms);

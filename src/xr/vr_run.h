@@ -26,7 +26,8 @@ struct VrOptions {
   std::optional<std::uint64_t> frames;            // stop after this many frames (empty: until exit)
   std::optional<std::uint64_t> cycles_per_frame;  // empty: the scene's hands table's
   bool mirror = false;                            // show the left eye in a desktop window
-  bool depth = true;                              // submit depth where the runtime takes it
+  std::string screenshot;          // PNG of the last frame's two eyes side by side (needs frames)
+  bool depth = true;               // submit depth where the runtime takes it
   double retry_s = 0.5;            // between tries when the headset or runtime is away
   std::string out_dir = "out/vr";  // recordings started from the panel
 };

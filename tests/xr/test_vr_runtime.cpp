@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "view/image.h"
+
 namespace tsg::test {
 namespace {
 
@@ -82,8 +84,25 @@ const std::string at_table = " offset 0 1.3 -0.6\n";
 
 TEST(VrRuntime, EveryFrameIsSubmittedWithBothEyesDrawnAndDepth) {
   REQUIRE_DISPLAY();
-  const VrRun r = run_vr("cantilever.toml", "--frames 40 --hands controllers", "views 200 160\n");
+  const fs::path eyes = fs::temp_directory_path() /
+                        ("tsg_vr_eyes_" + std::to_string(::getpid()) + ".png");
+  const VrRun r = run_vr("cantilever.toml",
+                         "--frames 40 --hands controllers --screenshot " + eyes.string(),
+                         "views 200 160\n");
   ASSERT_EQ(r.status, 0) << r.output;
+  // The screenshot: both eyes side by side, each with the filament on the background.
+  const Image picture = read_png(eyes.string());
+  fs::remove(eyes);
+  ASSERT_EQ(picture.width, 400);
+  ASSERT_EQ(picture.height, 160);
+  for (int eye = 0; eye < 2; ++eye) {
+    int drawn = 0;
+    for (int y = 0; y < 160; ++y)
+      for (int x = eye * 200; x < eye * 200 + 200; ++x)
+        drawn += picture.pixel(x, y)[0] != picture.pixel(0, 0)[0] ||
+                 picture.pixel(x, y)[1] != picture.pixel(0, 0)[1];
+    EXPECT_GT(drawn, 100) << "eye " << eye;
+  }
   EXPECT_EQ(r.report["frames"], 40);
   EXPECT_EQ(r.report["frames_rendered"], 40);
   EXPECT_EQ(r.report["runtime"].get<std::string>().rfind("tsg test runtime", 0), 0u);
@@ -119,6 +138,11 @@ TEST(VrRuntime, TrackedHandsFollowTheRecordingAndAPinchGrabsTheFilament) {
   EXPECT_EQ(r.report["held"][0], 0);  // the left hand is not in the recording: parked
   EXPECT_NE(r.output.find("right hand: pinch holds"), std::string::npos) << r.output;
   EXPECT_GT(r.report["hands_latency_ms"]["count"].get<int>(), 0);
+  // The same recording 40 cm further and lower in the room pinches the air.
+  const VrRun away = run_vr("hands_pinch.toml", "--frames 300 --scale hands",
+                            "hands " + recordings + "hand_pinch.hands offset 0 1.0 -0.3\n");
+  ASSERT_EQ(away.status, 0) << away.output;
+  EXPECT_EQ(away.report["held"][1], 0) << away.output;
 }
 
 TEST(VrRuntime, TouchingTheFilamentVibratesTheController) {
