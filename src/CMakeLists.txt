@@ -142,4 +142,14 @@ target_link_libraries(tsg_xr PUBLIC tsg_view tsg_session tsg_interact OpenXR::he
                       PRIVATE tsg_backends OpenXR::openxr_loader PkgConfig::epoxy glfw PkgConfig::imgui X11::X11
                       Threads::Threads)
 
+# The network server (docs/network.md): NanoVer's protocol, WebSocket and MessagePack of our own
+# on POSIX sockets. Nothing below depends on it.
+add_library(tsg_net
+  net/msgpack.cpp
+  net/nanover.cpp
+  net/server.cpp
+  net/websocket.cpp)
+target_link_libraries(tsg_net PUBLIC tsg_view tsg_session tsg_scene tsg_io tsg_core
+                      PRIVATE Threads::Threads)
+
 add_subdirectory(app)

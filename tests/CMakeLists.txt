@@ -113,3 +113,14 @@ target_compile_definitions(tsg_xr_tests PRIVATE TSG_BINARY="$<TARGET_FILE:tsg>"
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
                            TSG_XR_TEST_RUNTIME_JSON="${CMAKE_CURRENT_BINARY_DIR}/xr/runtime/tsg_test_runtime.json")
 add_dependencies(tsg_xr_tests tsg tsg_xr_test_runtime)
+
+# The network server: its codec and protocol pieces here; `tsg serve` end to end from a Python
+# client on Debian's websockets and msgpack (tests/net/test_serve.py).
+tsg_test(tsg_net_tests
+  net/test_net.cpp)
+target_link_libraries(tsg_net_tests PRIVATE tsg_net)
+add_test(NAME net_python_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/net/test_serve.py)
+set_tests_properties(net_python_client PROPERTIES
+  ENVIRONMENT "TSG_BINARY=$<TARGET_FILE:tsg>;TSG_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples"
+  TIMEOUT 600)
+add_dependencies(tsg_net_tests tsg)

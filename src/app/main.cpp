@@ -22,7 +22,7 @@ void passive_openmp_for_shared_cores(int argc, char** argv) {
   if (argc < 2 || std::getenv("OMP_WAIT_POLICY")) return;
   bool shared = !std::strcmp(argv[1], "view") || !std::strcmp(argv[1], "render") ||
                 !std::strcmp(argv[1], "demo") || !std::strcmp(argv[1], "run") ||
-                !std::strcmp(argv[1], "vr");
+                !std::strcmp(argv[1], "vr") || !std::strcmp(argv[1], "serve");
   if (!std::strcmp(argv[1], "bench"))  // bench --view
     for (int i = 2; i < argc; ++i) shared |= !std::strcmp(argv[i], "--view");
   if (!shared) return;
@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   tsg::add_keys_command(app);
   tsg::add_thermal_command(app);
   tsg::add_vr_command(app);
+  tsg::add_serve_command(app);
   app.add_subcommand("backends", "List the backends in this build")->callback([] {
     for (const std::string& name : tsg::backend_names()) {
       const std::string why = tsg::backend_unavailable(name);

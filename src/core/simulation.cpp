@@ -46,9 +46,23 @@ std::size_t Simulation::add_trap(std::uint32_t node, Vec3d target, double stiffn
   if (!is_finite(target)) throw ParameterError("trap target must be finite");
   if (!std::isfinite(stiffness) || stiffness < 0)
     throw ParameterError("trap stiffness must be finite and >= 0, got " + number(stiffness));
-  traps_.push_back(Trap{node, target, stiffness});
   external_dirty_ = true;
+  // The first free slot, so that traps added and removed for ever (the network's interactions)
+  // take bounded memory.
+  for (std::size_t k = 0; k < traps_.size(); ++k)
+    if (!traps_[k]) {
+      traps_[k] = Trap{node, target, stiffness};
+      return k;
+    }
+  traps_.push_back(Trap{node, target, stiffness});
   return traps_.size() - 1;
+}
+
+void Simulation::set_trap(std::size_t trap, Vec3d target, double stiffness) {
+  if (!std::isfinite(stiffness) || stiffness < 0)
+    throw ParameterError("trap stiffness must be finite and >= 0, got " + number(stiffness));
+  move_trap(trap, target);
+  traps_[trap]->stiffness = stiffness;
 }
 
 void Simulation::move_trap(std::size_t trap, Vec3d target) {

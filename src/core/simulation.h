@@ -32,9 +32,11 @@ class Simulation {
   // Constant external force on one node (replaces the previous one).
   void set_force(std::uint32_t node, Vec3d force);
   void clear_forces();
-  // Trap springs; the returned handle stays valid until the trap is removed.
+  // Trap springs; the returned handle stays valid until the trap is removed (a removed trap's
+  // handle may be given to a later one).
   std::size_t add_trap(std::uint32_t node, Vec3d target, double stiffness);
   void move_trap(std::size_t trap, Vec3d target);
+  void set_trap(std::size_t trap, Vec3d target, double stiffness);  // moved and stiffened
   void remove_trap(std::size_t trap);
 
   // New rest lengths for springs [first, first + rest.size()) (a shape transformation); the

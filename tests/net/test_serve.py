@@ -1,0 +1,352 @@
+#!/usr/bin/python3
+"""`tsg serve` from a client that is not our server's code: Python on Debian's websockets
+(10.4, asyncio API) and msgpack, speaking NanoVer's protocol as its own clients do (binary
+WebSocket messages, one MessagePack map each, keyed frame / state / command). Loopback only.
+Run by ctest (tests/CMakeLists.txt) with TSG_BINARY and TSG_EXAMPLES_DIR set."""
+
+import asyncio
+import math
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import msgpack
+import websockets
+
+TSG = os.environ["TSG_BINARY"]
+EXAMPLES = os.environ["TSG_EXAMPLES_DIR"]
+TIMEOUT = 60  # seconds for anything to happen: generous, the sanitizer builds are slow
+
+
+def floats(b):
+    return struct.unpack("<%df" % (len(b) // 4), b)
+
+
+class Server:
+    """A `tsg serve` process on a free port of 127.0.0.1."""
+
+    def __init__(self, scene, *args):
+        self.dir = tempfile.TemporaryDirectory()
+        port_file = os.path.join(self.dir.name, "port")
+        self.log = open(os.path.join(self.dir.name, "log"), "w+")
+        self.process = subprocess.Popen(
+            [TSG, "serve", os.path.join(EXAMPLES, scene), "--port", "0", "--port-file", port_file,
+             *args], stdout=self.log, stderr=subprocess.STDOUT)
+        deadline = time.time() + TIMEOUT
+        while not os.path.exists(port_file):
+            if self.process.poll() is not None or time.time() > deadline:
+                raise RuntimeError("tsg serve did not start:\n" + self.output())
+            time.sleep(0.05)
+        with open(port_file) as f:
+            self.port = int(f.read())
+        self.url = "ws://127.0.0.1:%d/" % self.port
+
+    def output(self):
+        if self.log.closed:
+            return self.text
+        self.log.flush()
+        self.log.seek(0)
+        return self.log.read()
+
+    def stop(self):
+        self.process.send_signal(2)  # Ctrl-C
+        try:
+            self.process.wait(TIMEOUT)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            raise
+        finally:
+            self.text = self.output()
+            self.log.close()
+            self.dir.cleanup()
+        return self.process.returncode
+
+
+class Client:
+    """A NanoVer client: keeps the merged frame and the shared state as messages come."""
+
+    def __init__(self, ws):
+        self.ws = ws
+        self.frame = {}
+        self.state = {}
+        self.replies = {}
+        self.frames_seen = 0
+        self.next_id = 1
+
+    opened = []  # every connection a test made, closed when it ends (run)
+
+    @classmethod
+    async def connect(cls, url, **kw):
+        c = cls(await websockets.connect(url, max_size=None, close_timeout=1, **kw))
+        Client.opened.append(c.ws)
+        return c
+
+    async def receive(self):
+        m = msgpack.unpackb(await asyncio.wait_for(self.ws.recv(), TIMEOUT))
+        if "frame" in m:
+            f = m["frame"]
+            if f.get("frame.index") == 0:
+                self.frame = {}
+            self.frame.update(f)
+            self.frames_seen += 1
+        if "state" in m:
+            for k, v in m["state"]["updates"].items():
+                self.state[k] = v
+            for k in m["state"]["removals"]:
+                self.state.pop(k, None)
+        if "command" in m:
+            self.replies[m["command"]["request"]["id"]] = m["command"]
+        return m
+
+    async def until(self, condition, what):
+        deadline = time.time() + TIMEOUT
+        while not condition():
+            if time.time() > deadline:
+                raise AssertionError("timed out waiting for " + what)
+            await self.receive()
+
+    async def command(self, name, **arguments):
+        i = self.next_id
+        self.next_id += 1
+        await self.send({"command": {"request": {"name": name, "arguments": arguments, "id": i}}})
+        await self.until(lambda: i in self.replies, "the reply to " + name)
+        return self.replies.pop(i)
+
+    async def send(self, message):
+        await self.ws.send(msgpack.packb(message))
+
+    def positions(self):
+        p = floats(self.frame["particle.positions"])
+        return [p[3 * i:3 * i + 3] for i in range(len(p) // 3)]
+
+
+def run(coroutine):
+    """Runs a test's client side; its connections are closed when it ends (websockets would
+    otherwise wait for each to time out)."""
+    async def closing():
+        try:
+            return await coroutine
+        finally:
+            for ws in Client.opened:
+                await ws.close()
+            Client.opened.clear()
+    return asyncio.run(closing())
+
+
+def initial_particles(scene):
+    """The scene's particles at cycle 0 in nm, from `tsg run --cycles 0`'s extended XYZ."""
+    with tempfile.TemporaryDirectory() as out:
+        subprocess.run([TSG, "run", os.path.join(EXAMPLES, scene), "--cycles", "0", "--out", out,
+                        "--quiet"], check=True, capture_output=True)
+        xyz = [f for f in os.listdir(out) if f.endswith(".xyz")][0]
+        with open(os.path.join(out, xyz)) as f:
+            lines = f.read().splitlines()
+    unit_nm = float(lines[1].split("diameter_m=")[1].split()[0]) * 1e9
+    return [tuple(float(x) * unit_nm for x in l.split()[1:4]) for l in lines[2:] if l[0] == "P"]
+
+
+class Frames(unittest.TestCase):
+    def test_the_first_frame_is_the_whole_scene_in_nanometres(self):
+        server = Server("cantilever.toml", "--paused")
+        try:
+            async def check():
+                c = await Client.connect(server.url)
+                await c.until(lambda: "particle.count" in c.frame, "the first frame")
+                return c.frame
+            frame = run(check())
+        finally:
+            server.stop()
+        expected = initial_particles("cantilever.toml")
+        self.assertEqual(frame["frame.index"], 0)
+        self.assertEqual(frame["particle.count"], len(expected))
+        got = floats(frame["particle.positions"])
+        self.assertEqual(len(got), 3 * len(expected))
+        for i, p in enumerate(expected):  # float32 of nm: 1e-6 relative, 1e-3 nm near zero
+            for k in range(3):
+                self.assertAlmostEqual(got[3 * i + k], p[k], delta=1e-3 + 1e-6 * abs(p[k]))
+        # The cantilever: 100 particles a diameter (24 nm) apart along x, 2.376 um end to end.
+        xs = got[0::3]
+        self.assertAlmostEqual(max(xs) - min(xs), 99 * 24.0, delta=1e-3)
+        pairs = struct.unpack("<%dI" % (len(frame["bond.pairs"]) // 4), frame["bond.pairs"])
+        self.assertGreater(len(pairs), 0)
+        self.assertLess(max(pairs), len(expected))
+        self.assertEqual(len(frame["particle.colors"]), 4 * len(expected))
+        self.assertEqual(len(frame["particle.radii"]), 4 * len(expected))
+        self.assertAlmostEqual(floats(frame["particle.radii"])[0], 12.0, places=4)
+
+    def test_later_frames_carry_only_what_changes(self):
+        server = Server("cantilever.toml")
+        try:
+            async def check():
+                c = await Client.connect(server.url)
+                first = await c.receive()  # the whole state
+                self.assertEqual(first, {"state": {"updates": {}, "removals": []}})
+                indices, keys = [], set()
+                while len(indices) < 4:
+                    m = await c.receive()
+                    if "frame" in m:
+                        indices.append(m["frame"]["frame.index"])
+                        if len(indices) > 1:
+                            keys |= set(m["frame"])
+                return indices, keys
+            indices, keys = run(check())
+        finally:
+            server.stop()
+        self.assertEqual(indices[0], 0)
+        self.assertEqual(indices[1:], sorted(indices[1:]))
+        self.assertTrue(all(i > 0 for i in indices[1:]))
+        self.assertNotIn("bond.pairs", keys)
+        self.assertIn("particle.positions", keys)
+
+
+class Interactions(unittest.TestCase):
+    def test_an_interaction_pulls_the_free_end_and_leaves_with_its_user(self):
+        server = Server("cantilever.toml")
+        try:
+            async def check():
+                c = await Client.connect(server.url)
+                watcher = await Client.connect(server.url)
+                await c.until(lambda: "particle.count" in c.frame, "the first frame")
+                xs = [p[0] for p in c.positions()]
+                end = xs.index(max(xs))
+                start = c.positions()[end]
+                target = [start[0], start[1] + 100.0, start[2]]  # 100 nm up
+                await c.send({"state": {"updates": {
+                    "avatar.alice": {"playerid": "alice", "name": "alice", "color": [1, 0, 0, 1],
+                                     "components": [{"name": "hand.right", "position": [0, 1, 0],
+                                                     "rotation": [0, 0, 0, 1]}]},
+                    "interaction.pull": {"position": target, "particles": [end],
+                                         "interaction_type": "spring", "scale": 1000.0,
+                                         "owner.id": "alice"}}, "removals": []}})
+                await c.until(lambda: c.positions()[end][1] > start[1] + 10.0,
+                              "the free end to rise 10 nm towards the pull")
+                # The other user saw alice's avatar and interaction.
+                await watcher.until(lambda: "avatar.alice" in watcher.state
+                                    and "interaction.pull" in watcher.state, "alice's avatar")
+                await c.ws.close()
+                await watcher.until(lambda: "avatar.alice" not in watcher.state
+                                    and "interaction.pull" not in watcher.state,
+                                    "alice's avatar and interaction gone with her")
+                # Without the pull the filament springs back below half the lift.
+                lifted = watcher.positions()[end][1] - start[1]
+                await watcher.until(lambda: watcher.positions()[end][1] - start[1] < 0.5 * lifted,
+                                    "the free end to fall back")
+            run(check())
+        finally:
+            server.stop()
+        self.assertIn("client 1", server.output())
+
+
+class Commands(unittest.TestCase):
+    def test_commands_list_playback_and_parameters(self):
+        server = Server("cantilever.toml", "--paused")
+        try:
+            async def check():
+                c = await Client.connect(server.url)
+                listed = (await c.command("commands/list"))["response"]
+                for name in ["playback/play", "playback/pause", "playback/reset", "playback/step",
+                             "tsg/set", "tsg/parameters"]:
+                    self.assertIn(name, listed["list"])
+                    self.assertIn(name, [e["name"] for e in listed["commands"]])
+                p = (await c.command("tsg/parameters"))["response"]
+                self.assertTrue(p["paused"])
+                self.assertEqual(p["objects"][0]["type"], "tensegrity")
+                self.assertGreater(p["objects"][0]["parameters"]["ei_n_m2"], 0)
+                # Paused: positions do not change between frames.
+                await c.until(lambda: c.frames_seen >= 3, "three frames")
+                before = c.positions()
+                await c.until(lambda: c.frames_seen >= 5, "two more frames")
+                self.assertEqual(c.positions(), before)
+                # Gravity on, then play: the free end sags.
+                r = await c.command("tsg/set", table="environment", key="gravity",
+                                    value=[0.0, -1e-4, 0.0])
+                self.assertEqual(r["response"]["environment"]["gravity"], [0.0, -1e-4, 0.0])
+                xs = [q[0] for q in before]
+                end = xs.index(max(xs))
+                await c.command("playback/play")
+                await c.until(lambda: c.positions()[end][1] < before[end][1] - 5.0,
+                              "the free end to sag 5 nm under gravity")
+                # A live spring constant of the filament.
+                k = p["objects"][0]["parameters"]["k_ap"]
+                r = await c.command("tsg/set", table="object", object=p["objects"][0]["name"],
+                                    key="k_ap", value=2 * k)
+                self.assertAlmostEqual(r["response"]["objects"][0]["parameters"]["k_ap"], 2 * k)
+                # Reset: a frame with index 0 again, at the scene's start.
+                await c.command("playback/reset")
+                await c.until(lambda: c.frame.get("frame.index") == 0, "the reset frame")
+                # Errors are replies, not a closed connection.
+                bad = await c.command("tsg/set", table="environment", key="drag", value=5.0)
+                self.assertIn("drag", bad["exception"])
+                unknown = await c.command("no/such")
+                self.assertIn("commands/list", unknown["exception"])
+            run(check())
+        finally:
+            self.assertEqual(server.stop(), 0, server.output())
+
+
+class Security(unittest.TestCase):
+    def test_a_malformed_or_oversized_message_closes_that_client_only(self):
+        server = Server("cantilever.toml")
+        try:
+            async def check():
+                good = await Client.connect(server.url)
+                for payload in [b"\xc1\x00\x01", msgpack.packb([1, 2]), b"\x00" * (2 << 20)]:
+                    bad = await websockets.connect(server.url, max_size=None, close_timeout=1)
+                    Client.opened.append(bad)
+                    with self.assertRaises(websockets.ConnectionClosed):
+                        await bad.send(payload)  # the 2 MiB one may be cut off while it goes
+                        for _ in range(1000):
+                            await asyncio.wait_for(bad.recv(), TIMEOUT)
+                seen = good.frames_seen
+                await good.until(lambda: good.frames_seen > seen + 2, "frames after the refusals")
+            run(check())
+        finally:
+            server.stop()
+        log = server.output()
+        self.assertIn("MessagePack", log)
+        self.assertIn("not a map", log)
+        self.assertIn("more than 1048576 bytes", log)
+
+    def test_a_token_is_checked_before_any_message(self):
+        with tempfile.NamedTemporaryFile("w", suffix=".token") as f:
+            f.write("0123456789abcdef0123456789abcdef\n")
+            f.flush()
+            server = Server("cantilever.toml", "--token-file", f.name)
+            try:
+                async def check():
+                    for url in [server.url, server.url + "?token=wrong"]:
+                        with self.assertRaises(websockets.InvalidStatusCode) as e:
+                            await websockets.connect(url)
+                        self.assertEqual(e.exception.status_code, 401)
+                    c = await Client.connect(server.url + "?token=0123456789abcdef0123456789abcdef")
+                    await c.until(lambda: "particle.count" in c.frame, "frames with the token")
+                run(check())
+            finally:
+                server.stop()
+        self.assertIn("refused: no token", server.output())
+        self.assertIn("refused: a wrong token", server.output())
+
+    def test_listening_beyond_loopback_makes_a_token(self):
+        server = Server("cantilever.toml", "--bind", "0.0.0.0")
+        try:
+            log = server.output()
+            self.assertIn("clients must give this token", log)
+            token = log.split("(shown once): ")[1].split()[0]
+            self.assertEqual(len(token), 32)
+
+            async def check():
+                with self.assertRaises(websockets.InvalidStatusCode):
+                    await websockets.connect(server.url)
+                c = await Client.connect(server.url + "?token=" + token)
+                await c.until(lambda: "particle.count" in c.frame, "frames with the token")
+            run(check())
+        finally:
+            server.stop()
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
