@@ -58,8 +58,7 @@ void add_serve_command(CLI::App& app) {
   cmd->add_option("--port", o->serve.port, "TCP port (0: any free one)")
       ->capture_default_str()
       ->check(CLI::Range(0, 65535));
-  cmd->add_option("--bind", o->serve.bind,
-                  "Address to listen on; any but loopback needs a token")
+  cmd->add_option("--bind", o->serve.bind, "Address to listen on; any but loopback needs a token")
       ->capture_default_str();
   cmd->add_option("--token-file", o->token_file,
                   "A file whose first line is the token clients must give (?token=...)");
@@ -88,19 +87,23 @@ void add_serve_command(CLI::App& app) {
     auto* previous_int = std::signal(SIGINT, on_interrupt);
     auto* previous_term = std::signal(SIGTERM, on_interrupt);
     const ServeReport r = serve(
-        scene, o->serve, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); },
-        stop_serving, [&](int port) {
+        scene, o->serve,
+        [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }, stop_serving,
+        [&](int port) {
           std::fprintf(stderr,
                        "tsg serve: %s on ws://%s:%d/ (NanoVer clients), http://%s:%d/ (the "
                        "browser client); Ctrl-C stops\n",
                        o->scene.c_str(), o->serve.bind.c_str(), port, o->serve.bind.c_str(), port);
-          if (!o->port_file.empty()) write_file_atomically(o->port_file, std::to_string(port) + "\n");
+          if (!o->port_file.empty())
+            write_file_atomically(o->port_file, std::to_string(port) + "\n");
         });
     std::signal(SIGINT, previous_int);
     std::signal(SIGTERM, previous_term);
-    std::fprintf(stderr, "tsg serve: stopped after %.1f s: %llu clients, %llu refused, %llu frames, %llu cycles\n",
-                 r.seconds, (unsigned long long)r.clients, (unsigned long long)r.refused,
-                 (unsigned long long)r.frames_published, (unsigned long long)r.cycles);
+    std::fprintf(
+        stderr,
+        "tsg serve: stopped after %.1f s: %llu clients, %llu refused, %llu frames, %llu cycles\n",
+        r.seconds, (unsigned long long)r.clients, (unsigned long long)r.refused,
+        (unsigned long long)r.frames_published, (unsigned long long)r.cycles);
     write_json(o->json, {{"port", r.port},
                          {"clients", r.clients},
                          {"refused", r.refused},

@@ -11,11 +11,12 @@ static_assert(std::endian::native == std::endian::little, "the byte order below 
 void put(Bytes& out, std::uint8_t b) { out.push_back(b); }
 template <class T>
 void put_be(Bytes& out, T v) {  // big endian, as MessagePack wants
-  for (int i = int(sizeof(T)) - 1; i >= 0; --i) out.push_back(std::uint8_t(std::uint64_t(v) >> (8 * i)));
+  for (int i = int(sizeof(T)) - 1; i >= 0; --i)
+    out.push_back(std::uint8_t(std::uint64_t(v) >> (8 * i)));
 }
 
-void put_length(Bytes& out, std::size_t n, std::uint8_t fix, std::size_t fix_max,
-                std::uint8_t m8, std::uint8_t m16, std::uint8_t m32) {
+void put_length(Bytes& out, std::size_t n, std::uint8_t fix, std::size_t fix_max, std::uint8_t m8,
+                std::uint8_t m16, std::uint8_t m32) {
   if (fix && n <= fix_max)
     put(out, std::uint8_t(fix | n));
   else if (m8 && n <= 0xff)
@@ -53,7 +54,9 @@ class Reader {
     throw DecodeError("MessagePack: " + what + " at byte " + std::to_string(i_));
   }
   void need(std::size_t k) const {
-    if (n_ - i_ < k) fail("truncated (" + std::to_string(k) + " bytes wanted, " + std::to_string(n_ - i_) + " left)");
+    if (n_ - i_ < k)
+      fail("truncated (" + std::to_string(k) + " bytes wanted, " + std::to_string(n_ - i_) +
+           " left)");
   }
   std::uint64_t be(std::size_t k) {
     need(k);
@@ -76,7 +79,8 @@ class Reader {
   }
   void count(std::size_t k) {
     // Every element takes a byte at least: a length beyond the bytes left is a lie.
-    if (k > n_ - i_) fail("a length of " + std::to_string(k) + " with " + std::to_string(n_ - i_) + " bytes left");
+    if (k > n_ - i_)
+      fail("a length of " + std::to_string(k) + " with " + std::to_string(n_ - i_) + " bytes left");
     if (k > elements_) fail("more than the limit of elements");
     elements_ -= k;
   }
@@ -93,7 +97,8 @@ class Reader {
     m.reserve(len);
     for (std::size_t j = 0; j < len; ++j) {
       Value key = value(depth + 1);
-      if (!key.is_string()) fail(std::string("a map key that is ") + key.type_name() + ", not a string");
+      if (!key.is_string())
+        fail(std::string("a map key that is ") + key.type_name() + ", not a string");
       m.emplace_back(std::move(std::get<std::string>(key.v)), value(depth + 1));
     }
     return m;
@@ -275,7 +280,8 @@ Bytes uint32_bytes(const std::vector<std::uint32_t>& values) {
   return b;
 }
 std::vector<float> float32_values(const Bytes& bytes) {
-  if (bytes.size() % 4) throw DecodeError("float32 array of " + std::to_string(bytes.size()) + " bytes");
+  if (bytes.size() % 4)
+    throw DecodeError("float32 array of " + std::to_string(bytes.size()) + " bytes");
   std::vector<float> v(bytes.size() / 4);
   if (!v.empty()) std::memcpy(v.data(), bytes.data(), bytes.size());
   return v;

@@ -55,7 +55,8 @@ msgpack::Map full_frame(const Scene& scene, const FrameTopology& t, const NodeSt
   const std::vector<Rgb> rgb = node_colours(scene, state, ColourBy::object);
   for (std::uint32_t node : t.nodes) {
     radii.push_back(float(scene.system.nodes.radius[node] * u.nm_per_length));
-    for (float c : rgb[node]) colours.push_back(std::uint8_t(std::lround(std::clamp(c, 0.f, 1.f) * 255)));
+    for (float c : rgb[node])
+      colours.push_back(std::uint8_t(std::lround(std::clamp(c, 0.f, 1.f) * 255)));
     colours.push_back(255);
   }
   // Each object is a residue of its own, all in one chain.
@@ -82,13 +83,14 @@ msgpack::Map full_frame(const Scene& scene, const FrameTopology& t, const NodeSt
           {"residue.count", std::int64_t(residue_names.size())},
           {"residue.names", residue_names},
           {"residue.ids", residue_ids},
-          {"residue.chains", msgpack::uint32_bytes(std::vector<std::uint32_t>(residue_names.size(), 0))},
+          {"residue.chains",
+           msgpack::uint32_bytes(std::vector<std::uint32_t>(residue_names.size(), 0))},
           {"chain.count", 1},
           {"chain.names", msgpack::Array{"A"}}};
 }
 
-msgpack::Map positions_frame(const FrameTopology& t, const NodeState& state,
-                             const NanoverUnits& u, std::uint64_t cycle, std::uint64_t index) {
+msgpack::Map positions_frame(const FrameTopology& t, const NodeState& state, const NanoverUnits& u,
+                             std::uint64_t cycle, std::uint64_t index) {
   return {{"frame.index", std::int64_t(index)},
           {"system.simulation.counter", std::int64_t(cycle)},
           {"system.simulation.time", double(cycle) * u.ps_per_cycle},
@@ -108,22 +110,26 @@ Interaction parse_interaction(const msgpack::Value& v, std::size_t count) {
     if (std::isnan(x)) throw std::invalid_argument(std::string("interaction '") + key + "' is NaN");
     return x;
   };
-  if (!v.is_map()) throw std::invalid_argument(std::string("an interaction that is ") + v.type_name() + ", not a map");
+  if (!v.is_map())
+    throw std::invalid_argument(std::string("an interaction that is ") + v.type_name() +
+                                ", not a map");
   Interaction i;
   const msgpack::Array& p = field("position").as_array();
   if (p.size() != 3) throw std::invalid_argument("interaction 'position' must have 3 numbers");
   i.position_nm = {p[0].as_double(), p[1].as_double(), p[2].as_double()};
-  if (!is_finite(i.position_nm)) throw std::invalid_argument("interaction 'position' must be finite");
+  if (!is_finite(i.position_nm))
+    throw std::invalid_argument("interaction 'position' must be finite");
   for (const msgpack::Value& e : field("particles").as_array()) {
     const std::int64_t k = e.as_int();
     if (k < 0 || std::uint64_t(k) >= count)
-      throw std::invalid_argument("interaction particle " + std::to_string(k) + " is not one of the " +
-                                  std::to_string(count) + " particles");
+      throw std::invalid_argument("interaction particle " + std::to_string(k) +
+                                  " is not one of the " + std::to_string(count) + " particles");
     i.particles.push_back(std::uint32_t(k));
   }
   std::sort(i.particles.begin(), i.particles.end());
   i.particles.erase(std::unique(i.particles.begin(), i.particles.end()), i.particles.end());
-  if (const msgpack::Value* t = v.find("interaction_type"); t && !t->is_nil()) i.type = t->as_string();
+  if (const msgpack::Value* t = v.find("interaction_type"); t && !t->is_nil())
+    i.type = t->as_string();
   if (i.type != "gaussian" && i.type != "spring" && i.type != "constant")
     throw std::invalid_argument("interaction_type '" + i.type + "': gaussian, spring or constant");
   i.scale = number("scale", 1);
@@ -136,21 +142,23 @@ Interaction parse_interaction(const msgpack::Value& v, std::size_t count) {
 }
 
 std::vector<TrapPull> interaction_traps(const Interaction& i, const FrameTopology& t,
-                                        const NodeState& state, const NanoverUnits& u,
-                                        double cap) {
+                                        const NodeState& state, const NanoverUnits& u, double cap) {
   std::vector<TrapPull> out;
   if (i.particles.empty()) return out;
   Vec3d centre{};
   for (std::uint32_t k : i.particles) centre += state.position[t.nodes[k]];
   centre = centre * (1.0 / double(i.particles.size()));
   const Vec3d position = i.position_nm * (1 / u.nm_per_length);
-  const Vec3d d = centre - position;                       // simulation lengths
+  const Vec3d d = centre - position;  // simulation lengths
   const double r_nm = norm(d) * u.nm_per_length;
   // The pull's stiffness along d, kJ/(mol nm^2), for the whole group.
   double k = 0;
-  if (i.type == "spring") k = 2;
-  else if (i.type == "gaussian") k = std::exp(-r_nm * r_nm / 2);
-  else if (r_nm > 0) k = 1 / r_nm;
+  if (i.type == "spring")
+    k = 2;
+  else if (i.type == "gaussian")
+    k = std::exp(-r_nm * r_nm / 2);
+  else if (r_nm > 0)
+    k = 1 / r_nm;
   k *= i.scale / double(i.particles.size());
   double stiffness = k * u.stiffness_per_kj_mol_nm2;
   if (r_nm > 0) stiffness = std::min(stiffness, i.max_force * u.force_per_kj_mol_nm / norm(d));

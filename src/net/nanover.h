@@ -17,24 +17,24 @@ namespace tsg {
 
 // kJ/mol in joules, and NanoVer's force and spring constant units in SI.
 inline constexpr double avogadro = 6.02214076e23;
-inline constexpr double kj_per_mol_j = 1e3 / avogadro;                // 1.66e-21 J
-inline constexpr double kj_per_mol_nm_n = kj_per_mol_j / 1e-9;        // 1.66e-12 N
+inline constexpr double kj_per_mol_j = 1e3 / avogadro;                  // 1.66e-21 J
+inline constexpr double kj_per_mol_nm_n = kj_per_mol_j / 1e-9;          // 1.66e-12 N
 inline constexpr double kj_per_mol_nm2_n_per_m = kj_per_mol_j / 1e-18;  // 1.66e-3 N/m
 
 struct NanoverUnits {
   explicit NanoverUnits(const Units& units);
-  double nm_per_length;      // one simulation length in nm
-  double ps_per_cycle;       // one cycle in ps (the thesis's 44.44 ns for the microtubule)
-  double force_per_kj_mol_nm;   // simulation force units in 1 kJ/(mol nm)
+  double nm_per_length;             // one simulation length in nm
+  double ps_per_cycle;              // one cycle in ps (the thesis's 44.44 ns for the microtubule)
+  double force_per_kj_mol_nm;       // simulation force units in 1 kJ/(mol nm)
   double stiffness_per_kj_mol_nm2;  // simulation stiffness units in 1 kJ/(mol nm^2)
 };
 
 // What a frame shows: the particles in node order (anchors are the filaments' invisible
 // structure), and the springs between two particles as bonds.
 struct FrameTopology {
-  std::vector<std::uint32_t> nodes;           // frame index -> node
-  std::vector<std::int64_t> index;            // node -> frame index, -1 for anchors
-  std::vector<std::uint32_t> bonds;           // pairs of frame indices
+  std::vector<std::uint32_t> nodes;  // frame index -> node
+  std::vector<std::int64_t> index;   // node -> frame index, -1 for anchors
+  std::vector<std::uint32_t> bonds;  // pairs of frame indices
 };
 FrameTopology frame_topology(const System& system);
 

@@ -50,9 +50,9 @@ struct Client {
   std::vector<std::uint8_t> writing;
   std::size_t written = 0;
   bool needs_full_frame = true;
-  std::string user;                  // from its first avatar.<id>
-  std::set<std::string> keys;        // shared-state keys it set
-  double tokens = 0;                 // of the message rate limit
+  std::string user;            // from its first avatar.<id>
+  std::set<std::string> keys;  // shared-state keys it set
+  double tokens = 0;           // of the message rate limit
   Steady::time_point refilled = Steady::now();
 };
 
@@ -138,7 +138,8 @@ std::string query_value(const std::string& target, const std::string& name) {
 
 class Server {
  public:
-  Server(const Scene& scene, const ServeOptions& o, const std::function<void(const std::string&)>& say)
+  Server(const Scene& scene, const ServeOptions& o,
+         const std::function<void(const std::string&)>& say)
       : scene_(scene),
         o_(o),
         say_(say),
@@ -264,8 +265,10 @@ class Server {
       if (!why.empty()) {  // best effort: a close frame saying why (1008: policy violation)
         std::string payload = "\x03\xf0" + why.substr(0, 120);
         const auto f = ws::frame(ws::Opcode::close,
-                                 reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size());
-        [[maybe_unused]] const ssize_t n = ::send(c.fd, f.data(), f.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+                                 reinterpret_cast<const std::uint8_t*>(payload.data()),
+                                 payload.size());
+        [[maybe_unused]] const ssize_t n = ::send(c.fd, f.data(), f.size(),
+                                                  MSG_NOSIGNAL | MSG_DONTWAIT);
       }
       leave(c);
     } else if (!why.empty()) {
@@ -338,8 +341,8 @@ class Server {
       if (given.empty() && auth.rfind("Bearer ", 0) == 0) given = auth.substr(7);
       if (!same(given, o_.token)) {
         ++report_.refused;
-        say_("connection from " + c.peer + " refused: " +
-             (given.empty() ? "no token" : "a wrong token"));
+        say_("connection from " + c.peer +
+             " refused: " + (given.empty() ? "no token" : "a wrong token"));
         respond_http(c, 401, "Unauthorized", "text/plain", "a token is required (?token=...)\n");
         return;
       }
@@ -353,7 +356,8 @@ class Server {
     // The whole shared state, then the full frame at the next publication.
     msgpack::Map all;
     for (const auto& [k, v] : shared_) all.emplace_back(k, v);
-    queue(c, Value(msgpack::Map{{"state", msgpack::Map{{"updates", all}, {"removals", msgpack::Array{}}}}}));
+    queue(c, Value(msgpack::Map{
+                 {"state", msgpack::Map{{"updates", all}, {"removals", msgpack::Array{}}}}}));
   }
 
   void serve_file(Client& c, const ws::HttpRequest& r) {
@@ -413,7 +417,9 @@ class Server {
 
   // --- messages ------------------------------------------------------------------------------
   void handle(Client& c, const Value& message) {
-    if (!message.is_map()) throw std::runtime_error(std::string("a message that is ") + message.type_name() + ", not a map");
+    if (!message.is_map())
+      throw std::runtime_error(std::string("a message that is ") + message.type_name() +
+                               ", not a map");
     if (const Value* state = message.find("state")) update_state(c, *state);
     if (const Value* command = message.find("command")) {
       // A request, or a list of them (NanoVer's older form).
@@ -490,11 +496,12 @@ class Server {
       }
     }
     for (const auto& [key, interaction] : interactions_) {
-      const std::vector<TrapPull> pulls =
-          interaction_traps(interaction, topology_, state, units_, session_.settings().trap_stiffness);
+      const std::vector<TrapPull> pulls = interaction_traps(interaction, topology_, state, units_,
+                                                            session_.settings().trap_stiffness);
       std::vector<std::size_t>& handles = traps_[key];
       if (handles.empty())
-        for (const TrapPull& p : pulls) handles.push_back(sim.add_trap(p.node, p.target, p.stiffness));
+        for (const TrapPull& p : pulls)
+          handles.push_back(sim.add_trap(p.node, p.target, p.stiffness));
       else
         for (std::size_t k = 0; k < pulls.size(); ++k)
           sim.set_trap(handles[k], pulls[k].target, pulls[k].stiffness);
@@ -510,8 +517,8 @@ class Server {
   void run_command(const Pending& p) {
     msgpack::Map reply{{"request", p.request}};
     try {
-      reply.emplace_back("response", execute(p.request.find("name")->as_string(),
-                                             p.request.find("arguments")));
+      reply.emplace_back("response",
+                         execute(p.request.find("name")->as_string(), p.request.find("arguments")));
     } catch (const std::exception& e) {
       reply.emplace_back("exception", std::string(e.what()));
     }
@@ -547,10 +554,11 @@ class Server {
       }
       objects.push_back(entry);
     }
-    return msgpack::Map{{"environment", from_json(parameters_json(session_.simulation().environment()))},
-                        {"objects", objects},
-                        {"cycle", std::int64_t(session_.cycle())},
-                        {"paused", session_.paused}};
+    return msgpack::Map{
+        {"environment", from_json(parameters_json(session_.simulation().environment()))},
+        {"objects", objects},
+        {"cycle", std::int64_t(session_.cycle())},
+        {"paused", session_.paused}};
   }
 
   Value execute(const std::string& name, const Value* args) {
@@ -572,7 +580,8 @@ class Server {
       for (auto& [fd, c] : clients_) c.needs_full_frame = true;
       return nullptr;
     }
-    if (name == "playback/list") return msgpack::Map{{"simulations", msgpack::Array{scene_.file.stem().string()}}};
+    if (name == "playback/list")
+      return msgpack::Map{{"simulations", msgpack::Array{scene_.file.stem().string()}}};
     if (name == "tsg/parameters") return parameters_now();
     if (name == "tsg/set") {
       const std::string table = argument(args, "table").as_string();
@@ -586,12 +595,14 @@ class Server {
         const ObjectParameter* parameter = nullptr;
         for (const ObjectParameter& p : live_parameters())
           if (key == p.name) parameter = &p;
-        if (!parameter) throw std::invalid_argument("'" + key + "' is not a live parameter (k_pp, k_aa, k_ap)");
+        if (!parameter)
+          throw std::invalid_argument("'" + key + "' is not a live parameter (k_pp, k_aa, k_ap)");
         const std::string object = argument(args, "object").as_string();
         std::vector<std::uint32_t> ids;
         std::vector<std::size_t> which;
         for (std::size_t k = 0; k < session_.scene().objects.size(); ++k)
-          if (session_.scene().objects[k].name == object && session_.scene().objects[k].type == "tensegrity")
+          if (session_.scene().objects[k].name == object &&
+              session_.scene().objects[k].type == "tensegrity")
             ids.push_back(session_.scene().objects[k].nodes.id), which.push_back(k);
         if (ids.empty()) throw std::invalid_argument("no tensegrity object named '" + object + "'");
         set_object_parameter(session_.simulation(), ids, *parameter, value.as_double());
@@ -605,8 +616,8 @@ class Server {
   }
 
   static constexpr const char* command_names[] = {
-      "commands/list", "playback/play",  "playback/pause",  "playback/step", "playback/reset",
-      "playback/load", "playback/list",  "tsg/parameters",  "tsg/set"};
+      "commands/list", "playback/play", "playback/pause", "playback/step", "playback/reset",
+      "playback/load", "playback/list", "tsg/parameters", "tsg/set"};
 
   void publish() {
     // State first: what changed since the last publication, to every client.
@@ -615,8 +626,8 @@ class Server {
       for (auto& [k, v] : pending_updates_) updates.emplace_back(k, v);
       msgpack::Array removals;
       for (const std::string& k : pending_removals_) removals.push_back(k);
-      const msgpack::Bytes payload = msgpack::encode(
-          Value(msgpack::Map{{"state", msgpack::Map{{"updates", updates}, {"removals", removals}}}}));
+      const msgpack::Bytes payload = msgpack::encode(Value(
+          msgpack::Map{{"state", msgpack::Map{{"updates", updates}, {"removals", removals}}}}));
       const auto framed = ws::frame(ws::Opcode::binary, payload.data(), payload.size());
       for (auto& [fd, c] : clients_)
         if (c.websocket && !c.closing) try_send(c, framed);
@@ -681,8 +692,8 @@ class Server {
 }  // namespace
 
 ServeReport serve(const Scene& scene, const ServeOptions& options,
-                  const std::function<void(const std::string&)>& say,
-                  const std::atomic<bool>& stop, const std::function<void(int)>& listening) {
+                  const std::function<void(const std::string&)>& say, const std::atomic<bool>& stop,
+                  const std::function<void(int)>& listening) {
   if (!loopback(options.bind) && options.token.empty())
     throw ParameterError("--bind " + options.bind +
                          " is reachable from other machines: a token is required (the job makes "

@@ -16,17 +16,17 @@
 namespace tsg {
 
 struct ServeOptions {
-  std::string backend;        // empty: the scene's
+  std::string backend;  // empty: the scene's
   std::string bind = "127.0.0.1";
-  int port = 38801;           // 0: any free port (the one taken is reported)
-  std::string token;          // required on the WebSocket when not empty (?token=...)
-  double rate_hz = 30;        // frames and state published per second
+  int port = 38801;                         // 0: any free port (the one taken is reported)
+  std::string token;                        // required on the WebSocket when not empty (?token=...)
+  double rate_hz = 30;                      // frames and state published per second
   std::size_t max_message_bytes = 1 << 20;  // a client's message; more closes that client
   double max_messages_per_s = 200;          // a client's sustained rate (burst: one second's)
   std::size_t max_queued_bytes = 8 << 20;   // replies and state a slow client has not taken
-  std::string web_dir;        // the browser client's files (empty: none served)
-  bool paused = false;        // start paused
-  std::uint64_t cycles_per_frame = 0;  // 0: the scene's [hands] pace
+  std::string web_dir;                      // the browser client's files (empty: none served)
+  bool paused = false;                      // start paused
+  std::uint64_t cycles_per_frame = 0;       // 0: the scene's [hands] pace
 };
 
 struct ServeReport {
@@ -38,7 +38,7 @@ struct ServeReport {
 // Runs until `stop` is set (Ctrl-C). `say` gets one line per client event (joined, left,
 // refused with the reason). Throws std::runtime_error when the port cannot be bound.
 ServeReport serve(const Scene& scene, const ServeOptions& options,
-                  const std::function<void(const std::string&)>& say,
-                  const std::atomic<bool>& stop, const std::function<void(int port)>& listening = {});
+                  const std::function<void(const std::string&)>& say, const std::atomic<bool>& stop,
+                  const std::function<void(int port)>& listening = {});
 
 }  // namespace tsg

@@ -129,7 +129,7 @@ std::optional<HttpRequest> read_http_request(std::string& buffer, std::size_t ma
     const std::size_t start = line_end + 2;
     line_end = head.find("\r\n", start);
     const std::string line = head.substr(start, line_end == std::string::npos ? std::string::npos
-                                                                               : line_end - start);
+                                                                              : line_end - start);
     const auto colon = line.find(':');
     if (colon == std::string::npos || colon == 0)
       throw ProtocolError("a malformed HTTP header line: '" + line.substr(0, 80) + "'");
@@ -149,8 +149,8 @@ std::string handshake_response(const HttpRequest& request) {
 
 std::string http_response(int status, const std::string& reason, const std::string& content_type,
                           const std::string& body) {
-  return "HTTP/1.1 " + std::to_string(status) + " " + reason + "\r\nContent-Type: " +
-         content_type + "\r\nContent-Length: " + std::to_string(body.size()) +
+  return "HTTP/1.1 " + std::to_string(status) + " " + reason + "\r\nContent-Type: " + content_type +
+         "\r\nContent-Length: " + std::to_string(body.size()) +
          "\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n" + body;
 }
 

@@ -24,8 +24,8 @@ std::string base64(const std::string& data);
 std::string accept_key(const std::string& key);
 
 struct HttpRequest {
-  std::string method, target;                 // target: the path and query
-  std::map<std::string, std::string> headers;  // names in lower case
+  std::string method, target;                         // target: the path and query
+  std::map<std::string, std::string> headers;         // names in lower case
   std::string header(const std::string& name) const;  // "" when absent
   bool wants_websocket() const;
 };
@@ -62,8 +62,8 @@ class FrameReader {
 
  private:
   std::size_t max_;
-  std::vector<std::uint8_t> buffer_;        // bytes of frames not yet whole
-  std::optional<Message> fragments_;        // a message begun in fragments
+  std::vector<std::uint8_t> buffer_;  // bytes of frames not yet whole
+  std::optional<Message> fragments_;  // a message begun in fragments
 };
 
 }  // namespace tsg::ws

@@ -85,7 +85,7 @@ TEST(MessagePack, RefusesTheMalformedAndTheHostileNamingTheByte) {
     }
   };
   refuses({}, "truncated");
-  refuses(bytes({0xa3, 'a'}), "truncated");                    // a string cut short
+  refuses(bytes({0xa3, 'a'}), "truncated");                     // a string cut short
   refuses(bytes({0x81, 0x01, 0x02}), "a map key that is int");  // NanoVer's keys are strings
   refuses(bytes({0x01, 0x02}), "1 bytes after the value");
   refuses(bytes({0xc7, 0x01, 0x05, 0x00}), "extension");
@@ -137,7 +137,8 @@ Bytes client_frame(int first_byte, const std::string& payload, Bytes mask = byte
     f.push_back(std::uint8_t(payload.size()));
   }
   f.insert(f.end(), mask.begin(), mask.end());
-  for (std::size_t i = 0; i < payload.size(); ++i) f.push_back(std::uint8_t(payload[i]) ^ mask[i & 3]);
+  for (std::size_t i = 0; i < payload.size(); ++i)
+    f.push_back(std::uint8_t(payload[i]) ^ mask[i & 3]);
   return f;
 }
 
@@ -154,7 +155,8 @@ TEST(WebSocket, FramesUnmaskJoinFragmentsAndKeepTheirLimits) {
   ASSERT_EQ(got.size(), 2u);
   EXPECT_EQ(got[0].opcode, ws::Opcode::ping);
   EXPECT_EQ(got[1].opcode, ws::Opcode::binary);
-  EXPECT_EQ(std::string(got[1].payload.begin(), got[1].payload.end()), "hel" + std::string(200, 'o'));
+  EXPECT_EQ(std::string(got[1].payload.begin(), got[1].payload.end()),
+            "hel" + std::string(200, 'o'));
   // Server frames: unmasked, with the 16-bit length past 125 bytes.
   const auto f = ws::frame(ws::Opcode::binary, got[1].payload.data(), got[1].payload.size());
   EXPECT_EQ(Bytes(f.begin(), f.begin() + 4), bytes({0x82, 126, 0, 203}));
@@ -181,7 +183,7 @@ TEST(Nanover, FramesShowParticlesInNanometresAndBondsBetweenThem) {
   scene.units = microtubule_units();
   ChainSwarmParams c;
   c.chains = 2, c.length = 3;
-  scene.system = build_chain_swarm(c);  // bead-spring chains, particles only
+  scene.system = build_chain_swarm(c);            // bead-spring chains, particles only
   scene.system.nodes.kind[1] = NodeKind::anchor;  // as if node 1 were an anchor
   NodeState state;
   state.position = scene.system.nodes.position;
@@ -218,10 +220,11 @@ TEST(Nanover, InteractionsPullAsNanoversServerDoesAndRefuseNonsense) {
   const NanoverUnits u(scene.units);
   const Vec3d centre = (state.position[0] + state.position[1]) * 0.5;
   const Vec3d target_nm = centre * u.nm_per_length + Vec3d{3, 0, 0};  // 3 nm along x
-  const Value spring = msgpack::Map{{"position", msgpack::Array{target_nm.x, target_nm.y, target_nm.z}},
-                                     {"particles", msgpack::Array{1, 0, 1}},
-                                     {"interaction_type", "spring"},
-                                     {"scale", 10.0}};
+  const Value spring = msgpack::Map{
+      {"position", msgpack::Array{target_nm.x, target_nm.y, target_nm.z}},
+      {"particles", msgpack::Array{1, 0, 1}},
+      {"interaction_type", "spring"},
+      {"scale", 10.0}};
   const Interaction i = parse_interaction(spring, t.nodes.size());
   EXPECT_EQ(i.particles, (std::vector<std::uint32_t>{0, 1}));  // sorted, once each
   const auto pulls = interaction_traps(i, t, state, u, 1e300);
