@@ -124,3 +124,22 @@ set_tests_properties(net_python_client PROPERTIES
   ENVIRONMENT "TSG_BINARY=$<TARGET_FILE:tsg>;TSG_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples"
   TIMEOUT 600)
 add_dependencies(tsg_net_tests tsg)
+
+# The browser client (web/): its protocol module in Node, and the page in headless Chromium
+# against tsg serve (skipped, exit 77, without Chromium). Registered where Node.js 20.19+ builds
+# it (./tsg builds web/dist before the tests); once, in the build without sanitizers.
+find_program(TSG_NODE node)
+if(TSG_NODE AND NOT TSG_SANITIZE AND EXISTS ${PROJECT_SOURCE_DIR}/web/package.json)
+  execute_process(COMMAND ${TSG_NODE} --version OUTPUT_VARIABLE node_version
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(REGEX REPLACE "^v" "" node_version "${node_version}")
+  if(node_version VERSION_GREATER_EQUAL 20.19)
+    add_test(NAME web_protocol COMMAND ${TSG_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/protocol.test.mjs)
+    add_test(NAME web_browser_client COMMAND ${TSG_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/browser.test.mjs)
+    set_tests_properties(web_browser_client PROPERTIES
+      ENVIRONMENT "TSG_BINARY=$<TARGET_FILE:tsg>;TSG_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples;TSG_WEB_DIST=${PROJECT_SOURCE_DIR}/web/dist"
+      SKIP_RETURN_CODE 77 TIMEOUT 300)
+  else()
+    message(STATUS "browser client tests: off (node ${node_version}; vite needs 20.19 or newer)")
+  endif()
+endif()
