@@ -25,6 +25,7 @@
 #include "net/websocket.h"
 #include "session/clock.h"
 #include "session/live_parameters.h"
+#include "session/scene_run.h"
 #include "view/view_session.h"
 
 namespace tsg {
@@ -541,7 +542,10 @@ class Server {
     msgpack::Array objects;
     for (std::size_t k = 0; k < session_.scene().objects.size(); ++k) {
       const SceneObject& o = session_.scene().objects[k];
-      msgpack::Map entry{{"index", std::int64_t(k)}, {"name", o.name}, {"type", o.type}};
+      msgpack::Array shapes;
+      for (const auto& [shape, rest] : o.shapes) shapes.push_back(shape);
+      msgpack::Map entry{
+          {"index", std::int64_t(k)}, {"name", o.name}, {"type", o.type}, {"shapes", shapes}};
       if (o.type == "tensegrity" && k < session_.params.size()) {
         msgpack::Map live;
         for (const ObjectParameter& p : live_parameters())
@@ -583,6 +587,11 @@ class Server {
     if (name == "playback/list")
       return msgpack::Map{{"simulations", msgpack::Array{scene_.file.stem().string()}}};
     if (name == "tsg/parameters") return parameters_now();
+    if (name == "tsg/shape") {
+      set_shape(session_.simulation(), session_.scene(), argument(args, "object").as_string(),
+                argument(args, "shape").as_string());
+      return nullptr;
+    }
     if (name == "tsg/set") {
       const std::string table = argument(args, "table").as_string();
       const std::string key = argument(args, "key").as_string();
@@ -617,7 +626,7 @@ class Server {
 
   static constexpr const char* command_names[] = {
       "commands/list", "playback/play", "playback/pause", "playback/step", "playback/reset",
-      "playback/load", "playback/list", "tsg/parameters", "tsg/set"};
+      "playback/load", "playback/list", "tsg/parameters", "tsg/set",       "tsg/shape"};
 
   void publish() {
     // State first: what changed since the last publication, to every client.

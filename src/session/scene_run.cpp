@@ -13,17 +13,22 @@ SceneRun::SceneRun(const Scene& scene, std::unique_ptr<Backend> backend)
     trap_handles_.push_back(sim_.add_trap(t.node, t.target, t.stiffness));
 }
 
-void SceneRun::set_shape(const std::string& object, const std::string& shape) {
+void set_shape(Simulation& sim, const Scene& scene, const std::string& object,
+               const std::string& shape) {
   bool found = false;
-  for (const SceneObject& o : scene_.objects) {
+  for (const SceneObject& o : scene.objects) {
     if (o.name != object) continue;
     const auto it = o.shapes.find(shape);
     if (it == o.shapes.end())
       throw ParameterError("object '" + object + "' has no shape '" + shape + "'");
-    sim_.set_rest_lengths(o.nodes.first_spring, it->second);
+    sim.set_rest_lengths(o.nodes.first_spring, it->second);
     found = true;
   }
   if (!found) throw ParameterError("no object is named '" + object + "'");
+}
+
+void SceneRun::set_shape(const std::string& object, const std::string& shape) {
+  tsg::set_shape(sim_, scene_, object, shape);
 }
 
 RunReport SceneRun::advance(std::uint64_t cycles) {

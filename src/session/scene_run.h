@@ -10,6 +10,11 @@
 
 namespace tsg {
 
+// Gives every object named `object` the rest lengths of its shape `shape` from the next cycle
+// (triggers, the network's tsg/shape). Throws ParameterError naming what is not there.
+void set_shape(Simulation& sim, const Scene& scene, const std::string& object,
+               const std::string& shape);
+
 class SceneRun {
  public:
   SceneRun(const Scene& scene, std::unique_ptr<Backend> backend);

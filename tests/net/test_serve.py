@@ -288,6 +288,34 @@ class Commands(unittest.TestCase):
             self.assertEqual(server.stop(), 0, server.output())
 
 
+class Shapes(unittest.TestCase):
+    def test_a_shape_command_folds_the_bar(self):
+        # fold_l.toml: a straight bar along x with a second set of rest lengths, an L (its own
+        # trigger folds it at cycle 3000; the command does it at once).
+        server = Server("fold_l.toml", "--paused")
+        try:
+            async def check():
+                c = await Client.connect(server.url)
+                p = (await c.command("tsg/parameters"))["response"]
+                self.assertEqual(p["objects"][0]["shapes"], ["L", "initial"])
+                bad = await c.command("tsg/shape", object="bar", shape="Z")
+                self.assertIn("no shape 'Z'", bad["exception"])
+                await c.until(lambda: "particle.count" in c.frame, "the first frame")
+                straight = c.positions()
+                xs = [q[0] for q in straight]
+                end, length = xs.index(max(xs)), max(xs) - min(xs)
+                self.assertIsNone((await c.command("tsg/shape", object="bar", shape="L"))["response"])
+                await c.command("playback/play")
+                # Deterministic in cycles: the far end leaves the straight line before the
+                # scene's own trigger could have folded it.
+                await c.until(lambda: abs(c.positions()[end][1] - straight[end][1]) > 0.01 * length,
+                              "the far end to leave the straight line")
+                self.assertLess(c.frame["system.simulation.counter"], 3000)
+            run(check())
+        finally:
+            server.stop()
+
+
 class Security(unittest.TestCase):
     def test_a_malformed_or_oversized_message_closes_that_client_only(self):
         server = Server("cantilever.toml")
