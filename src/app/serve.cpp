@@ -76,8 +76,7 @@ void add_serve_command(CLI::App& app) {
   add_json_option(cmd, o->json, "a summary when the server stops");
   cmd->callback([o] {
     if (!o->token_file.empty()) o->serve.token = read_token(o->token_file);
-    const bool local = o->serve.bind == "127.0.0.1" || o->serve.bind == "localhost";
-    if (!local && o->serve.token.empty()) {
+    if (!is_loopback(o->serve.bind) && o->serve.token.empty()) {
       o->serve.token = random_token();
       std::fprintf(stderr, "tsg serve: clients must give this token (shown once): %s\n",
                    o->serve.token.c_str());

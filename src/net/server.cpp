@@ -50,10 +50,10 @@ struct Client {
   std::vector<std::uint8_t> frame;  // the latest frame not yet sent: replaced, never queued
   std::vector<std::uint8_t> writing;
   std::size_t written = 0;
-  bool needs_full_frame = true;
-  std::string user;            // from its first avatar.<id>
-  std::set<std::string> keys;  // shared-state keys it set
-  double tokens = 0;           // of the message rate limit
+  bool needs_full_frame = true, frame_is_full = false;  // the slot holds a full frame
+  std::string user;                                     // from its first avatar.<id>
+  std::set<std::string> keys;                           // shared-state keys it set
+  double tokens = 0;                                    // of the message rate limit
   Steady::time_point refilled = Steady::now();
 };
 
@@ -114,10 +114,6 @@ const char* content_type(const std::filesystem::path& p) {
   if (e == ".svg") return "image/svg+xml";
   if (e == ".wasm") return "application/wasm";
   return "application/octet-stream";
-}
-
-bool loopback(const std::string& address) {
-  return address == "127.0.0.1" || address == "localhost" || address == "::1";
 }
 
 // Equal without an early exit (a token compared in constant time).
@@ -402,6 +398,7 @@ class Server {
         } else if (!c.frame.empty()) {
           c.writing = std::move(c.frame);
           c.frame.clear();
+          c.frame_is_full = false;
         } else {
           return;
         }
@@ -657,6 +654,7 @@ class Server {
         }
         // A pending positions frame would come after the full one and is dropped with it.
         c.frame = full;
+        c.frame_is_full = true;
         c.needs_full_frame = false;
       } else {
         if (positions.empty()) {
@@ -664,7 +662,7 @@ class Server {
               {"frame", positions_frame(topology_, state, units_, cycle, frame_index_ + 1)}}));
           positions = ws::frame(ws::Opcode::binary, p.data(), p.size());
         }
-        if (c.frame.empty() || c.frame != full) c.frame = positions;
+        if (!c.frame_is_full) c.frame = positions;  // a full frame not yet taken stays
       }
     }
     ++frame_index_;
@@ -700,10 +698,14 @@ class Server {
 
 }  // namespace
 
+bool is_loopback(const std::string& address) {
+  return address == "127.0.0.1" || address == "localhost" || address == "::1";
+}
+
 ServeReport serve(const Scene& scene, const ServeOptions& options,
                   const std::function<void(const std::string&)>& say, const std::atomic<bool>& stop,
                   const std::function<void(int)>& listening) {
-  if (!loopback(options.bind) && options.token.empty())
+  if (!is_loopback(options.bind) && options.token.empty())
     throw ParameterError("--bind " + options.bind +
                          " is reachable from other machines: a token is required (the job makes "
                          "one, or give --token-file)");

@@ -35,6 +35,9 @@ struct ServeReport {
   double seconds = 0;
 };
 
+// Whether an address is reachable from this machine only (no token needed there).
+bool is_loopback(const std::string& address);
+
 // Runs until `stop` is set (Ctrl-C). `say` gets one line per client event (joined, left,
 // refused with the reason). Throws std::runtime_error when the port cannot be bound.
 ServeReport serve(const Scene& scene, const ServeOptions& options,
