@@ -29,6 +29,9 @@ pkg_check_modules(imgui REQUIRED IMPORTED_TARGET imgui)
 find_package(OpenXR 1.0.20 REQUIRED)
 find_package(X11 REQUIRED)
 
+# The libraries link into the Python module (a shared object) as well as into the programs.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
                     $<$<COMPILE_LANGUAGE:CXX>:-Wpedantic>)
 # Warnings are errors in the project's own C++ (the build ./tsg test uses; third-party headers
@@ -88,6 +91,21 @@ elseif(TSG_CUDA)
   message(STATUS "cuda backend: off (no CUDA compiler found)")
 else()
   message(STATUS "cuda backend: off (TSG_CUDA=OFF)")
+endif()
+
+# The Python module `tensegrity` (docs/python.md): pybind11 and numpy from Debian, for Debian's
+# python3 (/usr/bin/python3 where it exists, so that a Python of one's own on PATH is not
+# taken). Not in the sanitizer builds: an instrumented module cannot load into an uninstrumented
+# interpreter.
+option(TSG_PYTHON "Build the Python module" ON)
+if(TSG_PYTHON AND NOT TSG_SANITIZE)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  set(TSG_HAVE_PYTHON ON)
 endif()
 
 add_subdirectory(src)

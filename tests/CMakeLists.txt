@@ -125,6 +125,21 @@ set_tests_properties(net_python_client PROPERTIES
   TIMEOUT 600)
 add_dependencies(tsg_net_tests tsg)
 
+# The Python module (docs/python.md): pytest from Debian on the interpreter the module was built
+# for, with this build's package, one ctest test per file so that they run side by side. pytest
+# exits 5 when it collects no test, which fails the test. test_examples.py runs every script of
+# examples/python. Not in the sanitizer builds (no module there: CMakeLists.txt).
+if(TSG_HAVE_PYTHON)
+  foreach(name test_parameters test_simulation test_lab test_examples)
+    add_test(NAME python_${name}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/${name}.py)
+    set_tests_properties(python_${name} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TSG_BINARY=$<TARGET_FILE:tsg>;TSG_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples"
+      TIMEOUT 900)
+  endforeach()
+endif()
+
 # The browser client (web/): its protocol module in Node, and the page in headless Chromium
 # against tsg serve (skipped, exit 77, without Chromium). Registered where Node.js 20.19+ builds
 # it (./tsg builds web/dist before the tests); once, in the build without sanitizers.

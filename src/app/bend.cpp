@@ -3,7 +3,6 @@
 // static solve.
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <optional>
 
 #include "app/jobs.h"
 #include "app/object_options.h"
@@ -11,61 +10,38 @@
 #include "backends/registry.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
-#include "io/parameter_json.h"
 #include "io/svg_plot.h"
-#include "measure/bend.h"
-#include "measure/creep.h"
+#include "lab/lab_jobs.h"
 #include "scene/scene.h"
 
 namespace tsg {
-namespace {
-
-nlohmann::json to_json(const BendResult& r, const Cantilever& c, const Units& u) {
-  nlohmann::json j = {{"method", r.method},
-                      {"ei_sim", r.ei_sim},
-                      {"ei_si", u.flexural_rigidity_si(r.ei_sim)},
-                      {"length", c.length},
-                      {"length_m", u.length_m(c.length)},
-                      {"deflection_end", r.deflection_end},
-                      {"deflection_ratio", r.deflection_end / c.length},
-                      {"profile_max_error", r.profile_max_error},
-                      {"converged", r.converged}};
-  if (r.method == "dynamic") {
-    j["cycles"] = r.cycles;
-    j["remaining_creep"] = r.remaining_creep;
-  }
-  return j;
-}
-
-}  // namespace
 
 void add_bend_command(CLI::App& app) {
   struct Options {
-    TensegrityParams p;
-    std::string units = "microtubule", method = "dynamic", backend = "cpu", json, csv, plot;
-    std::optional<double> push;
-    std::uint32_t pushed = 0;
+    BendJob job;
+    std::string units = "microtubule", backend = "cpu", json, csv, plot;
     std::string scene, object;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "bend", "Cantilever bend of a tensegrity filament: flexural rigidity and bending profile");
-  add_object_options(cmd, opt->p);
+  add_object_options(cmd, opt->job.params);
   add_units_option(cmd, opt->units);
-  cmd->add_option("--method", opt->method, "dynamic (the thesis's protocol), static, or both")
+  cmd->add_option("--method", opt->job.method, "dynamic (the thesis's protocol), static, or both")
       ->check(CLI::IsMember({"dynamic", "static", "both"}))
       ->capture_default_str();
   cmd->add_option("--backend", opt->backend, "Backend for the dynamic bend")->capture_default_str();
-  cmd->add_option("--push", opt->push,
+  cmd->add_option("--push", opt->job.push,
                   "Force on each pushed particle (default: chosen so that y(L) = 1 % of L)");
-  cmd->add_option("--pushed", opt->pushed, "End particles pushed (default: the last section)");
+  cmd->add_option("--pushed", opt->job.pushed, "End particles pushed (default: the last section)");
   cmd->add_option("--scene", opt->scene, "Take the filament from this scene file...");
   cmd->add_option("--object", opt->object, "...the tensegrity object of this name");
   add_json_option(cmd, opt->json, "the results");
   cmd->add_option("--csv", opt->csv, "Write the profile (x, y, Eq. 28) as CSV to this file");
   cmd->add_option("--plot", opt->plot, "Draw the profile against Eq. 28 into this SVG file");
   cmd->callback([opt] {
-    Units units = units_named(opt->units);
+    BendJob& job = opt->job;
+    job.units = units_named(opt->units);
     if (!opt->scene.empty()) {  // the object's parameters and the scene's units
       const Scene scene = load_scene(opt->scene, terminal_progress());
       const SceneObject* found = nullptr;
@@ -74,74 +50,59 @@ void add_bend_command(CLI::App& app) {
       if (!found)
         throw ParameterError(opt->scene + ": no tensegrity object named '" + opt->object +
                              "' (give --object NAME)");
-      opt->p = found->params;
-      units = scene.units;
+      job.params = found->params;
+      job.units = scene.units;
     }
-    // The push: given, or chosen so that y(L) = 1 % of L (small-deflection regime).
-    const Cantilever c = opt->push ? make_cantilever(opt->p, opt->pushed, *opt->push)
-                                   : make_small_deflection_cantilever(opt->p, opt->pushed);
-    const double push = c.push;
-    std::vector<BendResult> results;
-    if (opt->method != "dynamic") results.push_back(bend_static(c));
-    if (opt->method != "static") results.push_back(bend_dynamic(c, make_backend(opt->backend)));
-    nlohmann::json doc = {{"params", parameters_json(opt->p)},
-                          {"units", units.name},
-                          {"pushed", c.pushed},
-                          {"push", push}};
-    for (const BendResult& r : results) doc[r.method] = to_json(r, c, units);
-    if (opt->method != "static") {  // the viscoelastic times of the same load: load and release
-      const CreepResult cr = creep(c, make_backend(opt->backend));
-      doc["retardation_cycles"] = cr.retardation_cycles;
-      doc["retardation_s"] = units.time_s(double(cr.retardation_cycles));
-      doc["relaxation_cycles"] = cr.relaxation_cycles;
-      doc["relaxation_s"] = units.time_s(double(cr.relaxation_cycles));
+    const std::string backend = opt->backend;
+    const nlohmann::json doc = bend_job(job, [backend] { return make_backend(backend); });
+    if (doc.contains("retardation_cycles"))
       std::printf(
           "retardation %llu cycles (%.3g s), relaxation after release %llu cycles (%.3g s)\n",
-          (unsigned long long)cr.retardation_cycles, units.time_s(double(cr.retardation_cycles)),
-          (unsigned long long)cr.relaxation_cycles, units.time_s(double(cr.relaxation_cycles)));
-    }
-    // The headline result: the dynamic one when measured (the ground truth), else the static.
-    doc.update(to_json(results.back(), c, units));
-    for (const BendResult& r : results) {
+          doc["retardation_cycles"].get<unsigned long long>(), doc["retardation_s"].get<double>(),
+          doc["relaxation_cycles"].get<unsigned long long>(), doc["relaxation_s"].get<double>());
+    const double length = doc["length"];
+    for (const char* method : {"static", "dynamic"}) {
+      if (!doc.contains(method)) continue;
+      const nlohmann::json& r = doc[method];
+      const double y = r["deflection_end"];
+      std::string converged;
+      if (r.contains("cycles"))
+        converged = r["converged"] ? "  converged after " + r["cycles"].dump() + " cycles"
+                                   : "  NOT converged";
       std::printf(
           "%-8s EI_sim = %.6g  EI = %.4g N m^2  y(L) = %.4g (%.2f %% of L)  profile "
           "error %.2f %% of y(L)%s\n",
-          r.method.c_str(), r.ei_sim, units.flexural_rigidity_si(r.ei_sim), r.deflection_end,
-          100 * r.deflection_end / c.length, 100 * r.profile_max_error,
-          r.method == "dynamic"
-              ? (r.converged ? ("  converged after " + std::to_string(r.cycles) + " cycles").c_str()
-                             : "  NOT converged")
-              : "");
-      if (r.deflection_end / c.length > 0.05)
+          method, r["ei_sim"].get<double>(), r["ei_si"].get<double>(), y, 100 * y / length,
+          100 * r["profile_max_error"].get<double>(), converged.c_str());
+      if (y / length > 0.05)
         std::printf(
             "warning: y(L) is %.1f %% of L; Eq. 25 and 28 hold for small deflections "
             "(leave --push out to choose it automatically)\n",
-            100 * r.deflection_end / c.length);
+            100 * y / length);
     }
-    if (results.size() == 2)
-      std::printf("static and dynamic EI differ by %.3f %%\n",
-                  100 * (results[0].ei_sim / results[1].ei_sim - 1));
-    const BendResult& r = results.back();
-    const double L = c.length, F = double(c.pushed) * push;
-    std::vector<double> beam;
-    for (double x : r.x) beam.push_back(cantilever_deflection(F, L, r.ei_sim, x));
+    if (doc.contains("static") && doc.contains("dynamic"))
+      std::printf(
+          "static and dynamic EI differ by %.3f %%\n",
+          100 *
+              (doc["static"]["ei_sim"].get<double>() / doc["dynamic"]["ei_sim"].get<double>() - 1));
+    const std::vector<double> x = doc["x"], y = doc["y"], beam = doc["y_eq28"];
     if (!opt->csv.empty()) {
       std::string text = "x,y,y_eq28\n";
-      for (std::size_t k = 0; k < r.x.size(); ++k) {
+      for (std::size_t k = 0; k < x.size(); ++k) {
         char line[96];
-        std::snprintf(line, sizeof line, "%.6g,%.9g,%.9g\n", r.x[k], r.y[k], beam[k]);
+        std::snprintf(line, sizeof line, "%.6g,%.9g,%.9g\n", x[k], y[k], beam[k]);
         text += line;
       }
       write_file_atomically(opt->csv, text);
     }
     if (!opt->plot.empty())
-      write_svg(opt->plot,
-                {"Cantilever profile (" + r.method + "), EI_sim " + std::to_string(r.ei_sim),
-                 "x (diameters)",
-                 "deflection y (diameters)",
-                 false,
-                 false,
-                 {{"particles", r.x, r.y, true}, {"Eq. 28", r.x, beam, false}}});
+      write_svg(opt->plot, {"Cantilever profile (" + doc["method"].get<std::string>() +
+                                "), EI_sim " + std::to_string(doc["ei_sim"].get<double>()),
+                            "x (diameters)",
+                            "deflection y (diameters)",
+                            false,
+                            false,
+                            {{"particles", x, y, true}, {"Eq. 28", x, beam, false}}});
     write_json(opt->json, doc);
   });
 }

@@ -92,34 +92,7 @@ nlohmann::json replay_hands(const Scene& scene, const std::string& scene_file,
                        (unsigned long long)f.frame, f.time_s);
       });
   if (terminal) std::fprintf(stderr, "\r\033[K");
-  nlohmann::json hands = nlohmann::json::object();
-  for (Hand h : {Hand::left, Hand::right}) {
-    if (!r.hands[std::size_t(h)]) continue;
-    nlohmann::json sites = nlohmann::json::object();
-    for (std::size_t s = 0; s < haptic_site_count; ++s) {
-      const SiteFeedbackPeak& p = r.hands[std::size_t(h)]->peak[s];
-      sites[to_string(HapticSite(s))] = {
-          {"frequency", p.frequency}, {"amplitude", p.amplitude}, {"pressure", p.pressure}};
-    }
-    hands[to_string(h)] = {{"particles", r.hands[std::size_t(h)]->particles},
-                           {"peak_feedback", sites}};
-  }
-  return {{"scene", scene_file},
-          {"recording", recording},
-          {"backend", backend},
-          {"frames", r.frames},
-          {"tracking_s", r.tracking_s},
-          {"cycles", r.cycles},
-          {"frame_rate_hz", scene.hands.frame_rate_hz},
-          {"hands", hands},
-          {"device", device ? device->name() : "none"},
-          {"device_summary", device ? device->summary() : ""},
-          {"commands_sent", r.commands_sent},
-          {"commands_dropped", r.commands_dropped},
-          {"latency_mean_s", r.latency_mean_s},
-          {"latency_max_s", r.latency_max_s},
-          {"simulate_mean_s", r.simulate_mean_s},
-          {"events", r.events}};
+  return summary_json(r, scene, scene_file, recording, backend, device.get());
 }
 
 void print_replay_summary(const nlohmann::json& s) {

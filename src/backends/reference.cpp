@@ -38,6 +38,11 @@ class ReferenceBackend final : public Backend {
   void set_external(const ExternalForces& external) override { external_ = external; }
 
   NodeState state() const override { return {system_.nodes.position, system_.nodes.velocity}; }
+  std::optional<HostState> host_state() override {
+    static_assert(sizeof(Vec3d) == 3 * sizeof(double));
+    return HostState{system_.nodes.position.data(), system_.nodes.velocity.data(),
+                     system_.nodes.size(), int(sizeof(double))};
+  }
 
   void move_fixed(const std::vector<KinematicMove>& moves) override {
     for (const KinematicMove& m : moves) {

@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,16 @@ struct StepTime {
   double bytes_per_launch = 0;  // the step's compulsory memory traffic; 0 where not modelled
 };
 
+// A backend's state in host memory, read and written in place (Python's local snapshot): node
+// i's position is the three values at position + 3 i, each `bytes` long (4: float, 8: double),
+// likewise its velocity.
+struct HostState {
+  void* position = nullptr;
+  void* velocity = nullptr;
+  std::size_t nodes = 0;
+  int bytes = 0;
+};
+
 // Where a fixed (kinematic) node is now and the velocity it moves with from the next cycle.
 struct KinematicMove {
   std::uint32_t node = 0;
@@ -53,6 +64,9 @@ class Backend {
   virtual void load(const System& system) = 0;
   virtual void set_external(const ExternalForces& external) = 0;
   virtual NodeState state() const = 0;
+  // The state where it lives, when that is host memory (else empty: read state()). What is
+  // written there is what the next run starts from; valid until the next call on the backend.
+  virtual std::optional<HostState> host_state() { return std::nullopt; }
 
   // Places fixed nodes and sets the velocity they move with (Simulation checks they are fixed).
   virtual void move_fixed(const std::vector<KinematicMove>& moves) = 0;

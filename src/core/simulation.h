@@ -32,6 +32,7 @@ class Simulation {
   // Constant external force on one node (replaces the previous one).
   void set_force(std::uint32_t node, Vec3d force);
   void clear_forces();
+  const std::vector<Vec3d>& forces() const { return external_.force; }  // per node; empty: none
   // Trap springs; the returned handle stays valid until the trap is removed (a removed trap's
   // handle may be given to a later one).
   std::size_t add_trap(std::uint32_t node, Vec3d target, double stiffness);
@@ -66,6 +67,8 @@ class Simulation {
   RunReport run(std::uint64_t cycles);
 
   NodeState state() const { return backend_->state(); }
+  // The backend's state in place, where it is in host memory (Backend::host_state).
+  std::optional<HostState> host_state() { return backend_->host_state(); }
 
  private:
   void check_node(std::uint32_t node) const;

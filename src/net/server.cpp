@@ -598,21 +598,12 @@ class Server {
         set_field(env, key, value);
         session_.simulation().set_environment(env);
       } else if (table == "object") {
-        const ObjectParameter* parameter = nullptr;
+        const std::vector<std::size_t> which = set_object_parameter(
+            session_.simulation(), session_.scene(), argument(args, "object").as_string(), key,
+            value.as_double());
         for (const ObjectParameter& p : live_parameters())
-          if (key == p.name) parameter = &p;
-        if (!parameter)
-          throw std::invalid_argument("'" + key + "' is not a live parameter (k_pp, k_aa, k_ap)");
-        const std::string object = argument(args, "object").as_string();
-        std::vector<std::uint32_t> ids;
-        std::vector<std::size_t> which;
-        for (std::size_t k = 0; k < session_.scene().objects.size(); ++k)
-          if (session_.scene().objects[k].name == object &&
-              session_.scene().objects[k].type == "tensegrity")
-            ids.push_back(session_.scene().objects[k].nodes.id), which.push_back(k);
-        if (ids.empty()) throw std::invalid_argument("no tensegrity object named '" + object + "'");
-        set_object_parameter(session_.simulation(), ids, *parameter, value.as_double());
-        for (std::size_t k : which) session_.params[k].*parameter->field = value.as_double();
+          if (key == p.name)
+            for (std::size_t k : which) session_.params[k].*p.field = value.as_double();
       } else {
         throw std::invalid_argument("table '" + table + "': environment or object");
       }

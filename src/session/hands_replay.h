@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,5 +40,12 @@ HandsReplay replay_hands(
     const Scene& scene, TrackingSource& source, std::unique_ptr<Backend> backend,
     HapticDevice* device, std::uint64_t max_frames,
     const std::function<void(const HandsFrame&, const std::vector<std::string>&)>& on_frame);
+
+// The replay's summary (docs/haptics.md): what `tsg haptics replay --json` writes and Python's
+// tensegrity.replay_hands returns. `scene_file` and `recording` name the inputs; `device` may be
+// null (none).
+nlohmann::json summary_json(const HandsReplay& r, const Scene& scene, const std::string& scene_file,
+                            const std::string& recording, const std::string& backend,
+                            const HapticDevice* device);
 
 }  // namespace tsg

@@ -35,4 +35,21 @@ void set_object_parameter(Simulation& sim, const std::vector<std::uint32_t>& obj
   sim.set_spring_constants(objects, parameter.roles, value);
 }
 
+std::vector<std::size_t> set_object_parameter(Simulation& sim, const Scene& scene,
+                                              const std::string& object, const std::string& key,
+                                              double value) {
+  const ObjectParameter* parameter = nullptr;
+  for (const ObjectParameter& p : live_parameters())
+    if (key == p.name) parameter = &p;
+  if (!parameter) throw ParameterError("'" + key + "' is not a live parameter (k_pp, k_aa, k_ap)");
+  std::vector<std::uint32_t> ids;
+  std::vector<std::size_t> which;
+  for (std::size_t k = 0; k < scene.objects.size(); ++k)
+    if (scene.objects[k].name == object && scene.objects[k].type == "tensegrity")
+      ids.push_back(scene.objects[k].nodes.id), which.push_back(k);
+  if (ids.empty()) throw ParameterError("no tensegrity object named '" + object + "'");
+  set_object_parameter(sim, ids, *parameter, value);
+  return which;
+}
+
 }  // namespace tsg

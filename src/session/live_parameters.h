@@ -7,11 +7,13 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/simulation.h"
 #include "core/units.h"
 #include "model/tensegrity.h"
+#include "scene/scene.h"
 
 namespace tsg {
 
@@ -38,5 +40,12 @@ bool is_stable(const ObjectPrediction& p, const Environment& env);
 // the next cycle on, in one pass. Throws ParameterError for a value that is not finite and > 0.
 void set_object_parameter(Simulation& sim, const std::vector<std::uint32_t>& objects,
                           const ObjectParameter& parameter, double value);
+
+// The same by name: the live parameter `key` of every tensegrity object named `object` in the
+// scene the simulation runs (the network's tsg/set, Python's Simulation.set_parameter). Returns
+// the indices into scene.objects it changed; throws ParameterError naming what is not there.
+std::vector<std::size_t> set_object_parameter(Simulation& sim, const Scene& scene,
+                                              const std::string& object, const std::string& key,
+                                              double value);
 
 }  // namespace tsg

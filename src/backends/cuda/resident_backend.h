@@ -15,6 +15,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -174,6 +175,16 @@ class ResidentBackend final : public Backend {
       s.velocity[i] = convert<double>(v[i]);
     }
     return s;
+  }
+
+  std::optional<HostState> host_state() override {
+    if constexpr (std::is_same_v<Buffer<Vec3<R>>, std::vector<Vec3<R>>>) {
+      static_assert(sizeof(Vec3<R>) == 3 * sizeof(R));
+      solved_.clear();  // the overdamped dynamics' positions in double: written over here
+      return HostState{x_[parity_].data(), v_.data(), nodes_, int(sizeof(R))};
+    } else {
+      return std::nullopt;
+    }
   }
 
   void move_fixed(const std::vector<KinematicMove>& moves) override {
