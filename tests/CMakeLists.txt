@@ -130,12 +130,12 @@ add_dependencies(tsg_net_tests tsg)
 # exits 5 when it collects no test, which fails the test. test_examples.py runs every script of
 # examples/python. Not in the sanitizer builds (no module there: CMakeLists.txt).
 if(TSG_HAVE_PYTHON)
-  foreach(name test_parameters test_simulation test_lab test_examples)
+  foreach(name test_parameters test_simulation test_lab test_examples test_install)
     add_test(NAME python_${name}
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/${name}.py)
     set_tests_properties(python_${name} PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TSG_BINARY=$<TARGET_FILE:tsg>;TSG_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples"
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TSG_BINARY=$<TARGET_FILE:tsg>;TSG_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples;TSG_BUILD_DIR=${CMAKE_BINARY_DIR}"
       TIMEOUT 900)
   endforeach()
 endif()
