@@ -104,6 +104,7 @@ target_link_libraries(tsg_session PUBLIC tsg_scene tsg_measure tsg_interact tsg_
 
 add_library(tsg_io
   io/atomic_file.cpp
+  io/checkpoint.cpp
   io/svg_plot.cpp
   io/xyz_trajectory.cpp)
 target_link_libraries(tsg_io PUBLIC tsg_core nlohmann_json::nlohmann_json)

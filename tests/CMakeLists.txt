@@ -62,6 +62,7 @@ tsg_test(tsg_model_tests
   model/test_tensegrity.cpp)
 
 tsg_test(tsg_scene_tests
+  scene/test_hostile_input.cpp
   scene/test_scene.cpp)
 target_compile_definitions(tsg_scene_tests PRIVATE
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
@@ -76,6 +77,7 @@ target_compile_definitions(tsg_session_tests PRIVATE
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 tsg_test(tsg_io_tests
+  io/test_checkpoint.cpp
   io/test_xyz.cpp)
 
 tsg_test(tsg_measure_tests

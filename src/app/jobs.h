@@ -16,8 +16,13 @@ void add_haptics_command(CLI::App& app);     // haptics replay, haptics generate
 void add_view_commands(CLI::App& app);       // view, render
 void add_keys_command(CLI::App& app);
 void add_thermal_command(CLI::App& app);  // the overdamped dynamics against physics
-void add_vr_command(CLI::App& app);
-void add_serve_command(CLI::App& app);  // a scene shared over the network (NanoVer)       // a
-                                        // scene in a headset (OpenXR)
+void add_vr_command(CLI::App& app);       // a scene in a headset (OpenXR)
+void add_serve_command(CLI::App& app);    // a scene shared over the network (NanoVer)
+
+// A job stopped by a signal after keeping its results: tsg exits with `status` (128 + the
+// signal, as a shell reports a process the signal ended).
+struct RunStopped {
+  int status;
+};
 
 }  // namespace tsg

@@ -1,10 +1,12 @@
 // tsg: the command line of Tensegrity, one subcommand per user job.
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <new>
 
 #include "app/jobs.h"
 #include "backends/registry.h"
@@ -39,6 +41,25 @@ bool is_subcommand(CLI::App& app, const char* name) {
   }
 }
 
+// CLI11 reads "-1" into an unsigned option as 2^64 - 1 (strtoull wraps it): every whole-number
+// option of every job takes only digits, of a number that fits.
+void refuse_wrapped_counts(CLI::App& app) {
+  const CLI::Validator digits(
+      [](std::string& v) -> std::string {
+        if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos)
+          return "must be a whole number >= 0, got '" + v + "'";
+        errno = 0;
+        std::strtoull(v.c_str(), nullptr, 10);
+        if (errno == ERANGE) return "is larger than 2^64 - 1: '" + v + "'";
+        return "";
+      },
+      "", "WHOLE");
+  for (CLI::Option* o : app.get_options())
+    if (o->get_type_name() == "UINT") o->check(digits);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    refuse_wrapped_counts(*sub);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -67,6 +88,7 @@ int main(int argc, char** argv) {
                   why.empty() ? "" : (" (unavailable: " + why + ")").c_str());
     }
   });
+  refuse_wrapped_counts(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -76,6 +98,13 @@ int main(int argc, char** argv) {
       return 2;
     }
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const tsg::RunStopped& stopped) {
+    return stopped.status;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "tsg: error: out of memory: the job asked for more than this machine has "
+                 "(a count or size far too large?)\n");
+    return 2;
   } catch (const tsg::NumericalError& e) {
     std::fprintf(stderr, "tsg: error: %s\n", e.what());
     return 3;

@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -11,16 +12,17 @@
 #include "app/jobs.h"
 #include "app/output.h"
 #include "app/run_scene.h"
+#include "io/checkpoint.h"
 #include "session/run_to_end.h"
 #include "session/scene_backend.h"
 
 namespace tsg {
 namespace {
 
-// Ctrl-C stops the run between chunks; the outputs' temporary files are then removed, so an
-// interrupted run leaves nothing half-written.
+// Ctrl-C, SIGTERM (timeout, a batch system) and SIGHUP (a closed terminal) stop the run between
+// chunks, keeping what it wrote.
 volatile std::sig_atomic_t interrupted = 0;
-void on_interrupt(int) { interrupted = 1; }
+void on_interrupt(int signal) { interrupted = signal; }
 
 }  // namespace
 
@@ -31,13 +33,17 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
   interrupted = 0;
   auto* previous_int = std::signal(SIGINT, on_interrupt);
   auto* previous_term = std::signal(SIGTERM, on_interrupt);
+  auto* previous_hup = std::signal(SIGHUP, on_interrupt);
   struct Restore {
-    decltype(previous_int) i, t;
+    decltype(previous_int) i, t, h;
     ~Restore() {
       std::signal(SIGINT, i);
       std::signal(SIGTERM, t);
+      std::signal(SIGHUP, h);
     }
-  } restore{previous_int, previous_term};
+  } restore{previous_int, previous_term, previous_hup};
+  std::optional<Checkpoint> resume;
+  if (!settings.resume.empty()) resume = read_checkpoint(settings.resume);
   const SteadyClock clock;
   const EndResult r = run_to_end(
       scene, scene_backend(scene, settings.backend)(), cycles, settings.out_dir, clock,
@@ -50,7 +56,8 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
                        double(p.cycles - p.cycle) / rate);
         }
         return !interrupted;
-      });
+      },
+      {settings.checkpoint, settings.checkpoint_every, resume ? &*resume : nullptr});
   if (progress) std::fprintf(stderr, "\r%60s\r", "");
 
   const System& sys = scene.system;
@@ -65,6 +72,7 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
       {"springs", sys.springs.size()},
       {"objects", scene.objects.size()},
       {"cycles", total.cycles},
+      {"cycle", resume ? resume->cycle + total.cycles : total.cycles},
       {"units", scene.units.name},
       {"wall_s", r.wall_s},
       {"cycles_per_s", double(total.cycles) / r.wall_s},
@@ -75,7 +83,13 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
     summary["trajectory"] = {
         {"file", r.trajectory}, {"frames", r.trajectory_frames}, {"format", "extended XYZ"}};
   if (!r.observables.empty()) summary["observables"] = r.observables;
-  return {summary, r.final_state};
+  if (!r.checkpoint.empty()) summary["restart_file"] = r.checkpoint;
+  if (resume) summary["resumed_from"] = {{"file", settings.resume}, {"cycle", resume->cycle}};
+  if (r.stopped)
+    summary["stopped_by"] = interrupted == SIGINT    ? "SIGINT"
+                            : interrupted == SIGTERM ? "SIGTERM"
+                                                     : "SIGHUP";
+  return {summary, r.final_state, r.stopped ? int(interrupted) : 0};
 }
 
 void print_summary(const nlohmann::json& s) {
@@ -95,6 +109,13 @@ void print_summary(const nlohmann::json& s) {
                 s["trajectory"]["frames"].get<unsigned long long>());
   if (s.contains("observables"))
     std::printf("Observables: %s (CSV)\n", s["observables"].get<std::string>().c_str());
+  if (s.contains("stopped_by"))
+    std::printf("Stopped by %s at cycle %llu: the outputs hold what was written up to it.\n",
+                s["stopped_by"].get<std::string>().c_str(), s["cycle"].get<unsigned long long>());
+  if (s.contains("restart_file"))
+    std::printf("Restart file: %s (go on with: tsg run %s --resume %s)\n",
+                s["restart_file"].get<std::string>().c_str(), s["scene"].get<std::string>().c_str(),
+                s["restart_file"].get<std::string>().c_str());
 }
 
 void add_run_command(CLI::App& app) {
@@ -112,12 +133,23 @@ void add_run_command(CLI::App& app) {
   add_out_option(cmd, opt->settings.out_dir, "the scene's outputs");
   add_json_option(cmd, opt->json, "a summary");
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
+  cmd->add_option("--checkpoint", opt->settings.checkpoint,
+                  "Restart file, written when the run ends or is stopped (Ctrl-C, SIGTERM, "
+                  "SIGHUP) (default: SCENE.restart in --out)");
+  cmd->add_option("--checkpoint-every", opt->settings.checkpoint_every,
+                  "Also write it, with the outputs so far, every this many cycles");
+  cmd->add_option("--resume", opt->settings.resume,
+                  "Go on from this restart file (to --cycles or the scene's end), appending to "
+                  "the outputs");
   cmd->callback([opt] {
     opt->settings.progress = !opt->quiet;
+    if (opt->settings.checkpoint.empty())
+      opt->settings.checkpoint = std::filesystem::path(opt->scene).stem().string() + ".restart";
     const Scene scene = load_scene(opt->scene, terminal_progress());
-    const nlohmann::json summary = run_scene(scene, opt->settings).summary;
-    print_summary(summary);
-    write_json(opt->json, summary);
+    const SceneResult r = run_scene(scene, opt->settings);
+    print_summary(r.summary);
+    write_json(opt->json, r.summary);
+    if (r.stopped_by) throw RunStopped(128 + r.stopped_by);
   });
 }
 

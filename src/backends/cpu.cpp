@@ -1,12 +1,16 @@
 #include "backends/cpu.h"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <limits>
+#include <new>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -156,6 +160,18 @@ class CpuExec {
     std::uint32_t* count = body.d.row_count;
     row_start_.resize(members + 1);
     thread_rows_.resize(std::size_t(threads_));
+    // An exception must not leave a parallel region (it would end the program): the first is
+    // kept, every thread still meets the barriers, and it is thrown after the region.
+    std::exception_ptr failed;
+    // Linux promises memory it does not have and then kills the process: the rows may take a
+    // quarter of the machine's memory (particles piled on one another would want it all).
+    static const std::size_t budget = std::size_t(::sysconf(_SC_PHYS_PAGES)) *
+                                      std::size_t(::sysconf(_SC_PAGESIZE)) / 4 /
+                                      (sizeof(std::uint32_t) + sizeof(R));
+    auto keep = [&failed] {
+#pragma omp critical(tsg_cpu_list_failed)
+      if (!failed) failed = std::current_exception();
+    };
 #pragma omp parallel num_threads(threads_)
     {
       const std::size_t t = std::size_t(omp_get_thread_num());
@@ -164,28 +180,54 @@ class CpuExec {
       Rows& out = thread_rows_[t];
       out.node.clear();
       out.touch.clear();
-      for (std::size_t k = k0; k < k1; ++k) {
-        row_start_[k] = std::uint32_t(out.node.size());  // in the buffer; made global below
-        for_each_listed(source, std::uint32_t(k), [&](std::uint32_t node, R touch) {
-          out.node.push_back(node);
-          out.touch.push_back(touch);
-        });
-        count[k] = std::uint32_t(out.node.size()) - row_start_[k];
+      const std::size_t mine = budget / team;
+      try {
+        for (std::size_t k = k0; k < k1; ++k) {
+          row_start_[k] = std::uint32_t(out.node.size());  // in the buffer; made global below
+          if (out.node.size() > mine) throw std::bad_alloc();
+          for_each_listed(source, std::uint32_t(k), [&](std::uint32_t node, R touch) {
+            out.node.push_back(node);
+            out.touch.push_back(touch);
+          });
+          count[k] = std::uint32_t(out.node.size()) - row_start_[k];
+        }
+      } catch (...) {
+        keep();
       }
 #pragma omp barrier
       std::size_t base = 0;
       for (std::size_t u = 0; u < t; ++u) base += thread_rows_[u].node.size();
-      for (std::size_t k = k0; k < k1; ++k) row_start_[k] += std::uint32_t(base);
 #pragma omp single
       {
         std::size_t total = 0;
         for (std::size_t u = 0; u < team; ++u) total += thread_rows_[u].node.size();
-        row_node_.resize(total);
-        row_touch_.resize(total);
-        row_start_[members] = std::uint32_t(total);
+        try {
+          if (!failed && total > std::numeric_limits<std::uint32_t>::max())
+            throw std::bad_alloc();  // more entries than 32-bit row starts can index
+          if (!failed) {
+            row_node_.resize(total);
+            row_touch_.resize(total);
+            row_start_[members] = std::uint32_t(total);
+          }
+        } catch (...) {
+          keep();
+        }
       }
-      std::copy(out.node.begin(), out.node.end(), row_node_.begin() + std::ptrdiff_t(base));
-      std::copy(out.touch.begin(), out.touch.end(), row_touch_.begin() + std::ptrdiff_t(base));
+      if (!failed) {
+        for (std::size_t k = k0; k < k1; ++k) row_start_[k] += std::uint32_t(base);
+        std::copy(out.node.begin(), out.node.end(), row_node_.begin() + std::ptrdiff_t(base));
+        std::copy(out.touch.begin(), out.touch.end(), row_touch_.begin() + std::ptrdiff_t(base));
+      }
+    }
+    if (failed) {
+      try {
+        std::rethrow_exception(failed);
+      } catch (const std::bad_alloc&) {
+        throw std::runtime_error(
+            "cpu backend: the neighbour list does not fit in memory: the particles pile up "
+            "within one another's reach (a lattice spacing of 0? a box too small for the "
+            "count?); spread them out");
+      }
     }
   }
 

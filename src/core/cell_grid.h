@@ -71,10 +71,12 @@ TSG_HD GridGeometry<R> make_grid_geometry(Vec3<R> lo, Vec3<R> hi, R cell, std::u
   std::int64_t d[3];
   for (int a = 0; a < 3; ++a) {
     const double cells = std::floor(double(extent[a]) / double(cell)) + 1.0;
-    d[a] = std::int64_t(cells < 3.0 ? 3.0 : (cells > 1.0e6 ? 1.0e6 : cells));
+    // Not finite (an overflowed extent, NaN): three cells, as for a point; the run's check of
+    // the state then names the node.
+    d[a] = std::int64_t(!(cells >= 3.0) ? 3.0 : (cells > 1.0e6 ? 1.0e6 : cells));
   }
   const std::uint64_t budget = max_cells > 27 ? max_cells : 27;
-  while (std::uint64_t(d[0] * d[1] * d[2]) > budget) {
+  while (double(d[0]) * double(d[1]) * double(d[2]) > double(budget)) {
     int largest = 0;  // the first of the largest, as std::max_element picks
     for (int a = 1; a < 3; ++a)
       if (d[a] > d[largest]) largest = a;

@@ -38,6 +38,10 @@ inline constexpr Range any_finite{};  // every finite value
 inline constexpr Range positive{0, HUGE_VAL, true, false};
 inline constexpr Range non_negative{0, HUGE_VAL, false, false};
 inline constexpr Range at_least_one{1, HUGE_VAL, false, false};
+// A position or displacement: within 10^9 diameters of the origin. Every node is kept inside
+// it (validate(System)), so that the float backends' cell arithmetic stays finite.
+inline constexpr double max_coordinate = 1e9;
+inline constexpr Range coordinate{-max_coordinate, max_coordinate, false, false};
 constexpr Range from_to(double lo, double hi) { return {lo, hi, false, false}; }
 
 using Size3 = std::array<std::uint32_t, 3>;  // counts along x, y, z

@@ -28,6 +28,10 @@ class Simulation {
   const Environment& environment() const { return env_; }
   void set_environment(const Environment& env);  // validated; takes effect at the next cycle
   std::uint64_t cycle() const { return cycle_; }
+  // Goes on from a run that stopped at `cycle` (a restart file: the system given to the
+  // constructor holds that run's state). The Brownian forces are keyed by the cycle, so the run
+  // continues as the stopped one would have.
+  void start_at(std::uint64_t cycle) { cycle_ = cycle; }
 
   // Constant external force on one node (replaces the previous one).
   void set_force(std::uint32_t node, Vec3d force);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/parameters.h"
 
 namespace tsg {
 
@@ -66,8 +67,10 @@ void validate(const System& s) {
     const std::string node = "node " + std::to_string(i) + ": ";
     if (!std::isfinite(n.radius[i]) || n.radius[i] < 0)
       throw ParameterError(node + "radius must be finite and >= 0, got " + number(n.radius[i]));
-    if (!is_finite(n.position[i]))
-      throw ParameterError(node + "position must be finite, got " + vec(n.position[i]));
+    if (!is_finite(n.position[i]) || !coordinate.contains(n.position[i].x) ||
+        !coordinate.contains(n.position[i].y) || !coordinate.contains(n.position[i].z))
+      throw ParameterError(node + "position must be within " + number(max_coordinate) +
+                           " diameters of the origin, got " + vec(n.position[i]));
     if (!is_finite(n.velocity[i]))
       throw ParameterError(node + "velocity must be finite, got " + vec(n.velocity[i]));
     if (!std::isfinite(n.contact_scale[i]) || n.contact_scale[i] < 0)

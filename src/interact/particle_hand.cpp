@@ -58,9 +58,9 @@ const ParameterTable<HandConfig>& parameters<HandConfig>() {
   using H = HandConfig;
   static const ParameterTable<H> table{
       "hands",
-      {{"scale", &H::scale, "diameters/m", positive,
+      {{"scale", &H::scale, "diameters/m", Range{0, 1e9, true, false},
         "simulation lengths per metre of tracking space"},
-       {"origin", &H::origin, "diameters", any_finite,
+       {"origin", &H::origin, "diameters", coordinate,
         "where the tracking origin lies in the simulation"},
        {"size", &H::size, "", positive, "particle radius = joint radius x scale x size"},
        {"contact_scale", &H::contact_scale, "", non_negative,

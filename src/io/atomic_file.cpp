@@ -1,17 +1,65 @@
 #include "io/atomic_file.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 namespace tsg {
+namespace {
+
+// A process killed while writing (SIGKILL, a crash, a power cut) leaves its temporary file
+// PATH.tmp.PID behind: the next writer of PATH removes those whose process is gone.
+void remove_stale_temporaries(const std::string& path) {
+  const std::filesystem::path target(path);
+  const std::string prefix = target.filename().string() + ".tmp.";
+  std::error_code error;
+  const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : ".";
+  for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string pid = name.substr(prefix.size());
+    if (pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+    if (::kill(::pid_t(std::stol(pid)), 0) != 0 && errno == ESRCH)
+      std::filesystem::remove(entry.path(), error);
+  }
+}
+
+}  // namespace
 
 AtomicOutput::AtomicOutput(std::string path)
     : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())) {
+  remove_stale_temporaries(path_);
   file_ = std::fopen(tmp_.c_str(), "wb");
   if (!file_) fail("cannot create temporary file");
+}
+
+AtomicOutput::AtomicOutput(std::string path, std::uint64_t keep)
+    : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())) {
+  remove_stale_temporaries(path_);
+  reopen(keep);
+}
+
+void AtomicOutput::reopen(std::uint64_t keep) {
+  std::error_code error;
+  const std::uintmax_t have = std::filesystem::file_size(path_, error);
+  if (error || have < keep)
+    throw std::runtime_error(
+        "cannot go on with '" + path_ +
+        "': " + (error ? "it is not there" : "it is shorter than the checkpoint says") +
+        " (was it moved or changed since?)");
+  std::filesystem::copy_file(path_, tmp_, std::filesystem::copy_options::overwrite_existing, error);
+  if (!error) std::filesystem::resize_file(tmp_, keep, error);
+  if (error) {
+    std::remove(tmp_.c_str());
+    throw std::runtime_error("cannot go on with '" + path_ + "': " + error.message());
+  }
+  file_ = std::fopen(tmp_.c_str(), "ab");
+  if (!file_) fail("cannot open temporary file");
+  size_ = keep;
 }
 
 AtomicOutput::~AtomicOutput() {
@@ -32,6 +80,7 @@ void AtomicOutput::fail(const char* what) {
 void AtomicOutput::write(std::string_view text) {
   if (!file_) throw std::runtime_error("cannot write '" + path_ + "': already committed");
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) fail("write failed");
+  size_ += text.size();
 }
 
 void AtomicOutput::commit() {
@@ -48,6 +97,12 @@ void AtomicOutput::commit() {
     std::remove(tmp_.c_str());
     throw std::runtime_error("cannot write '" + path_ + "': rename failed: " + reason);
   }
+}
+
+void AtomicOutput::publish() {
+  const std::uint64_t size = size_;
+  commit();
+  reopen(size);
 }
 
 void write_file_atomically(const std::string& path, std::string_view content) {

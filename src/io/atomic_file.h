@@ -2,6 +2,7 @@
 // never leaves a half-written result.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -14,18 +15,27 @@ namespace tsg {
 class AtomicOutput {
  public:
   explicit AtomicOutput(std::string path);
+  // Goes on with a committed file: the temporary file starts with its first `keep` bytes (a run
+  // resumed from a checkpoint). Throws naming the file when it is missing or shorter.
+  AtomicOutput(std::string path, std::uint64_t keep);
   ~AtomicOutput();
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
 
   void write(std::string_view text);
   void commit();  // flush, fsync, rename over the target
+  // Commits what is written so far and goes on writing after it (a checkpoint: the file under
+  // its name is whole at every moment; costs a copy of it).
+  void publish();
+  std::uint64_t size() const { return size_; }  // bytes written, kept ones included
   const std::string& path() const { return path_; }
 
  private:
   [[noreturn]] void fail(const char* what);
+  void reopen(std::uint64_t keep);
   std::string path_, tmp_;
   std::FILE* file_ = nullptr;
+  std::uint64_t size_ = 0;
 };
 
 void write_file_atomically(const std::string& path, std::string_view content);

@@ -42,6 +42,12 @@ void validate(const TensegrityParams& p) {
     throw ParameterError("tensegrity: bridge must be below n_sections (" +
                          std::to_string(p.n_sections) + "), got " + std::to_string(p.bridge) +
                          "; bridge 0 joins no anchor sets directly");
+  // Node indices are 32-bit: a filament of more than 2^31 nodes is refused before anything is
+  // allocated (the node counts multiply in 64 bits here).
+  const double nodes = double(p.n_sections) * (double(p.section_length) + 4.0) + 4.0;
+  if (nodes > double(max_filament_nodes))
+    throw ParameterError("tensegrity: n_sections x section_length gives " + number(nodes) +
+                         " nodes; a filament has at most " + number(double(max_filament_nodes)));
 }
 
 std::vector<SpringRole> spring_roles(std::string_view key) {

@@ -35,8 +35,11 @@ struct TensegrityParams {
 template <>
 const ParameterTable<TensegrityParams>& parameters<TensegrityParams>();
 
+// The most nodes one filament may have (node indices are 32-bit, with room for the rest).
+inline constexpr std::uint64_t max_filament_nodes = std::uint64_t(1) << 30;
+
 // Throws ParameterError naming the parameter (outside its table's range, bridge not below
-// n_sections).
+// n_sections, more than max_filament_nodes nodes).
 void validate(const TensegrityParams& p);
 
 // The spring-end roles that take the value of the table's spring constant `key`: k_pp the

@@ -5,6 +5,7 @@
 #include <gemmi/modify.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -102,6 +103,21 @@ Molecule read_molecule(const std::string& file, const ReadOptions& options) {
           ++m.dropped_hydrogens;
           continue;
         }
+        // gemmi reads "nan", "inf" and 1e308 as numbers: such an atom is refused here, by name.
+        const bool placed = std::isfinite(a.pos.x) && std::isfinite(a.pos.y) &&
+                            std::isfinite(a.pos.z) &&
+                            std::abs(a.pos.x) <= max_coordinate_angstrom &&
+                            std::abs(a.pos.y) <= max_coordinate_angstrom &&
+                            std::abs(a.pos.z) <= max_coordinate_angstrom;
+        if (!placed || !std::isfinite(a.b_iso) || !std::isfinite(a.occ))
+          throw ParameterError(file + ": atom " + std::to_string(a.serial) + " (" + a.name + " " +
+                               r.name + " " + c.name + std::to_string(r.seqid.num.value) + "): " +
+                               (placed ? "B-factor and occupancy must be finite"
+                                       : "coordinates must be finite and within " +
+                                             number(max_coordinate_angstrom) + " A") +
+                               ", got (" + number(a.pos.x) + ", " + number(a.pos.y) + ", " +
+                               number(a.pos.z) + "), B " + number(a.b_iso) + ", occupancy " +
+                               number(a.occ));
         Atom atom;
         atom.chain = c.name;
         atom.residue = r.name;

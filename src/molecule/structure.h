@@ -34,8 +34,12 @@ struct Molecule {
   std::size_t dropped_altloc = 0, dropped_hydrogens = 0, dropped_waters = 0;
 };
 
+// Coordinates beyond this (Angstrom; 100 um) are refused as corrupt.
+inline constexpr double max_coordinate_angstrom = 1e6;
+
 // Throws ParameterError naming the file (and gemmi's reason, with its line where it gives one)
-// for a file that is missing, empty, not a coordinate file or malformed.
+// for a file that is missing, empty, not a coordinate file or malformed, and naming the atom for
+// coordinates, B-factor or occupancy that are not finite (or coordinates beyond the bound).
 Molecule read_molecule(const std::string& file, const ReadOptions& options = {});
 
 struct MoleculeSummary {

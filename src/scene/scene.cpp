@@ -373,7 +373,37 @@ Scene ParsedScene::build(const SceneProgress& progress) {
   return s;
 }
 
+namespace {
+
+// toml++ recurses once per part of a dotted key (a table header [a.b.c] or a key a.b.c = 1) and
+// overflows the stack some 40,000 parts deep: keys are refused past this many parts before it
+// parses. (Dots are counted outside quotes, before a line's '=' or '#'.)
+constexpr std::size_t max_key_parts = 100;
+
+void check_key_depth(const std::string& text, const std::string& name) {
+  std::size_t line = 1, column = 0, dots = 0;
+  bool key = true;
+  char quote = 0;
+  for (const char ch : text) {
+    ++column;
+    if (ch == '\n') {
+      ++line, column = 0, dots = 0, key = true, quote = 0;
+    } else if (quote) {
+      if (ch == quote) quote = 0;
+    } else if (key) {
+      if (ch == '"' || ch == '\'') quote = ch;
+      if (ch == '=' || ch == '#') key = false;
+      if (ch == '.' && ++dots >= max_key_parts)
+        throw SceneError(name + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                         ": a key of more than " + std::to_string(max_key_parts) + " dotted parts");
+    }
+  }
+}
+
+}  // namespace
+
 ParsedScene read_scene(const std::string& text, const std::string& name) {
+  check_key_depth(text, name);
   auto parts = std::make_unique<ParsedScene::Parts>();
   parts->file = name;
   try {
@@ -390,6 +420,14 @@ Scene parse_scene(const std::string& text, const std::string& name) {
 }
 
 Scene load_scene(const std::filesystem::path& file, const SceneProgress& progress) {
+  // A FIFO would block for ever and /dev/zero never end: a scene file is a regular file of text.
+  std::error_code error;
+  if (std::filesystem::exists(file, error) && !std::filesystem::is_regular_file(file, error))
+    throw SceneError(file.string() + ": not a regular file (a scene file is TOML text)");
+  if (std::filesystem::is_regular_file(file, error) &&
+      std::filesystem::file_size(file, error) > max_scene_bytes)
+    throw SceneError(file.string() + ": larger than " + std::to_string(max_scene_bytes >> 20) +
+                     " MiB: not a scene file (positions belong in a molecule file or a path)");
   std::ifstream in(file);
   if (!in) throw SceneError(file.string() + ": cannot read the scene file (does it exist?)");
   std::stringstream text;

@@ -116,7 +116,11 @@ class ParsedScene {
 // missing value, or a value out of range.
 ParsedScene read_scene(const std::string& text, const std::string& name);
 
-// Reads and builds a scene (SceneError also for a file that cannot be read).
+// The largest scene file read (its text).
+inline constexpr std::uintmax_t max_scene_bytes = std::uintmax_t(64) << 20;
+
+// Reads and builds a scene (SceneError also for a file that cannot be read, is not a regular
+// file or is larger than max_scene_bytes).
 Scene load_scene(const std::filesystem::path& file, const SceneProgress& progress = {});
 // The same from text (for tests); `name` stands for the file in messages.
 Scene parse_scene(const std::string& text, const std::string& name);

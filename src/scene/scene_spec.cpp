@@ -68,18 +68,18 @@ const ParameterTable<PlacementSpec>& parameters<PlacementSpec>() {
         any_finite,
         "explicit, lattice or random",
         {"explicit", "lattice", "random"}},
-       {"origin", &P::origin, "diameters", any_finite, "first particle (explicit, lattice)"},
+       {"origin", &P::origin, "diameters", coordinate, "first particle (explicit, lattice)"},
        {"direction", &P::direction, "", any_finite, "axis (explicit, lattice)"},
-       {"path", &P::path, "diameters", any_finite,
+       {"path", &P::path, "diameters", coordinate,
         "explicit tensegrity: a polyline (or smooth curve) to follow instead of a straight line"},
        {"smooth", &P::smooth, "", any_finite, "path: a smooth curve through its points"},
        {"lattice_count", &P::lattice_count, "copies", at_least_one,
         "lattice: copies along x, y, z"},
-       {"lattice_spacing", &P::lattice_spacing, "diameters", any_finite,
+       {"lattice_spacing", &P::lattice_spacing, "diameters", coordinate,
         "lattice: between the copies' origins along x, y, z"},
        {"count", &P::count, "copies", at_least_one, "random: how many"},
-       {"box_min", &P::box_min, "diameters", any_finite, "random: every particle inside the box"},
-       {"box_max", &P::box_max, "diameters", any_finite, "random: the box's other corner"},
+       {"box_min", &P::box_min, "diameters", coordinate, "random: every particle inside the box"},
+       {"box_max", &P::box_max, "diameters", coordinate, "random: the box's other corner"},
        {"placement_seed", &P::placement_seed, "", non_negative, "random: positions and turns"}}};
   return table;
 }
@@ -136,7 +136,7 @@ const ParameterTable<TrapSpec>& parameters<TrapSpec>() {
       "trap",
       {{"object", &T::object, "", any_finite, "the object's name", {}, true},
        {"particle", &T::particle, "", non_negative, "index of the particle in the object"},
-       {"offset", &T::offset, "diameters", any_finite, "target: the particle's position plus this"},
+       {"offset", &T::offset, "diameters", coordinate, "target: the particle's position plus this"},
        {"stiffness", &T::stiffness, "force/diameter", non_negative, "of the trap spring"},
        {"release", &T::release, "cycle", non_negative, "removed at this cycle (0: never)"}}};
   return table;
@@ -163,7 +163,7 @@ template <>
 const ParameterTable<HandsSetup>& parameters<HandsSetup>() {
   static const ParameterTable<HandsSetup> table{
       "hands",
-      {{"frame_rate", &HandsSetup::frame_rate_hz, "Hz", positive,
+      {{"frame_rate", &HandsSetup::frame_rate_hz, "Hz", Range{0, 1e4, true, false},
         "tracking samples and haptic frames per second"},
        {"cycles_per_frame", &HandsSetup::cycles_per_frame, "cycles", at_least_one,
         "simulation cycles between two frames"}}};

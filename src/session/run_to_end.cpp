@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/error.h"
+
 #include "io/atomic_file.h"
 #include "io/xyz_trajectory.h"
 #include "session/scene_run.h"
@@ -39,27 +41,73 @@ std::string resolve(const std::string& dir, const std::filesystem::path& p) {
 
 EndResult run_to_end(const Scene& scene, std::unique_ptr<Backend> backend, std::uint64_t cycles,
                      const std::string& out_dir, const Clock& clock,
-                     const std::function<bool(const RunProgress&)>& progress) {
+                     const std::function<bool(const RunProgress&)>& progress,
+                     const Checkpointing& checkpointing) {
   if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
-  SceneRun run(scene, std::move(backend));
+  const Checkpoint* resume = checkpointing.resume;
+  const SceneOutput& out = scene.output;
+  const std::string trajectory_file = out.trajectory.empty() ? ""
+                                                             : resolve(out_dir, out.trajectory);
+  const std::string observables_file = out.observables.empty() ? ""
+                                                               : resolve(out_dir, out.observables);
+  // Going on: the scene's system with the checkpoint's state, the outputs as they were then.
+  Scene resumed;
+  const CheckpointOutput* kept_trajectory = nullptr;
+  const CheckpointOutput* kept_observables = nullptr;
+  if (resume) {
+    const std::string what = "restart file of " + resume->scene + " at cycle " +
+                             std::to_string(resume->cycle);
+    if (resume->state.position.size() != scene.system.nodes.size() ||
+        resume->springs != scene.system.springs.size())
+      throw ParameterError("the " + what + " is not of this scene (" +
+                           std::to_string(resume->state.position.size()) + " nodes and " +
+                           std::to_string(resume->springs) + " springs; the scene has " +
+                           std::to_string(scene.system.nodes.size()) + " and " +
+                           std::to_string(scene.system.springs.size()) + ")");
+    if (resume->cycle > cycles)
+      throw ParameterError("the " + what + " is past the run's end, cycle " +
+                           std::to_string(cycles) + " (give --cycles beyond it)");
+    for (const CheckpointOutput& o : resume->outputs) {
+      if (o.file == trajectory_file) kept_trajectory = &o;
+      if (o.file == observables_file) kept_observables = &o;
+    }
+    resumed = scene;
+    resumed.system.nodes.position = resume->state.position;
+    resumed.system.nodes.velocity = resume->state.velocity;
+  }
+  SceneRun run(resume ? resumed : scene, std::move(backend), resume ? resume->cycle : 0);
   Simulation& sim = run.simulation();
 
   std::unique_ptr<XyzTrajectory> trajectory;
   std::unique_ptr<AtomicOutput> observables;
-  const SceneOutput& out = scene.output;
-  if (!out.trajectory.empty())
-    trajectory = std::make_unique<XyzTrajectory>(resolve(out_dir, out.trajectory),
-                                                 scene.units.diameter_m);
-  if (!out.observables.empty()) {
-    observables = std::make_unique<AtomicOutput>(resolve(out_dir, out.observables));
+  if (kept_trajectory)
+    trajectory = std::make_unique<XyzTrajectory>(trajectory_file, scene.units.diameter_m,
+                                                 kept_trajectory->bytes, kept_trajectory->frames);
+  else if (!trajectory_file.empty())
+    trajectory = std::make_unique<XyzTrajectory>(trajectory_file, scene.units.diameter_m);
+  if (kept_observables) {
+    observables = std::make_unique<AtomicOutput>(observables_file, kept_observables->bytes);
+  } else if (!observables_file.empty()) {
+    observables = std::make_unique<AtomicOutput>(observables_file);
     observables->write("cycle,time_s,kinetic_temperature,max_speed,contacts,capped_contacts\n");
   }
   RunReport last{};
+  // How far each output goes at its last regular cycle (the end's extra frame and row not
+  // counted): what a restart file keeps, so that a resumed run writes what one run would have.
+  CheckpointOutput kept_frames{trajectory_file, trajectory ? trajectory->size() : 0,
+                               trajectory ? trajectory->frames() : 0};
+  CheckpointOutput kept_rows{observables_file, observables ? observables->size() : 0, 0};
   auto record = [&] {
     const std::uint64_t c = sim.cycle();
     const bool frame = trajectory && (c % out.trajectory_every == 0 || c == cycles);
     const bool row = observables && (c % out.observables_every == 0 || c == cycles);
     if (!frame && !row) return;
+    const auto keep = [&] {
+      if (trajectory && c % out.trajectory_every == 0)
+        kept_frames = {trajectory_file, trajectory->size(), trajectory->frames()};
+      if (observables && c % out.observables_every == 0)
+        kept_rows = {observables_file, observables->size(), 0};
+    };
     const NodeState state = sim.state();
     if (frame) trajectory->frame(scene.system, state, c, scene.time_s(c));
     if (row) {
@@ -70,18 +118,36 @@ EndResult run_to_end(const Scene& scene, std::unique_ptr<Backend> backend, std::
                     (unsigned long long)last.contacts, (unsigned long long)last.capped_contacts);
       observables->write(line);
     }
+    keep();
+  };
+  EndResult result;
+  // The outputs so far under their names (whole frames and rows), and the restart file beside
+  // them saying how far they go.
+  auto save = [&](bool last_one) {
+    Checkpoint c{scene.file.string(), sim.cycle(), scene.system.springs.size(), sim.state(), {}};
+    if (trajectory) {
+      last_one ? trajectory->commit() : trajectory->publish();
+      c.outputs.push_back(kept_frames);
+    }
+    if (observables) {
+      last_one ? observables->commit() : observables->publish();
+      c.outputs.push_back(kept_rows);
+    }
+    if (!checkpointing.file.empty()) {
+      result.checkpoint = resolve(out_dir, checkpointing.file);
+      write_checkpoint(result.checkpoint, c);
+    }
   };
 
   const double t0 = clock.now_s();
-  EndResult result;
   result.backend = sim.backend().name();
-  record();
+  if (!resume) record();  // a resumed run's outputs have its first cycle already
   std::uint64_t chunk = 1;
   while (sim.cycle() < cycles) {
-    // Stop at the next output cycle, in chunks of about a tenth of a second.
+    // Stop at the next output cycle (and checkpoint), in chunks of about a tenth of a second.
     std::uint64_t stop = std::min(cycles, sim.cycle() + chunk);
-    for (std::uint64_t every : {out.trajectory_every, out.observables_every})
-      stop = std::min(stop, (sim.cycle() / every + 1) * every);
+    for (std::uint64_t every : {out.trajectory_every, out.observables_every, checkpointing.every})
+      if (every) stop = std::min(stop, (sim.cycle() / every + 1) * every);
     const double before = clock.now_s();
     const std::uint64_t before_cycle = sim.cycle();
     last = run.advance(stop - sim.cycle());
@@ -94,20 +160,20 @@ EndResult run_to_end(const Scene& scene, std::unique_ptr<Backend> backend, std::
     if (took < 0.05 && stop - before_cycle == chunk)
       chunk = std::min<std::uint64_t>(chunk * 2, 1u << 20);
     if (took > 0.2 && chunk > 1) chunk /= 2;
-    if (progress && !progress({sim.cycle(), cycles, clock.now_s() - t0}))
-      throw std::runtime_error("interrupted at cycle " + std::to_string(sim.cycle()) +
-                               "; no output was written");
+    if (progress && !progress({sim.cycle(), cycles, clock.now_s() - t0})) {
+      result.stopped = true;
+      break;
+    }
+    if (checkpointing.every && sim.cycle() % checkpointing.every == 0 && sim.cycle() < cycles)
+      save(false);
   }
   result.wall_s = clock.now_s() - t0;
+  save(true);
   if (trajectory) {
-    trajectory->commit();
     result.trajectory = trajectory->path();
     result.trajectory_frames = trajectory->frames();
   }
-  if (observables) {
-    observables->commit();
-    result.observables = observables->path();
-  }
+  if (observables) result.observables = observables->path();
   result.final_state = sim.state();
   return result;
 }

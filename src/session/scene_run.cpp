@@ -5,8 +5,11 @@
 
 namespace tsg {
 
-SceneRun::SceneRun(const Scene& scene, std::unique_ptr<Backend> backend)
+SceneRun::SceneRun(const Scene& scene, std::unique_ptr<Backend> backend, std::uint64_t first_cycle)
     : scene_(scene), sim_(scene.system, std::move(backend), scene.environment) {
+  sim_.start_at(first_cycle);
+  for (const ShapeTrigger& t : scene.triggers)  // in cycle order: the last one before wins
+    if (t.cycle < first_cycle) tsg::set_shape(sim_, scene_, t.object, t.shape);
   for (std::uint32_t i = 0; i < scene.loads.size(); ++i)
     if (!(scene.loads[i] == Vec3d{})) sim_.set_force(i, scene.loads[i]);
   for (const SceneTrap& t : scene.traps)

@@ -17,7 +17,9 @@ void set_shape(Simulation& sim, const Scene& scene, const std::string& object,
 
 class SceneRun {
  public:
-  SceneRun(const Scene& scene, std::unique_ptr<Backend> backend);
+  // first_cycle > 0: going on from a restart file at that cycle (the scene's system holding its
+  // state): the shapes that triggers before it gave are taken at once.
+  SceneRun(const Scene& scene, std::unique_ptr<Backend> backend, std::uint64_t first_cycle = 0);
 
   Simulation& simulation() { return sim_; }
   const Scene& scene() const { return scene_; }

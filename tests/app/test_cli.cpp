@@ -143,6 +143,51 @@ TEST(Cli, RunWritesTrajectoryAndSummary) {
   std::filesystem::remove_all(dir);
 }
 
+// SIGTERM (timeout, a batch system) stops a run between chunks: it keeps the frames written so
+// far and a restart file, exits with 128 + 15, and --resume goes on from there to the end.
+TEST(Cli, AStoppedRunKeepsItsResultsAndResumes) {
+  const auto dir = temp_dir() / "stopped";
+  std::filesystem::remove_all(dir);
+  const std::string scene = std::string(TSG_EXAMPLES_DIR) + "/cantilever.toml";
+  const Result stopped = run_command(
+      "timeout --preserve-status -s TERM 2 " + std::string(TSG_BINARY) + " run " + scene +
+      " --cycles 1000000000 --quiet --out " + dir.string() + " 2>&1");
+  EXPECT_EQ(stopped.status, 128 + 15) << stopped.output;
+  const std::string said = "Stopped by SIGTERM at cycle ";
+  const std::size_t at = stopped.output.find(said);
+  ASSERT_NE(at, std::string::npos) << stopped.output;
+  const std::uint64_t cycle = std::stoull(stopped.output.substr(at + said.size()));
+  EXPECT_TRUE(std::filesystem::exists(dir / "cantilever.xyz"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "cantilever.restart")) << stopped.output;
+  const SplitResult resumed = run_split("run " + scene + " --quiet --json - --out " + dir.string() +
+                                        " --cycles " + std::to_string(cycle + 2000) + " --resume " +
+                                        (dir / "cantilever.restart").string());
+  ASSERT_EQ(resumed.status, 0) << resumed.errors;
+  const nlohmann::json s = nlohmann::json::parse(resumed.output);
+  EXPECT_EQ(s["cycle"], cycle + 2000);
+  EXPECT_EQ(s["cycles"], 2000);
+  EXPECT_EQ(s["resumed_from"]["cycle"], cycle);
+  // Frames every 10,000 cycles from 0, and the last: as one run to that cycle would write.
+  EXPECT_EQ(s["trajectory"]["frames"], (cycle + 2000) / 10000 + 1 + ((cycle + 2000) % 10000 != 0));
+  const SplitResult past = run_split("run " + scene + " --quiet --out " + dir.string() +
+                                     " --cycles 1 --resume " +
+                                     (dir / "cantilever.restart").string());
+  EXPECT_EQ(past.status, 2);
+  EXPECT_NE(past.errors.find("past the run's end"), std::string::npos) << past.errors;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, NegativeOrOverflowingCountsAreRefused) {
+  const std::string scene = std::string(TSG_EXAMPLES_DIR) + "/cantilever.toml";
+  for (const char* cycles : {"-1", "-5", "99999999999999999999", "1e5"}) {
+    const Result r = run("run " + scene + " --cycles " + cycles);
+    EXPECT_EQ(r.status, 2) << cycles;
+    EXPECT_NE(r.output.find("--cycles"), std::string::npos) << r.output;
+  }
+  EXPECT_EQ(run("render " + scene + " --frames -1").status, 2);
+  EXPECT_EQ(run("haptics replay procedural:push " + scene + " --frames -1").status, 2);
+}
+
 TEST(Cli, BadSceneNamesFileAndLine) {
   const auto dir = temp_dir();
   const auto file = dir / "bad.toml";

@@ -102,7 +102,15 @@ TEST(Molecule, MalformedFilesGiveOneClearErrorEach) {
       {"empty.pdb", ""},
       {"garbage.pdb", garbage},
       {"notgzip.pdb.gz", "this is not gzip data"},
-      {"noatoms.cif", "data_x\n_cell.length_a 10\n"}};
+      {"noatoms.cif", "data_x\n_cell.length_a 10\n"},
+      // Numbers gemmi reads but no structure has (the campaign of issue 19): refused, naming
+      // the atom.
+      {"nan.pdb",
+       good + "ATOM      2  CA  GLY A   2         nan   6.134  -6.504  1.00 20.00           C\n"},
+      {"inf_b.pdb",
+       good + "ATOM      2  CA  GLY A   2      11.104   6.134  -6.504  1.00   inf           C\n"},
+      {"far.pdb",
+       good + "ATOM      2  CA  GLY A   2       1e308   6.134  -6.504  1.00 20.00           C\n"}};
   for (const auto& [name, text] : cases) {
     const auto file = write_temp(name, text).string();
     try {
@@ -111,6 +119,9 @@ TEST(Molecule, MalformedFilesGiveOneClearErrorEach) {
     } catch (const ParameterError& e) {
       EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
       std::printf("%s -> %s\n", name.c_str(), e.what());
+      if (name == "nan.pdb" || name == "inf_b.pdb" || name == "far.pdb") {
+        EXPECT_NE(std::string(e.what()).find("atom "), std::string::npos) << e.what();
+      }
     }
   }
   EXPECT_THROW(read_molecule("/nonexistent/x.pdb"), ParameterError);

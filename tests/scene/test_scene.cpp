@@ -13,28 +13,11 @@
 #include "model/centre_line.h"
 #include "scene/key_docs.h"
 #include "scene/scene.h"
+#include "scene/scene_text.h"
 #include "session/scene_run.h"
 
 namespace tsg::test {
 namespace {
-
-const std::filesystem::path examples = TSG_EXAMPLES_DIR;
-
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string error_of(const std::string& text) {
-  try {
-    parse_scene(text, "bad.toml");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 const char* minimal = R"(
 [environment]
@@ -122,7 +105,7 @@ TEST(Scene, EveryKeyHasOneTypeAndOneMeaning) {
   EXPECT_NE(e.find("bad.toml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("object[0].k_pp: must be > 0, got -1"), std::string::npos) << e;
   e = error_of("[hands]\nframe_rate = 0\n[[object]]\nname = \"a\"\n");
-  EXPECT_NE(e.find("hands.frame_rate: must be > 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("hands.frame_rate: must be in (0, 10000]"), std::string::npos) << e;
 }
 
 TEST(Scene, ParsingOnlyParses) {
