@@ -96,6 +96,8 @@ tsg_test(tsg_interact_tests
   interact/test_haptic_rendering.cpp
   interact/test_tracking.cpp
   interact/test_twelite.cpp)
+target_compile_definitions(tsg_interact_tests PRIVATE
+                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 tsg_test(tsg_view_tests THREADS OPENGL
   view/test_view.cpp)

@@ -45,11 +45,16 @@ void add_bend_command(CLI::App& app) {
     if (!opt->scene.empty()) {  // the object's parameters and the scene's units
       const Scene scene = load_scene(opt->scene, terminal_progress());
       const SceneObject* found = nullptr;
-      for (const SceneObject& o : scene.objects)
+      std::string names;
+      for (const SceneObject& o : scene.objects) {
         if (o.name == opt->object && o.type == "tensegrity") found = &o;
+        if (o.type == "tensegrity" && names.find("'" + o.name + "'") == std::string::npos)
+          names += (names.empty() ? "'" : ", '") + o.name + "'";
+      }
       if (!found)
         throw ParameterError(opt->scene + ": no tensegrity object named '" + opt->object +
-                             "' (give --object NAME)");
+                             "' (give --object NAME; " +
+                             (names.empty() ? "the scene has none" : "it has " + names) + ")");
       job.params = found->params;
       job.units = scene.units;
     }

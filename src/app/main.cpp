@@ -14,18 +14,17 @@
 
 namespace {
 
-// The viewer's jobs share the cores between the simulation's OpenMP threads and the software
-// renderer's threads: OpenMP threads that spin while waiting starve the renderer (measured on 2
-// cores: 16 instead of 41 frames/s for the 128-filament swarm). `tsg run` shares them with
-// whatever else the machine runs (measured under load: 510 cycles/s waiting passively against
-// 287 spinning). The policy is read when the OpenMP runtime loads, so these jobs restart
-// themselves with it unless the user chose one.
+// Every job but the benchmark shares the cores: the viewer's with the software renderer's
+// threads (OpenMP threads that spin while waiting starve it; measured on 2 cores: 16 instead of
+// 41 frames/s for the 128-filament swarm), the others with whatever else the machine runs
+// (measured under load: `tsg run` 510 cycles/s waiting passively against 287 spinning; issue
+// 19's campaign: two `haptics replay` at once took over 20 s spinning, 0.3 s alone). The benchmark
+// measures a machine of its own and keeps spinning. The policy is read when the OpenMP runtime
+// loads, so these jobs restart themselves with it unless the user chose one.
 void passive_openmp_for_shared_cores(int argc, char** argv) {
   if (argc < 2 || std::getenv("OMP_WAIT_POLICY")) return;
-  bool shared = !std::strcmp(argv[1], "view") || !std::strcmp(argv[1], "render") ||
-                !std::strcmp(argv[1], "demo") || !std::strcmp(argv[1], "run") ||
-                !std::strcmp(argv[1], "vr") || !std::strcmp(argv[1], "serve");
-  if (!std::strcmp(argv[1], "bench"))  // bench --view
+  bool shared = std::strcmp(argv[1], "bench") != 0;
+  if (!shared)  // bench --view
     for (int i = 2; i < argc; ++i) shared |= !std::strcmp(argv[i], "--view");
   if (!shared) return;
   ::setenv("OMP_WAIT_POLICY", "passive", 1);

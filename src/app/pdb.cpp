@@ -43,8 +43,8 @@ void add_pdb_command(CLI::App& app) {
         het.empty() ? "none" : het.c_str());
     std::printf(
         "models in file: %zu (the first is used); dropped: %zu alternative-conformation, "
-        "%zu hydrogen, %zu water atoms\n",
-        m.models, m.dropped_altloc, m.dropped_hydrogens, m.dropped_waters);
+        "%zu duplicate, %zu hydrogen, %zu water atoms\n",
+        m.models, m.dropped_altloc, m.dropped_duplicates, m.dropped_hydrogens, m.dropped_waters);
     const nlohmann::json doc = {{"file", opt->file},
                                 {"atoms", s.atoms},
                                 {"residues", s.residues},
@@ -54,6 +54,7 @@ void add_pdb_command(CLI::App& app) {
                                 {"hetero_groups", s.hetero_groups},
                                 {"models", m.models},
                                 {"dropped_altloc", m.dropped_altloc},
+                                {"dropped_duplicates", m.dropped_duplicates},
                                 {"dropped_hydrogens", m.dropped_hydrogens},
                                 {"dropped_waters", m.dropped_waters},
                                 {"length_unit", "angstrom"}};

@@ -42,6 +42,10 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
       std::signal(SIGHUP, h);
     }
   } restore{previous_int, previous_term, previous_hup};
+  if (!scene.environment.overdamped() && scene.environment.drag == 0)
+    std::fprintf(stderr,
+                 "warning: drag = 0: nothing takes energy out of the motion, so loads and kicks "
+                 "accelerate the objects without bound (give drag > 0 for a viscous medium)\n");
   std::optional<Checkpoint> resume;
   if (!settings.resume.empty()) resume = read_checkpoint(settings.resume);
   const SteadyClock clock;

@@ -3,12 +3,14 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "io/atomic_file.h"
@@ -24,6 +26,14 @@ class SerialDevice final : public HapticDevice {
       throw std::runtime_error("haptic device " + path_ + ": cannot open: " + std::strerror(errno) +
                                " (is the MONOSTICK plugged in, and may this user use the port? "
                                "try --device log:FILE to record the commands instead)");
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISCHR(st.st_mode)) {
+      ::close(fd_);
+      fd_ = -1;
+      throw std::runtime_error("haptic device " + path_ +
+                               ": not a serial port (a character device such as /dev/ttyUSB0); "
+                               "to record the commands into a file give --device log:FILE");
+    }
     termios t{};
     if (::tcgetattr(fd_, &t) == 0) {  // 115200 8N1, raw
       ::cfmakeraw(&t);
@@ -57,15 +67,35 @@ class SerialDevice final : public HapticDevice {
 };
 
 class LogDevice final : public HapticDevice {
+  static const std::string& checked(const std::string& path) {
+    if (path.empty()) throw std::runtime_error("--device log:FILE needs a file name after log:");
+    std::error_code error;
+    if (std::filesystem::is_directory(path, error))
+      throw std::runtime_error("--device log:" + path + ": a folder; give a file name");
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent, error))
+      throw std::runtime_error("--device log:" + path + ": no folder " + parent.string());
+    return path;
+  }
+
  public:
-  explicit LogDevice(const std::string& path) : out_(path) {
+  explicit LogDevice(const std::string& path) : out_(checked(path)) {
     out_.write("time_s,part,frequency,amplitude,pressure,frame\n");
   }
+  // The log appears when the run finishes (finish: errors reported) or, in a front-end that
+  // just ends, when the device goes away having logged something (a run refused before its
+  // first command leaves no file).
   ~LogDevice() override {
+    if (committed_ || lines_ == 0) return;
     try {
       out_.commit();
     } catch (const std::exception&) {  // the log is lost, not the run
     }
+  }
+  void finish() override {
+    if (committed_) return;
+    committed_ = true;
+    out_.commit();
   }
   std::string name() const override { return "log " + out_.path(); }
   bool send(const HapticCommand& c, double time_s) override {
@@ -75,11 +105,14 @@ class LogDevice final : public HapticDevice {
     std::snprintf(line, sizeof line, "%.9g,%u,%u,%u,%u,%s\n", time_s, c.part, c.frequency,
                   c.amplitude, c.pressure, frame.c_str());
     out_.write(line);
+    ++lines_;
     return true;
   }
 
  private:
   AtomicOutput out_;
+  std::uint64_t lines_ = 0;
+  bool committed_ = false;
 };
 
 class SimulatedDevice final : public HapticDevice {

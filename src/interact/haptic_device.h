@@ -20,6 +20,8 @@ class HapticDevice {
   virtual bool send(const HapticCommand& command, double time_s) = 0;
   // What the device has to say at the end of a run (empty: nothing).
   virtual std::string summary() const { return {}; }
+  // The run is over: a device that writes a file commits it here (throws when it cannot).
+  virtual void finish() {}
   bool lost() const { return !lost_reason_.empty(); }
   const std::string& lost_reason() const { return lost_reason_; }
 

@@ -1,6 +1,7 @@
 #include "interact/tracking.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -35,6 +36,8 @@ std::vector<RecordedFrame> read_recording(const std::string& file) {
     RecordedFrame frame;
     if (!(f >> word >> frame.time_s >> hand >> state) || word != "frame")
       fail("expected 'frame TIME_S left|right tracked|lost'");
+    std::string rest;
+    if (f >> rest) fail("unexpected '" + rest.substr(0, 40) + "' after the frame's state");
     if (hand != "left" && hand != "right") fail("hand must be left or right, got '" + hand + "'");
     if (state != "tracked" && state != "lost")
       fail("state must be tracked or lost, got '" + state + "'");
@@ -50,6 +53,13 @@ std::vector<RecordedFrame> read_recording(const std::string& file) {
         fail("a joint is 8 numbers: x y z qx qy qz qw radius (metres)");
       std::string extra;
       if (jf >> extra) fail("more than 8 numbers on a joint line");
+      const double q2 = p.orientation[0] * p.orientation[0] + p.orientation[1] * p.orientation[1] +
+                        p.orientation[2] * p.orientation[2] + p.orientation[3] * p.orientation[3];
+      // A tracker's unit quaternions, written with 9 digits: |q| is 1 to far better than 1e-3.
+      if (!(std::abs(q2 - 1) < 2e-3))
+        fail("a joint's orientation must be a unit quaternion, got |q| = " +
+             std::to_string(std::sqrt(q2)));
+      if (!(p.radius >= 0)) fail("a joint's radius must be >= 0");
     }
     frames.push_back(frame);
   }

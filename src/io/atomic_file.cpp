@@ -63,10 +63,8 @@ void AtomicOutput::reopen(std::uint64_t keep) {
 }
 
 AtomicOutput::~AtomicOutput() {
-  if (file_) {
-    std::fclose(file_);
-    std::remove(tmp_.c_str());
-  }
+  if (file_) std::fclose(file_);
+  if (file_ || closed_) std::remove(tmp_.c_str());
 }
 
 void AtomicOutput::fail(const char* what) {
@@ -83,7 +81,7 @@ void AtomicOutput::write(std::string_view text) {
   size_ += text.size();
 }
 
-void AtomicOutput::commit() {
+void AtomicOutput::close() {
   if (!file_) throw std::runtime_error("cannot write '" + path_ + "': already committed");
   const bool flushed = std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0;
   const bool closed = std::fclose(file_) == 0;
@@ -92,6 +90,12 @@ void AtomicOutput::commit() {
     std::remove(tmp_.c_str());
     throw std::runtime_error("cannot write '" + path_ + "': write failed: " + std::strerror(errno));
   }
+  closed_ = true;
+}
+
+void AtomicOutput::commit() {
+  if (!closed_) close();
+  closed_ = false;
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const std::string reason = std::strerror(errno);
     std::remove(tmp_.c_str());

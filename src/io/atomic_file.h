@@ -24,6 +24,10 @@ class AtomicOutput {
 
   void write(std::string_view text);
   void commit();  // flush, fsync, rename over the target
+  // The part of commit() before the rename (flush, fsync, close), which is where writing can
+  // fail: several files are closed first and then committed, so that one failing leaves none
+  // of them in place.
+  void close();
   // Commits what is written so far and goes on writing after it (a checkpoint: the file under
   // its name is whole at every moment; costs a copy of it).
   void publish();
@@ -36,6 +40,7 @@ class AtomicOutput {
   std::string path_, tmp_;
   std::FILE* file_ = nullptr;
   std::uint64_t size_ = 0;
+  bool closed_ = false;  // closed, not yet renamed
 };
 
 void write_file_atomically(const std::string& path, std::string_view content);

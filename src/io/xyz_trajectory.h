@@ -24,6 +24,7 @@ class XyzTrajectory {
   // Nodes' kinds, radii and objects from `system`, positions from `state`.
   void frame(const System& system, const NodeState& state, std::uint64_t cycle, double time_s);
   void commit() { out_.commit(); }
+  void close() { out_.close(); }      // AtomicOutput::close
   void publish() { out_.publish(); }  // the frames so far under the name; writing goes on
   std::uint64_t size() const { return out_.size(); }
   std::uint64_t frames() const { return frames_; }

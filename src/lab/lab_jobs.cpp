@@ -1,5 +1,6 @@
 #include "lab/lab_jobs.h"
 
+#include "core/error.h"
 #include "io/parameter_json.h"
 #include "measure/bend.h"
 #include "measure/creep.h"
@@ -92,6 +93,7 @@ nlohmann::json creep_job(const TensegrityParams& params, const Units& u,
 
 nlohmann::json calibrate_job(const CalibrateJob& job, const BackendFactory& backend) {
   const Units& u = job.units;
+  require_positive("ei (the target flexural rigidity)", job.ei);  // as given, before units
   CalibrateRequest q = job.request;
   q.ei_sim = job.ei / u.flexural_rigidity_si(1.0);
   if (job.overdamped && job.verify)

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "model/close_pairs.h"
 
 namespace tsg {
 
@@ -39,11 +40,10 @@ ObjectNodes add_spring_compound(System& system, const std::vector<Vec3d>& points
   obj.first_spring = system.springs.size();
   for (const Vec3d& p : points)
     obj.particles.push_back(system.nodes.add(NodeKind::particle, p, particle_radius, object_id));
-  // Plain pair loop: builders run once, on objects of at most a few thousand particles.
-  for (std::size_t i = 0; i < points.size(); ++i)
-    for (std::size_t j = i + 1; j < points.size(); ++j)
-      if (norm(points[j] - points[i]) < cutoff)
-        system.add_spring(obj.particles[i], obj.particles[j], k, SpringRole::particle_particle);
+  for_each_candidate_pair(points, cutoff, [&](std::uint32_t i, std::uint32_t j) {
+    if (norm(points[j] - points[i]) < cutoff)
+      system.add_spring(obj.particles[i], obj.particles[j], k, SpringRole::particle_particle);
+  });
   obj.spring_count = system.springs.size() - obj.first_spring;
   return obj;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "model/close_pairs.h"
 #include "model/spring_compound.h"
 #include "molecule/kmeans.h"
 
@@ -94,13 +95,14 @@ CoarseModel coarse_grain(const Molecule& m, const MoleculeModelParams& p) {
   // Touching grains: some pair of their atoms within the contact distance.
   std::vector<std::vector<char>> touch(p.grains, std::vector<char>(p.grains, 0));
   const double c2 = p.contact_angstrom * p.contact_angstrom;
-  for (std::size_t i = 0; i < m.atoms.size(); ++i)
-    for (std::size_t j = i + 1; j < m.atoms.size(); ++j) {
-      const std::uint32_t a = km.label[i], b = km.label[j];
-      if (a == b || touch[a][b]) continue;
-      const Vec3d d = m.atoms[i].position - m.atoms[j].position;
-      if (dot(d, d) < c2) touch[a][b] = touch[b][a] = 1;
-    }
+  std::vector<Vec3d> positions;
+  for (const Atom& a : m.atoms) positions.push_back(a.position);
+  for_each_candidate_pair(positions, p.contact_angstrom, [&](std::uint32_t i, std::uint32_t j) {
+    const std::uint32_t a = km.label[i], b = km.label[j];
+    if (a == b || touch[a][b]) return;
+    const Vec3d d = m.atoms[i].position - m.atoms[j].position;
+    if (dot(d, d) < c2) touch[a][b] = touch[b][a] = 1;
+  });
   for (std::uint32_t a = 0; a < p.grains; ++a)
     for (std::uint32_t b = a + 1; b < p.grains; ++b)
       if (touch[a][b]) model.contacts.push_back({a, b});

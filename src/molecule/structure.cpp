@@ -87,10 +87,18 @@ Molecule read_molecule(const std::string& file, const ReadOptions& options) {
   m.models = st.models.size();
   if (st.models.empty() || st.models[0].chains.empty())
     throw ParameterError(file + ": no atoms found (is it a PDB or mmCIF coordinate file?)");
-  std::size_t before = 0;
-  for (const gemmi::Chain& c : st.models[0].chains)
-    for (const gemmi::Residue& r : c.residues) before += r.atoms.size();
+  // gemmi's removal of alternative conformations also removes exact duplicates (an atom of the
+  // same name in the same residue, without an altloc): the two are counted apart.
+  const auto count = [&](bool with_altloc) {
+    std::size_t n = 0;
+    for (const gemmi::Chain& c : st.models[0].chains)
+      for (const gemmi::Residue& r : c.residues)
+        for (const gemmi::Atom& a : r.atoms) n += !with_altloc || a.altloc != '\0';
+    return n;
+  };
+  const std::size_t before = count(false), altloc_before = count(true);
   gemmi::remove_alternative_conformations(st.models[0]);  // keeps the first conformer
+  const std::size_t altloc_after = count(true);
   for (const gemmi::Chain& c : st.models[0].chains)
     for (const gemmi::Residue& r : c.residues) {
       const bool water = r.is_water();
@@ -131,10 +139,9 @@ Molecule read_molecule(const std::string& file, const ReadOptions& options) {
         m.atoms.push_back(atom);
       }
     }
-  std::size_t after = 0;
-  for (const gemmi::Chain& c : st.models[0].chains)
-    for (const gemmi::Residue& r : c.residues) after += r.atoms.size();
-  m.dropped_altloc = before - after;
+  const std::size_t dropped = before - count(false);
+  m.dropped_altloc = std::min(dropped, altloc_before - altloc_after);
+  m.dropped_duplicates = dropped - m.dropped_altloc;
   if (m.atoms.empty()) throw ParameterError(file + ": no atoms left after the filters");
   return m;
 }

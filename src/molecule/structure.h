@@ -32,6 +32,7 @@ struct Molecule {
   std::vector<Atom> atoms;  // the first model; of alternative conformations, the first
   std::size_t models = 0;
   std::size_t dropped_altloc = 0, dropped_hydrogens = 0, dropped_waters = 0;
+  std::size_t dropped_duplicates = 0;  // exact duplicates: same residue, same name, no altloc
 };
 
 // Coordinates beyond this (Angstrom; 100 um) are refused as corrupt.

@@ -150,6 +150,7 @@ void bind_lab(py::module_& m) {
       .def_readonly("atoms", &Molecule::atoms)
       .def_readonly("models", &Molecule::models)
       .def_readonly("dropped_altloc", &Molecule::dropped_altloc)
+      .def_readonly("dropped_duplicates", &Molecule::dropped_duplicates)
       .def_readonly("dropped_hydrogens", &Molecule::dropped_hydrogens)
       .def_readonly("dropped_waters", &Molecule::dropped_waters)
       .def_property_readonly("positions", &atom_positions, "(atoms, 3) in Angstrom.")

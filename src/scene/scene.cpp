@@ -209,6 +209,15 @@ std::unique_ptr<ParsedScene::Parts> read_parts(std::unique_ptr<ParsedScene::Part
     const Table t = top.sub("output");
     t.allow(keys_of<SceneOutput>());
     read_fields(t, s.output);
+    // Relative outputs land in the run's output folder (--out) and stay there.
+    for (const auto& [key, file] :
+         {std::pair<const char*, const std::string&>{"trajectory", s.output.trajectory},
+          {"observables", s.output.observables}})
+      for (const std::filesystem::path& part : std::filesystem::path(file))
+        if (part == "..")
+          t.fail_key(key, std::string("a relative output path stays inside the output folder "
+                                      "(no '..'), got \"") +
+                              file + "\"");
   }
   if (top.has("hands")) read_hands(top.sub("hands"), s.hands);
   if (top.has("haptics")) read_haptics(top.sub("haptics"), s.hands);

@@ -41,6 +41,7 @@ HandsReplay replay_hands(
     r.latency_mean_s = latency_sum / double(r.frames);
     r.simulate_mean_s = simulate_sum / double(r.frames);
   }
+  if (device) device->finish();
   return r;
 }
 

@@ -125,6 +125,10 @@ EndResult run_to_end(const Scene& scene, std::unique_ptr<Backend> backend, std::
   // them saying how far they go.
   auto save = [&](bool last_one) {
     Checkpoint c{scene.file.string(), sim.cycle(), scene.system.springs.size(), sim.state(), {}};
+    if (last_one) {  // every output written out before any is renamed: all or none appear
+      if (trajectory) trajectory->close();
+      if (observables) observables->close();
+    }
     if (trajectory) {
       last_one ? trajectory->commit() : trajectory->publish();
       c.outputs.push_back(kept_frames);

@@ -7,6 +7,16 @@
 
 namespace tsg {
 
+namespace {
+
+// A word as an error message shows it: at most 40 characters (a file of junk may hold one
+// megabytes long).
+std::string shown(const std::string& word) {
+  return word.size() > 40 ? word.substr(0, 40) + "..." : word;
+}
+
+}  // namespace
+
 std::vector<InputEvent> parse_events(const std::string& text, const std::string& name) {
   std::vector<InputEvent> events;
   std::istringstream lines(text);
@@ -19,13 +29,15 @@ std::vector<InputEvent> parse_events(const std::string& text, const std::string&
     std::istringstream words(line);
     std::string type;
     InputEvent e;
-    if (!(words >> e.frame)) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      fail("expected a frame number first");
-    }
+    std::string frame;
+    if (!(words >> frame)) continue;  // a blank line
+    // The frame: digits only (a stream reads "-1" into an unsigned number as 2^64 - 1).
+    if (frame.find_first_not_of("0123456789") != std::string::npos || frame.size() > 18)
+      fail("expected a frame number (0, 1, 2, ...) first, got '" + shown(frame) + "'");
+    e.frame = std::stoull(frame);
     if (!(words >> type)) fail("expected an event after the frame number");
     auto pixel = [&] {
-      if (!(words >> e.x >> e.y)) fail("'" + type + "' needs two pixel coordinates");
+      if (!(words >> e.x >> e.y)) fail("'" + shown(type) + "' needs two pixel coordinates");
     };
     if (type == "press") {
       e.type = InputType::press;
@@ -35,7 +47,7 @@ std::vector<InputEvent> parse_events(const std::string& text, const std::string&
         if (button == "right")
           e.button = MouseButton::right;
         else if (button != "left")
-          fail("unknown button '" + button + "' (left or right)");
+          fail("unknown button '" + shown(button) + "' (left or right)");
       }
     } else if (type == "move") {
       e.type = InputType::move;
@@ -54,12 +66,12 @@ std::vector<InputEvent> parse_events(const std::string& text, const std::string&
       else if (key.size() == 1 && std::isalnum(static_cast<unsigned char>(key[0])))
         e.key = char(std::tolower(static_cast<unsigned char>(key[0])));
       else
-        fail("unknown key '" + key + "' (a letter, a digit or space)");
+        fail("unknown key '" + shown(key) + "' (a letter, a digit or space)");
     } else {
-      fail("unknown event '" + type + "' (press, move, release, scroll, key)");
+      fail("unknown event '" + shown(type) + "' (press, move, release, scroll, key)");
     }
     std::string extra;
-    if (words >> extra) fail("unexpected '" + extra + "' after the event");
+    if (words >> extra) fail("unexpected '" + shown(extra) + "' after the event");
     if (!events.empty() && e.frame < events.back().frame)
       fail("frame " + std::to_string(e.frame) + " comes after frame " +
            std::to_string(events.back().frame));

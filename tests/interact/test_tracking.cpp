@@ -6,6 +6,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <random>
 
 #include "core/error.h"
 #include "interact/tracking.h"
@@ -63,7 +65,10 @@ TEST(Tracking, MalformedRecordingsNameTheirLine) {
        header + "frame 0 right tracked\n" + std::string("0 0 x 0 0 0 1 0.01\n") + joints},
       {"backwards.txt",
        header + "frame 1 right tracked\n" + joints + "frame 0.5 right tracked\n" + joints},
-      {"empty.txt", header}};
+      {"empty.txt", header},
+      {"extra.txt", header + "frame 0 right tracked extra\n" + joints},
+      {"zero_q.txt",
+       header + "frame 0 right tracked\n" + std::string("0 0 0 0 0 0 0 0.01\n") + joints}};
   for (const auto& [name, text] : cases) {
     const auto file = temp(name);
     std::ofstream(file) << text;
@@ -75,6 +80,35 @@ TEST(Tracking, MalformedRecordingsNameTheirLine) {
     }
   }
   EXPECT_THROW(read_recording("/nonexistent/hands.txt"), ParameterError);
+}
+
+// A shipped recording with one byte changed, deleted or duplicated, 400 times: each mutant
+// reads or gives one ParameterError naming file and line; nothing else escapes (issue 19).
+TEST(Tracking, MutatedRecordingsReadOrNameTheirLine) {
+  std::ifstream in(std::string(TSG_EXAMPLES_DIR) + "/recordings/hand_pinch.hands");
+  const std::string original{std::istreambuf_iterator<char>(in), {}};
+  ASSERT_GT(original.size(), 1000u);
+  const std::string bytes = "0123456789.-+e x\n#nanifrtlk";
+  std::mt19937 rng(19);
+  int refused = 0;
+  const auto file = temp("mutant.hands");
+  for (int k = 0; k < 400; ++k) {
+    std::string m = original;
+    const std::size_t at = rng() % m.size();
+    switch (k % 3) {
+      case 0: m[at] = bytes[rng() % bytes.size()]; break;
+      case 1: m.erase(at, 1 + rng() % 8); break;
+      case 2: m.insert(at, m.substr(at, 1 + rng() % 40)); break;
+    }
+    std::ofstream(file) << m;
+    try {
+      read_recording(file.string());
+    } catch (const ParameterError& e) {
+      ++refused;
+      EXPECT_EQ(std::string(e.what()).rfind(file.string() + ":", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_GT(refused, 100);
 }
 
 }  // namespace

@@ -83,6 +83,30 @@ TEST(HapticDevice, MissingPortSaysWhatToDo) {
   }
 }
 
+// What would lose the commands silently is refused when the device is opened: a log without a
+// name or into a folder, a regular file taken for a serial port.
+TEST(HapticDevice, AWrongDeviceIsRefusedAtOnce) {
+  EXPECT_THROW(open_haptic_device("log:"), std::runtime_error);
+  EXPECT_THROW(open_haptic_device("log:" + std::filesystem::temp_directory_path().string()),
+               std::runtime_error);
+  EXPECT_THROW(open_haptic_device("log:/nonexistent-folder/glove.csv"), std::runtime_error);
+  const auto plain = std::filesystem::temp_directory_path() /
+                     ("tsg_not_a_port_" + std::to_string(::getpid()));
+  std::ofstream(plain) << "";
+  try {
+    open_haptic_device(plain.string());
+    ADD_FAILURE() << "a regular file was taken for a serial port";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a serial port"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(plain);
+  // A log device that never logged anything leaves no file.
+  const auto unused = std::filesystem::temp_directory_path() /
+                      ("tsg_unused_" + std::to_string(::getpid()) + ".csv");
+  open_haptic_device("log:" + unused.string()).reset();
+  EXPECT_FALSE(std::filesystem::exists(unused));
+}
+
 TEST(HapticDevice, LogDeviceWritesEveryCommandAtClose) {
   const auto file = std::filesystem::temp_directory_path() /
                     ("tsg_haptic_" + std::to_string(::getpid()) + ".csv");

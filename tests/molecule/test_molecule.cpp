@@ -2,8 +2,10 @@
 // atomic model's elasticity. 1JFF from ../shared/data when present; our own fixtures otherwise.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <set>
 #include <unistd.h>
@@ -87,6 +89,15 @@ TEST(Molecule, AltlocsHydrogensAndWatersByOption) {
   ReadOptions all;
   all.hydrogens = all.waters = true;
   EXPECT_EQ(read_molecule(file, all).atoms.size(), 4u);
+  // An exact duplicate (same residue and name, no altloc) is counted as what it is.
+  const std::string twice =
+      "ATOM      1  CA  GLY A   1       0.000   0.000   0.000  1.00 10.00           C\n"
+      "ATOM      2  CA  GLY A   1       0.000   0.000   0.000  1.00 10.00           C\n"
+      "ATOM      3  N   GLY A   1       2.000   0.000   0.000  1.00 10.00           N\n";
+  const Molecule dup = read_molecule(write_temp("dup.pdb", twice).string());
+  EXPECT_EQ(dup.atoms.size(), 2u);
+  EXPECT_EQ(dup.dropped_duplicates, 1u);
+  EXPECT_EQ(dup.dropped_altloc, 0u);
 }
 
 TEST(Molecule, MalformedFilesGiveOneClearErrorEach) {
@@ -125,6 +136,35 @@ TEST(Molecule, MalformedFilesGiveOneClearErrorEach) {
     }
   }
   EXPECT_THROW(read_molecule("/nonexistent/x.pdb"), ParameterError);
+}
+
+// The PDB fixture with one byte changed, deleted or duplicated, 300 times: each mutant reads
+// (with finite coordinates) or gives one ParameterError naming the file (issue 19).
+TEST(Molecule, MutatedFilesReadOrNameTheFile) {
+  std::ifstream in(fixtures / "tubulin_fragment.pdb");
+  const std::string original{std::istreambuf_iterator<char>(in), {}};
+  const std::string bytes = "0123456789.-+e \nnaifATOMHETX";
+  std::mt19937 rng(19);
+  int refused = 0;
+  for (int k = 0; k < 300; ++k) {
+    std::string m = original;
+    const std::size_t at = rng() % m.size();
+    switch (k % 3) {
+      case 0: m[at] = bytes[rng() % bytes.size()]; break;
+      case 1: m.erase(at, 1 + rng() % 8); break;
+      case 2: m.insert(at, m.substr(at, 1 + rng() % 80)); break;
+    }
+    const auto file = write_temp("mutant.pdb", m).string();
+    try {
+      const Molecule mol = read_molecule(file);
+      for (const Atom& a : mol.atoms)
+        ASSERT_TRUE(std::isfinite(a.position.x + a.position.y + a.position.z + a.b_factor));
+    } catch (const ParameterError& e) {
+      ++refused;
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GT(refused, 10);
 }
 
 TEST(KMeans, RecoversKnownClustersDeterministically) {

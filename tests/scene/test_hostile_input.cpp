@@ -65,6 +65,13 @@ TEST(HostileInput, KeysThousandsOfPartsDeepAreRefusedNotRecursedInto) {
   EXPECT_EQ(error_of(values).find("dotted parts"), std::string::npos);
 }
 
+TEST(HostileInput, OutputsStayInTheOutputFolder) {
+  const std::string e = error_of(filament + "[output]\ntrajectory = \"../../x.xyz\"\n");
+  EXPECT_NE(e.find("bad.toml:7:14: output.trajectory"), std::string::npos) << e;
+  EXPECT_NE(e.find("no '..'"), std::string::npos) << e;
+  EXPECT_EQ(error_of(filament + "[output]\ntrajectory = \"runs/x.xyz\"\n"), "");
+}
+
 TEST(HostileInput, ANonRegularFileIsRefusedNotReadForEver) {
   const auto fifo = std::filesystem::temp_directory_path() / "tsg_hostile_fifo.toml";
   std::filesystem::remove(fifo);

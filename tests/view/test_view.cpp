@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <unistd.h>
 
@@ -110,6 +111,48 @@ TEST(Events, ParseTheDocumentedFormat) {
             "scroll, key)");
   EXPECT_EQ(message("5 release\n4 release\n"), "e.txt:2: frame 4 comes after frame 5");
   EXPECT_EQ(message("1 key F1\n"), "e.txt:1: unknown key 'F1' (a letter, a digit or space)");
+  // A negative frame is refused, not read as 2^64 - 1; a huge word is not echoed whole.
+  EXPECT_EQ(message("-1 press 1 2\n"),
+            "e.txt:1: expected a frame number (0, 1, 2, ...) first, got '-1'");
+  EXPECT_LT(message("1 " + std::string(2000000, 'x') + "\n").size(), 200u);
+}
+
+// Event files with random words: each parses or gives one error naming file and line.
+TEST(Events, MutatedFilesParseOrNameTheirLine) {
+  const std::vector<std::string> words = {"1",
+                                          "-1",
+                                          "99999999999999999999",
+                                          "press",
+                                          "move",
+                                          "release",
+                                          "scroll",
+                                          "key",
+                                          "a",
+                                          "10",
+                                          "2.5",
+                                          "nan",
+                                          "right",
+                                          "#",
+                                          "x",
+                                          "1e400",
+                                          "18446744073709551616"};
+  std::mt19937 rng(19);
+  int refused = 0;
+  for (int k = 0; k < 400; ++k) {
+    std::string text;
+    for (int line = 0; line < 4; ++line) {
+      text += std::to_string(line);
+      for (std::size_t w = rng() % 5; w > 0; --w) text += " " + words[rng() % words.size()];
+      text += "\n";
+    }
+    try {
+      parse_events(text, "e.txt");
+    } catch (const std::runtime_error& e) {
+      ++refused;
+      EXPECT_EQ(std::string(e.what()).rfind("e.txt:", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_GT(refused, 100);
 }
 
 TEST(Appearance, ColoursAndWhatIsDrawn) {
