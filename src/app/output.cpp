@@ -47,7 +47,24 @@ void write_json(const std::string& file, const nlohmann::json& doc) {
 }
 
 CLI::Option* add_out_option(CLI::App* cmd, std::string& dir, const std::string& what) {
-  return cmd->add_option("--out", dir, "Folder for " + what + " (created)")->capture_default_str();
+  // A relative folder is created with its parents (out/run in a fresh clone); of an absolute
+  // one only the last folder, so that a typo does not create folders at the root.
+  const CLI::Validator parent_exists(
+      [](std::string& v) -> std::string {
+        const std::filesystem::path p(v);
+        if (!p.is_absolute() || !p.has_relative_path()) return "";
+        const std::filesystem::path parent = p.lexically_normal().parent_path();
+        std::error_code error;
+        if (!parent.empty() && !std::filesystem::is_directory(parent, error))
+          return "the folder " + parent.string() +
+                 " does not exist (tsg creates only the last "
+                 "folder of an absolute --out)";
+        return "";
+      },
+      "", "DIR");
+  return cmd->add_option("--out", dir, "Folder for " + what + " (created)")
+      ->check(parent_exists)
+      ->capture_default_str();
 }
 
 std::filesystem::path output_file(const std::string& dir, const std::string& name) {

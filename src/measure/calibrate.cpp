@@ -115,6 +115,17 @@ CalibrateResult calibrate(const CalibrateRequest& q) {
   // Above the ceiling of this length, and the length not fixed: longer sections (EI grows as
   // section_length^2.2) — doubling, then bisection on the smallest that reaches.
   if (!q.fix_length && q.ei_sim > range.ei_max * (1 + q.tolerance)) {
+    // A target far beyond even the longest sections is refused now, not after measuring them
+    // (10 s and more): a hundred times the ceiling the 2.2 power foresees.
+    const double foreseen = range.ei_max *
+                            std::pow(double(max_section_length) / double(p.section_length), 2.2);
+    if (q.ei_sim > 100 * foreseen)
+      throw ParameterError("calibrate: target EI_sim " + number(q.ei_sim) +
+                           " is far beyond what this formation reaches while stable and "
+                           "beam-like (about " +
+                           number(foreseen) + " at section_length " +
+                           std::to_string(max_section_length) +
+                           "); change n_sections or bridge, or the units");
     std::uint32_t lo = p.section_length, hi = p.section_length;
     Reach at_hi = range;
     while (q.ei_sim > at_hi.ei_max && hi < max_section_length) {

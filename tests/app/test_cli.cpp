@@ -186,6 +186,11 @@ TEST(Cli, NegativeOrOverflowingCountsAreRefused) {
   }
   EXPECT_EQ(run("render " + scene + " --frames -1").status, 2);
   EXPECT_EQ(run("haptics replay procedural:push " + scene + " --frames -1").status, 2);
+  // An absolute --out whose parent is missing is refused, creating nothing at the root.
+  const Result out = run("run " + scene + " --cycles 1 --out /tsg-nonexistent-folder/run");
+  EXPECT_EQ(out.status, 2);
+  EXPECT_NE(out.output.find("does not exist"), std::string::npos) << out.output;
+  EXPECT_FALSE(std::filesystem::exists("/tsg-nonexistent-folder"));
 }
 
 TEST(Cli, BadSceneNamesFileAndLine) {

@@ -102,6 +102,15 @@ TEST(Calibrate, StableSpanCoversFourOrdersAndOutsideIsExplained) {
   }
   q.ei_sim = -1;
   EXPECT_THROW(calibrate(q), ParameterError);
+  // Far beyond even the longest sections (the length free): refused before they are measured.
+  q.fix_length = false;
+  q.ei_sim = 1e30;
+  try {
+    calibrate(q);
+    FAIL() << "an unreachable target was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("far beyond"), std::string::npos) << e.what();
+  }
 }
 
 // The thesis update's bound 2 (2 - d) / (1 - d) on the stiffest mode separates the runs that
