@@ -47,23 +47,23 @@ void write_json(const std::string& file, const nlohmann::json& doc) {
 }
 
 CLI::Option* add_out_option(CLI::App* cmd, std::string& dir, const std::string& what) {
-  // A relative folder is created with its parents (out/run in a fresh clone); of an absolute
-  // one only the last folder, so that a typo does not create folders at the root.
-  const CLI::Validator parent_exists(
+  // The folder is created with its parents, but never one at the root of the file system (a
+  // typo such as /nonexistent/dir, run as root, would make /nonexistent).
+  const CLI::Validator not_at_root(
       [](std::string& v) -> std::string {
-        const std::filesystem::path p(v);
-        if (!p.is_absolute() || !p.has_relative_path()) return "";
-        const std::filesystem::path parent = p.lexically_normal().parent_path();
+        std::filesystem::path p = std::filesystem::absolute(v).lexically_normal();
         std::error_code error;
-        if (!parent.empty() && !std::filesystem::is_directory(parent, error))
-          return "the folder " + parent.string() +
-                 " does not exist (tsg creates only the last "
-                 "folder of an absolute --out)";
+        while (p.has_relative_path() && !std::filesystem::exists(p, error)) {
+          if (p.parent_path() == p.root_path())
+            return "the folder " + p.string() +
+                   " does not exist, and tsg creates no folder at the root of the file system";
+          p = p.parent_path();
+        }
         return "";
       },
       "", "DIR");
   return cmd->add_option("--out", dir, "Folder for " + what + " (created)")
-      ->check(parent_exists)
+      ->check(not_at_root)
       ->capture_default_str();
 }
 

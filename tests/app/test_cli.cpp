@@ -186,7 +186,7 @@ TEST(Cli, NegativeOrOverflowingCountsAreRefused) {
   }
   EXPECT_EQ(run("render " + scene + " --frames -1").status, 2);
   EXPECT_EQ(run("haptics replay procedural:push " + scene + " --frames -1").status, 2);
-  // An absolute --out whose parent is missing is refused, creating nothing at the root.
+  // An --out that would create a folder at the root of the file system is refused.
   const Result out = run("run " + scene + " --cycles 1 --out /tsg-nonexistent-folder/run");
   EXPECT_EQ(out.status, 2);
   EXPECT_NE(out.output.find("does not exist"), std::string::npos) << out.output;
