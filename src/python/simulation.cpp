@@ -162,15 +162,13 @@ class Simulation {
   std::shared_ptr<TrajectoryWriter> write_trajectory(const std::string& path, std::uint64_t every) {
     auto w = std::make_shared<TrajectoryWriter>(path, every, scene_->units.diameter_m);
     if (sim().cycle() % every == 0) w->frame(*scene_, sim());
-    writer_ids_.emplace_back(w, add_analyzer(py::none(), w, every));
+    add_analyzer(py::none(), w, every);
     return w;
   }
   void close(const std::shared_ptr<TrajectoryWriter>& w) {
     refuse_while_viewed("write a trajectory");
     w->close(*scene_, sim());
-    for (auto& [writer, id] : writer_ids_)
-      if (writer == w) remove_analyzer(id);
-    std::erase_if(writer_ids_, [&](const auto& p) { return p.first == w; });
+    std::erase_if(analyzers_, [&](const Analyzer& a) { return a.writer == w; });
   }
 
   void view(int delta) { views_ += delta; }
@@ -189,7 +187,6 @@ class Simulation {
   std::shared_ptr<const Scene> scene_;
   std::unique_ptr<SceneRun> run_;
   std::vector<Analyzer> analyzers_;
-  std::vector<std::pair<std::shared_ptr<TrajectoryWriter>, std::uint64_t>> writer_ids_;
   std::vector<Vec3d> reactions_;  // per fixed node, over the last run()
   std::uint64_t reaction_cycles_ = 0;
   std::uint64_t last_id_ = 0, chunk_ = 1;
