@@ -13,6 +13,9 @@ pybind11_add_module(tsg_python MODULE
 set_target_properties(tsg_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${tsg_python_dir}/tensegrity)
 target_include_directories(tsg_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# The bindings are glue (the work runs in the libraries): -O1 -g1 compiles them in less than half
+# the time of -O3 -g (parameters.cpp: 18 s against 43 s on 2 cores), which CI's time limit needs.
+target_compile_options(tsg_python PRIVATE -O1 -g1)
 target_link_libraries(tsg_python PRIVATE tsg_lab tsg_session tsg_scene tsg_measure tsg_molecule
                       tsg_interact tsg_io tsg_backends tsg_model tsg_core)
 
