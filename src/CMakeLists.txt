@@ -67,10 +67,11 @@ add_library(tsg_scene
   scene/object_types.cpp
   scene/scene.cpp
   scene/scene_spec.cpp
+  scene/scene_topology.cpp
   scene/spring_compound_object.cpp
   scene/tensegrity_object.cpp
   scene/toml_table.cpp)
-target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core tsg_interact PRIVATE tsg_measure tsg_molecule
+target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core tsg_interact tsg_io PRIVATE tsg_measure tsg_molecule
                       tomlplusplus::tomlplusplus)
 
 add_library(tsg_measure
@@ -106,6 +107,9 @@ add_library(tsg_io
   io/atomic_file.cpp
   io/checkpoint.cpp
   io/svg_plot.cpp
+  io/dcd_trajectory.cpp
+  io/topology.cpp
+  io/trajectory.cpp
   io/xyz_trajectory.cpp)
 target_link_libraries(tsg_io PUBLIC tsg_core nlohmann_json::nlohmann_json)
 

@@ -78,7 +78,7 @@ target_compile_definitions(tsg_session_tests PRIVATE
 
 tsg_test(tsg_io_tests
   io/test_checkpoint.cpp
-  io/test_xyz.cpp)
+  io/test_trajectory.cpp)
 
 tsg_test(tsg_measure_tests
   measure/test_bend.cpp
@@ -88,7 +88,7 @@ tsg_test(tsg_molecule_tests
   molecule/test_molecule.cpp)
 target_compile_definitions(tsg_molecule_tests PRIVATE
                            TSG_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
-                           TSG_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+                           TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 tsg_test(tsg_interact_tests
   interact/test_hand_skeleton.cpp
@@ -128,6 +128,18 @@ set_tests_properties(net_python_client PROPERTIES
   ENVIRONMENT "TSG_BINARY=$<TARGET_FILE:tsg>;TSG_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples"
   TIMEOUT 600)
 add_dependencies(tsg_net_tests tsg)
+
+# Our trajectories and topologies read by the field's tools (docs/outputs.md): Debian's ASE,
+# MDAnalysis and Biopython. Once, in the build without sanitizers (the writers' own tests,
+# tests/io, run under them).
+if(NOT TSG_SANITIZE)
+  add_test(NAME outputs_readers
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/outputs/test_readers.py)
+  set_tests_properties(outputs_readers PROPERTIES
+    ENVIRONMENT "TSG_BINARY=$<TARGET_FILE:tsg>;TSG_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples"
+    TIMEOUT 600)
+endif()
 
 # The Python module (docs/python.md): pytest from Debian on the interpreter the module was built
 # for, with this build's package, one ctest test per file so that they run side by side. pytest

@@ -102,9 +102,9 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
                       {"time_step_s", scene.environment.time_step},
                       {"goal_simulated_s_per_wall_s", 0.07}}});
   }
-  // The tubulin dimer 1JFF as an atomic model (6702 particles), when the shared data is here.
-  const std::string pdb = std::string(TSG_EXAMPLES_DIR) + "/../../shared/data/1jff.pdb";
-  if (!quick && wanted("molecule_1jff_atomic") && std::filesystem::exists(pdb)) {
+  // The tubulin dimer 1JFF (shipped with the examples) as an atomic model (6702 particles).
+  const std::string pdb = std::string(TSG_EXAMPLES_DIR) + "/data/1jff.pdb.gz";
+  if (!quick && wanted("molecule_1jff_atomic")) {
     const auto t0 = std::chrono::steady_clock::now();
     const Molecule m = read_molecule(pdb);
     const double load_s = seconds_since(t0);

@@ -13,6 +13,7 @@
 #include "app/output.h"
 #include "app/run_scene.h"
 #include "io/checkpoint.h"
+#include "io/trajectory.h"
 #include "session/run_to_end.h"
 #include "session/scene_backend.h"
 
@@ -84,8 +85,10 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
       {"capped_contacts", total.capped_contacts}};
   if (scene.physical_time()) summary["simulated_time_s"] = scene.time_s(total.cycles);
   if (!r.trajectory.empty())
-    summary["trajectory"] = {
-        {"file", r.trajectory}, {"frames", r.trajectory_frames}, {"format", "extended XYZ"}};
+    summary["trajectory"] = {{"file", r.trajectory},
+                             {"frames", r.trajectory_frames},
+                             {"format", trajectory_format(r.trajectory)},
+                             {"topology", r.topology}};
   if (!r.observables.empty()) summary["observables"] = r.observables;
   if (!r.checkpoint.empty()) summary["restart_file"] = r.checkpoint;
   if (resume) summary["resumed_from"] = {{"file", settings.resume}, {"cycle", resume->cycle}};
@@ -107,10 +110,18 @@ void print_summary(const nlohmann::json& s) {
   if (s.contains("simulated_time_s"))
     std::printf(" (%.3g s of physical time)", s["simulated_time_s"].get<double>());
   std::printf(".\n");
-  if (s.contains("trajectory"))
-    std::printf("Trajectory: %s (%llu frames, extended XYZ: opens in VMD and OVITO)\n",
-                s["trajectory"]["file"].get<std::string>().c_str(),
-                s["trajectory"]["frames"].get<unsigned long long>());
+  if (s.contains("trajectory")) {
+    const nlohmann::json& t = s["trajectory"];
+    const auto frames = t["frames"].get<unsigned long long>();
+    const std::string format = t["format"].get<std::string>();
+    std::printf("Trajectory: %s (%llu frame%s, %s in Angstrom and %s: %s)\n",
+                t["file"].get<std::string>().c_str(), frames, frames == 1 ? "" : "s",
+                format.c_str(), s.contains("simulated_time_s") ? "ps" : "cycles",
+                format == "CHARMM DCD" ? "VMD, MDAnalysis, MDTraj" : "ASE, OVITO, VMD");
+    std::string files;
+    for (const auto& f : t["topology"]) files.append(files.empty() ? "" : ", ").append(f);
+    std::printf("Topology: %s (the springs as bonds; docs/outputs.md)\n", files.c_str());
+  }
   if (s.contains("observables"))
     std::printf("Observables: %s (CSV)\n", s["observables"].get<std::string>().c_str());
   if (s.contains("stopped_by"))

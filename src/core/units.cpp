@@ -6,9 +6,11 @@
 
 namespace tsg {
 
-Units microtubule_units() { return {"microtubule", 24e-9, 6.4761023597e-21, 4e-6 / 90.0, true}; }
+Units microtubule_units() {
+  return {"microtubule", 24e-9, 6.4761023597e-21, 4e-6 / 90.0, true, true};
+}
 
-Units molecule_units() { return {"molecule", 3.4e-10, 12 * 1.66053906660e-27, 1.0, false}; }
+Units molecule_units() { return {"molecule", 3.4e-10, 12 * 1.66053906660e-27, 1.0, false, true}; }
 
 template <>
 const ParameterTable<Units>& parameters<Units>() {

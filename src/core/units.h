@@ -14,6 +14,9 @@ struct Units {
   double mass_kg = 1;      // one particle mass in kilograms
   double cycle_s = 1;      // real time of one compute cycle in seconds
   bool real_time = false;  // whether cycle_s is a physical time scale (reports give seconds)
+  // Whether diameter_m is a physical length scale (a preset's or the scene's own); without one,
+  // files for other tools give one length unit as one Angstrom and say so.
+  bool real_length = false;
 
   double length_m(double diameters) const { return diameters * diameter_m; }
   double time_s(double cycles) const { return cycles * cycle_s; }

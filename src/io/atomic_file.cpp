@@ -57,8 +57,9 @@ void AtomicOutput::reopen(std::uint64_t keep) {
     std::remove(tmp_.c_str());
     throw std::runtime_error("cannot go on with '" + path_ + "': " + error.message());
   }
-  file_ = std::fopen(tmp_.c_str(), "ab");
-  if (!file_) fail("cannot open temporary file");
+  // Not "a": writes to a file opened for appending all go to its end, and overwrite() must not.
+  file_ = std::fopen(tmp_.c_str(), "r+b");
+  if (!file_ || std::fseek(file_, 0, SEEK_END) != 0) fail("cannot open temporary file");
   size_ = keep;
 }
 
@@ -79,6 +80,15 @@ void AtomicOutput::write(std::string_view text) {
   if (!file_) throw std::runtime_error("cannot write '" + path_ + "': already committed");
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) fail("write failed");
   size_ += text.size();
+}
+
+void AtomicOutput::overwrite(std::uint64_t offset, std::string_view bytes) {
+  if (!file_) throw std::runtime_error("cannot write '" + path_ + "': already committed");
+  if (offset + bytes.size() > size_)
+    throw std::logic_error("AtomicOutput::overwrite beyond what is written");
+  if (std::fflush(file_) != 0 || ::pwrite(::fileno(file_), bytes.data(), bytes.size(),
+                                          ::off_t(offset)) != ::ssize_t(bytes.size()))
+    fail("write failed");
 }
 
 void AtomicOutput::close() {

@@ -23,6 +23,8 @@ class AtomicOutput {
   AtomicOutput& operator=(const AtomicOutput&) = delete;
 
   void write(std::string_view text);
+  // Writes `bytes` over what is written at `offset` (a header that counts the frames).
+  void overwrite(std::uint64_t offset, std::string_view bytes);
   void commit();  // flush, fsync, rename over the target
   // The part of commit() before the rename (flush, fsync, close), which is where writing can
   // fail: several files are closed first and then committed, so that one failing leaves none

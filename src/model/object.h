@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "io/topology.h"
+
 namespace tsg {
 
 struct ObjectNodes {
@@ -15,6 +17,9 @@ struct ObjectNodes {
   std::vector<std::array<std::uint32_t, 4>> anchor_sets;  // tensegrity only, along the axis
   std::size_t first_spring = 0, spring_count = 0;         // springs [first, first + count)
   std::vector<double> b_factor;  // molecules: per particle (atom or grain mean), Angstrom^2
+  // Molecules: per particle, the atom it is (or a grain's name) and its residue number.
+  std::vector<AtomName> atom_names;
+  std::vector<std::int32_t> residue_numbers;
 };
 
 }  // namespace tsg

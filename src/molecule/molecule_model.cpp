@@ -50,7 +50,10 @@ ObjectNodes add_atomic_model(System& system, const Molecule& m, const MoleculeMo
   for (std::size_t i = 0; i < m.atoms.size(); ++i) {
     system.nodes.radius[obj.particles[i]] = van_der_waals_radius(m.atoms[i].element) /
                                             p.angstrom_per_unit;
-    obj.b_factor.push_back(m.atoms[i].b_factor);
+    const Atom& a = m.atoms[i];
+    obj.b_factor.push_back(a.b_factor);
+    obj.atom_names.push_back({a.element, a.name, a.residue, a.chain});
+    obj.residue_numbers.push_back(a.sequence);
   }
   return obj;
 }
@@ -78,7 +81,7 @@ CoarseModel coarse_grain(const Molecule& m, const MoleculeModelParams& p) {
   model.grains.assign(p.grains, {});
   for (std::size_t i = 0; i < m.atoms.size(); ++i) {
     Grain& g = model.grains[km.label[i]];
-    ++g.atoms;
+    if (!g.atoms++) g.chain = m.atoms[i].chain;
     g.centre += m.atoms[i].position;
     g.mean_b += m.atoms[i].b_factor;
   }
@@ -123,6 +126,9 @@ ObjectNodes add_coarse_model(System& system, const CoarseModel& model, const Mol
         system.nodes.add(NodeKind::particle, centre + (g.centre - c) * (1.0 / p.angstrom_per_unit),
                          std::max(g.radius, 1.0) / p.angstrom_per_unit, object_id));
     obj.b_factor.push_back(g.mean_b);
+    // A grain is named by its number (as a residue of its own) and its first atom's chain.
+    obj.atom_names.push_back({particle_element, "CG", "GRN", g.chain});
+    obj.residue_numbers.push_back(std::int32_t(obj.particles.size()));
   }
   for (const auto& [a, b] : model.contacts)
     system.add_spring(obj.particles[a], obj.particles[b], p.k_spring, SpringRole::generic);

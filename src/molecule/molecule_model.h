@@ -39,6 +39,7 @@ struct Grain {
   Vec3d centre;       // Angstrom
   double radius = 0;  // Angstrom: sqrt(5/3) x radius of gyration (a uniform sphere's)
   double mean_b = 0;  // mean B-factor of its atoms
+  std::string chain;  // its first atom's
 };
 
 struct CoarseModel {

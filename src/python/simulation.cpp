@@ -12,10 +12,11 @@
 #include <optional>
 
 #include "core/error.h"
-#include "io/xyz_trajectory.h"
+#include "io/trajectory.h"
 #include "python/bindings.h"
 #include "python/convert.h"
 #include "scene/scene.h"
+#include "scene/scene_topology.h"
 #include "session/live_parameters.h"
 #include "session/scene_backend.h"
 #include "session/scene_run.h"
@@ -47,18 +48,23 @@ py::array read_only(std::vector<T> values) {
 
 class Simulation;
 
-// A frame of the XYZ trajectory (io/xyz_trajectory.h) at every multiple of `every` and at the
-// close; the file appears, whole, when it is closed.
+// A trajectory (io/trajectory.h: .xyz or .dcd, with its topology files) with a frame at every
+// multiple of `every` and (XYZ) at the close; the file appears, whole, when it is closed.
 class TrajectoryWriter {
  public:
-  TrajectoryWriter(const std::string& path, std::uint64_t every, double diameter_m)
-      : out_(std::make_unique<XyzTrajectory>(path, diameter_m)), every_(every) {
+  TrajectoryWriter(const std::string& path, std::uint64_t every, const Scene& scene,
+                   std::uint64_t cycle)
+      : every_(every) {
     if (every == 0) throw ParameterError("every must be >= 1, got 0");
+    const Topology topology = scene_topology(scene);
+    // The first frame: now, or the next multiple of `every`.
+    out_ = open_trajectory(path, topology, every, (cycle + every - 1) / every * every);
+    write_topology_files(path, scene.system, topology);
   }
   void frame(const Scene& scene, tsg::Simulation& sim) {
     if (!out_) throw ParameterError("the trajectory " + path_ + " is closed");
-    if (last_ && *last_ == sim.cycle()) return;
-    out_->frame(scene.system, sim.state(), sim.cycle(), scene.time_s(sim.cycle()));
+    if ((last_ && *last_ == sim.cycle()) || !out_->takes(sim.cycle())) return;
+    out_->frame(scene.system, sim.state(), sim.cycle());
     last_ = sim.cycle();
   }
   void close(const Scene& scene, tsg::Simulation& sim) {
@@ -75,7 +81,7 @@ class TrajectoryWriter {
   bool open() const { return bool(out_); }
 
  private:
-  std::unique_ptr<XyzTrajectory> out_;
+  std::unique_ptr<Trajectory> out_;
   std::uint64_t every_;
   std::optional<std::uint64_t> last_;
   std::string path_;
@@ -160,7 +166,7 @@ class Simulation {
   }
 
   std::shared_ptr<TrajectoryWriter> write_trajectory(const std::string& path, std::uint64_t every) {
-    auto w = std::make_shared<TrajectoryWriter>(path, every, scene_->units.diameter_m);
+    auto w = std::make_shared<TrajectoryWriter>(path, every, *scene_, sim().cycle());
     if (sim().cycle() % every == 0) w->frame(*scene_, sim());
     add_analyzer(py::none(), w, every);
     return w;
@@ -509,8 +515,10 @@ void bind_simulation(py::module_& m) {
       .def("remove_analyzer", [](Simulation& s, std::uint64_t id) { s.remove_analyzer(id); })
       .def("write_trajectory", &Simulation::write_trajectory, py::arg("path"),
            py::arg("every") = 100,
-           "An XYZ trajectory: a frame now (when the cycle is a multiple of `every`), every "
-           "`every` cycles, and at close_trajectory(); what tsg run writes for the same scene.")
+           "A trajectory, .xyz (extended XYZ) or .dcd (CHARMM DCD), in Angstrom and ps, with "
+           "its topology beside it (.psf, .pdb): a frame now (when the cycle is a multiple of "
+           "`every`), every `every` cycles, and (XYZ) at close_trajectory(); what tsg run "
+           "writes for the same scene.")
       .def("close_trajectory", &Simulation::close)
       .def_property_readonly(
           "state", [](py::object self) { return State{self}; },

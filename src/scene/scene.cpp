@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "io/trajectory.h"
 #include "model/centre_line.h"
 #include "model/joint.h"
 #include "scene/object_types.h"
@@ -82,6 +83,7 @@ Units read_units(const Table& t) {
                                       : Units{};
   if (t.has("diameter_m") || t.has("mass_kg") || t.has("cycle_s")) u.name = "user";
   if (t.has("cycle_s")) u.real_time = true;
+  if (t.has("diameter_m")) u.real_length = true;
   read_fields(t, u);
   return u;
 }
@@ -218,6 +220,11 @@ std::unique_ptr<ParsedScene::Parts> read_parts(std::unique_ptr<ParsedScene::Part
           t.fail_key(key, std::string("a relative output path stays inside the output folder "
                                       "(no '..'), got \"") +
                               file + "\"");
+    if (!s.output.trajectory.empty() && trajectory_format(s.output.trajectory).empty())
+      t.fail_key("trajectory",
+                 "the suffix says the format: .xyz (extended XYZ) or .dcd "
+                 "(CHARMM DCD), got \"" +
+                     s.output.trajectory + "\"");
   }
   if (top.has("hands")) read_hands(top.sub("hands"), s.hands);
   if (top.has("haptics")) read_haptics(top.sub("haptics"), s.hands);

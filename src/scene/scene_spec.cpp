@@ -34,7 +34,8 @@ const ParameterTable<SceneOutput>& parameters<SceneOutput>() {
   static const ParameterTable<O> table{
       "output",
       {{"trajectory", &O::trajectory, "", any_finite,
-        "extended XYZ file (VMD, OVITO), relative to --out; empty: none"},
+        "NAME.xyz (extended XYZ) or NAME.dcd (CHARMM DCD), in Angstrom and ps, with NAME.psf "
+        "and NAME.pdb beside it (docs/outputs.md); relative to --out; empty: none"},
        {"trajectory_every", &O::trajectory_every, "cycles", at_least_one, "between frames"},
        {"observables", &O::observables, "", any_finite,
         "CSV of cycle, time_s, kinetic_temperature, max_speed, contacts, capped_contacts"},

@@ -9,7 +9,8 @@
 #include "core/error.h"
 
 #include "io/atomic_file.h"
-#include "io/xyz_trajectory.h"
+#include "io/trajectory.h"
+#include "scene/scene_topology.h"
 #include "session/scene_run.h"
 
 namespace tsg {
@@ -78,13 +79,17 @@ EndResult run_to_end(const Scene& scene, std::unique_ptr<Backend> backend, std::
   SceneRun run(resume ? resumed : scene, std::move(backend), resume ? resume->cycle : 0);
   Simulation& sim = run.simulation();
 
-  std::unique_ptr<XyzTrajectory> trajectory;
+  std::unique_ptr<Trajectory> trajectory;
   std::unique_ptr<AtomicOutput> observables;
-  if (kept_trajectory)
-    trajectory = std::make_unique<XyzTrajectory>(trajectory_file, scene.units.diameter_m,
-                                                 kept_trajectory->bytes, kept_trajectory->frames);
-  else if (!trajectory_file.empty())
-    trajectory = std::make_unique<XyzTrajectory>(trajectory_file, scene.units.diameter_m);
+  EndResult result;
+  if (!trajectory_file.empty()) {
+    const Topology topology = scene_topology(scene);
+    const KeptFrames kept{kept_trajectory ? kept_trajectory->bytes : 0,
+                          kept_trajectory ? kept_trajectory->frames : 0};
+    trajectory = open_trajectory(trajectory_file, topology, out.trajectory_every, 0,
+                                 kept_trajectory ? &kept : nullptr);
+    result.topology = write_topology_files(trajectory_file, scene.system, topology);
+  }
   if (kept_observables) {
     observables = std::make_unique<AtomicOutput>(observables_file, kept_observables->bytes);
   } else if (!observables_file.empty()) {
@@ -99,7 +104,8 @@ EndResult run_to_end(const Scene& scene, std::unique_ptr<Backend> backend, std::
   CheckpointOutput kept_rows{observables_file, observables ? observables->size() : 0, 0};
   auto record = [&] {
     const std::uint64_t c = sim.cycle();
-    const bool frame = trajectory && (c % out.trajectory_every == 0 || c == cycles);
+    const bool frame = trajectory && trajectory->takes(c) &&
+                       (c % out.trajectory_every == 0 || c == cycles);
     const bool row = observables && (c % out.observables_every == 0 || c == cycles);
     if (!frame && !row) return;
     const auto keep = [&] {
@@ -109,7 +115,7 @@ EndResult run_to_end(const Scene& scene, std::unique_ptr<Backend> backend, std::
         kept_rows = {observables_file, observables->size(), 0};
     };
     const NodeState state = sim.state();
-    if (frame) trajectory->frame(scene.system, state, c, scene.time_s(c));
+    if (frame) trajectory->frame(scene.system, state, c);
     if (row) {
       const Observables o = observe(state, scene.system);
       char line[200];
@@ -120,7 +126,6 @@ EndResult run_to_end(const Scene& scene, std::unique_ptr<Backend> backend, std::
     }
     keep();
   };
-  EndResult result;
   // The outputs so far under their names (whole frames and rows), and the restart file beside
   // them saying how far they go.
   auto save = [&](bool last_one) {

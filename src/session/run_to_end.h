@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/simulation.h"
 #include "io/checkpoint.h"
@@ -33,6 +34,7 @@ struct EndResult {
   RunReport total;
   double wall_s = 0;                    // clock time of the run
   std::string trajectory, observables;  // the files written (empty: none)
+  std::vector<std::string> topology;    // beside the trajectory: its PSF (and PDB)
   std::uint64_t trajectory_frames = 0;
   NodeState final_state;
   bool stopped = false;    // the caller stopped it (outputs so far written, and the restart file)

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "scene/scene_topology.h"
 #include "session/scene_backend.h"
 
 namespace tsg {
@@ -75,7 +76,7 @@ bool ViewSession::begin_frame() {
   if (sim.cycle() != cycle_ || frame_ == 0) {
     state_ = sim.state();
     cycle_ = sim.cycle();
-    if (recording_) recording_->frame(scene().system, state_, cycle_, scene().time_s(cycle_));
+    if (recording_) recording_->frame(scene().system, state_, cycle_);
   }
   return true;
 }
@@ -202,9 +203,13 @@ std::string ViewSession::output_path(const std::string& what, const std::string&
 }
 
 std::string ViewSession::start_recording() {
-  if (!recording_)
-    recording_ = std::make_unique<XyzTrajectory>(output_path("recording", ".xyz"),
-                                                 scene().units.diameter_m);
+  if (!recording_) {
+    // Extended XYZ: a frame per frame drawn, each with its own cycle and time.
+    const std::string path = output_path("recording", ".xyz");
+    const Topology topology = scene_topology(scene());
+    recording_ = open_trajectory(path, topology, 1, cycle_);
+    write_topology_files(path, scene().system, topology);
+  }
   return recording_->path();
 }
 

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "interact/procedural_hand.h"
-#include "io/xyz_trajectory.h"
+#include "io/trajectory.h"
 #include "scene/scene.h"
 #include "session/clock.h"
 #include "session/live_run.h"
@@ -136,7 +136,7 @@ class ViewSession {
   std::optional<MouseButton> dragging_;  // orbit (left) or pan (right) in progress
   double mouse_x_ = 0, mouse_y_ = 0;
   bool hand_pressed_ = false;  // the mouse hand pinches
-  std::unique_ptr<XyzTrajectory> recording_;
+  std::unique_ptr<Trajectory> recording_;
   int outputs_ = 0;
 };
 

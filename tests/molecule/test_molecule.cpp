@@ -1,5 +1,5 @@
 // Molecules: reading PDB / mmCIF (plain and gzipped), filters, malformed files, k-means, and the
-// atomic model's elasticity. 1JFF from ../shared/data when present; our own fixtures otherwise.
+// atomic model's elasticity. 1JFF as shipped with the examples; our own fixtures besides.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,7 +22,7 @@ namespace tsg::test {
 namespace {
 
 const std::filesystem::path fixtures = TSG_FIXTURES_DIR;
-const std::filesystem::path shared_1jff = TSG_SHARED_DATA_DIR "/1jff.pdb";
+const std::filesystem::path example_1jff = TSG_EXAMPLES_DIR "/data/1jff.pdb.gz";
 
 std::filesystem::path write_temp(const std::string& name, const std::string& text) {
   const auto dir = std::filesystem::temp_directory_path() /
@@ -59,8 +59,7 @@ TEST(Molecule, PdbMmcifAndGzipGiveTheSameAtoms) {
 }
 
 TEST(Molecule, TheTubulinDimer1JFF) {
-  if (!std::filesystem::exists(shared_1jff)) GTEST_SKIP() << shared_1jff << " is not here";
-  const MoleculeSummary s = summarise(read_molecule(shared_1jff.string()));
+  const MoleculeSummary s = summarise(read_molecule(example_1jff.string()));
   EXPECT_EQ(s.atoms, 6702u);
   EXPECT_EQ(s.chains.size(), 2u);
   EXPECT_DOUBLE_EQ(s.b_min, 2.0);
@@ -255,8 +254,10 @@ TEST(AtomicModel, ReturnsToShapeAfterAPull) {
   Molecule fragment = read_molecule((fixtures / "tubulin_fragment.pdb").string());
   fragment.atoms.resize(40);  // the first 40 atoms of chain A: one connected piece
   elasticity(fragment, 20);
-  if (!std::filesystem::exists(shared_1jff)) GTEST_SKIP() << shared_1jff << " is not here";
-  elasticity(read_molecule(shared_1jff.string()), 6000);
+}
+
+TEST(AtomicModel, TheWholeDimerReturnsToShapeAfterAPull) {
+  elasticity(read_molecule(example_1jff.string()), 6000);
 }
 
 }  // namespace

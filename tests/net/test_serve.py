@@ -145,8 +145,8 @@ def initial_particles(scene):
         xyz = [f for f in os.listdir(out) if f.endswith(".xyz")][0]
         with open(os.path.join(out, xyz)) as f:
             lines = f.read().splitlines()
-    unit_nm = float(lines[1].split("diameter_m=")[1].split()[0]) * 1e9
-    return [tuple(float(x) * unit_nm for x in l.split()[1:4]) for l in lines[2:] if l[0] == "P"]
+    assert "length_unit=angstrom" in lines[1] and "particle=C" in lines[1], lines[1]
+    return [tuple(float(x) / 10 for x in l.split()[1:4]) for l in lines[2:] if l[0] == "C"]
 
 
 class Frames(unittest.TestCase):

@@ -99,7 +99,9 @@ TEST(HostileInput, ExamplesMutatedWithExtremeValuesRunOrAreRefused) {
   for (const auto& entry : std::filesystem::directory_iterator(examples)) {
     if (entry.path().extension() != ".toml") continue;
     const std::string original = read(entry.path());
-    if (original.find("shared/data/") != std::string::npos) continue;  // not in every clone
+    // The molecules' inputs have hostile tests of their own (tests/molecule); thirty builds of
+    // 1JFF's 6702 atoms (or its k-means) per example would take minutes under ASan.
+    if (original.find("type = \"molecule\"") != std::string::npos) continue;
     std::vector<std::string> lines;
     std::stringstream in(original);
     for (std::string line; std::getline(in, line);) lines.push_back(line);

@@ -229,13 +229,6 @@ TEST(Scene, EveryExampleRunsShort) {
   for (const auto& entry : std::filesystem::directory_iterator(examples)) {
     if (entry.path().extension() != ".toml") continue;
     SCOPED_TRACE(entry.path().string());
-    // The molecule examples read ../shared/data (not part of the repository): skipped when
-    // it is absent.
-    if (read(entry.path()).find("shared/data/") != std::string::npos &&
-        !std::filesystem::exists(examples / "../../shared/data")) {
-      std::printf("skipping %s: ../shared/data is not here\n", entry.path().c_str());
-      continue;
-    }
     const Scene scene = load_scene(entry.path());
     SceneRun run(scene, make_backend(scene.backend));
     // An overdamped step (sparse solves) costs about a hundred of the thesis's cycles.
