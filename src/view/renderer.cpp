@@ -11,8 +11,13 @@
 namespace tsg {
 namespace {
 
-// Per instance: the sphere (centre, radius) and its colour. The quad is placed in view space at
-// the sphere's centre, facing the eye, large enough to cover its silhouette.
+// Per instance: the sphere (centre, radius) and its colour. The quad is placed in view space in
+// the plane through the sphere's centre facing the eye and covers the sphere's silhouette
+// exactly: its x (y) edges are where the two planes through the eye that contain the y (x) axis
+// and touch the sphere cross that plane. (The silhouette of a sphere off the axis is an ellipse
+// whose centre lies further out than the sphere's: a square about the centre clips it.) A sphere
+// that reaches behind the eye's plane gets a quad over the whole viewport. The fragment shader's
+// ray-cast trims the quad to the sphere.
 const char* sphere_vs = R"(#version 410 core
 layout(location = 0) in vec4 sphere;
 layout(location = 1) in vec3 colour;
@@ -22,21 +27,32 @@ out vec3 v_centre;
 out float v_radius;
 out vec3 v_colour;
 out vec3 v_point;
+// Where the planes u = k w through the eye that touch the circle (u0, w0; radius r) cross the
+// depth w0; needs w0 > r. The larger root for side > 0.
+float tangent(float u0, float w0, float r, float side) {
+  float k = (u0 * w0 + side * r * sqrt(max(u0 * u0 + w0 * w0 - r * r, 0.0))) / (w0 * w0 - r * r);
+  return k * w0;
+}
 void main() {
   vec2 corner = vec2((gl_VertexID & 1) == 0 ? -1.0 : 1.0, (gl_VertexID & 2) == 0 ? -1.0 : 1.0);
   vec3 c = (view * vec4(sphere.xyz, 1.0)).xyz;
   // The view may carry a uniform scale (a headset's placement of the scene in the room).
   float r = sphere.w * length(view[0].xyz);
-  float d = length(c);
-  // The silhouette's half-width at the centre's depth is r d / sqrt(d^2 - r^2) on the axis;
-  // off the axis it stretches outwards by up to d / |z|. The ray-cast trims the quad exactly.
-  float s = r * d / sqrt(max(d * d - r * r, 1e-6)) * d / max(-c.z, 0.2 * d) * 1.02;
-  vec3 p = c + vec3(corner * s, 0.0);
+  float w0 = -c.z;  // depth in front of the eye
   v_centre = c;
   v_radius = r;
   v_colour = colour;
-  v_point = p;
-  gl_Position = projection * vec4(p, 1.0);
+  if (w0 > r * 1.001) {
+    float rr = r * 1.002;  // a pixel's rounding to spare
+    vec3 p = vec3(tangent(c.x, w0, rr, corner.x), tangent(c.y, w0, rr, corner.y), c.z);
+    v_point = p;
+    gl_Position = projection * vec4(p, 1.0);
+  } else {
+    // The viewport's corner at depth 1 (asymmetric frusta too): x_ndc = P00 x + P20 z over -z.
+    v_point = vec3((corner.x + projection[2][0]) / projection[0][0],
+                   (corner.y + projection[2][1]) / projection[1][1], -1.0);
+    gl_Position = vec4(corner, 0.0, 1.0);
+  }
 }
 )";
 
@@ -53,6 +69,7 @@ void main() {
   float disc = b * b - dot(v_centre, v_centre) + v_radius * v_radius;
   if (disc < 0.0) discard;
   float t = b - sqrt(disc);
+  if (t <= 0.0) discard;  // the eye inside the sphere, or the sphere behind it
   vec3 hit = t * dir;
   vec3 n = (hit - v_centre) / v_radius;
   vec3 light = normalize(vec3(0.4, 0.7, 0.6));

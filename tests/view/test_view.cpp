@@ -497,49 +497,74 @@ TEST(Render, HeadlessPictureMatchesTheReference) {
   std::filesystem::remove_all(dir);
 }
 
-// Each sphere covers exactly the pixels whose eye ray hits it (the ray-cast in the fragment
-// shader against pixel_ray here), also off the axis where its silhouette stretches, and the
-// nearer of two overlapping spheres wins by its true depth.
-TEST(Render, SpheresCoverThePixelsTheirRaysHit) {
-  constexpr int w = 640, h = 480;
+// Draws white spheres (the last one red) and compares each pixel with what its eye ray hits
+// (pixel_ray here against the ray-cast in the fragment shader): the pixels covered, and those
+// that show the wrong sphere or background.
+struct Coverage {
+  int hit = 0, wrong = 0;
+};
+Coverage sphere_coverage(const Camera& camera, const std::vector<std::array<double, 4>>& spheres,
+                         int w, int h) {
   HeadlessContext context(w, h);
   Renderer renderer;
-  Camera camera;
-  camera.distance = 20;
-  camera.scene_radius = 10;
-  // Far off the axis (near the right edge), on the axis, and a nearer one across it.
-  const std::vector<std::array<double, 4>> spheres = {
-      {8, 2, 0, 1.2}, {0, 0, 0, 1.5}, {-1.2, 0, 3, 1.0}};
   DrawList list;
   for (const auto& s : spheres) {
     list.spheres.push_back({float(s[0]), float(s[1]), float(s[2]), float(s[3])});
     list.sphere_colours.push_back({1, 1, 1});
   }
-  list.sphere_colours[2] = {1, 0, 0};
+  const int red = int(spheres.size()) - 1;
+  list.sphere_colours[red] = {1, 0, 0};
   renderer.draw(list, view_matrix(camera), projection_matrix(camera, double(w) / h), w, h);
   const Image image = context.read();
-  int hit = 0, wrong = 0;
+  Coverage n;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const Ray ray = pixel_ray(camera, x + 0.5, y + 0.5, w, h);
       double nearest = 1e300;
       int which = -1;
-      for (int k = 0; k < 3; ++k) {
+      for (int k = 0; k < int(spheres.size()); ++k) {
         const Vec3d c = Vec3d{spheres[k][0], spheres[k][1], spheres[k][2]} - ray.origin;
         const double b = dot(c, ray.direction),
                      disc = b * b - dot(c, c) + spheres[k][3] * spheres[k][3];
         if (disc > 0 && b - std::sqrt(disc) < nearest) nearest = b - std::sqrt(disc), which = k;
       }
       const std::uint8_t* p = image.pixel(x, y);
-      const int seen = is_background(image, x, y) ? -1 : p[1] < 40 && p[0] > 60 ? 2 : 0;
-      hit += which >= 0;
-      wrong += (which == 2 ? 2 : which >= 0 ? 0 : -1) != seen;
+      const int seen = is_background(image, x, y) ? -1 : p[1] < 40 && p[0] > 60 ? red : 0;
+      n.hit += which >= 0;
+      n.wrong += (which == red ? red : which >= 0 ? 0 : -1) != seen;
     }
+  return n;
+}
+
+// Each sphere covers exactly the pixels whose eye ray hits it, also off the axis where its
+// silhouette stretches, and the nearer of two overlapping spheres wins by its true depth.
+TEST(Render, SpheresCoverThePixelsTheirRaysHit) {
+  Camera camera;
+  camera.distance = 20;
+  camera.scene_radius = 10;
+  // Far off the axis (near the right edge), on the axis, and a nearer one across it.
+  const Coverage n = sphere_coverage(camera, {{8, 2, 0, 1.2}, {0, 0, 0, 1.5}, {-1.2, 0, 3, 1.0}},
+                                     640, 480);
   // Only edge pixels may disagree (the shader's float arithmetic against the double ray here):
-  // 0.23 % of the covered pixels on llvmpipe. Quads too small for the off-axis silhouette (as
-  // before the fix of d / |z|) clip it: 0.56 %.
-  EXPECT_GT(hit, 10000);
-  EXPECT_LE(wrong, hit / 250) << wrong << " of " << hit << " covered pixels wrong";
+  // 0.23 % of the covered pixels on llvmpipe.
+  EXPECT_GT(n.hit, 10000);
+  EXPECT_LE(n.wrong, n.hit / 250) << n.wrong << " of " << n.hit << " covered pixels wrong";
+}
+
+// Large spheres near the left and right edges of a wide picture (a coarse-grained grain seen
+// from close by) are round: their silhouettes, ellipses whose centres lie further out than the
+// spheres' own, are not cut flat at the outer side. A square quad about the centre, even
+// stretched by d / |z|, misses their outer rims: 1095 of 170,033 covered pixels wrong here on
+// llvmpipe before the fix, 1 after (float rounding at an edge). One sphere also reaches behind
+// the eye's plane and is drawn from a quad over the whole picture.
+TEST(Render, LargeSpheresNearTheEdgeAreNotClipped) {
+  Camera camera;
+  camera.distance = 12;
+  camera.scene_radius = 20;
+  const Coverage n = sphere_coverage(
+      camera, {{-7.5, 1, -2, 3.2}, {8, -1.5, -3, 3.3}, {0, 3, 0, 1}, {2.5, -1, 11, 2.2}}, 960, 400);
+  EXPECT_GT(n.hit, 60000);
+  EXPECT_LE(n.wrong, n.hit / 5000) << n.wrong << " of " << n.hit << " covered pixels wrong";
 }
 
 TEST(Render, NumberedPicturesAndClearErrors) {
