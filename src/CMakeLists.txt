@@ -121,6 +121,7 @@ add_library(tsg_view
   view/render.cpp
   view/renderer.cpp
   view/scale_bar.cpp
+  view/video.cpp
   view/view_session.cpp
   view/viewer.cpp)
 target_link_libraries(tsg_view PUBLIC tsg_session tsg_scene tsg_measure tsg_io tsg_core

@@ -68,7 +68,8 @@ void add_view_commands(CLI::App& app) {
   });
 
   struct RenderOpts {
-    std::string scene, size = "1280x720", colour = "object", out = "out/render";
+    std::string scene, size = "1280x720", colour = "object", out = "out/render", video;
+    bool no_video = false;
     RenderOptions render;
   };
   auto r = std::make_shared<RenderOpts>();
@@ -77,7 +78,10 @@ void add_view_commands(CLI::App& app) {
   render->add_option("scene", r->scene, "Scene file (TOML, see docs/scenes.md)")->required();
   add_out_option(render, r->out,
                  "the pictures, SCENE.png (numbered SCENE_0001.png ... when several)");
-  render->add_option("--frames", r->render.frames, "Frames to run")->capture_default_str();
+  render
+      ->add_option("--frames", r->render.frames,
+                   "Frames to run, each --cycles-per-frame cycles (0: a picture of the start)")
+      ->capture_default_str();
   render->add_option("--every", r->render.every,
                      "A picture every K frames, numbered (default: one of the last frame)");
   add_common(render, r->render.settings, r->size);
@@ -85,11 +89,23 @@ void add_view_commands(CLI::App& app) {
   render->add_option("--colour", r->colour, "Colour by object, strain, speed or b-factor")
       ->capture_default_str()
       ->check(CLI::IsMember({"object", "strain", "speed", "b-factor"}));
+  render
+      ->add_option("--video", r->video,
+                   "The video of several pictures (default: SCENE.mp4 in --out); needs ffmpeg")
+      ->excludes(render->add_flag("--no-video", r->no_video, "No video of several pictures"));
+  render->add_option("--fps", r->render.video_fps, "Frames per second of the video")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 240.0));
   render->callback([r] {
     const Scene scene = load_scene(r->scene, terminal_progress());
     parse_size(r->size, r->render.width, r->render.height);
     const std::string name = std::filesystem::path(r->scene).stem().string() + ".png";
     r->render.out = output_file(r->out, name).string();
+    if (!r->no_video)
+      r->render.video =
+          r->video.empty()
+              ? output_file(r->out, std::filesystem::path(name).stem().string() + ".mp4").string()
+              : r->video;
     for (ColourBy c : {ColourBy::object, ColourBy::strain, ColourBy::speed, ColourBy::b_factor})
       if (r->colour == (c == ColourBy::b_factor ? "b-factor" : to_string(c))) r->render.colour = c;
     const RenderResult out = render_scene(scene, r->render);
@@ -100,6 +116,8 @@ void add_view_commands(CLI::App& app) {
         out.pictures.size() > 1 ? " ..." : "", (unsigned long long)out.frames,
         (unsigned long long)out.cycles, out.wall_s, out.draw_s, out.simulate_s, out.gl.c_str());
     if (!out.video.empty()) std::printf("video: %s\n", out.video.c_str());
+    if (!out.video_message.empty())
+      std::fprintf(stderr, "tsg render: %s\n", out.video_message.c_str());
   });
 }
 

@@ -1,6 +1,6 @@
 // tsg render: the viewer's renderer without a window (EGL, no X server): a scene run for a
 // number of frames, a picture every K frames (numbered when there are several), and a video of
-// them when ffmpeg is on the PATH.
+// them through ffmpeg (view/video.h).
 #pragma once
 
 #include <string>
@@ -12,19 +12,24 @@ namespace tsg {
 
 struct RenderOptions {
   ViewSettings settings;
-  std::string out;           // FILE.png; several pictures: FILE_0001.png, FILE_0002.png, ...
-  std::uint64_t frames = 1;  // frames run (each cycles_per_frame cycles, the first at cycle 0)
-  std::uint64_t every = 0;   // a picture of every K-th frame: frames K, 2K, ...; 0: the last
+  std::string out;  // FILE.png; several pictures: FILE_0001.png, FILE_0002.png, ...
+  // Frames run: frame f shows the state after f * cycles_per_frame cycles, so N frames run
+  // exactly N * cycles_per_frame cycles; 0: one picture of the start.
+  std::uint64_t frames = 1;
+  std::uint64_t every = 0;  // a picture of every K-th frame: frames K, 2K, ...; 0: the last
   int width = 1280, height = 720;
   bool structure = false;  // anchors and springs
   ColourBy colour = ColourBy::object;
-  bool video = true;  // with ffmpeg present and several pictures
+  std::string video;  // FILE.mp4 of the pictures (with several); empty: none
+  double video_fps = 30;
+  std::string ffmpeg;  // the program (empty: ffmpeg on the PATH or in /usr/bin)
 };
 
 struct RenderResult {
   std::vector<std::string> pictures;
-  std::string video;  // empty: none made
-  std::string gl;     // the OpenGL implementation
+  std::string video;          // empty: none made
+  std::string video_message;  // why not, when one was asked for
+  std::string gl;             // the OpenGL implementation
   std::uint64_t frames = 0, cycles = 0;
   double wall_s = 0;      // the frame loop
   double simulate_s = 0;  // worker thread, running cycles (overlaps drawing)

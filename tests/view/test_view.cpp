@@ -18,6 +18,7 @@
 #include "view/render.h"
 #include "view/renderer.h"
 #include "view/scale_bar.h"
+#include "view/video.h"
 #include "view/viewer.h"
 
 namespace tsg {
@@ -584,6 +585,65 @@ TEST(Render, NumberedPicturesAndClearErrors) {
   o.every = 1;
   o.width = 0;
   EXPECT_THROW(render_scene(scene, o), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
+
+// N frames of C cycles run N * C cycles and the last picture shows that state (before, the
+// first frame showed cycle 0 and a run stopped one frame's cycles short); --frames 0 is the start.
+TEST(Render, FramesRunExactlyTheirCycles) {
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  const auto dir = temp_dir();
+  RenderOptions o;
+  o.out = (dir / "f.png").string();
+  o.width = 32, o.height = 32;
+  o.settings.cycles_per_frame = 7;
+  o.frames = 5;
+  RenderResult r = render_scene(scene, o);
+  EXPECT_EQ(r.cycles, 35u);
+  EXPECT_EQ(r.pictures.size(), 1u);
+  o.every = 2;  // frames 2 and 4
+  r = render_scene(scene, o);
+  EXPECT_EQ(r.cycles, 35u);
+  EXPECT_EQ(r.pictures.size(), 2u);
+  o.frames = 0;
+  o.every = 0;
+  r = render_scene(scene, o);
+  EXPECT_EQ(r.cycles, 0u);
+  EXPECT_EQ(r.pictures, std::vector<std::string>{o.out});
+  std::filesystem::remove_all(dir);
+}
+
+// Several pictures make an MP4 through ffmpeg (odd sizes padded to even); without ffmpeg the
+// pictures stay and the message names the Debian package.
+TEST(Render, VideoThroughFfmpegOrAClearMessage) {
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  const auto dir = temp_dir();
+  RenderOptions o;
+  o.out = (dir / "f.png").string();
+  o.width = 33, o.height = 21;
+  o.frames = 3;
+  o.every = 1;
+  o.video = (dir / "f.mp4").string();
+  o.ffmpeg = "/nonexistent/ffmpeg";
+  RenderResult r = render_scene(scene, o);
+  EXPECT_TRUE(r.video.empty());
+  EXPECT_NE(r.video_message.find("apt install ffmpeg"), std::string::npos) << r.video_message;
+  EXPECT_EQ(r.pictures.size(), 3u);
+  for (const auto& p : r.pictures) EXPECT_TRUE(std::filesystem::exists(p));
+  EXPECT_FALSE(std::filesystem::exists(o.video));
+  if (find_program("ffmpeg").empty()) {
+    std::filesystem::remove_all(dir);
+    GTEST_SKIP() << "no ffmpeg (the Debian package ffmpeg, in deps/debian.txt)";
+  }
+  o.ffmpeg.clear();
+  r = render_scene(scene, o);
+  EXPECT_EQ(r.video, o.video) << r.video_message;
+  std::ifstream in(o.video, std::ios::binary);
+  char head[8] = {};
+  in.read(head, 8);
+  EXPECT_EQ(std::string(head + 4, 4), "ftyp");                    // an MP4 (ISO base media) file
+  for (const auto& e : std::filesystem::directory_iterator(dir))  // no temporary file left
+    EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
   std::filesystem::remove_all(dir);
 }
 
