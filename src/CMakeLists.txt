@@ -112,12 +112,14 @@ target_link_libraries(tsg_io PUBLIC tsg_core nlohmann_json::nlohmann_json)
 # The viewer (docs/viewer.md): renderer, camera, panel, window and headless rendering. Nothing
 # below depends on it.
 add_library(tsg_view
+  view/annotations.cpp
   view/appearance.cpp
   view/camera.cpp
   view/events.cpp
   view/headless.cpp
   view/image.cpp
   view/panel.cpp
+  view/picture_overlay.cpp
   view/render.cpp
   view/renderer.cpp
   view/scale_bar.cpp

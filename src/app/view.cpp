@@ -37,6 +37,45 @@ void add_common(CLI::App* cmd, ViewSettings& s, std::string& size) {
                   "Where the hands' feedback goes: a serial port, log:FILE.csv, or sim");
 }
 
+// "AZIMUTH,ELEVATION[,DISTANCE|fit]" in degrees and the scene's length unit, or "fit".
+RenderCamera parse_camera(const std::string& text) {
+  RenderCamera c;
+  if (text == "fit") return c;
+  std::smatch m;
+  const std::string n = R"(([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?))";
+  if (!std::regex_match(
+          text, m,
+          std::regex(
+              std::string(n).append(",").append(n).append("(?:,(?:").append(n).append("|fit))?"))))
+    throw std::runtime_error("--camera " + text +
+                             ": expected AZIMUTH,ELEVATION[,DISTANCE] (degrees; the distance in "
+                             "the scene's length unit, or fit), or fit; e.g. 30,20 or 0,90,400");
+  c.azimuth_deg = std::stod(m[1]);
+  c.elevation_deg = std::stod(m[2]);
+  if (c.elevation_deg < -89 || c.elevation_deg > 89)
+    throw std::runtime_error("--camera " + text + ": the elevation must be within -89 ... 89");
+  if (m[3].matched) {
+    c.distance = std::stod(m[3]);
+    if (!(*c.distance > 0))
+      throw std::runtime_error("--camera " + text + ": the distance must be > 0");
+  }
+  return c;
+}
+
+// "#RRGGBB", "RRGGBB", or black, white, grey, dark (the viewer's).
+Rgb parse_background(const std::string& text) {
+  if (text == "dark") return background_colour;
+  if (text == "black") return {0, 0, 0};
+  if (text == "white") return {1, 1, 1};
+  if (text == "grey" || text == "gray") return {0.5f, 0.5f, 0.5f};
+  std::smatch m;
+  if (!std::regex_match(text, m, std::regex(R"(#?([0-9a-fA-F]{6}))")))
+    throw std::runtime_error("--background " + text +
+                             ": expected #RRGGBB (hex) or black, white, grey, dark");
+  const unsigned v = unsigned(std::stoul(m[1], nullptr, 16));
+  return {float((v >> 16) & 255) / 255, float((v >> 8) & 255) / 255, float(v & 255) / 255};
+}
+
 }  // namespace
 
 void add_view_commands(CLI::App& app) {
@@ -69,7 +108,8 @@ void add_view_commands(CLI::App& app) {
 
   struct RenderOpts {
     std::string scene, size = "1280x720", colour = "object", out = "out/render", video;
-    bool no_video = false;
+    std::string camera = "fit", background = "dark";
+    bool no_video = false, no_overlay = false;
     RenderOptions render;
   };
   auto r = std::make_shared<RenderOpts>();
@@ -90,6 +130,16 @@ void add_view_commands(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"object", "strain", "speed", "b-factor"}));
   render
+      ->add_option("--camera", r->camera,
+                   "AZIMUTH,ELEVATION[,DISTANCE|fit] in degrees (the distance in the scene's "
+                   "length unit; fit: as close as everything allows), or fit: the reset "
+                   "view's direction")
+      ->capture_default_str();
+  render->add_option("--background", r->background, "#RRGGBB, or black, white, grey, dark")
+      ->capture_default_str();
+  render->add_flag("--no-overlay", r->no_overlay,
+                   "Only the scene: no time, scale bar, colour legend, clamp or load marks");
+  render
       ->add_option("--video", r->video,
                    "The video of several pictures (default: SCENE.mp4 in --out); needs ffmpeg")
       ->excludes(render->add_flag("--no-video", r->no_video, "No video of several pictures"));
@@ -99,6 +149,9 @@ void add_view_commands(CLI::App& app) {
   render->callback([r] {
     const Scene scene = load_scene(r->scene, terminal_progress());
     parse_size(r->size, r->render.width, r->render.height);
+    r->render.camera = parse_camera(r->camera);
+    r->render.background = parse_background(r->background);
+    r->render.overlay = !r->no_overlay;
     const std::string name = std::filesystem::path(r->scene).stem().string() + ".png";
     r->render.out = output_file(r->out, name).string();
     if (!r->no_video)

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include "view/scale_bar.h"
 
 namespace tsg {
 
@@ -57,15 +60,15 @@ std::vector<Rgb> node_colours(const Scene& scene, const NodeState& state, Colour
     case ColourBy::strain: {
       std::vector<double> sum(c.size(), 0);
       std::vector<std::uint32_t> count(c.size(), 0);
-      for (const Spring& s : scene.system.springs) {
+      const std::vector<double> e = spring_strains(scene.system, state);
+      for (std::size_t k = 0; k < e.size(); ++k) {
+        const Spring& s = scene.system.springs[k];
         if (s.rest <= 0) continue;
-        const double e = std::abs(norm(state.position[s.a] - state.position[s.b]) - s.rest) /
-                         s.rest;
-        sum[s.a] += e, sum[s.b] += e;
+        sum[s.a] += e[k], sum[s.b] += e[k];
         ++count[s.a], ++count[s.b];
       }
       for (std::size_t i = 0; i < c.size(); ++i)
-        if (count[i]) c[i] = diverging(0.5 + 0.5 * (sum[i] / count[i]) / 0.05);
+        if (count[i]) c[i] = diverging((sum[i] / count[i]) / full_strain);
       break;
     }
     case ColourBy::speed: {
@@ -89,8 +92,95 @@ std::vector<Rgb> node_colours(const Scene& scene, const NodeState& state, Colour
   return c;
 }
 
+namespace {
+
+std::string number(const char* format, double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, format, v);
+  return b;
+}
+
+std::vector<Rgb> ramp() {
+  std::vector<Rgb> r;
+  for (int i = 0; i <= 32; ++i) r.push_back(diverging(i / 32.0));
+  return r;
+}
+
+}  // namespace
+
+Legend legend(const Scene& scene, const NodeState& state, ColourBy by) {
+  Legend l;
+  switch (by) {
+    case ColourBy::object: {
+      l.title = "objects";
+      constexpr std::size_t listed = 6;
+      for (const SceneObject& o : scene.objects) {
+        if (l.swatches.size() == listed) {
+          ++l.more;
+          continue;
+        }
+        l.swatches.emplace_back(object_colour(o.nodes.id),
+                                o.name + " #" + std::to_string(o.nodes.id));
+      }
+      break;
+    }
+    case ColourBy::strain:
+      l.title = "strain |l - l0| / l0";
+      l.ramp = ramp();
+      l.ramp_labels = {"0", number("%g %%", 50 * full_strain),
+                       number(">= %g %%", 100 * full_strain)};
+      break;
+    case ColourBy::speed: {
+      double top = 0;
+      for (const Vec3d& v : state.velocity) top = std::max(top, norm(v));
+      l.ramp = ramp();
+      if (scene.units.real_time && !scene.environment.overdamped()) {
+        l.title = "speed";
+        const double si = scene.units.length_m(top) / scene.units.cycle_s;
+        l.ramp_labels = {"0", si_quantity(si / 2, "m/s"), si_quantity(si, "m/s")};
+      } else {
+        l.title = "speed (simulation units)";
+        l.ramp_labels = {"0", number("%.3g", top / 2), number("%.3g", top)};
+      }
+      break;
+    }
+    case ColourBy::b_factor: {
+      l.title = "B-factor over each object's range";
+      l.ramp = ramp();
+      l.ramp_labels = {"low", "", "high"};
+      const SceneObject* only = nullptr;
+      int with = 0;
+      for (const SceneObject& o : scene.objects)
+        if (!o.nodes.b_factor.empty()) only = &o, ++with;
+      if (with == 1) {  // one molecule: its range in Angstrom^2
+        const auto [lo, hi] = std::minmax_element(only->nodes.b_factor.begin(),
+                                                  only->nodes.b_factor.end());
+        l.title = "B-factor (\u00c5\u00b2)";
+        l.ramp_labels = {number("%.3g", *lo), number("%.3g", 0.5 * (*lo + *hi)),
+                         number("%.3g", *hi)};
+      } else if (with == 0) {
+        l.title = "B-factor: none in this scene (grey)";
+        l.ramp.clear();
+      }
+      break;
+    }
+  }
+  return l;
+}
+
+std::vector<double> spring_strains(const System& system, const NodeState& state) {
+  std::vector<double> e(system.springs.size(), 0);
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    const Spring& s = system.springs[k];
+    if (s.rest > 0)
+      e[k] = std::abs(norm(state.position[s.a] - state.position[s.b]) - s.rest) / s.rest;
+  }
+  return e;
+}
+
 DrawList make_draw_list(const System& system, const NodeState& state,
-                        const std::vector<Rgb>& colours, bool structure) {
+                        const std::vector<Rgb>& colours, bool structure,
+                        const std::vector<double>& strains) {
   DrawList d;
   const Nodes& nodes = system.nodes;
   d.spheres.reserve(nodes.size());
@@ -105,11 +195,16 @@ DrawList make_draw_list(const System& system, const NodeState& state,
   }
   if (structure) {
     d.line_ends.reserve(2 * system.springs.size());
-    for (const Spring& s : system.springs)
+    d.line_colours.reserve(2 * system.springs.size());
+    for (std::size_t k = 0; k < system.springs.size(); ++k) {
+      const Spring& s = system.springs[k];
+      const Rgb c = strains.empty() ? spring_colour : diverging(strains[k] / full_strain);
       for (std::uint32_t n : {s.a, s.b}) {
         const Vec3d& x = state.position[n];
         d.line_ends.push_back({float(x.x), float(x.y), float(x.z)});
+        d.line_colours.push_back(c);
       }
+    }
   }
   return d;
 }

@@ -48,8 +48,32 @@ Camera frame_points(const std::vector<Vec3d>& points) {
   c.target = (lo + hi) * 0.5;
   c.scene_radius = std::max(1.0, 0.5 * norm(hi - lo) + 1);
   c.distance = c.scene_radius / std::sin(c.fov_y / 2);
-  c.pitch = 0.3;
-  c.yaw = 0.4;
+  c.pitch = reset_pitch;
+  c.yaw = reset_yaw;
+  return c;
+}
+
+Camera fit_spheres(const std::vector<Vec3d>& centres, const std::vector<double>& radii, double yaw,
+                   double pitch, double aspect, double margin) {
+  Camera c = frame_points(centres);
+  c.yaw = yaw;
+  c.pitch = std::clamp(pitch, -max_pitch, max_pitch);
+  if (centres.empty()) return c;
+  const Vec3d f = c.forward(), r = c.right(), u = c.up();
+  const double ty = std::tan(c.fov_y / 2) * (1 - margin), tx = ty * aspect;
+  // The plane |x| = t depth (t = tx or ty) is at distance (t depth - |x|) / sqrt(1 + t^2) from a
+  // point: at least the radius, with depth = distance + (p - target) . f.
+  double distance = 0, radius = 0;
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    const Vec3d q = centres[i] - c.target;
+    const double rho = i < radii.size() ? radii[i] : 0, z = dot(q, f);
+    distance = std::max({distance, (std::abs(dot(q, r)) + rho * std::sqrt(1 + tx * tx)) / tx - z,
+                         (std::abs(dot(q, u)) + rho * std::sqrt(1 + ty * ty)) / ty - z,
+                         1.05 * (rho - z)});  // the eye in front of every sphere
+    radius = std::max(radius, norm(q) + rho);
+  }
+  c.distance = std::max(distance, 1e-2);
+  c.scene_radius = std::max(1.0, radius + 1);
   return c;
 }
 

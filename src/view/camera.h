@@ -37,8 +37,18 @@ struct Camera {
   double pixel_size(int height) const;
 };
 
+// The reset view's direction: from the front, a little to the right and above.
+inline constexpr double reset_yaw = 0.4, reset_pitch = 0.3;
+
 // A camera that shows every point, looking along -z with a slight tilt (the reset view).
 Camera frame_points(const std::vector<Vec3d>& points);
+
+// A camera looking from (yaw, pitch) at the centre of the spheres' bounding box, as close as it
+// can be with every sphere inside a picture of that aspect (width / height), `margin` of the
+// half-width and half-height left free. Each sphere bounds the distance from below: its centre
+// lies at least its radius inside each of the four planes of the shrunken frustum.
+Camera fit_spheres(const std::vector<Vec3d>& centres, const std::vector<double>& radii, double yaw,
+                   double pitch, double aspect, double margin = 0.06);
 
 Mat4 view_matrix(const Camera& camera);
 Mat4 projection_matrix(const Camera& camera, double aspect);

@@ -4,9 +4,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
+#include "view/annotations.h"
 #include "view/headless.h"
+#include "view/picture_overlay.h"
 #include "view/renderer.h"
 #include "view/video.h"
 
@@ -15,6 +18,22 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The camera of the options, on the start's drawn spheres.
+Camera aim(const ViewSession& session, const RenderOptions& o) {
+  const DrawList list = session.draw_list();
+  std::vector<Vec3d> centres;
+  std::vector<double> radii;
+  for (const auto& s : list.spheres) {
+    centres.push_back({s[0], s[1], s[2]});
+    radii.push_back(s[3]);
+  }
+  constexpr double degree = 3.141592653589793 / 180;
+  Camera c = fit_spheres(centres, radii, o.camera.azimuth_deg * degree,
+                         o.camera.elevation_deg * degree, double(o.width) / o.height);
+  if (o.camera.distance) c.distance = *o.camera.distance;
+  return c;
 }
 
 }  // namespace
@@ -38,13 +57,19 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
                              ": no picture would be made");
   HeadlessContext context(options.width, options.height);
   Renderer renderer;
+  renderer.background = options.background;
+  std::optional<PictureOverlay> overlay;
+  if (options.overlay) overlay.emplace(options.width, options.height);
+  const OverlayStyle style = overlay_style(options.background);
   FrameClock clock(frame_rate_hz(scene, options.settings));  // the same pictures every time
   ViewSession session(scene, options.settings, clock);
   session.structure = options.structure;
   session.colour = options.colour;
+  session.camera = aim(session, options);
 
   RenderResult r;
   r.gl = gl_description();
+  r.camera = session.camera;
   const auto t0 = std::chrono::steady_clock::now();
   // Frame f shows the state after f batches; each batch runs while the frame before it is drawn.
   session.begin_frame();  // the start
@@ -62,6 +87,16 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
     renderer.draw(session.draw_list(), view_matrix(session.camera),
                   projection_matrix(session.camera, double(options.width) / options.height),
                   options.width, options.height);
+    if (overlay) {
+      ImDrawList& d = overlay->begin();
+      draw_mechanics(d, session, options.width, options.height, style);
+      draw_caption(d, session, style);
+      draw_scale_bar(d, session, options.width, options.height, style);
+      const float e = ImGui::GetFontSize();
+      draw_legend(d, legend(session.scene(), session.state(), session.colour),
+                  float(options.width) - 1.5f * e, float(options.height) - 1.5f * e, style);
+      overlay->end();
+    }
     context.finish();
     r.draw_s += seconds_since(d0);
     r.pictures.push_back(picture_path(options.out, r.pictures.size() + 1, count));

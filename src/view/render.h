@@ -3,12 +3,23 @@
 // them through ffmpeg (view/video.h).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "view/renderer.h"
 #include "view/view_session.h"
 
 namespace tsg {
+
+// Where the camera looks from: azimuth about the vertical (y) and elevation above the x-z plane,
+// towards the centre of the scene; at a distance in the scene's length unit, or (empty) as close
+// as it can be with everything in the picture (fit_spheres).
+struct RenderCamera {
+  double azimuth_deg = reset_yaw * 180 / 3.141592653589793;
+  double elevation_deg = reset_pitch * 180 / 3.141592653589793;
+  std::optional<double> distance;
+};
 
 struct RenderOptions {
   ViewSettings settings;
@@ -20,6 +31,11 @@ struct RenderOptions {
   int width = 1280, height = 720;
   bool structure = false;  // anchors and springs
   ColourBy colour = ColourBy::object;
+  RenderCamera camera;
+  Rgb background = background_colour;
+  // Drawn over the scene: the time, the scale bar, the colour legend, and the clamps and loads
+  // (view/annotations.h).
+  bool overlay = true;
   std::string video;  // FILE.mp4 of the pictures (with several); empty: none
   double video_fps = 30;
   std::string ffmpeg;  // the program (empty: ffmpeg on the PATH or in /usr/bin)
@@ -30,6 +46,8 @@ struct RenderResult {
   std::string video;          // empty: none made
   std::string video_message;  // why not, when one was asked for
   std::string gl;             // the OpenGL implementation
+  Camera camera;              // the pictures'
+
   std::uint64_t frames = 0, cycles = 0;
   double wall_s = 0;      // the frame loop
   double simulate_s = 0;  // worker thread, running cycles (overlaps drawing)

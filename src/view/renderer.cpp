@@ -83,14 +83,20 @@ void main() {
 
 const char* line_vs = R"(#version 410 core
 layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 colour;
 uniform mat4 view;
 uniform mat4 projection;
-void main() { gl_Position = projection * view * vec4(position, 1.0); }
+out vec3 v_colour;
+void main() {
+  v_colour = colour;
+  gl_Position = projection * view * vec4(position, 1.0);
+}
 )";
 
 const char* line_fs = R"(#version 410 core
+in vec3 v_colour;
 out vec4 frag;
-void main() { frag = vec4(0.75, 0.75, 0.45, 1.0); }
+void main() { frag = vec4(v_colour, 1.0); }
 )";
 
 unsigned compile(GLenum type, const char* source) {
@@ -146,6 +152,7 @@ Renderer::Renderer() {
   glGenBuffers(1, &sphere_buffer_);
   glGenBuffers(1, &colour_buffer_);
   glGenBuffers(1, &line_buffer_);
+  glGenBuffers(1, &line_colour_buffer_);
 
   glBindVertexArray(sphere_vao_);
   glBindBuffer(GL_ARRAY_BUFFER, sphere_buffer_);
@@ -161,6 +168,9 @@ Renderer::Renderer() {
   glBindBuffer(GL_ARRAY_BUFFER, line_buffer_);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, line_colour_buffer_);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
   glBindVertexArray(0);
 }
 
@@ -168,6 +178,7 @@ Renderer::~Renderer() {
   glDeleteBuffers(1, &sphere_buffer_);
   glDeleteBuffers(1, &colour_buffer_);
   glDeleteBuffers(1, &line_buffer_);
+  glDeleteBuffers(1, &line_colour_buffer_);
   glDeleteVertexArrays(1, &sphere_vao_);
   glDeleteVertexArrays(1, &line_vao_);
   glDeleteProgram(sphere_program_);
@@ -177,7 +188,7 @@ Renderer::~Renderer() {
 void Renderer::draw(const DrawList& list, const Mat4& view, const Mat4& projection, int width,
                     int height) {
   glViewport(0, 0, width, height);
-  glClearColor(background_colour[0], background_colour[1], background_colour[2], 1);
+  glClearColor(background[0], background[1], background[2], 1);
   glClearDepth(1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
@@ -197,6 +208,10 @@ void Renderer::draw(const DrawList& list, const Mat4& view, const Mat4& projecti
     glUseProgram(line_program_);
     set_matrices(line_program_, view, projection);
     upload(line_buffer_, list.line_ends);
+    if (list.line_colours.size() == list.line_ends.size())
+      upload(line_colour_buffer_, list.line_colours);
+    else
+      upload(line_colour_buffer_, std::vector<Rgb>(list.line_ends.size(), spring_colour));
     glBindVertexArray(line_vao_);
     glDrawArrays(GL_LINES, 0, GLsizei(list.line_ends.size()));
   }

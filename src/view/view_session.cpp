@@ -97,7 +97,10 @@ void ViewSession::end_frame(std::uint64_t most) {
 }
 
 DrawList ViewSession::draw_list() const {
-  return make_draw_list(scene().system, state_, node_colours(scene(), state_, colour), structure);
+  return make_draw_list(scene().system, state_, node_colours(scene(), state_, colour), structure,
+                        colour == ColourBy::strain && structure
+                            ? spring_strains(scene().system, state_)
+                            : std::vector<double>{});
 }
 
 std::optional<std::uint32_t> ViewSession::pick(double x, double y, int width, int height) const {

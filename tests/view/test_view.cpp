@@ -12,6 +12,7 @@
 #include "backends/registry.h"
 #include "session/live_parameters.h"
 #include "session/scene_run.h"
+#include "view/annotations.h"
 #include "view/events.h"
 #include "view/headless.h"
 #include "view/image.h"
@@ -159,16 +160,17 @@ TEST(Events, MutatedFilesParseOrNameTheirLine) {
 TEST(Appearance, ColoursAndWhatIsDrawn) {
   const Scene scene = parse_scene(filament_scene, "filament.toml");
   NodeState state{scene.system.nodes.position, scene.system.nodes.velocity};
-  // At rest: no strain (the middle of the map), no speed (its low end).
-  for (const Rgb& c : node_colours(scene, state, ColourBy::strain)) EXPECT_EQ(c, diverging(0.5));
+  // At rest: no strain, no speed (the low end of the map, blue: not white, which the springs'
+  // lines hid).
+  for (const Rgb& c : node_colours(scene, state, ColourBy::strain)) EXPECT_EQ(c, diverging(0));
   for (const Rgb& c : node_colours(scene, state, ColourBy::speed)) EXPECT_EQ(c, diverging(0));
-  // A node pulled 0.1 diameters along the axis: its springs are strained, it turns red.
+  // A node pulled 0.1 diameters along the axis: its springs are strained, it turns from blue
+  // towards white (2.5 %) and red (5 %).
   const std::uint32_t end = scene.objects[0].nodes.particles.back();
   state.position[end] = state.position[end] + Vec3d{0.1, 0, 0};
   state.velocity[end] = {0, 0.01, 0};
   const Rgb strained = node_colours(scene, state, ColourBy::strain)[end];
-  EXPECT_LT(strained[1], 0.6f);                // away from white (0.87) ...
-  EXPECT_GT(strained[0], strained[1] + 0.2f);  // ... towards red
+  EXPECT_GT(strained[0], diverging(0)[0] + 0.3f);  // away from blue (red 0.23)
   EXPECT_EQ(node_colours(scene, state, ColourBy::speed)[end], diverging(1));
 
   const auto colours = node_colours(scene, state, ColourBy::object);
@@ -178,6 +180,30 @@ TEST(Appearance, ColoursAndWhatIsDrawn) {
   EXPECT_TRUE(particles.line_ends.empty());
   EXPECT_EQ(all.spheres.size(), scene.system.nodes.size());
   EXPECT_EQ(all.line_ends.size(), 2 * scene.system.springs.size());
+  EXPECT_EQ(all.line_colours, std::vector<Rgb>(all.line_ends.size(), spring_colour));
+  // In the strain mode the springs show their own strain: the pulled node's are the reddest.
+  const DrawList strain = make_draw_list(scene.system, state, colours, true,
+                                         spring_strains(scene.system, state));
+  for (std::size_t k = 0; k < scene.system.springs.size(); ++k) {
+    const Spring& s = scene.system.springs[k];
+    const Rgb c = strain.line_colours[2 * k];
+    if (s.a == end || s.b == end)
+      EXPECT_GT(c[0], diverging(0)[0] + 0.2f) << "spring " << k;  // towards white and red
+    else
+      EXPECT_EQ(c, diverging(0)) << "spring " << k;
+  }
+
+  // Every mode has a legend: objects by name, the others as a colour bar with labels.
+  const Legend objects = legend(scene, state, ColourBy::object);
+  ASSERT_EQ(objects.swatches.size(), 1u);
+  EXPECT_EQ(objects.swatches[0].second, "filament #0");
+  EXPECT_EQ(objects.swatches[0].first, colours[end]);
+  const Legend strains = legend(scene, state, ColourBy::strain);
+  EXPECT_EQ(strains.ramp.front(), diverging(0));
+  EXPECT_EQ(strains.ramp.back(), diverging(1));
+  EXPECT_EQ(strains.ramp_labels[2], ">= 5 %");
+  EXPECT_EQ(legend(scene, state, ColourBy::speed).ramp_labels[2], "0.01");  // the fastest
+  EXPECT_TRUE(legend(scene, state, ColourBy::b_factor).ramp.empty());       // none here
 }
 
 TEST(Camera, ProjectionAndPixelRayAgree) {
@@ -194,11 +220,14 @@ TEST(Camera, ProjectionAndPixelRayAgree) {
 }
 
 TEST(ScaleBar, RoundLengthsWithPrefixes) {
-  const ScaleBar b = scale_bar(24e-9, 100);  // 24 nm per pixel, at most 100 pixels: 2 um
-  EXPECT_EQ(b.label, "2 um");
+  const ScaleBar b = scale_bar(24e-9, 100);  // 24 nm per pixel, at most 100 pixels: 2 µm
+  EXPECT_EQ(b.label, "2 \u00b5m");
   EXPECT_NEAR(b.pixels, 2e-6 / 24e-9, 1e-9);
   EXPECT_EQ(scale_bar(1, 120).label, "100 m");
   EXPECT_EQ(scale_bar(1e-3, 60).label, "50 mm");
+  EXPECT_EQ(si_quantity(3.214e-12, "N"), "3.21 pN");
+  EXPECT_EQ(si_quantity(2.5e-5, "m/s"), "25 \u00b5m/s");
+  EXPECT_EQ(si_quantity(0, "N"), "0 N");
 }
 
 // The panel applies a change through set_object_parameter on the idle simulation: the constant
@@ -472,6 +501,7 @@ TEST(Render, HeadlessPictureMatchesTheReference) {
   o.width = 240, o.height = 135;
   o.frames = 2;
   o.structure = true;
+  o.overlay = false;  // the scene alone (the overlay has tests of its own)
   const RenderResult r = render_scene(scene, o);
   ASSERT_EQ(r.pictures, std::vector<std::string>{o.out});
   const std::string reference = std::string(TSG_FIXTURES_DIR) + "/view_filament.png";
@@ -644,6 +674,162 @@ TEST(Render, VideoThroughFfmpegOrAClearMessage) {
   EXPECT_EQ(std::string(head + 4, 4), "ftyp");                    // an MP4 (ISO base media) file
   for (const auto& e : std::filesystem::directory_iterator(dir))  // no temporary file left
     EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
+  std::filesystem::remove_all(dir);
+}
+
+bool near_colour(const std::uint8_t* p, std::array<int, 3> c, int tolerance) {
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(int(p[k]) - c[k]) > tolerance) return false;
+  return true;
+}
+
+std::array<int, 3> bytes(const Rgb& c) {
+  return {int(std::lround(255 * c[0])), int(std::lround(255 * c[1])), int(std::lround(255 * c[2]))};
+}
+
+// The overlay of a picture: only the caption (top left), the scale bar (bottom left) and the
+// legend (bottom right) differ from the picture without it. The bar is a round SI length (1, 2
+// or 5 x 10^n m) at the camera's metres per pixel, at most a quarter of the width; the legend
+// of the strain mode runs from its low colour on the left to its high one on the right.
+TEST(Render, OverlayShowsTheScaleBarAndTheLegend) {
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  const auto dir = temp_dir();
+  RenderOptions o;
+  o.width = 480, o.height = 270;
+  o.colour = ColourBy::strain;
+  o.out = (dir / "with.png").string();
+  const RenderResult r = render_scene(scene, o);
+  o.overlay = false;
+  o.out = (dir / "without.png").string();
+  render_scene(scene, o);
+  const Image with = read_png((dir / "with.png").string()), without = read_png(o.out);
+  int differ = 0, misplaced = 0;
+  for (int y = 0; y < o.height; ++y)
+    for (int x = 0; x < o.width; ++x) {
+      bool d = false;
+      for (int c = 0; c < 3; ++c) d |= with.pixel(x, y)[c] != without.pixel(x, y)[c];
+      differ += d;
+      misplaced += d && y > 45 && y < o.height - 95;  // the caption above, bar and legend below
+    }
+  EXPECT_GT(differ, 500);
+  EXPECT_EQ(misplaced, 0);
+  // The bar: the longest white run of a row in the bottom left quarter (its end ticks add about
+  // a pixel on each side).
+  int bar = 0;
+  for (int y = o.height / 2; y < o.height; ++y)
+    for (int x = 0, run = 0; x < o.width / 2; ++x) {
+      run = near_colour(with.pixel(x, y), {255, 255, 255}, 12) ? run + 1 : 0;
+      bar = std::max(bar, run);
+    }
+  const double metres_per_pixel = scene.units.length_m(r.camera.pixel_size(o.height));
+  EXPECT_LE(bar, o.width / 4 + 3);
+  const double shown = (bar - 2) * metres_per_pixel,
+               decade = std::pow(10, std::floor(std::log10(shown)));
+  double closest = 1e300;
+  for (double round : {1.0, 2.0, 5.0, 10.0})
+    closest = std::min(closest, std::abs(shown - round * decade) / metres_per_pixel);
+  EXPECT_LE(closest, 2.5) << bar << " pixels of " << metres_per_pixel << " m";
+  // The legend's colour bar (drawn pixels only: the filament at rest is blue too).
+  double blue_x = 0, red_x = 0;
+  int blue = 0, red = 0;
+  for (int y = o.height - 95; y < o.height; ++y)
+    for (int x = 0; x < o.width; ++x) {
+      if (std::equal(with.pixel(x, y), with.pixel(x, y) + 3, without.pixel(x, y))) continue;
+      if (near_colour(with.pixel(x, y), bytes(diverging(0)), 6)) blue_x += x, ++blue;
+      if (near_colour(with.pixel(x, y), bytes(diverging(1)), 6)) red_x += x, ++red;
+    }
+  ASSERT_GT(blue, 10);
+  ASSERT_GT(red, 10);
+  EXPECT_LT(blue_x / blue + 50, red_x / red);
+  std::filesystem::remove_all(dir);
+}
+
+// A cantilever's mechanics in the picture: the clamp as a wall across the clamped end, and the
+// load as an arrow onto the loaded end from the side the force comes from (the force points up
+// the screen: the arrow comes from below).
+TEST(Render, TheClampAndTheLoadOfABendAreShown) {
+  std::string text = filament_scene;
+  text += "fix_anchor_sets = [0]\n[object.load]\nend_particles = 3\nforce = [0, 1e-4, 0]\n";
+  const Scene scene = parse_scene(text, "cantilever.toml");
+  const auto dir = temp_dir();
+  RenderOptions o;
+  o.width = 480, o.height = 270;
+  o.frames = 0;  // the start: nodes where the scene put them
+  o.out = (dir / "bend.png").string();
+  o.camera.azimuth_deg = 0, o.camera.elevation_deg = 0;  // from the front: y is up the screen
+  const RenderResult r = render_scene(scene, o);
+  const Image image = read_png(o.out);
+  const Nodes& nodes = scene.system.nodes;
+  Vec3d clamp{}, loaded{};
+  int fixed = 0;
+  for (std::uint32_t i = 0; i < nodes.size(); ++i)
+    if (nodes.fixed[i]) clamp += nodes.position[i], ++fixed;
+  const auto& particles = scene.objects[0].nodes.particles;
+  for (std::size_t k = particles.size() - 3; k < particles.size(); ++k)
+    loaded += nodes.position[particles[k]];
+  ASSERT_GT(fixed, 0);
+  const auto c = project(r.camera, clamp * (1.0 / fixed), o.width, o.height);
+  const auto l = project(r.camera, loaded * (1.0 / 3), o.width, o.height);
+  const OverlayStyle style;
+  auto rgb = [](const Rgb& c) { return bytes(c); };
+  int wall = 0, arrow = 0, arrow_above = 0;
+  for (int y = 0; y < o.height; ++y)
+    for (int x = 0; x < o.width; ++x) {
+      const std::uint8_t* p = image.pixel(x, y);
+      if (near_colour(p, rgb(style.clamp), 8) && std::abs(x - c->at(0)) < 20 &&
+          std::abs(y - c->at(1)) < 40)
+        ++wall;
+      if (near_colour(p, rgb(style.load), 8) && std::abs(x - l->at(0)) < 15) {
+        ++arrow;
+        arrow_above += y < l->at(1);
+      }
+    }
+  EXPECT_GT(wall, 30);
+  EXPECT_GT(arrow, 60);
+  EXPECT_EQ(arrow_above, 0);
+  std::filesystem::remove_all(dir);
+}
+
+// --camera fit (the default) frames every sphere with a margin: the picture's border is
+// background and the filament, long in x, reaches across all but the margin; the azimuth and
+// elevation turn the view (straight down the filament it is a small disc); the background is
+// the one asked for.
+TEST(Render, TheCameraFitsTheSceneAndTheBackgroundIsChosen) {
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  const auto dir = temp_dir();
+  RenderOptions o;
+  o.width = 320, o.height = 180;
+  o.overlay = false;
+  o.out = (dir / "fit.png").string();
+  render_scene(scene, o);
+  auto extent = [](const Image& image, std::array<int, 3> background) {
+    int lo = image.width, hi = -1, covered = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x)
+        if (!near_colour(image.pixel(x, y), background, 1)) {
+          lo = std::min(lo, x), hi = std::max(hi, x), ++covered;
+        }
+    return std::array<int, 3>{lo, hi, covered};
+  };
+  const Image fit = read_png(o.out);
+  const auto [lo, hi, covered] = extent(fit, bytes(background_colour));
+  EXPECT_GT(lo, 2);
+  EXPECT_LT(hi, o.width - 3);
+  // A sphere touches a plane of the frustum shrunk by 6 %: on one side the filament reaches
+  // within 6 % of the half-width (9.6 pixels) of the edge, a pixel of rounding to spare.
+  EXPECT_LE(std::min(lo, o.width - 1 - hi), 0.06 * o.width / 2 + 1.5) << lo << " ... " << hi;
+  o.camera.azimuth_deg = 90, o.camera.elevation_deg = 0;  // along the axis
+  o.background = {1, 1, 1};
+  o.out = (dir / "end_on.png").string();
+  render_scene(scene, o);
+  const Image end_on = read_png(o.out);
+  EXPECT_TRUE(near_colour(end_on.pixel(0, 0), {255, 255, 255}, 0));
+  const auto [lo2, hi2, covered2] = extent(end_on, {255, 255, 255});
+  EXPECT_LT(hi2 - lo2, hi - lo);
+  EXPECT_GT(covered2, 100);
+  o.camera.distance = 1000;  // far away: small
+  render_scene(scene, o);
+  EXPECT_LT(extent(read_png(o.out), {255, 255, 255})[2], covered2 / 4);
   std::filesystem::remove_all(dir);
 }
 
