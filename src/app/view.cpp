@@ -26,7 +26,9 @@ void parse_size(const std::string& text, int& width, int& height) {
 
 void add_common(CLI::App* cmd, ViewSettings& s, std::string& size) {
   cmd->add_option("--backend", s.backend, "Backend instead of the scene's");
-  cmd->add_option("--cycles-per-frame", s.cycles_per_frame, "Simulation cycles per frame")
+  cmd->add_option("--cycles-per-frame", s.cycles_per_frame,
+                  "Simulation cycles per frame (with --hands: default the scene's [hands] "
+                  "cycles_per_frame)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--size", size, "Picture size WIDTHxHEIGHT")->capture_default_str();
@@ -76,6 +78,13 @@ Rgb parse_background(const std::string& text) {
   return {float((v >> 16) & 255) / 255, float((v >> 8) & 255) / 255, float(v & 255) / 255};
 }
 
+// With hands and without --cycles-per-frame, the scene's [hands] cycles_per_frame (the pace the
+// hands were recorded for, as in tsg vr and tsg serve).
+void take_scene_pace(const CLI::App* cmd, ViewSettings& s, const Scene& scene) {
+  if (!s.hands.empty() && cmd->count("--cycles-per-frame") == 0)
+    s.cycles_per_frame = scene.hands.cycles_per_frame;
+}
+
 }  // namespace
 
 void add_view_commands(CLI::App& app) {
@@ -93,8 +102,9 @@ void add_view_commands(CLI::App& app) {
   view->add_option("--screenshot", v->viewer.screenshot, "PNG of the last frame (with --frames)");
   view->add_option("--events", v->events, "Replay input events from this file (docs/viewer.md)");
   add_out_option(view, v->viewer.settings.out_dir, "screenshots and recordings");
-  view->callback([v] {
+  view->callback([v, view] {
     const Scene scene = load_scene(v->scene, terminal_progress());
+    take_scene_pace(view, v->viewer.settings, scene);
     parse_size(v->size, v->viewer.width, v->viewer.height);
     if (!v->viewer.screenshot.empty() && !v->viewer.frames)
       throw std::runtime_error("--screenshot needs --frames (the picture is of the last frame)");
@@ -146,8 +156,9 @@ void add_view_commands(CLI::App& app) {
   render->add_option("--fps", r->render.video_fps, "Frames per second of the video")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 240.0));
-  render->callback([r] {
+  render->callback([r, render] {
     const Scene scene = load_scene(r->scene, terminal_progress());
+    take_scene_pace(render, r->render.settings, scene);
     parse_size(r->size, r->render.width, r->render.height);
     r->render.camera = parse_camera(r->camera);
     r->render.background = parse_background(r->background);

@@ -2,32 +2,42 @@
 
 #include <imgui.h>
 
+#include <algorithm>
+#include <cfloat>
 #include <cstdio>
 #include <exception>
 #include <type_traits>
 
 #include "measure/linear.h"
-#include "view/scale_bar.h"
+#include "view/annotations.h"
+#include "view/renderer.h"
 
 namespace tsg {
 
 void Panel::draw(ViewSession& session) {
-  // At the right edge, clear of the overlay and the scale bar.
-  ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 350, 10), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(340, 560), ImGuiCond_FirstUseEver);
-  ImGui::Begin("Tensegrity");
+  // Along the right edge, clear of the overlay and the scale bar, as high as the window: what
+  // does not fit scrolls, and text wraps at the panel's edge.
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  const float margin = 10;
+  ImGui::SetNextWindowPos(ImVec2(display.x - margin, margin), ImGuiCond_Always, ImVec2(1, 0));
+  ImGui::SetNextWindowSize(ImVec2(std::max(200.0f, std::min(panel_width, display.x - 2 * margin)),
+                                  std::max(120.0f, display.y - 2 * margin)),
+                           ImGuiCond_Always);
+  ImGui::Begin("Tensegrity", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize);
+  ImGui::PushTextWrapPos(0);  // every Text wraps at the panel's edge
+  // Labels right of their widgets: room for the longest (an environment key).
+  ImGui::PushItemWidth(-(ImGui::CalcTextSize("exclude_bonded_contacts").x +
+                         ImGui::GetStyle().ItemInnerSpacing.x + 2));
   ImGui::Text("cycle %llu", (unsigned long long)session.cycle());
   ImGui::Checkbox("pause (space)", &session.paused);
   ImGui::SameLine();
   if (ImGui::Button("step (s)")) session.step();
   ImGui::SameLine();
-  if (ImGui::Button("reset (x)")) {
-    session.reset_simulation();
-    pending_.reset();
-  }
+  if (ImGui::Button("reset (x)")) reset(session);
   int cycles = int(session.settings().cycles_per_frame);
   if (ImGui::SliderInt("cycles/frame", &cycles, 1, 1000, "%d", ImGuiSliderFlags_Logarithmic))
     session.settings().cycles_per_frame = std::uint64_t(cycles);
+  warnings(session);  // at the top, where they are seen
 
   if (ImGui::CollapsingHeader("Environment", ImGuiTreeNodeFlags_DefaultOpen)) environment(session);
   if (ImGui::CollapsingHeader("Object", ImGuiTreeNodeFlags_DefaultOpen)) object(session);
@@ -56,13 +66,62 @@ void Panel::draw(ViewSession& session) {
     ImGui::SameLine();
     if (ImGui::Button("screenshot (p)")) screenshot_requested = true;
   }
-  if (!session.failure.empty())
-    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1),
-                       "The simulation failed: %s. Reset (x) to start "
-                       "again.",
-                       session.failure.c_str());
-  if (!message.empty()) ImGui::TextWrapped("%s", message.c_str());
+  layout_ = {ImGui::GetWindowPos().x,  ImGui::GetWindowPos().y, ImGui::GetWindowSize().x,
+             ImGui::GetWindowSize().y, ImGui::GetScrollMaxX(),  ImGui::GetScrollMaxY()};
+  ImGui::PopItemWidth();
+  ImGui::PopTextWrapPos();
   ImGui::End();
+}
+
+void Panel::reset(ViewSession& session) {
+  session.reset_simulation();
+  pending_.reset();
+  message.clear();
+}
+
+// What needs a decision or went wrong, in plain words, each with what to do about it: a failed
+// run (reset), a held change that would break the simulation (cancel or apply), an object past
+// the limit (reset), and the last error or output file.
+void Panel::warnings(ViewSession& session) {
+  const ImVec4 red(1, 0.45f, 0.35f, 1), amber(1, 0.8f, 0.25f, 1);
+  const auto& objects = session.scene().objects;
+  if (!session.failure.empty()) {
+    ImGui::Separator();
+    ImGui::TextColored(red,
+                       "The simulation broke down: %s. It is paused at the last good state; "
+                       "reset it to start again from the scene's beginning.",
+                       session.failure.c_str());
+    if (ImGui::Button("reset the simulation (x)")) reset(session);
+  } else if (pending_) {
+    const Environment& env = session.simulation().environment();
+    ImGui::Separator();
+    ImGui::TextColored(amber,
+                       "%s = %.4g for %s would break the simulation: its stiffest mode %.3g "
+                       "is past the stability limit %.3g of the update at drag %.3g, so the "
+                       "positions grow without bound and become NaN within a few cycles.",
+                       pending_->parameter->name, pending_->value,
+                       objects[pending_->object].name.c_str(), pending_->prediction.stiffest_mode,
+                       stability_limit(env.drag), env.drag);
+    if (ImGui::Button("cancel (keep it stable)")) pending_.reset();
+    ImGui::SameLine();
+    if (pending_ && ImGui::Button("apply anyway")) {
+      apply(session, pending_->object, *pending_->parameter, pending_->value);
+      pending_.reset();
+    }
+  } else {
+    for (std::size_t k = 0; k < objects.size(); ++k) {
+      if (objects[k].type != "tensegrity") continue;
+      if (is_stable(prediction(session, k), session.simulation().environment())) continue;
+      ImGui::Separator();
+      ImGui::TextColored(red,
+                         "%s #%u is past the stability limit: the simulation will break down "
+                         "(NaN) within a few cycles.",
+                         objects[k].name.c_str(), objects[k].nodes.id);
+      if (ImGui::Button("reset the simulation (x)")) reset(session);
+      break;
+    }
+  }
+  if (!message.empty()) ImGui::TextWrapped("%s", message.c_str());
 }
 
 // Each hand's tracking and grip, and each haptic site's feedback as three bars (vibration
@@ -77,16 +136,24 @@ void Panel::hands(ViewSession& session) {
     ImGui::Text("%s hand: %s, %s%s", to_string(Hand(h)),
                 hand.tracked ? "tracked" : "tracking lost (frozen)", to_string(hand.gesture),
                 hand.held ? (", holding " + std::to_string(hand.held)).c_str() : "");
+    if (!ImGui::BeginTable(to_string(Hand(h)), 4, ImGuiTableFlags_SizingStretchProp)) continue;
+    ImGui::TableSetupColumn("site", ImGuiTableColumnFlags_WidthFixed);
+    for (const char* name : {"frequency", "amplitude", "pressure"})
+      ImGui::TableSetupColumn(name, ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableHeadersRow();
     for (std::size_t s = 0; s < haptic_site_count; ++s) {
       const HapticCommand& c = hand.sites[s].command;
-      ImGui::Text("%-6s", to_string(HapticSite(s)));
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(to_string(HapticSite(s)));
       for (const std::uint8_t v : {c.frequency, c.amplitude, c.pressure}) {
-        ImGui::SameLine();
-        ImGui::ProgressBar(float(v) / 255.0f, ImVec2(70, 0), std::to_string(v).c_str());
+        ImGui::TableNextColumn();
+        ImGui::ProgressBar(float(v) / 255.0f, ImVec2(-FLT_MIN, 0), std::to_string(v).c_str());
       }
     }
+    ImGui::EndTable();
   }
-  ImGui::TextDisabled("bars: frequency, amplitude, pressure");
+  ImGui::TextDisabled("as sent to the glove, 0-255");
   const std::size_t n = session.hand_events.size();
   for (std::size_t i = n > 3 ? n - 3 : 0; i < n; ++i)
     ImGui::TextWrapped("%s", session.hand_events[i].c_str());
@@ -107,7 +174,7 @@ bool edit_field(const Field<S>& f, S& s) {
       return ImGui::InputDouble(f.key, &v, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue);
     } else if constexpr (std::is_same_v<T, Vec3d>) {
       double c[3] = {v.x, v.y, v.z};
-      if (!ImGui::InputScalarN(f.key, ImGuiDataType_Double, c, 3, nullptr, nullptr, "%.2e",
+      if (!ImGui::InputScalarN(f.key, ImGuiDataType_Double, c, 3, nullptr, nullptr, "%.3g",
                                ImGuiInputTextFlags_EnterReturnsTrue))
         return false;
       v = {c[0], c[1], c[2]};
@@ -213,21 +280,6 @@ void Panel::object(ViewSession& session) {
     ImGui::Text("stiffest mode %.3g (overdamped: no stability limit)", now.stiffest_mode);
   else
     ImGui::Text("stiffest mode %.3g, limit %.3g", now.stiffest_mode, stability_limit(drag));
-  if (!is_stable(now, env))
-    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "Beyond the stability limit: expect vibration.");
-  if (pending_ && pending_->object == k) {
-    ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1),
-                       "%s = %.4g makes the stiffest mode %.3g cross the limit %.3g: the "
-                       "filament would vibrate or break.",
-                       pending_->parameter->name, pending_->value,
-                       pending_->prediction.stiffest_mode, stability_limit(drag));
-    if (ImGui::Button("apply anyway")) {
-      apply(session, k, *pending_->parameter, pending_->value);
-      pending_.reset();
-    }
-    ImGui::SameLine();
-    if (pending_ && ImGui::Button("cancel")) pending_.reset();
-  }
 }
 
 void Panel::draw_overlay(ViewSession& session, double frame_seconds, int width, int height) {
@@ -247,12 +299,15 @@ void Panel::draw_overlay(ViewSession& session, double frame_seconds, int width, 
     ImGui::Text("t = %.3g s", session.scene().time_s(session.cycle()));
   ImGui::End();
 
-  const double metres_per_pixel = session.scene().units.length_m(session.camera.pixel_size(height));
-  const ScaleBar bar = scale_bar(metres_per_pixel, 0.25 * width);
-  ImDrawList* draw = ImGui::GetBackgroundDrawList();
-  const float x0 = 20, y0 = float(height) - 30;
-  draw->AddLine(ImVec2(x0, y0), ImVec2(x0 + float(bar.pixels), y0), IM_COL32_WHITE, 3);
-  draw->AddText(ImVec2(x0, y0 - 20), IM_COL32_WHITE, bar.label.c_str());
+  // The scale bar, the colour mode's legend (left of the panel) and the clamps and loads.
+  ImDrawList& d = *ImGui::GetBackgroundDrawList();
+  const OverlayStyle style = overlay_style(background_colour);
+  draw_mechanics(d, session, width, height, style);
+  draw_scale_bar(d, session, width, height, style);
+  const float e = ImGui::GetFontSize();
+  draw_legend(d, legend(session.scene(), session.state(), session.colour),
+              layout_.width > 0 ? layout_.x - e : float(width) - e, float(height) - 1.5f * e,
+              style);
 }
 
 }  // namespace tsg

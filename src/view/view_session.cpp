@@ -97,10 +97,27 @@ void ViewSession::end_frame(std::uint64_t most) {
 }
 
 DrawList ViewSession::draw_list() const {
-  return make_draw_list(scene().system, state_, node_colours(scene(), state_, colour), structure,
-                        colour == ColourBy::strain && structure
-                            ? spring_strains(scene().system, state_)
-                            : std::vector<double>{});
+  DrawList d = make_draw_list(
+      scene().system, state_, node_colours(scene(), state_, colour), structure,
+      colour == ColourBy::strain && structure ? spring_strains(scene().system, state_)
+                                              : std::vector<double>{});
+  if (const auto g = grabbed()) {
+    const Vec3d x = state_.position[g->first], t = g->second;
+    const float r = float(scene().system.nodes.radius[g->first]);
+    d.spheres.push_back({float(x.x), float(x.y), float(x.z), 1.25f * r});
+    d.sphere_colours.push_back(grab_colour);
+    d.spheres.push_back({float(t.x), float(t.y), float(t.z), 0.3f * r});
+    d.sphere_colours.push_back(grab_colour);
+    d.line_ends.push_back({float(x.x), float(x.y), float(x.z)});
+    d.line_ends.push_back({float(t.x), float(t.y), float(t.z)});
+    d.line_colours.insert(d.line_colours.end(), 2, grab_colour);
+  }
+  return d;
+}
+
+std::optional<std::pair<std::uint32_t, Vec3d>> ViewSession::grabbed() const {
+  if (!grab_) return std::nullopt;
+  return std::pair{grab_->node, grab_->target};
 }
 
 std::optional<std::uint32_t> ViewSession::pick(double x, double y, int width, int height) const {
@@ -126,7 +143,8 @@ void ViewSession::pull(double x, double y, int width, int height) {
   const Ray ray = pixel_ray(camera, x, y, width, height);
   const Vec3d f = camera.forward();
   const double t = dot(state_.position[grab_->node] - ray.origin, f) / dot(ray.direction, f);
-  live_.simulation().move_trap(grab_->trap, ray.origin + ray.direction * t);
+  grab_->target = ray.origin + ray.direction * t;
+  live_.simulation().move_trap(grab_->trap, grab_->target);
 }
 
 // The mouse hand's index tip (or pinch point) goes to the point under the mouse in the plane
@@ -155,8 +173,10 @@ void ViewSession::handle(const InputEvent& e, int width, int height) {
           const std::uint32_t id = scene().system.nodes.object[*node];
           for (std::size_t k = 0; k < scene().objects.size(); ++k)
             if (scene().objects[k].nodes.id == id) selected = k;
-          grab_ = Grab{*node, live_.simulation().add_trap(*node, state_.position[*node],
-                                                          settings_.trap_stiffness)};
+          grab_ = Grab{
+              *node,
+              live_.simulation().add_trap(*node, state_.position[*node], settings_.trap_stiffness),
+              state_.position[*node]};
           return;
         }
       }

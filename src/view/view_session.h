@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "interact/procedural_hand.h"
@@ -29,6 +30,8 @@
 #include "view/events.h"
 
 namespace tsg {
+
+inline constexpr Rgb grab_colour{1.0f, 0.85f, 0.1f};
 
 struct ViewSettings {
   std::string backend;  // empty: the scene's
@@ -91,7 +94,11 @@ class ViewSession {
   double last_batch_seconds() const { return live_.last_batch_seconds(); }
   std::chrono::steady_clock::time_point last_batch_end() const { return live_.last_batch_end(); }
   TrackingSource* hands() { return hands_.get(); }
+  // The snapshot as the renderer draws it; the grabbed particle highlighted (a larger sphere in
+  // grab_colour around it) with its trap spring, a line to a small sphere at the trap's target.
   DrawList draw_list() const;
+  // The grabbed particle and where its trap pulls it to.
+  std::optional<std::pair<std::uint32_t, Vec3d>> grabbed() const;
 
   Camera camera;
   bool structure = false;  // anchors and springs shown
@@ -116,6 +123,7 @@ class ViewSession {
   struct Grab {
     std::uint32_t node;
     std::size_t trap;
+    Vec3d target;
   };
   std::optional<std::uint32_t> pick(double x, double y, int width, int height) const;
   void pull(double x, double y, int width, int height);

@@ -194,6 +194,8 @@ ViewerResult run_viewer(const Scene& scene, const ViewerOptions& options) {
       result.cycle = session.cycle();
       result.camera = session.camera;
       result.width = fw, result.height = fh;
+      result.panel = panel.layout();
+      result.grabbed = session.grabbed();
     }
     frames.next();
     session.end_frame();  // the simulation runs on while this frame is drawn

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "view/events.h"
+#include "view/panel.h"
 #include "view/view_session.h"
 
 namespace tsg {
@@ -33,7 +34,9 @@ struct ViewerResult {
   NodeState state;
   Camera camera;
   int width = 0, height = 0;
-  double seconds = 0;  // wall time of the frame loop
+  Panel::Layout panel;  // where the panel was and how its content scrolled
+  std::optional<std::pair<std::uint32_t, Vec3d>> grabbed;  // and what was grabbed
+  double seconds = 0;                                      // wall time of the frame loop
 };
 
 // Throws DisplayError (no display, OpenGL too old), or what the simulation throws.

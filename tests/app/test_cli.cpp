@@ -477,6 +477,31 @@ TEST(Cli, RenderWritesThePicture) {
   std::filesystem::remove_all(dir);
 }
 
+// With --hands and no --cycles-per-frame the scene's [hands] pace (100 cycles a frame in
+// hands_pinch.toml, not the default 10); frames run exactly frames x cycles; bad camera and
+// background values say what they expect.
+TEST(Cli, RenderTakesTheScenesHandsPaceAndSaysWhatIsWrong) {
+  const auto dir = temp_dir();
+  const std::string scene = std::string(TSG_EXAMPLES_DIR) + "/hands_pinch.toml";
+  Result r = run_drawing("render " + scene + " --hands procedural:pinch --frames 2 --size 32x18 " +
+                         "--no-overlay --out " + dir.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("2 frames, 200 cycles"), std::string::npos) << r.output;
+  r = run_drawing("render " + scene + " --hands procedural:pinch --frames 2 --size 32x18 " +
+                  "--cycles-per-frame 7 --no-overlay --out " + dir.string());
+  EXPECT_NE(r.output.find("2 frames, 14 cycles"), std::string::npos) << r.output;
+  r = run("render " + scene + " --camera 30");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("expected AZIMUTH,ELEVATION"), std::string::npos) << r.output;
+  r = run("render " + scene + " --camera 30,95");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("elevation"), std::string::npos) << r.output;
+  r = run("render " + scene + " --background pink");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("expected #RRGGBB"), std::string::npos) << r.output;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, BenchViewMeasuresTheRendererOnBothSwarms) {
   const auto file = temp_dir() / "bench_view.json";
   const Result r = run_drawing("bench --view --quick --json " + file.string());

@@ -435,6 +435,65 @@ TEST(Viewer, ReplayedDragPullsTheParticleInTheDragDirection) {
   EXPECT_GT(dot(moved, camera.right()), 1.0)
       << "moved " << moved.x << " " << moved.y << " " << moved.z;
   EXPECT_LT(std::abs(dot(moved, camera.up())), 0.3 * dot(moved, camera.right()));
+  ASSERT_TRUE(pulled.grabbed);  // still held: the panel-free picture shows it (ViewSession test)
+  EXPECT_EQ(pulled.grabbed->first, node);
+  EXPECT_FALSE(idle.grabbed);
+}
+
+// The grabbed particle is drawn highlighted (a larger sphere in grab_colour around it) with its
+// trap spring: a line to a small sphere at the point it is pulled to; released, both go.
+TEST(ViewSession, TheGrabbedParticleAndItsTrapAreHighlighted) {
+  const Scene scene = parse_scene(filament_scene, "filament.toml");
+  FrameClock clock(60);
+  ViewSession s(scene, ViewSettings{}, clock);
+  const std::uint32_t node = scene.objects[0].nodes.particles[7];
+  const auto p = project(s.camera, scene.system.nodes.position[node], width, height);
+  const std::size_t spheres = s.draw_list().spheres.size();
+  s.begin_frame();
+  s.handle({0, InputType::press, p->at(0), p->at(1), MouseButton::left, 0}, width, height);
+  s.handle({0, InputType::move, p->at(0) + 40, p->at(1), MouseButton::left, 0}, width, height);
+  ASSERT_TRUE(s.grabbed());
+  const DrawList d = s.draw_list();
+  ASSERT_EQ(d.spheres.size(), spheres + 2);
+  const Vec3d x = scene.system.nodes.position[node], target = s.grabbed()->second;
+  EXPECT_GT(dot(target - x, s.camera.right()), 1.0);  // pulled to the right
+  const auto& halo = d.spheres[spheres];
+  EXPECT_NEAR(halo[0], x.x, 1e-6);
+  EXPECT_GT(halo[3], scene.system.nodes.radius[node]);
+  EXPECT_EQ(d.sphere_colours[spheres], grab_colour);
+  EXPECT_NEAR(d.spheres[spheres + 1][0], target.x, 1e-5);
+  ASSERT_EQ(d.line_ends.size(), 2u);  // the trap spring alone (structure hidden)
+  EXPECT_EQ(d.line_colours, std::vector<Rgb>(2, grab_colour));
+  s.handle({0, InputType::release, 0, 0, MouseButton::left, 0}, width, height);
+  EXPECT_FALSE(s.grabbed());
+  EXPECT_EQ(s.draw_list().spheres.size(), spheres);
+  s.end_frame();
+  s.begin_frame();
+}
+
+// The panel at the right edge fits the window from 1024 x 600 up: nothing sticks out at the side
+// (text wraps: the content is no wider than the panel) or below (it scrolls), with the hands'
+// section, the longest, open.
+TEST(Viewer, PanelFitsSmallWindowsAndScrolls) {
+  if (!have_display()) GTEST_SKIP() << "no display (DISPLAY unset); ./tsg test starts Xvfb";
+  const Scene scene = load_scene(std::string(TSG_EXAMPLES_DIR) + "/hands_pinch.toml");
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1024, 600}, {1280, 720}}) {
+    ViewerOptions o;
+    o.width = w, o.height = h;
+    o.frames = 4;
+    o.settings.hands = "procedural:pinch";
+    o.settings.cycles_per_frame = 1;
+    const ViewerResult r = run_viewer(scene, o);
+    const Panel::Layout& p = r.panel;
+    EXPECT_GE(p.x, 0) << w << "x" << h;
+    EXPECT_GE(p.y, 0);
+    EXPECT_LE(p.x + p.width, float(r.width)) << w << "x" << h;
+    EXPECT_LE(p.y + p.height, float(r.height)) << w << "x" << h;
+    EXPECT_EQ(p.scroll_max_x, 0) << "content wider than the panel at " << w << "x" << h;
+    if (h == 600) {
+      EXPECT_GT(p.scroll_max_y, 0) << "the hands' section does not fit: it scrolls";
+    }
+  }
 }
 
 // Key t starts a recording and stops it: one XYZ frame per frame drawn in between, and the
@@ -469,6 +528,7 @@ TEST(Viewer, ANumericalFailurePausesOnTheLastGoodState) {
   EXPECT_EQ(r.frames, 200u);
   EXPECT_LT(r.cycle, 1990u);  // it stopped early
   for (const Vec3d& x : r.state.position) EXPECT_TRUE(is_finite(x));
+  EXPECT_EQ(r.panel.scroll_max_x, 0);  // the failure's message wraps in the panel
 }
 
 TEST(Viewer, NoDisplayIsAClearError) {
