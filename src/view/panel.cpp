@@ -137,7 +137,8 @@ void Panel::hands(ViewSession& session) {
                 hand.tracked ? "tracked" : "tracking lost (frozen)", to_string(hand.gesture),
                 hand.held ? (", holding " + std::to_string(hand.held)).c_str() : "");
     if (!ImGui::BeginTable(to_string(Hand(h)), 4, ImGuiTableFlags_SizingStretchProp)) continue;
-    ImGui::TableSetupColumn("site", ImGuiTableColumnFlags_WidthFixed);
+    ImGui::TableSetupColumn("site", ImGuiTableColumnFlags_WidthFixed,
+                            ImGui::CalcTextSize("middle").x);  // the longest site's name
     for (const char* name : {"frequency", "amplitude", "pressure"})
       ImGui::TableSetupColumn(name, ImGuiTableColumnFlags_WidthStretch);
     ImGui::TableHeadersRow();
