@@ -109,16 +109,17 @@ void Panel::warnings(ViewSession& session) {
       pending_.reset();
     }
   } else {
-    for (std::size_t k = 0; k < objects.size(); ++k) {
-      if (objects[k].type != "tensegrity") continue;
-      if (is_stable(prediction(session, k), session.simulation().environment())) continue;
+    // The selected object (the Object section's, whose prediction is solved anyway: solving
+    // every filament of a swarm would stall the first frame).
+    const std::size_t k = session.selected.value_or(0);
+    if (k < objects.size() && objects[k].type == "tensegrity" &&
+        !is_stable(prediction(session, k), session.simulation().environment())) {
       ImGui::Separator();
       ImGui::TextColored(red,
                          "%s #%u is past the stability limit: the simulation will break down "
                          "(NaN) within a few cycles.",
                          objects[k].name.c_str(), objects[k].nodes.id);
       if (ImGui::Button("reset the simulation (x)")) reset(session);
-      break;
     }
   }
   if (!message.empty()) ImGui::TextWrapped("%s", message.c_str());
