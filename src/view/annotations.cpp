@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "view/scale_bar.h"
 #include "view/view_session.h"
@@ -85,8 +86,14 @@ void draw_caption(ImDrawList& d, const ViewSession& s, const OverlayStyle& style
 
 void draw_scale_bar(ImDrawList& d, const ViewSession& s, int width, int height,
                     const OverlayStyle& style) {
-  const double metres_per_pixel = s.scene().units.length_m(s.camera.pixel_size(height));
-  const ScaleBar bar = scale_bar(metres_per_pixel, 0.25 * width);
+  const Units& units = s.scene().units;
+  const double metres_per_pixel = units.length_m(s.camera.pixel_size(height));
+  ScaleBar bar = scale_bar(metres_per_pixel, 0.25 * width);
+  if (units.name == "simulation" && units.diameter_m == 1) {  // no physical length: diameters
+    char label[48];
+    std::snprintf(label, sizeof label, "%g diameter%s", bar.metres, bar.metres == 1 ? "" : "s");
+    bar.label = label;
+  }
   const float e = em(), x0 = 1.5f * e, y0 = float(height) - 1.5f * e;
   const ImVec2 label = text_size(bar.label);
   d.AddRectFilled(ImVec2(x0 - 0.5f * e, y0 - label.y - 0.9f * e),
