@@ -19,6 +19,9 @@ ImU32 colour(const Rgb& c, float alpha = 1) {
 
 float em() { return ImGui::GetFontSize(); }
 
+// Whether the scene's units give lengths and forces in SI (not the bare simulation preset).
+bool physical(const Units& u) { return !(u.name == "simulation" && u.diameter_m == 1); }
+
 ImVec2 operator+(ImVec2 a, ImVec2 b) { return {a.x + b.x, a.y + b.y}; }
 ImVec2 operator-(ImVec2 a, ImVec2 b) { return {a.x - b.x, a.y - b.y}; }
 ImVec2 operator*(ImVec2 a, float s) { return {a.x * s, a.y * s}; }
@@ -89,7 +92,7 @@ void draw_scale_bar(ImDrawList& d, const ViewSession& s, int width, int height,
   const Units& units = s.scene().units;
   const double metres_per_pixel = units.length_m(s.camera.pixel_size(height));
   ScaleBar bar = scale_bar(metres_per_pixel, 0.25 * width);
-  if (units.name == "simulation" && units.diameter_m == 1) {  // no physical length: diameters
+  if (!physical(units)) {  // lengths in diameters
     char label[48];
     std::snprintf(label, sizeof label, "%g diameter%s", bar.metres, bar.metres == 1 ? "" : "s");
     bar.label = label;
@@ -215,11 +218,16 @@ void draw_mechanics(ImDrawList& d, const ViewSession& s, int width, int height,
       d.AddLine(tail, tip - dir * (0.8f * e), colour(style.load), thick * 1.5f);
       d.AddTriangleFilled(tip, tip - dir * e + normal * (0.5f * e),
                           tip - dir * e - normal * (0.5f * e), colour(style.load));
-      const std::string label = "F = " + si_quantity(scene.units.force_n(norm(force)), "N");
+      char sim[48];
+      std::snprintf(sim, sizeof sim, "%.3g (sim. units)", norm(force));
+      const std::string label = std::string("F = ").append(
+          physical(scene.units) ? si_quantity(scene.units.force_n(norm(force)), "N") : sim);
       const ImVec2 size = text_size(label);
-      // Beyond the tail, on the side the arrow comes from.
-      const ImVec2 at_label = tail - dir * (0.4f * e) -
-                              ImVec2(dir.x < 0 ? 0 : size.x, dir.y < 0 ? 0 : size.y);
+      // Beside the tail: left of a steep arrow, above a flat one.
+      const ImVec2 at_label = std::abs(dir.y) > std::abs(dir.x)
+                                  ? tail - ImVec2(size.x + 0.6f * e, 0.5f * size.y) -
+                                        dir * (0.5f * size.y)
+                                  : tail - ImVec2(0.5f * size.x, size.y + 0.6f * e);
       d.AddRectFilled(at_label - ImVec2(0.2f * e, 0.1f * e),
                       at_label + size + ImVec2(0.2f * e, 0.1f * e),
                       colour(style.box, style.box_alpha), 0.2f * e);

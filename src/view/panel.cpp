@@ -304,12 +304,12 @@ void Panel::draw_overlay(ViewSession& session, double frame_seconds, int width, 
   // The scale bar, the colour mode's legend (left of the panel) and the clamps and loads.
   ImDrawList& d = *ImGui::GetBackgroundDrawList();
   const OverlayStyle style = overlay_style(background_colour);
-  draw_mechanics(d, session, width, height, style);
   draw_scale_bar(d, session, width, height, style);
   const float e = ImGui::GetFontSize();
   draw_legend(d, legend(session.scene(), session.state(), session.colour),
               layout_.width > 0 ? layout_.x - e : float(width) - e, float(height) - 1.5f * e,
               style);
+  draw_mechanics(d, session, width, height, style);  // on top
 }
 
 }  // namespace tsg

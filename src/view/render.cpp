@@ -89,12 +89,12 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
                   options.width, options.height);
     if (overlay) {
       ImDrawList& d = overlay->begin();
-      draw_mechanics(d, session, options.width, options.height, style);
       draw_caption(d, session, style);
       draw_scale_bar(d, session, options.width, options.height, style);
       const float e = ImGui::GetFontSize();
       draw_legend(d, legend(session.scene(), session.state(), session.colour),
                   float(options.width) - 1.5f * e, float(options.height) - 1.5f * e, style);
+      draw_mechanics(d, session, options.width, options.height, style);  // on top
       overlay->end();
     }
     context.finish();
