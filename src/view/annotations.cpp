@@ -115,7 +115,7 @@ void draw_legend(ImDrawList& d, const Legend& l, float right, float bottom,
   const float e = em();
   std::vector<std::string> rows;  // swatches' names
   for (const auto& [rgb, name] : l.swatches) rows.push_back(name);
-  if (l.more) rows.push_back("and " + std::to_string(l.more) + " more");
+  if (l.more) rows.push_back(std::string("and ").append(std::to_string(l.more)).append(" more"));
   // The bar is wide enough for its three labels side by side.
   const float bar_w = std::max(12 * e, text_size(l.ramp_labels[0]).x +
                                            text_size(l.ramp_labels[1]).x +

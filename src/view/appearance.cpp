@@ -114,13 +114,29 @@ Legend legend(const Scene& scene, const NodeState& state, ColourBy by) {
     case ColourBy::object: {
       l.title = "objects";
       constexpr std::size_t listed = 6;
+      // Each object, or with more than fit, each name with its count (a swarm's filaments; the
+      // first one's colour).
+      std::vector<std::pair<std::string, std::size_t>> names;
       for (const SceneObject& o : scene.objects) {
-        if (l.swatches.size() == listed) {
-          ++l.more;
-          continue;
+        auto it = std::find_if(names.begin(), names.end(),
+                               [&](const auto& n) { return n.first == o.name; });
+        if (it == names.end()) {
+          names.emplace_back(o.name, 1);
+          if (scene.objects.size() > listed && names.size() <= listed)
+            l.swatches.emplace_back(object_colour(o.nodes.id), o.name);
+        } else {
+          ++it->second;
         }
-        l.swatches.emplace_back(object_colour(o.nodes.id),
-                                o.name + " #" + std::to_string(o.nodes.id));
+        if (scene.objects.size() <= listed)
+          l.swatches.emplace_back(object_colour(o.nodes.id),
+                                  o.name + " #" + std::to_string(o.nodes.id));
+      }
+      if (scene.objects.size() > listed) {
+        l.title = "objects, each in a colour of its own";
+        for (std::size_t k = 0; k < l.swatches.size(); ++k)
+          if (names[k].second > 1)
+            l.swatches[k].second.append(" \u00d7 ").append(std::to_string(names[k].second));
+        l.more = names.size() - l.swatches.size();
       }
       break;
     }

@@ -38,7 +38,7 @@ struct Legend {
   std::vector<Rgb> ramp;                   // empty: swatches
   std::array<std::string, 3> ramp_labels;  // low, middle, high
   std::vector<std::pair<Rgb, std::string>> swatches;
-  std::size_t more = 0;  // objects not listed
+  std::size_t more = 0;  // not listed (objects, or with many, names)
 };
 Legend legend(const Scene& scene, const NodeState& state, ColourBy by);
 

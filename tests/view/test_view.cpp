@@ -198,6 +198,15 @@ TEST(Appearance, ColoursAndWhatIsDrawn) {
   ASSERT_EQ(objects.swatches.size(), 1u);
   EXPECT_EQ(objects.swatches[0].second, "filament #0");
   EXPECT_EQ(objects.swatches[0].first, colours[end]);
+  // More objects than fit: one row per name with its count (a swarm).
+  Scene swarm = scene;
+  for (int k = 1; k < 9; ++k) swarm.objects.push_back(scene.objects[0]);
+  swarm.objects.back().name = "other";
+  const Legend names = legend(swarm, state, ColourBy::object);
+  ASSERT_EQ(names.swatches.size(), 2u);
+  EXPECT_EQ(names.swatches[0].second, "filament \u00d7 8");
+  EXPECT_EQ(names.swatches[1].second, "other");
+  EXPECT_EQ(names.more, 0u);
   const Legend strains = legend(scene, state, ColourBy::strain);
   EXPECT_EQ(strains.ramp.front(), diverging(0));
   EXPECT_EQ(strains.ramp.back(), diverging(1));
