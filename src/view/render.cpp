@@ -1,13 +1,17 @@
 #include "view/render.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
+#include "view/annotations.h"
 #include "view/headless.h"
+#include "view/picture_overlay.h"
 #include "view/renderer.h"
+#include "view/video.h"
 
 namespace tsg {
 namespace {
@@ -16,23 +20,20 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// ffmpeg from the numbered pictures into FILE.mp4 (written under a temporary name, then
-// renamed); empty when ffmpeg is absent or fails.
-std::string make_video(const std::string& out, std::uint64_t count) {
-  if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) return {};
-  const std::filesystem::path p(out);
-  const std::string pattern = (p.parent_path() / (p.stem().string() + "_%04d.png")).string();
-  const std::string video = (p.parent_path() / (p.stem().string() + ".mp4")).string();
-  const std::string tmp = video + ".tmp.mp4";
-  const std::string command = "ffmpeg -y -loglevel error -framerate 30 -i '" + pattern +
-                              "' -frames:v " + std::to_string(count) +
-                              " -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" + tmp + "'";
-  if (std::system(command.c_str()) != 0) {
-    std::filesystem::remove(tmp);
-    return {};
+// The camera of the options, on the start's drawn spheres.
+Camera aim(const ViewSession& session, const RenderOptions& o) {
+  const DrawList list = session.draw_list();
+  std::vector<Vec3d> centres;
+  std::vector<double> radii;
+  for (const auto& s : list.spheres) {
+    centres.push_back({s[0], s[1], s[2]});
+    radii.push_back(s[3]);
   }
-  std::filesystem::rename(tmp, video);
-  return video;
+  constexpr double degree = 3.141592653589793 / 180;
+  Camera c = fit_spheres(centres, radii, o.camera.azimuth_deg * degree,
+                         o.camera.elevation_deg * degree, double(o.width) / o.height);
+  if (o.camera.distance) c.distance = *o.camera.distance;
+  return c;
 }
 
 }  // namespace
@@ -47,47 +48,72 @@ std::string picture_path(const std::string& out, std::uint64_t index, std::uint6
 
 RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
   if (options.out.empty()) throw std::runtime_error("render: no output file (--out FILE.png)");
-  if (options.frames < 1) throw std::runtime_error("render: --frames must be at least 1");
-  const std::uint64_t every = options.every ? options.every : options.frames;
-  const std::uint64_t count = options.frames / every;
+  const std::uint64_t every = options.every ? options.every
+                                            : std::max<std::uint64_t>(options.frames, 1);
+  const std::uint64_t count = options.frames ? options.frames / every : 1;
   if (count == 0)
     throw std::runtime_error("render: --every " + std::to_string(every) +
                              " is more than --frames " + std::to_string(options.frames) +
                              ": no picture would be made");
   HeadlessContext context(options.width, options.height);
   Renderer renderer;
+  renderer.background = options.background;
+  std::optional<PictureOverlay> overlay;
+  if (options.overlay) overlay.emplace(options.width, options.height);
+  const OverlayStyle style = overlay_style(options.background);
   FrameClock clock(frame_rate_hz(scene, options.settings));  // the same pictures every time
   ViewSession session(scene, options.settings, clock);
   session.structure = options.structure;
   session.colour = options.colour;
+  session.camera = aim(session, options);
 
   RenderResult r;
   r.gl = gl_description();
+  r.camera = session.camera;
   const auto t0 = std::chrono::steady_clock::now();
-  for (std::uint64_t f = 1; f <= options.frames; ++f) {
-    session.begin_frame();
-    if (!session.failure.empty()) throw std::runtime_error(session.failure);
-    const std::uint64_t cycle = session.cycle();
-    clock.next();
-    session.end_frame();
+  // Frame f shows the state after f batches; each batch runs while the frame before it is drawn.
+  session.begin_frame();  // the start
+  for (std::uint64_t f = 0; f <= options.frames; ++f) {
+    if (f > 0) {
+      session.begin_frame();  // the batch of frame f
+      if (!session.failure.empty()) throw std::runtime_error(session.failure);
+    }
+    if (f < options.frames) {
+      clock.next();
+      session.end_frame();
+    }
+    if (options.frames && (f == 0 || f % every != 0)) continue;
     const auto d0 = std::chrono::steady_clock::now();
     renderer.draw(session.draw_list(), view_matrix(session.camera),
                   projection_matrix(session.camera, double(options.width) / options.height),
                   options.width, options.height);
+    if (overlay) {
+      ImDrawList& d = overlay->begin();
+      draw_caption(d, session, style);
+      draw_scale_bar(d, session, options.width, options.height, style);
+      const float e = ImGui::GetFontSize();
+      draw_legend(d, legend(session.scene(), session.state(), session.colour),
+                  float(options.width) - 1.5f * e, float(options.height) - 1.5f * e, style);
+      draw_mechanics(d, session, options.width, options.height, style);  // on top
+      overlay->end();
+    }
     context.finish();
     r.draw_s += seconds_since(d0);
-    if (f % every == 0) {
-      r.pictures.push_back(picture_path(options.out, r.pictures.size() + 1, count));
-      write_png(r.pictures.back(), context.read());
-    }
-    r.cycles = cycle;
+    r.pictures.push_back(picture_path(options.out, r.pictures.size() + 1, count));
+    write_png(r.pictures.back(), context.read());
   }
-  session.begin_frame();  // the last batch
-  if (!session.failure.empty()) throw std::runtime_error(session.failure);
   r.frames = options.frames;
+  r.cycles = session.cycle();
   r.wall_s = seconds_since(t0);
   r.simulate_s = session.simulation_seconds();
-  if (options.video && count > 1) r.video = make_video(options.out, count);
+  if (!options.video.empty() && count > 1) {
+    const std::filesystem::path p(options.out);
+    const std::string pattern = (p.parent_path() / (p.stem().string() + "_%04d.png")).string();
+    const VideoResult v = make_video(pattern, count, options.video, options.video_fps,
+                                     options.ffmpeg);
+    r.video = v.file;
+    r.video_message = v.message;
+  }
   return r;
 }
 
