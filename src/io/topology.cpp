@@ -105,4 +105,40 @@ bool write_pdb(const std::string& path, const System& system, const Topology& to
   return true;
 }
 
+void write_lammps_data(const std::string& path, const System& system, const Topology& topology,
+                       const std::vector<Vec3d>& positions) {
+  const std::size_t n = topology.size();
+  const double a = topology.angstrom_per_unit;
+  // An atom type per element, in order of first appearance (particles 1, anchors 2 in a
+  // tensegrity scene).
+  std::vector<std::string> elements;
+  std::vector<std::uint32_t> type_of_name(topology.names.size());
+  for (std::size_t k = 0; k < topology.names.size(); ++k) {
+    const std::string& e = topology.names[k].element;
+    const auto it = std::find(elements.begin(), elements.end(), e);
+    type_of_name[k] = std::uint32_t(it - elements.begin()) + 1;
+    if (it == elements.end()) elements.push_back(e);
+  }
+  const auto b = bonds(system);
+  const Vec3d lo = topology.box_origin, hi = topology.box_origin + topology.box_size;
+  std::string text =
+      "LAMMPS data file: tensegrity topology, units real (Angstrom), atom_style "
+      "full, a bond per spring (docs/outputs.md)\n\n";
+  text.append(format("%zu atoms\n%zu bonds\n%zu atom types\n1 bond types\n\n", n, b.size(),
+                     elements.size()));
+  text.append(format("%.6f %.6f xlo xhi\n%.6f %.6f ylo yhi\n%.6f %.6f zlo zhi\n\nMasses\n\n", lo.x,
+                     hi.x, lo.y, hi.y, lo.z, hi.z));
+  for (std::size_t t = 0; t < elements.size(); ++t)
+    text.append(format("%zu %.9g # %s\n", t + 1, topology.mass_amu, elements[t].c_str()));
+  text.append("\nAtoms # full\n\n");
+  for (std::size_t i = 0; i < n; ++i)
+    text.append(format("%zu %u %u 0 %.6f %.6f %.6f\n", i + 1, system.nodes.object[i] + 1,
+                       type_of_name[topology.name_of[i]], positions[i].x * a, positions[i].y * a,
+                       positions[i].z * a));
+  text.append("\nBonds\n\n");
+  for (std::size_t k = 0; k < b.size(); ++k)
+    text.append(format("%zu 1 %u %u\n", k + 1, b[k].first + 1, b[k].second + 1));
+  write_file_atomically(path, text);
+}
+
 }  // namespace tsg

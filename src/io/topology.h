@@ -1,7 +1,8 @@
 // What the field's tools need beside the positions to show a simulation as a molecule: an
 // element, atom name, residue and chain for every node, lengths in Angstrom, time in ps, a box,
 // the springs as bonds (docs/outputs.md). Built from a scene by scene/scene_topology.h; written
-// as a PSF (bonds, masses; VMD, MDAnalysis) and a PDB with CONECT records (the first frame).
+// as a PSF (bonds, masses; VMD, MDAnalysis), a PDB with CONECT records and a LAMMPS data file
+// (the first frame; OVITO).
 #pragma once
 
 #include <cstdint>
@@ -45,5 +46,11 @@ void write_psf(const std::string& path, const System& system, const Topology& to
 // when the scene does not fit, so the caller can say so.
 bool write_pdb(const std::string& path, const System& system, const Topology& topology,
                const std::vector<Vec3d>& positions);
+
+// LAMMPS data file (atom_style full, units real: Angstrom; OVITO, LAMMPS, MDAnalysis) of
+// `positions`: an atom type per element, the object as molecule id, a bond per spring, the box.
+// Any size (where a PDB has its limits).
+void write_lammps_data(const std::string& path, const System& system, const Topology& topology,
+                       const std::vector<Vec3d>& positions);
 
 }  // namespace tsg

@@ -32,6 +32,9 @@ std::vector<std::string> write_topology_files(const std::string& trajectory_path
   const std::string psf = p.replace_extension(".psf").string();
   write_psf(psf, system, topology);
   written.push_back(psf);
+  const std::string data = p.replace_extension(".data").string();
+  write_lammps_data(data, system, topology, system.nodes.position);
+  written.push_back(data);
   const std::string pdb = p.replace_extension(".pdb").string();
   if (write_pdb(pdb, system, topology, system.nodes.position)) written.push_back(pdb);
   return written;

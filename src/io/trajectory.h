@@ -45,8 +45,9 @@ std::unique_ptr<Trajectory> open_trajectory(const std::string& path, const Topol
 // "extended XYZ" or "CHARMM DCD" for a trajectory's path, "" for another suffix.
 std::string trajectory_format(const std::string& path);
 
-// The topology files beside a trajectory PATH.xyz / PATH.dcd: PATH.psf, and PATH.pdb (the first
-// frame with CONECT) when the scene fits a PDB's columns. Returns the files written.
+// The topology files beside a trajectory PATH.xyz / PATH.dcd: PATH.psf, PATH.data (LAMMPS data
+// of the first frame) and PATH.pdb (the first frame with CONECT) when the scene fits a PDB's
+// columns. Returns the files written.
 std::vector<std::string> write_topology_files(const std::string& trajectory_path,
                                               const System& system, const Topology& topology);
 

@@ -184,12 +184,12 @@ TEST(DcdTrajectory, AResumedFileGoesOnAfterItsKeptFrames) {
   EXPECT_FLOAT_EQ(at<float>(b, bytes + 56 + 16 + 8), 70.0f);  // the anchor's new y
 }
 
-TEST(Topology, PsfAndPdbCarryNamesBondsMassesAndTheBox) {
+TEST(Topology, PsfPdbAndLammpsDataCarryNamesBondsMassesAndTheBox) {
   const Files f("tsg_topology_test");
   Pair p;
   p.topology.mass_amu = 3.9e6;
   const auto written = write_topology_files(f / "t.xyz", p.system, p.topology);
-  ASSERT_EQ(written.size(), 2u);
+  ASSERT_EQ(written.size(), 3u);
   const std::string psf = read(f / "t.psf");
   EXPECT_EQ(psf.rfind("PSF EXT NAMD\n", 0), 0u);
   std::istringstream in(psf.substr(psf.find("!NATOM")));
@@ -215,6 +215,14 @@ TEST(Topology, PsfAndPdbCarryNamesBondsMassesAndTheBox) {
   EXPECT_EQ(first.substr(30, 8), "  10.000");
   EXPECT_EQ(first.substr(76, 2), " C");
   EXPECT_NE(pdb.find("CONECT    1    2\nCONECT    2    1\n"), std::string::npos);
+
+  const std::string data = read(f / "t.data");
+  for (const char* want : {"\n2 atoms\n1 bonds\n2 atom types\n1 bond types\n",
+                           "\n-30.000000 20.000000 xlo xhi\n", "\n1 3900000 # C\n2 3900000 # X\n",
+                           "Atoms # full\n\n1 1 1 0 10.000000 20.000000 30.000000\n"
+                           "2 2 2 0 -15.000000 0.000000 22.500000\n",
+                           "Bonds\n\n1 1 1 2\n"})
+    EXPECT_NE(data.find(want), std::string::npos) << want << " in\n" << data;
 }
 
 TEST(Topology, APdbIsNotWrittenWhereItsColumnsCannotHoldTheScene) {
@@ -223,7 +231,7 @@ TEST(Topology, APdbIsNotWrittenWhereItsColumnsCannotHoldTheScene) {
   p.system.nodes.position[0].x = 1000;  // 10,000 Angstrom: beyond the x column
   EXPECT_FALSE(write_pdb(f / "t.pdb", p.system, p.topology, p.system.nodes.position));
   EXPECT_FALSE(std::filesystem::exists(f / "t.pdb"));
-  EXPECT_EQ(write_topology_files(f / "t.dcd", p.system, p.topology).size(), 1u);
+  EXPECT_EQ(write_topology_files(f / "t.dcd", p.system, p.topology).size(), 2u);  // PSF, data
 }
 
 }  // namespace

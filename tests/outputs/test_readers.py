@@ -121,9 +121,23 @@ class Cantilever(unittest.TestCase):
                             float_tolerance(atoms.positions))
 
     def test_the_pdb_is_left_out_when_its_columns_cannot_hold_the_filament(self):
-        # 24,000 A is beyond a PDB's 9999.999: the PSF alone carries the bonds.
+        # 24,000 A is beyond a PDB's 9999.999: the PSF and the LAMMPS data carry the bonds.
         self.assertEqual([os.path.basename(f) for f in self.xyz["trajectory"]["topology"]],
-                         ["c.psf"])
+                         ["c.psf", "c.data"])
+
+    def test_mdanalysis_reads_the_lammps_data_with_bonds_and_box(self):
+        s = self.xyz
+        data = [f for f in s["trajectory"]["topology"] if f.endswith(".data")][0]
+        u = mda.Universe(data)  # atom_style full, MDAnalysis's default
+        self.assertEqual(u.atoms.n_atoms, s["nodes"])
+        self.assertEqual(len(u.bonds), s["springs"])
+        first = self.frames[0]
+        self.assertLess(np.abs(u.atoms.positions - first.positions).max(),
+                        float_tolerance(first.positions))
+        types = np.array(u.atoms.types)
+        self.assertEqual((types == "1").sum(), s["particles"])  # C
+        self.assertEqual((types == "2").sum(), s["anchors"])  # X
+        self.assertTrue(np.allclose(u.dimensions[:3], first.cell.lengths(), rtol=1e-6))
 
 
 class Tubulin(unittest.TestCase):
