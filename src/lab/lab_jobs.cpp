@@ -11,6 +11,15 @@
 namespace tsg {
 namespace {
 
+// The scales of the job's units, so that a reader (the plotting script) can give SI beside the
+// simulation units: lengths whenever the units are not the bare simulation's, times and
+// rigidities only when a cycle is a physical time (real_time).
+nlohmann::json unit_scales(const Units& u) {
+  nlohmann::json j = parameters_json(u);
+  j["real_time"] = u.real_time;
+  return j;
+}
+
 nlohmann::json bend_json(const BendResult& r, const Cantilever& c, const Units& u) {
   std::vector<double> beam;
   for (double x : r.x)
@@ -45,6 +54,7 @@ nlohmann::json bend_job(const BendJob& job, const BackendFactory& backend) {
   const Units& u = job.units;
   nlohmann::json doc = {{"params", parameters_json(job.params)},
                         {"units", u.name},
+                        {"unit_scales", unit_scales(u)},
                         {"pushed", c.pushed},
                         {"push", c.push},
                         {"push_n", u.force_n(c.push)}};
@@ -71,6 +81,7 @@ nlohmann::json creep_job(const TensegrityParams& params, const Units& u,
   for (double cycle : r.cycle) time_s.push_back(u.time_s(cycle));
   return {{"params", parameters_json(params)},
           {"units", u.name},
+          {"unit_scales", unit_scales(u)},
           {"push", c.push},
           {"push_n", u.force_n(c.push)},
           {"tau_load", r.load.tau},
@@ -105,6 +116,7 @@ nlohmann::json calibrate_job(const CalibrateJob& job, const BackendFactory& back
                                            : calibrate(q);
   nlohmann::json doc = {{"params", parameters_json(r.params)},
                         {"units", u.name},
+                        {"unit_scales", unit_scales(u)},
                         {"ei_target", job.ei},
                         {"ei_target_sim", q.ei_sim},
                         {"ei_measured", u.flexural_rigidity_si(r.ei_sim)},
@@ -143,9 +155,11 @@ nlohmann::json stability_job(const TensegrityParams& params, const std::vector<d
                      {"stiffest_mode", c.stiffest_mode},
                      {"limit", c.limit},
                      {"predicted", c.predicted_stable() ? "stable" : "break"},
+                     {"disagrees", c.disagrees()},
                      {"energy_ratio", c.energy_ratio}});
   return {{"params", parameters_json(params)},
           {"units", u.name},
+          {"unit_scales", unit_scales(u)},
           {"drag", Environment{}.drag},
           {"cycles", cycles},
           {"cycles_s", u.time_s(double(cycles))},
@@ -171,16 +185,25 @@ nlohmann::json sweep_job(const SweepPlan& plan, const Units& u) {
          {"power",
           {{"coefficient", s.fit.coefficient},
            {"exponent", s.fit.exponent},
-           {"r2", s.fit.power_r2}}}});
+           {"r2", s.fit.power_r2}}},
+         {"spread", s.fit.spread},
+         {"trend", to_string(s.fit.trend)}});
   }
   return {{"params", parameters_json(plan.defaults)},
           {"units", u.name},
+          {"unit_scales", unit_scales(u)},
+          {"no_effect_spread", no_effect_spread},
+          {"trend_r2", trend_r2},
           {"series", list},
           {"findings", assess_findings(series)}};
 }
 
 nlohmann::json fit_job() {
   const FitReport r = fit_ei_to_study(run_sweep(default_sweep_plan()));
+  nlohmann::json points = nlohmann::json::array();
+  for (const FitReport::Point& p : r.points)
+    points.push_back(
+        {{"ei_sim", p.measured}, {"predicted", p.predicted}, {"held_out", p.held_out}});
   return {{"form",
            "EI_sim = c0 (k_aa + c1) k_ap anchor_distance^c2 (n_sections + c3) "
            "section_length^c4 (bridge + c5)"},
@@ -190,7 +213,8 @@ nlohmann::json fit_job() {
           {"rms_log_error", r.rms_log_error},
           {"held_out_mean_error", r.held_out_mean_error},
           {"held_out_max_error", r.held_out_max_error},
-          {"data", "tsg sweep (static solve), bridge <= 3"}};
+          {"data", "tsg sweep (static solve), bridge <= 3"},
+          {"points", points}};
 }
 
 }  // namespace tsg

@@ -45,10 +45,13 @@ FitReport fit_ei_function(const std::vector<TensegrityParams>& params,
                           const std::vector<double>& ei_sim, std::size_t hold_every) {
   if (params.size() != ei_sim.size() || params.size() < 8)
     throw ParameterError("fit: needs at least 8 measured points");
+  const auto left_out = [&](std::size_t i) {
+    return hold_every > 1 && i % hold_every == hold_every - 1;
+  };
   Data fit, held;
   std::vector<double> held_ei;
   for (std::size_t i = 0; i < params.size(); ++i) {
-    if (hold_every > 1 && i % hold_every == hold_every - 1) {
+    if (left_out(i)) {
       held.p.push_back(params[i]);
       held_ei.push_back(ei_sim[i]);
     } else {
@@ -120,6 +123,8 @@ FitReport fit_ei_function(const std::vector<TensegrityParams>& params,
     r.held_out_mean_error += e / double(held.p.size());
     r.held_out_max_error = std::max(r.held_out_max_error, e);
   }
+  for (std::size_t i = 0; i < params.size(); ++i)
+    r.points.push_back({ei_sim[i], r.f(params[i]), left_out(i)});
   return r;
 }
 

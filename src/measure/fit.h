@@ -23,6 +23,12 @@ struct FitReport {
   std::size_t fitted = 0, held_out = 0;
   double rms_log_error = 0;                                // on the fitted points
   double held_out_mean_error = 0, held_out_max_error = 0;  // relative, on the points left out
+  // Every point in the order given: measured, the fitted function's value, whether left out.
+  struct Point {
+    double measured = 0, predicted = 0;
+    bool held_out = false;
+  };
+  std::vector<Point> points;
 };
 
 // Fits to every point but each `hold_every`-th, which measures the prediction error.

@@ -68,8 +68,22 @@ void line(const std::vector<double>& x, const std::vector<double>& y, double& sl
 
 }  // namespace
 
+const char* to_string(Trend t) {
+  switch (t) {
+    case Trend::no_effect: return "no effect";
+    case Trend::linear: return "linear";
+    case Trend::power: return "power";
+    case Trend::none: break;
+  }
+  return "none";
+}
+
 TrendFit fit_trends(const std::vector<double>& x, const std::vector<double>& y) {
   TrendFit f;
+  if (!y.empty()) {
+    const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
+    f.spread = *lo > 0 ? *hi / *lo - 1 : HUGE_VAL;
+  }
   double intercept;
   line(x, y, f.slope, intercept, f.r2);
   f.offset = f.slope != 0 ? intercept / f.slope : 0;
@@ -81,6 +95,10 @@ TrendFit fit_trends(const std::vector<double>& x, const std::vector<double>& y) 
     line(lx, ly, f.exponent, log_c, f.power_r2);
     f.coefficient = std::exp(log_c);
   }
+  if (f.spread < no_effect_spread)
+    f.trend = Trend::no_effect;
+  else if (std::max(f.r2, f.power_r2) >= trend_r2)
+    f.trend = f.r2 >= f.power_r2 ? Trend::linear : Trend::power;
   return f;
 }
 
@@ -146,25 +164,24 @@ std::vector<std::string> assess_findings(const std::vector<SweepSeries>& series)
   };
   std::vector<std::string> out;
   double spread = 0;  // k_pp: largest relative change of EI over its range
-  for (const SweepSeries* s : of("k_pp")) {
-    const auto [lo, hi] = std::minmax_element(s->ei_sim.begin(), s->ei_sim.end());
-    spread = std::max(spread, *hi / *lo - 1);
-  }
-  out.push_back(fmt(spread < 0.01
+  for (const SweepSeries* s : of("k_pp")) spread = std::max(spread, s->fit.spread);
+  out.push_back(fmt(spread < no_effect_spread
                         ? "k_pp has no significant effect: CONFIRMED (EI changes by at "
-                          "most %.2g %% over k_pp 0.05-0.3)"
-                        : "k_pp has no significant effect: REFUTED (EI changes by %.2g %%)",
-                    100 * spread));
+                          "most %.2g %% over k_pp 0.05-0.3, below %.0f %%)"
+                        : "k_pp has no significant effect: REFUTED (EI changes by %.2g %%, "
+                          "not below %.0f %%)",
+                    100 * spread, 100 * no_effect_spread));
   for (const char* name : {"k_aa", "k_ap", "n_sections"}) {
     double worst = 1, offset = 0;
     for (const SweepSeries* s : of(name)) {
       if (s->fit.r2 < worst) worst = s->fit.r2;
       if (s->modified.empty()) offset = s->fit.offset;
     }
-    out.push_back(std::string(name) + fmt(worst > 0.99 ? " is linear in EI: CONFIRMED (lowest R^2 "
-                                                         "%.4f; at the defaults EI ~ x + %.3g)"
-                                                       : " is linear in EI: REFUTED (lowest R^2 "
-                                                         "%.4f; at the defaults EI ~ x + %.3g)",
+    out.push_back(std::string(name) + fmt(worst > trend_r2
+                                              ? " is linear in EI: CONFIRMED (lowest R^2 "
+                                                "%.4f; at the defaults EI ~ x + %.3g)"
+                                              : " is linear in EI: REFUTED (lowest R^2 "
+                                                "%.4f; at the defaults EI ~ x + %.3g)",
                                           worst, offset));
   }
   for (const char* name : {"anchor_distance", "section_length"}) {
@@ -175,10 +192,10 @@ std::vector<std::string> assess_findings(const std::vector<SweepSeries>& series)
       hi = std::max(hi, s->fit.exponent);
     }
     out.push_back(std::string(name) +
-                  fmt(worst > 0.99 ? " follows a power law: CONFIRMED (exponents %.2f to %.2f, "
-                                     "lowest R^2 in log-log %.4f)"
-                                   : " follows a power law: REFUTED (exponents %.2f to %.2f, "
-                                     "lowest R^2 in log-log %.4f)",
+                  fmt(worst > trend_r2 ? " follows a power law: CONFIRMED (exponents %.2f to %.2f, "
+                                         "lowest R^2 in log-log %.4f)"
+                                       : " follows a power law: REFUTED (exponents %.2f to %.2f, "
+                                         "lowest R^2 in log-log %.4f)",
                       lo, hi, worst));
   }
   for (const SweepSeries* s : of("bridge")) {

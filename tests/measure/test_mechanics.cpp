@@ -178,6 +178,43 @@ TEST(Sweep, ReproducesTheTrendsOfTheIndependentAnalysis) {
   EXPECT_LE(peak, 5);
 }
 
+// "No effect" where EI's spread over the range is below no_effect_spread (1 %), else the better
+// of the two fits when it reaches trend_r2, else none. Exact data, so every answer is known: a
+// constant with a 0.9 % step has no effect even though a line fits it, 2 % is a trend.
+TEST(Sweep, TrendIsNoEffectBelowTheSpreadThreshold) {
+  const std::vector<double> x = {1, 2, 3, 4, 5};
+  EXPECT_EQ(fit_trends(x, {10, 10, 10, 10, 10.09}).trend, Trend::no_effect);
+  EXPECT_EQ(fit_trends(x, {10, 10.05, 10.1, 10.15, 10.2}).trend, Trend::linear);  // 2 %
+  EXPECT_NEAR(fit_trends(x, {10, 10.05, 10.1, 10.15, 10.2}).spread, 0.02, 1e-12);
+  EXPECT_EQ(fit_trends(x, {3, 5, 7, 9, 11}).trend, Trend::linear);    // 2 (x + 0.5)
+  EXPECT_EQ(fit_trends(x, {3, 12, 27, 48, 75}).trend, Trend::power);  // 3 x^2
+  EXPECT_EQ(fit_trends(x, {1, 3, 1, 3, 1}).trend, Trend::none);       // neither fits
+  EXPECT_STREQ(to_string(Trend::no_effect), "no effect");
+}
+
+// The study claims no trend for k_pp, which changes EI by about 1e-7 relative
+// (docs/validation.md), in any of its series; the parameters that matter keep theirs: k_aa linear,
+// anchor distance and section length power laws, n_sections (saturating) and bridge (a peak)
+// neither.
+TEST(Sweep, KppHasNoEffectAndTheOthersKeepTheirTrends) {
+  const std::vector<SweepSeries> all = run_sweep(default_sweep_plan());
+  std::size_t kpp = 0;
+  for (const SweepSeries& s : all)
+    if (s.parameter == "k_pp") {
+      ++kpp;
+      EXPECT_EQ(s.fit.trend, Trend::no_effect) << s.modified;
+      EXPECT_LT(s.fit.spread, no_effect_spread) << s.modified;
+    } else if (s.modified.empty()) {
+      EXPECT_GT(s.fit.spread, no_effect_spread) << s.parameter;
+    }
+  EXPECT_EQ(kpp, 7u);
+  EXPECT_EQ(at_defaults(all, "k_aa").fit.trend, Trend::linear);
+  EXPECT_EQ(at_defaults(all, "anchor_distance").fit.trend, Trend::power);
+  EXPECT_EQ(at_defaults(all, "section_length").fit.trend, Trend::power);
+  EXPECT_EQ(at_defaults(all, "n_sections").fit.trend, Trend::none);
+  EXPECT_EQ(at_defaults(all, "bridge").fit.trend, Trend::none);
+}
+
 }  // namespace
 }  // namespace tsg::test
 
