@@ -108,6 +108,14 @@ if(TSG_PYTHON AND NOT TSG_SANITIZE)
   set(TSG_HAVE_PYTHON ON)
 endif()
 
+# The interpreter of the plotting script (src/plot/tsg_plot.py, Debian's python3-matplotlib):
+# Debian's python3 where it exists, whatever python3 comes first on PATH otherwise.
+if(EXISTS /usr/bin/python3)
+  set(TSG_PYTHON3 /usr/bin/python3)
+else()
+  set(TSG_PYTHON3 python3)
+endif()
+
 add_subdirectory(src)
 
 include(CTest)

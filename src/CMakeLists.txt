@@ -106,7 +106,6 @@ target_link_libraries(tsg_session PUBLIC tsg_scene tsg_measure tsg_interact tsg_
 add_library(tsg_io
   io/atomic_file.cpp
   io/checkpoint.cpp
-  io/svg_plot.cpp
   io/dcd_trajectory.cpp
   io/topology.cpp
   io/trajectory.cpp

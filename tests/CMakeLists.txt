@@ -156,6 +156,19 @@ if(TSG_HAVE_PYTHON)
   endforeach()
 endif()
 
+# The plotting script (src/plot/tsg_plot.py) on this build's job JSON: PNG and SVG, and the
+# figures' conventions checked on matplotlib's Axes (Debian's python3-matplotlib and pytest,
+# required). Once, in the build without sanitizers: the C++ side of --plot is checked in
+# tsg_app_tests, which every build runs.
+if(NOT TSG_SANITIZE)
+  add_test(NAME python_plot
+           COMMAND ${TSG_PYTHON3} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_tsg_plot.py)
+  set_tests_properties(python_plot PROPERTIES
+    ENVIRONMENT "TSG_BINARY=$<TARGET_FILE:tsg>;TSG_PLOT_DIR=${PROJECT_SOURCE_DIR}/src/plot"
+    TIMEOUT 600)
+endif()
+
 # The browser client (web/): its protocol module in Node, and the page in headless Chromium
 # against tsg serve (skipped, exit 77, without Chromium). Registered where Node.js 20.19+ builds
 # it (./tsg builds web/dist before the tests); once, in the build without sanitizers.

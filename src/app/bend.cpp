@@ -7,10 +7,10 @@
 #include "app/jobs.h"
 #include "app/object_options.h"
 #include "app/output.h"
+#include "app/plot.h"
 #include "backends/registry.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
-#include "io/svg_plot.h"
 #include "lab/lab_jobs.h"
 #include "scene/scene.h"
 
@@ -38,7 +38,7 @@ void add_bend_command(CLI::App& app) {
   cmd->add_option("--object", opt->object, "...the tensegrity object of this name");
   add_json_option(cmd, opt->json, "the results");
   cmd->add_option("--csv", opt->csv, "Write the profile (x, y, Eq. 28) as CSV to this file");
-  cmd->add_option("--plot", opt->plot, "Draw the profile against Eq. 28 into this SVG file");
+  add_plot_option(cmd, opt->plot, "the profile against Eq. 28");
   cmd->callback([opt] {
     BendJob& job = opt->job;
     job.units = units_named(opt->units);
@@ -100,15 +100,8 @@ void add_bend_command(CLI::App& app) {
       }
       write_file_atomically(opt->csv, text);
     }
-    if (!opt->plot.empty())
-      write_svg(opt->plot, {"Cantilever profile (" + doc["method"].get<std::string>() +
-                                "), EI_sim " + std::to_string(doc["ei_sim"].get<double>()),
-                            "x (diameters)",
-                            "deflection y (diameters)",
-                            false,
-                            false,
-                            {{"particles", x, y, true}, {"Eq. 28", x, beam, false}}});
     write_json(opt->json, doc);
+    if (!opt->plot.empty()) draw_plot("bend", doc, opt->plot, opt->json);
   });
 }
 

@@ -6,9 +6,9 @@
 #include "app/jobs.h"
 #include "app/object_options.h"
 #include "app/output.h"
+#include "app/plot.h"
 #include "backends/registry.h"
 #include "io/atomic_file.h"
-#include "io/svg_plot.h"
 #include "lab/lab_jobs.h"
 #include "measure/linear.h"
 #include "measure/stability.h"
@@ -29,7 +29,7 @@ void add_creep(CLI::App& app) {
   cmd->add_option("--backend", opt->backend)->capture_default_str();
   add_json_option(cmd, opt->json, "the results");
   cmd->add_option("--csv", opt->csv, "Write cycle, time_s, deflection as CSV to this file");
-  cmd->add_option("--plot", opt->plot, "Draw the deflection and both fits into this SVG file");
+  add_plot_option(cmd, opt->plot, "the deflection over both fits");
   cmd->callback([opt] {
     const std::string backend = opt->backend;
     const nlohmann::json r = creep_job(opt->p, units_named(opt->units),
@@ -54,15 +54,8 @@ void add_creep(CLI::App& app) {
       }
       write_file_atomically(opt->csv, text);
     }
-    if (!opt->plot.empty())
-      write_svg(opt->plot, {"Creep and recovery of the end deflection",
-                            "cycle",
-                            "deflection y(L) (diameters)",
-                            false,
-                            false,
-                            {{"simulation", cycle, deflection, false},
-                             {"Kelvin-Voigt fits", cycle, fit, false}}});
     write_json(opt->json, r);
+    if (!opt->plot.empty()) draw_plot("creep", r, opt->plot, opt->json);
   });
 }
 
@@ -127,7 +120,7 @@ void add_stability(CLI::App& app) {
     TensegrityParams p;
     std::vector<double> k_aa = {0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.0, 1.5};
     std::vector<double> k_ap = {0.05, 0.1, 0.2, 0.3, 0.5, 0.6, 1.0, 1.5};
-    std::string units = "microtubule", backend = "cpu", json;
+    std::string units = "microtubule", backend = "cpu", json, plot;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -138,6 +131,7 @@ void add_stability(CLI::App& app) {
   cmd->add_option("--kap-values", opt->k_ap, "k_ap down")->delimiter(',');
   cmd->add_option("--backend", opt->backend)->capture_default_str();
   add_json_option(cmd, opt->json, "the map");
+  add_plot_option(cmd, opt->plot, "the map with the predicted limit");
   cmd->callback([opt] {
     const Units u = units_named(opt->units);
     std::printf("each cell: pushed for %llu cycles (%.3g s), then released for as long\n",
@@ -159,13 +153,36 @@ void add_stability(CLI::App& app) {
     std::printf("prediction (stiffest mode < %.3f) disagrees with the run in %d of %zu cells\n",
                 stability_limit(Environment{}.drag), map["disagreements"].get<int>(), cells.size());
     write_json(opt->json, map);
+    if (!opt->plot.empty()) draw_plot("stability", map, opt->plot, opt->json);
   });
+}
+
+// One line per parameter at the defaults: the trend claimed, or "no effect" when EI's spread over
+// the range is below the threshold (measure/sweep.h).
+void print_trend(const nlohmann::json& s, double no_effect_spread) {
+  const std::string parameter = s["parameter"], trend = s["trend"];
+  const double spread = s["spread"];
+  if (trend == "no effect")
+    std::printf("%-16s no effect: EI spread %.2g %% over the range (below %.0f %%)\n",
+                parameter.c_str(), 100 * spread, 100 * no_effect_spread);
+  else if (trend == "linear")
+    std::printf("%-16s linear: EI ~ x + %.3g (R^2 %.4f)\n", parameter.c_str(),
+                s["linear"]["offset"].get<double>(), s["linear"]["r2"].get<double>());
+  else if (trend == "power")
+    std::printf("%-16s power law: EI ~ x^%.3f (R^2 in log-log %.4f)\n", parameter.c_str(),
+                s["power"]["exponent"].get<double>(), s["power"]["r2"].get<double>());
+  else
+    std::printf(
+        "%-16s no linear or power trend (R^2 %.4f linear, %.4f in log-log; EI spread "
+        "%.2g %%)\n",
+        parameter.c_str(), s["linear"]["r2"].get<double>(), s["power"]["r2"].get<double>(),
+        100 * spread);
 }
 
 void add_sweep(CLI::App& app) {
   struct Options {
     SweepPlan plan = default_sweep_plan();
-    std::string units = "microtubule", json, csv, out;
+    std::string units = "microtubule", json, csv, plot;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -174,7 +191,7 @@ void add_sweep(CLI::App& app) {
   add_units_option(cmd, opt->units);
   add_json_option(cmd, opt->json, "every series and fit");
   cmd->add_option("--csv", opt->csv, "Write parameter, modified, value, ei_sim as CSV");
-  add_out_option(cmd, opt->out, "one SVG per parameter (none when not given)");
+  add_plot_option(cmd, opt->plot, "EI against every parameter (a panel each)");
   cmd->callback([opt] {
     const nlohmann::json doc = sweep_job(opt->plan, units_named(opt->units));
     std::string csv = "parameter,modified,value,ei_sim\n";
@@ -187,27 +204,14 @@ void add_sweep(CLI::App& app) {
                       x[k], ei_sim[k]);
         csv += line;
       }
-      if (modified.empty())
-        std::printf("%-16s linear R^2 %.4f (EI ~ x + %.3g), power exponent %.3f (R^2 %.4f)\n",
-                    parameter.c_str(), s["linear"]["r2"].get<double>(),
-                    s["linear"]["offset"].get<double>(), s["power"]["exponent"].get<double>(),
-                    s["power"]["r2"].get<double>());
+      if (modified.empty()) print_trend(s, doc["no_effect_spread"]);
     }
     std::printf("\nThe thesis's findings on these objects:\n");
     for (const nlohmann::json& f : doc["findings"])
       std::printf("- %s\n", f.get<std::string>().c_str());
     if (!opt->csv.empty()) write_file_atomically(opt->csv, csv);
-    if (!opt->out.empty()) {
-      for (const std::string& name : object_parameters()) {
-        Plot plot{"EI_sim against " + name + " (static solve)", name, "EI_sim", false, false, {}};
-        for (const nlohmann::json& s : doc["series"])
-          if (s["parameter"] == name)
-            plot.series.push_back(
-                {s["modified"] == "" ? "defaults" : s["modified"], s["x"], s["ei_sim"], false});
-        write_svg(output_file(opt->out, "sweep_" + name + ".svg").string(), plot);
-      }
-    }
     write_json(opt->json, doc);
+    if (!opt->plot.empty()) draw_plot("sweep", doc, opt->plot, opt->json);
   });
 }
 
@@ -216,7 +220,9 @@ void add_fit(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "fit", "Fit the thesis's Eq. 31 form to the parameter study; write the coefficients");
   add_out_option(cmd, *out, "ei_fit.json, the coefficients (the shipped one is in data)");
-  cmd->callback([out] {
+  auto plot = std::make_shared<std::string>();
+  add_plot_option(cmd, *plot, "the fitted form against the measured EI");
+  cmd->callback([out, plot] {
     const std::string file = output_file(*out, "ei_fit.json").string();
     const nlohmann::json r = fit_job();
     const std::vector<double> c = r["c"];
@@ -232,6 +238,7 @@ void add_fit(CLI::App& app) {
         100 * r["held_out_mean_error"].get<double>(), 100 * r["held_out_max_error"].get<double>());
     write_json(file, r);
     std::printf("wrote %s\n", file.c_str());
+    if (!plot->empty()) draw_plot("fit", r, *plot, file);
   });
 }
 

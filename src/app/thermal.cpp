@@ -1,6 +1,7 @@
 // tsg thermal: the overdamped dynamics checked against physics at full size (docs/validation.md):
 // a free bead's diffusion, the end fluctuation of a clamped filament and of the real microtubule,
 // and a clamped filament's relaxation after release. Measured beside expected, in SI.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -9,9 +10,9 @@
 
 #include "app/jobs.h"
 #include "app/output.h"
+#include "app/plot.h"
 #include "backends/registry.h"
 #include "core/cycle_constants.h"
-#include "io/svg_plot.h"
 #include "measure/calibrate.h"
 #include "measure/thermal.h"
 
@@ -56,38 +57,36 @@ nlohmann::json fluctuation_json(const EndFluctuation& f) {
 }
 
 // The clamped end's <y^2> against the step, for theta = 1/2 and 1 (3 x 5 particles, rms 0.5 %
-// of L): the measurement behind the default dt and theta (docs/model.md), drawn into `file`.
-nlohmann::json dt_study(const BackendFactory& backend, std::uint32_t steps,
-                        const std::string& file) {
-  Plot plot;
-  plot.title = "Clamped end fluctuation against the time step (3 x 5 particles)";
-  plot.x_label = "dt / tau_1";
-  plot.y_label = "mean y^2 / (kT x compliance)";
-  plot.log_x = true;
+// of L): the measurement behind the default dt and theta (docs/model.md).
+nlohmann::json dt_study(const BackendFactory& backend, std::uint32_t steps) {
   nlohmann::json out = nlohmann::json::array();
-  PlotSeries mode1{"theta = 1, first mode alone: 1 / (1 + dt / (2 tau_1))", {}, {}, false};
   for (double theta : {0.5, 1.0}) {
-    PlotSeries s{"theta = " + std::string(theta == 1 ? "1" : "1/2") + " (measured)", {}, {}, true};
     for (double a : {0.1, 0.25, 0.5, 1.0, 2.0}) {
       const EndFluctuation f = end_fluctuation(backend, filament(3, 5), liquid(1e-3, 0, theta),
                                                steps, 1 / a, 0.005);
       const double ratio = f.measured_m2 / f.expected_m2;
       std::printf("  theta %.1f, dt = %.2f tau_1: <y^2> ratio %.3f\n", theta, a, ratio);
-      s.x.push_back(a);
-      s.y.push_back(ratio);
-      if (theta == 1) {
-        mode1.x.push_back(a);
-        mode1.y.push_back(1 / (1 + a / 2));
-      }
-      out.push_back(
-          {{"implicitness", theta}, {"dt_over_tau1", a}, {"ratio", ratio}, {"steps", steps}});
+      nlohmann::json entry = {{"implicitness", theta},
+                              {"dt_over_tau1", a},
+                              {"ratio", ratio},
+                              {"steps", steps},
+                              {"time_step_s", f.time_step_s},
+                              {"tau1_s", f.filament.tau1_s}};
+      out.push_back(entry);
     }
-    plot.series.push_back(std::move(s));
   }
-  plot.series.push_back(std::move(mode1));
-  write_svg(file, plot);
-  std::printf("wrote %s\n", file.c_str());
   return out;
+}
+
+// What theta = 1 leaves of the first mode's variance, 1 / (1 + dt / (2 tau_1)), from dt = tau_1 /
+// 10 to 2 tau_1 (the dt study's range), as a curve for its figure.
+nlohmann::json first_mode_curve() {
+  std::vector<double> a, ratio;
+  for (int k = 0; k <= 40; ++k) {
+    a.push_back(0.1 * std::pow(20.0, k / 40.0));
+    ratio.push_back(1 / (1 + a.back() / 2));
+  }
+  return {{"dt_over_tau1", a}, {"ratio", ratio}};
 }
 
 void run(const Options& o) {
@@ -131,8 +130,15 @@ void run(const Options& o) {
                                            {"k_pa", c.params.k_pa},
                                            {"anchor_distance", c.params.anchor_distance},
                                            {"ei_n_m2", units.flexural_rigidity_si(c.ei_sim)}};
-  if (!o.plot.empty()) doc["dt_study"] = dt_study(backend, 100000 / scale, o.plot);
+  if (!o.plot.empty()) {
+    doc["dt_study"] = dt_study(backend, 100000 / scale);
+    doc["dt_first_mode"] = first_mode_curve();
+  }
   write_json(o.json, doc);
+  if (!o.plot.empty()) {
+    draw_plot("thermal_dt", doc, o.plot, o.json);
+    std::printf("wrote %s\n", o.plot.c_str());
+  }
 }
 
 }  // namespace
@@ -145,9 +151,8 @@ void add_thermal_command(CLI::App& app) {
       "real microtubule (docs/validation.md)");
   cmd->add_option("--backend", opt->backend, "reference or cpu")->capture_default_str();
   cmd->add_flag("--quick", opt->quick, "A tenth of the samples (a few seconds)");
-  cmd->add_option("--plot", opt->plot,
-                  "Also measure the end fluctuation against dt for theta = 1/2 and 1 and draw it "
-                  "into this SVG file");
+  add_plot_option(cmd, opt->plot,
+                  "(measured too) the end fluctuation against dt for theta = 1/2 and 1");
   add_json_option(cmd, opt->json, "the measurements");
   cmd->callback([opt] { run(*opt); });
 }

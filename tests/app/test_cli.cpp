@@ -340,6 +340,7 @@ TEST(Cli, SweepAndStabilityTakeTheFilamentFlagsAndUnits) {
   ASSERT_FALSE(s["series"].empty());
   for (const nlohmann::json& series : s["series"])
     EXPECT_EQ(series["ei_si"], series["ei_sim"]) << "simulation units: EI in SI is EI_sim";
+  EXPECT_NE(sweep.errors.find("k_pp             no effect"), std::string::npos) << sweep.errors;
   const SplitResult stab = run_split(
       "stability --n-sections 4 --section-length 5 --kaa-values "
       "0.1 --kap-values 0.1 --units simulation --json -");
@@ -353,14 +354,66 @@ TEST(Cli, SweepAndStabilityTakeTheFilamentFlagsAndUnits) {
 // --out is always a folder, created when missing (with its parents).
 TEST(Cli, OutIsAFolderThatIsCreated) {
   const auto dir = temp_dir() / "out" / "deeper";
-  const Result sweep = run("sweep --out " + (dir / "sweep").string());
-  ASSERT_EQ(sweep.status, 0) << sweep.output;
-  EXPECT_TRUE(std::filesystem::exists(dir / "sweep" / "sweep_k_aa.svg")) << sweep.output;
+  const Result fit = run("fit --out " + (dir / "fit").string());
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "fit" / "ei_fit.json")) << fit.output;
   const Result run_ = run("run " + std::string(TSG_EXAMPLES_DIR) +
                           "/cantilever.toml --cycles 10 --out " + (dir / "run").string());
   ASSERT_EQ(run_.status, 0) << run_.output;
   EXPECT_TRUE(std::filesystem::exists(dir / "run" / "cantilever.xyz")) << run_.output;
   std::filesystem::remove_all(dir.parent_path());
+}
+
+std::string file_start(const std::filesystem::path& file, std::size_t bytes) {
+  std::ifstream in(file, std::ios::binary);
+  std::string text(bytes, '\0');
+  in.read(text.data(), std::streamsize(bytes));
+  text.resize(std::size_t(in.gcount()));
+  return text;
+}
+
+// --plot FILE draws with the plotting script (src/plot/tsg_plot.py): PNG or SVG by the suffix,
+// the JSON and CSV written as asked; no temporary file is left beside the figure.
+TEST(Cli, PlotWritesPngOrSvgBySuffix) {
+  const auto dir = temp_dir() / "plot";
+  std::filesystem::create_directories(dir);
+  const std::string bend = "bend --method static --n-sections 4 --section-length 5 ";
+  const Result png = run(bend + "--plot " + (dir / "b.png").string() + " --json " +
+                         (dir / "b.json").string() + " --csv " + (dir / "b.csv").string());
+  ASSERT_EQ(png.status, 0) << png.output;
+  EXPECT_EQ(file_start(dir / "b.png", 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_TRUE(std::filesystem::exists(dir / "b.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "b.csv"));
+  const Result svg = run(bend + "--plot " + (dir / "b.svg").string());
+  ASSERT_EQ(svg.status, 0) << svg.output;
+  EXPECT_NE(file_start(dir / "b.svg", 4096).find("<svg"), std::string::npos);
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    files += entry.is_regular_file();
+  EXPECT_EQ(files, 4u) << "b.png, b.json, b.csv, b.svg and nothing else";
+  const Result pdf = run(bend + "--plot " + (dir / "b.pdf").string());
+  EXPECT_EQ(pdf.status, 2) << pdf.output;
+  EXPECT_NE(pdf.output.find(".png or .svg"), std::string::npos) << pdf.output;
+  std::filesystem::remove_all(dir);
+}
+
+// Without Python (or matplotlib) --plot fails naming Debian's package, with a nonzero status,
+// and nothing measured is lost: the CSV is written and the JSON is kept beside the figure.
+TEST(Cli, PlotWithoutPythonNamesThePackageAndKeepsTheResults) {
+  const auto dir = temp_dir() / "no_python";
+  std::filesystem::create_directories(dir);
+  const Result r = run_command(
+      "TSG_PYTHON=" + (dir / "no_such_python3").string() + " " + TSG_BINARY +
+      " bend --method static --n-sections 4 --section-length 5 --plot " + (dir / "b.png").string() +
+      " --csv " + (dir / "b.csv").string() + " 2>&1");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("python3-matplotlib"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "b.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "b.csv"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "b.json")) << r.output;
+  std::ifstream in(dir / "b.json");
+  EXPECT_GT(nlohmann::json::parse(in)["ei_sim"].get<double>(), 0);
+  std::filesystem::remove_all(dir);
 }
 
 // Every usage error exits with 2; --help with 0.
