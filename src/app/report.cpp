@@ -152,12 +152,16 @@ void write_report(const std::filesystem::path& dir) {
       "R^2 %.2f, or none.\n\n| parameter | trend | spread of EI | linear R^2 | power exponent "
       "(R^2 in log-log) |\n|---|---|---|---|---|\n",
       100 * no_effect_spread, trend_r2);
-  for (const nlohmann::json& s : sweep["series"])
-    if (s["modified"] == "")
-      md << "| " << s["parameter"].get<std::string>() << " | " << s["trend"].get<std::string>()
-         << fmt(" | %.2g %% | %.4f | %.3f (%.4f) |\n", 100 * s["spread"].get<double>(),
-                s["linear"]["r2"].get<double>(), s["power"]["exponent"].get<double>(),
-                s["power"]["r2"].get<double>());
+  for (const nlohmann::json& s : sweep["series"]) {
+    if (s["modified"] != "") continue;
+    md << "| " << s["parameter"].get<std::string>() << " | " << s["trend"].get<std::string>()
+       << fmt(" | %.2g %% |", 100 * s["spread"].get<double>());
+    if (s["trend"] == "no effect")  // a fit to a flat line says nothing: none is shown
+      md << " - | - |\n";
+    else
+      md << fmt(" %.4f | %.3f (%.4f) |\n", s["linear"]["r2"].get<double>(),
+                s["power"]["exponent"].get<double>(), s["power"]["r2"].get<double>());
+  }
   md << "\n";
   for (const std::string& name : object_parameters()) {
     draw_plot("sweep", sweep, (figures / ("sweep_" + name + ".png")).string(), "",

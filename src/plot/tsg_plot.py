@@ -500,8 +500,11 @@ def profiles(doc):
         u = [x / p["length"] for x in p["x"]]
         v = [y / p["deflection_end"] for y in p["y"]]
         colour = COLOURS[1 + k]
-        h, = ax.plot(u, v, ls="none", marker=MARKERS[1 + k], ms=5, color=colour, mfc="none",
-                     zorder=DATA_Z)
+        # every third particle, staggered between the objects, so that the curve beneath shows;
+        # the residual panel has them all
+        n = len(doc["profiles"])
+        h, = ax.plot(u[k::n], v[k::n], ls="none", marker=MARKERS[1 + k], ms=5, color=colour,
+                     mfc="none", zorder=DATA_Z)
         res.plot(u, [100 * (b - eq28(a)) for a, b in zip(u, v)], ls="none",
                  marker=MARKERS[1 + k], ms=4, color=colour, mfc="none", zorder=DATA_Z)
         handles.append(h)
