@@ -84,7 +84,6 @@ std::filesystem::path plot_script() {
 
 void draw_plot(const std::string& kind, const nlohmann::json& doc, const std::string& figure,
                const std::string& json_file, const std::vector<std::string>& options) {
-  const std::filesystem::path script = plot_script();
   const bool own_file = !json_file.empty() && json_file != "-";
   std::filesystem::path input = json_file;
   if (!own_file) {  // a temporary copy beside the figure
@@ -92,36 +91,43 @@ void draw_plot(const std::string& kind, const nlohmann::json& doc, const std::st
     input += ".tmp-" + std::to_string(::getpid()) + ".json";
     write_file_atomically(input.string(), doc.dump() + "\n");
   }
+  // The error when the figure cannot be drawn, after keeping what was measured: the temporary
+  // copy under the figure's name (the job's own --json file is there already).
+  const auto failure = [&](std::string message) {
+    if (!own_file) {
+      const std::filesystem::path keep = std::filesystem::path(figure).replace_extension(".json");
+      std::filesystem::rename(input, keep);
+      message.append(" (the job's JSON is kept in ").append(keep.string()).append(")");
+    }
+    return std::runtime_error(message);
+  };
+  std::filesystem::path script;
+  try {
+    script = plot_script();
+  } catch (const std::runtime_error& e) {
+    throw failure(e.what());
+  }
   std::vector<std::string> args = {python(), script.string(), kind, input.string(), figure};
   args.insert(args.end(), options.begin(), options.end());
   int error = 0;
   const int status = run_script(args, error);
-  if (status == 0 || own_file) {
+  if (status == 0) {
     if (!own_file) std::filesystem::remove(input);
-    if (status == 0) return;
-  }
-  std::string kept;
-  if (!own_file) {  // keep what was measured: the document under the figure's name
-    std::filesystem::path keep = std::filesystem::path(figure).replace_extension(".json");
-    std::filesystem::rename(input, keep);
-    kept = std::string(" (the job's JSON is kept in ").append(keep.string()).append(")");
+    return;
   }
   if (status < 0)
-    throw std::runtime_error(missing_matplotlib(figure)
-                                 .append("; cannot run ")
-                                 .append(args[0])
-                                 .append(": ")
-                                 .append(std::strerror(error))
-                                 .append(kept));
-  if (status == no_matplotlib_status)
-    throw std::runtime_error(missing_matplotlib(figure).append(kept));
-  throw std::runtime_error(std::string("cannot draw ")
-                               .append(figure)
-                               .append(": ")
-                               .append(script.string())
-                               .append(" failed with status ")
-                               .append(std::to_string(status))
-                               .append(kept));
+    throw failure(missing_matplotlib(figure)
+                      .append("; cannot run ")
+                      .append(args[0])
+                      .append(": ")
+                      .append(std::strerror(error)));
+  if (status == no_matplotlib_status) throw failure(missing_matplotlib(figure));
+  throw failure(std::string("cannot draw ")
+                    .append(figure)
+                    .append(": ")
+                    .append(script.string())
+                    .append(" failed with status ")
+                    .append(std::to_string(status)));
 }
 
 }  // namespace tsg
