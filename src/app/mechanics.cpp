@@ -1,5 +1,6 @@
 // tsg creep, calibrate, stability, sweep, fit: the mechanics laboratory's other jobs
 // (docs/mechanics.md). Each prints what it found and writes --json.
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -166,8 +167,9 @@ void print_trend(const nlohmann::json& s, double no_effect_spread) {
     std::printf("%-16s no effect: EI spread %.2g %% over the range (below %.0f %%)\n",
                 parameter.c_str(), 100 * spread, 100 * no_effect_spread);
   else if (trend == "linear")
-    std::printf("%-16s linear: EI ~ x + %.3g (R^2 %.4f)\n", parameter.c_str(),
-                s["linear"]["offset"].get<double>(), s["linear"]["r2"].get<double>());
+    std::printf("%-16s linear: EI ~ x %c %.3g (R^2 %.4f)\n", parameter.c_str(),
+                s["linear"]["offset"].get<double>() < 0 ? '-' : '+',
+                std::abs(s["linear"]["offset"].get<double>()), s["linear"]["r2"].get<double>());
   else if (trend == "power")
     std::printf("%-16s power law: EI ~ x^%.3f (R^2 in log-log %.4f)\n", parameter.c_str(),
                 s["power"]["exponent"].get<double>(), s["power"]["r2"].get<double>());

@@ -36,16 +36,18 @@ try:
     from matplotlib.legend_handler import HandlerTuple
     from matplotlib.ticker import (FuncFormatter, LogLocator, MaxNLocator, NullFormatter,
                                    NullLocator)
-except ImportError as e:  # pragma: no cover - exercised by the C++ test with another python
+except ImportError as e:  # a python without matplotlib: tsg names the package for status 4
     sys.stderr.write(f"tsg_plot: {e}: install Debian's package python3-matplotlib\n")
     sys.exit(NO_MATPLOTLIB)
 
-# Okabe & Ito (2008), without yellow (too pale on white) and with black first.
+# Okabe & Ito's (2008) colour-blind-safe palette, black first, with a brown in place of its yellow
+# (too pale on white).
 COLOURS = ["#000000", "#0072B2", "#E69F00", "#009E73", "#D55E00", "#CC79A7", "#56B4E9",
            "#8C564B"]
 MARKERS = ["o", "s", "^", "v", "D", "P", "X", "*"]
 DATA_Z, FIT_Z = 3, 2
 INTEGER_PARAMETERS = {"n_sections", "section_length", "bridge"}
+# The swept parameters in the study's order (measure/sweep.h: object_parameters; a test checks it).
 PARAMETERS = ["k_pp", "k_aa", "k_ap", "anchor_distance", "n_sections", "section_length",
               "bridge"]
 # The simulation unit of each swept parameter and its SI kind.
@@ -370,11 +372,10 @@ def stability(doc):
     handles, labels = [], []
     flat = [r for row in ratio for r in row]
     if len(kaa) > 1 and len(kap) > 1 and min(flat) < 1 < max(flat):
-        contour = ax.contour(ax_a.to_plot(kaa), ax_p.to_plot(kap), ratio, levels=[1.0],
-                             colors=[COLOURS[1]], linewidths=1.6, zorder=FIT_Z)
+        ax.contour(ax_a.to_plot(kaa), ax_p.to_plot(kap), ratio, levels=[1.0], colors=[COLOURS[1]],
+                   linewidths=1.6, zorder=FIT_Z)
         handles.append(plt.Line2D([], [], color=COLOURS[1], lw=1.6))
         labels.append("predicted limit: stiffest mode = 2 (2 − d) / (1 − d)")
-        del contour
     for name in STABILITY_STYLE:
         chosen = [c for c in cells if c["observed"] == name]
         if not chosen:

@@ -141,6 +141,11 @@ def test_power_laws_are_log_log_with_the_fitted_line_and_exponent(docs):
         assert len(fit_lines(ax)) == sum(s["trend"] == "power" for s in series), p
 
 
+def test_the_study_sweeps_the_parameters_the_script_knows(docs):
+    swept = list(dict.fromkeys(x["parameter"] for x in docs["sweep"]["series"]))
+    assert swept == tsg_plot.PARAMETERS
+
+
 def test_linear_trends_stay_on_linear_axes(docs):
     ax = main_axes(tsg_plot.draw("sweep", docs["sweep"], parameter="k_aa"))
     assert (ax.get_xscale(), ax.get_yscale()) == ("linear", "linear")
