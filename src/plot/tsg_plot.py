@@ -158,6 +158,12 @@ def _plain_ticks(axis, integer=False):
     axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
 
 
+def _sci(value, digits=3):
+    """1.12 × 10⁻²⁷ (mathtext) rather than 1.12e-27."""
+    mantissa, exponent = f"{value:.{digits - 1}e}".split("e")
+    return f"{mantissa} × 10$^{{{int(exponent)}}}$"
+
+
 def _legend(ax, handles, labels, **kw):
     return ax.legend(handles, labels, handler_map={tuple: HandlerTuple(ndivide=1)},
                      fontsize="small", **kw)
@@ -188,7 +194,7 @@ def bend(doc):
                     mfc="none", color=COLOURS[0], zorder=DATA_Z)
     ei = f"EI_sim {doc['ei_sim']:.4g}"
     if s.factor("rigidity"):
-        ei += f" = {doc['ei_si']:.3g} N m²"
+        ei += f" = {_sci(doc['ei_si'])} N m²"
     _legend(ax, [data, fit_line], ["particles (measured)", f"Eq. 28 with the measured EI ({ei})"],
             loc="upper left")
     ax.set_ylabel(ax_y.label)
