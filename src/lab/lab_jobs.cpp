@@ -12,10 +12,11 @@ namespace tsg {
 namespace {
 
 // The scales of the job's units, so that a reader (the plotting script) can give SI beside the
-// simulation units: lengths whenever the units are not the bare simulation's, times and
-// rigidities only when a cycle is a physical time (real_time).
+// simulation units: lengths when a diameter is a physical length (real_length), times when a
+// cycle is a physical time (real_time), forces and rigidities when both are.
 nlohmann::json unit_scales(const Units& u) {
   nlohmann::json j = parameters_json(u);
+  j["real_length"] = u.real_length;
   j["real_time"] = u.real_time;
   return j;
 }

@@ -12,8 +12,8 @@ document written with --json.
 Conventions, the same in every plot:
 - SI on the bottom and left axes (nm, um, ms, N m^2, N/m), the simulation units (particle
   diameters, cycles, EI_sim) on the top and right ones, when the job's units give SI
-  ("unit_scales"; lengths unless the units are the bare simulation's, times and stiffnesses only
-  when a cycle is a physical time);
+  ("unit_scales": lengths when real_length, times when real_time, rigidities and stiffnesses
+  when both);
 - measured data as markers above (zorder DATA_Z), fits and equations as lines beneath (FIT_Z);
   a residual panel where the difference is too small to see in the main one;
 - power laws on log-log axes with the fitted line and its exponent in the legend;
@@ -64,17 +64,19 @@ class Scales:
         self.diameter_m = s.get("diameter_m", 1.0)
         self.mass_kg = s.get("mass_kg", 1.0)
         self.cycle_s = s.get("cycle_s", 1.0)
-        self.length = bool(s) and self.name != "simulation"
-        self.time = self.length and bool(s.get("real_time", False))
+        self.length = bool(s.get("real_length", False))
+        self.time = bool(s.get("real_time", False))
 
     def factor(self, kind):
         """SI per simulation unit of a kind, or None where these units give no SI."""
         if kind == "length":
             return self.diameter_m if self.length else None
-        if not self.time:
+        if kind == "time":
+            return self.cycle_s if self.time else None
+        if not (self.length and self.time):
             return None
         m, d, t = self.mass_kg, self.diameter_m, self.cycle_s
-        return {"time": t, "rigidity": m * d ** 3 / t ** 2, "stiffness": m / t ** 2,
+        return {"rigidity": m * d ** 3 / t ** 2, "stiffness": m / t ** 2,
                 "force": m * d / t ** 2}[kind]
 
 
