@@ -4,6 +4,7 @@ add_executable(tsg
   bench.cpp
   bend.cpp
   demo.cpp
+  gallery.cpp
   haptics.cpp
   keys.cpp
   machine.cpp

@@ -10,7 +10,8 @@ void add_bench_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_bend_command(CLI::App& app);
 void add_pdb_command(CLI::App& app);         // pdb info, pdb coarse-grain
-void add_report_command(CLI::App& app);      // report validation
+void add_report_command(CLI::App& app);      // report validation, report gallery
+void add_gallery_command(CLI::App& report);  // report gallery (app/gallery.cpp)
 void add_mechanics_commands(CLI::App& app);  // creep, calibrate, stability, sweep, fit
 void add_haptics_command(CLI::App& app);     // haptics replay, haptics generate
 void add_view_commands(CLI::App& app);       // view, render

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <regex>
 #include <stdexcept>
 
 #include "io/atomic_file.h"
@@ -75,6 +76,15 @@ std::filesystem::path output_file(const std::string& dir, const std::string& nam
 SceneProgress terminal_progress() {
   if (!isatty(STDERR_FILENO)) return {};
   return [](const std::string& step) { std::fprintf(stderr, "tsg: %s ...\n", step.c_str()); };
+}
+
+void parse_size(const std::string& text, int& width, int& height) {
+  std::smatch m;
+  if (!std::regex_match(text, m, std::regex(R"((\d{1,5})x(\d{1,5}))")))
+    throw std::runtime_error("--size " + text + ": expected WIDTHxHEIGHT, e.g. 1280x720");
+  width = std::stoi(m[1]), height = std::stoi(m[2]);
+  if (width < 1 || height < 1)
+    throw std::runtime_error("--size " + text + ": must be at least 1x1");
 }
 
 }  // namespace tsg

@@ -31,4 +31,7 @@ SceneProgress terminal_progress();
 // The path of the file `name` in the output folder `dir`, which is created when missing.
 std::filesystem::path output_file(const std::string& dir, const std::string& name);
 
+// --size "WxH" -> width, height; throws std::runtime_error naming the option otherwise.
+void parse_size(const std::string& text, int& width, int& height);
+
 }  // namespace tsg

@@ -237,6 +237,7 @@ void add_report_command(CLI::App& app) {
   CLI::App* validation = report->add_subcommand(
       "validation", "Run the mechanics checks at full size and write validation.md with figures");
   add_out_option(validation, *dir, "validation.md and its figures (the shipped ones: docs)");
+  add_gallery_command(*report);
   report->require_subcommand(1);
   validation->callback([dir] {
     write_report(*dir);

@@ -14,16 +14,6 @@
 namespace tsg {
 namespace {
 
-// "WxH" -> width, height.
-void parse_size(const std::string& text, int& width, int& height) {
-  std::smatch m;
-  if (!std::regex_match(text, m, std::regex(R"((\d{1,5})x(\d{1,5}))")))
-    throw std::runtime_error("--size " + text + ": expected WIDTHxHEIGHT, e.g. 1280x720");
-  width = std::stoi(m[1]), height = std::stoi(m[2]);
-  if (width < 1 || height < 1)
-    throw std::runtime_error("--size " + text + ": must be at least 1x1");
-}
-
 void add_common(CLI::App* cmd, ViewSettings& s, std::string& size) {
   cmd->add_option("--backend", s.backend, "Backend instead of the scene's");
   cmd->add_option("--cycles-per-frame", s.cycles_per_frame,

@@ -530,6 +530,49 @@ TEST(Cli, RenderWritesThePicture) {
   std::filesystem::remove_all(dir);
 }
 
+std::string read_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+int png_width(const std::filesystem::path& png) {
+  std::ifstream in(png, std::ios::binary);
+  unsigned char b[24] = {};
+  in.read(reinterpret_cast<char*>(b), sizeof b);  // the IHDR chunk's width, big-endian
+  return (b[16] << 24) | (b[17] << 16) | (b[18] << 8) | b[19];
+}
+
+// tsg report gallery pictures every scene of a folder (a hands example with its recording),
+// and docs/gallery.md, which it wrote, shows every example of the project with its picture.
+TEST(Cli, TheGalleryPicturesEveryExampleAndTheDocsShowThem) {
+  const auto dir = temp_dir();
+  const std::filesystem::path examples(TSG_EXAMPLES_DIR);
+  std::filesystem::create_directories(dir / "scenes");
+  for (const char* name : {"hinge.toml", "hands_push.toml"})
+    std::filesystem::copy_file(examples / name, dir / "scenes" / name);
+  std::filesystem::copy(examples / "recordings", dir / "scenes" / "recordings");
+  const Result r = run_drawing("report gallery --examples " + (dir / "scenes").string() +
+                               " --size 96x54 --out " + (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string md = read_file(dir / "out" / "gallery.md");
+  for (const char* name : {"hinge", "hands_push"}) {
+    EXPECT_NE(md.find(std::string("\n## ") + name + "\n"), std::string::npos) << md;
+    EXPECT_EQ(png_width(dir / "out" / "gallery" / (std::string(name) + ".png")), 96);
+  }
+  EXPECT_NE(md.find("with its recorded hands"), std::string::npos) << md;
+
+  const std::filesystem::path docs = examples / ".." / "docs";
+  const std::string shipped = read_file(docs / "gallery.md");
+  for (const auto& e : std::filesystem::directory_iterator(examples)) {
+    if (e.path().extension() != ".toml") continue;
+    const std::string name = e.path().stem().string();
+    EXPECT_NE(shipped.find("\n## " + name + "\n"), std::string::npos)
+        << "docs/gallery.md does not show " << name << ": run ./tsg report gallery --out docs";
+    EXPECT_TRUE(std::filesystem::exists(docs / "gallery" / (name + ".png"))) << name;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // With --hands and no --cycles-per-frame the scene's [hands] pace (100 cycles a frame in
 // hands_pinch.toml, not the default 10); frames run exactly frames x cycles; bad camera and
 // background values say what they expect.
