@@ -68,10 +68,11 @@ void write_gallery(const std::filesystem::path& examples, const std::filesystem:
     }
     if (scene.system.nodes.size() > 2000 && o.settings.hands.empty()) o.colour = ColourBy::speed;
     const RenderResult r = render_scene(scene, o);
-    md << "\n## " << name << "\n\n" << first_comment(file) << "\n\n![" << name << "](gallery/"
-       << name << ".png)\n\n`examples/" << name << ".toml`: " << scene.system.nodes.size()
-       << " nodes, " << scene.system.springs.size() << " springs; pictured after " << r.cycles
-       << " cycles" << (o.settings.hands.empty() ? "" : " with its recorded hands") << ".\n";
+    md << "\n## " << name << "\n\n"
+       << first_comment(file) << "\n\n![" << name << "](gallery/" << name << ".png)\n\n`examples/"
+       << name << ".toml`: " << scene.system.nodes.size() << " nodes, "
+       << scene.system.springs.size() << " springs; pictured after " << r.cycles << " cycles"
+       << (o.settings.hands.empty() ? "" : " with its recorded hands") << ".\n";
   }
   write_file_atomically((dir / "gallery.md").string(), md.str());
 }

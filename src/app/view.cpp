@@ -101,9 +101,8 @@ void add_view_commands(CLI::App& app) {
     if (!v->events.empty()) v->viewer.events = read_events(v->events);
     const ViewerResult r = run_viewer(scene, v->viewer);
     std::printf("%llu frame%s, %llu cycles in %.2f s (%.1f frames/s)%s%s\n",
-                (unsigned long long)r.frames, r.frames == 1 ? "" : "s",
-                (unsigned long long)r.cycle, r.seconds,
-                r.seconds > 0 ? double(r.frames) / r.seconds : 0.0,
+                (unsigned long long)r.frames, r.frames == 1 ? "" : "s", (unsigned long long)r.cycle,
+                r.seconds, r.seconds > 0 ? double(r.frames) / r.seconds : 0.0,
                 v->viewer.screenshot.empty() ? "" : "; screenshot ", v->viewer.screenshot.c_str());
   });
 
@@ -169,8 +168,8 @@ void add_view_commands(CLI::App& app) {
         "simulating %.2f s; %s)\n",
         out.pictures.size(), out.pictures.size() == 1 ? "" : "s", out.pictures.front().c_str(),
         out.pictures.size() > 1 ? " ..." : "", (unsigned long long)out.frames,
-        out.frames == 1 ? "" : "s",
-        (unsigned long long)out.cycles, out.wall_s, out.draw_s, out.simulate_s, out.gl.c_str());
+        out.frames == 1 ? "" : "s", (unsigned long long)out.cycles, out.wall_s, out.draw_s,
+        out.simulate_s, out.gl.c_str());
     if (!out.video.empty()) std::printf("video: %s\n", out.video.c_str());
     if (!out.video_message.empty())
       std::fprintf(stderr, "tsg render: %s\n", out.video_message.c_str());
