@@ -1,4 +1,4 @@
-// tsg report gallery: one picture of every example (examples/*.toml) at the end of its own
+// tsg report gallery: one picture of every example (examples/*.toml) halfway through its own
 // run, rendered as `tsg render` draws it (overlay, fitted camera), and docs/gallery.md showing
 // them with each scene's first comment line and what the picture shows.
 #include <algorithm>
@@ -48,8 +48,9 @@ void write_gallery(const std::filesystem::path& examples, const std::filesystem:
   std::filesystem::create_directories(pictures);
   std::ostringstream md;
   md << "# Gallery\n\nEvery example of `examples/`, pictured by `./tsg report gallery` (do not "
-        "edit by hand) as `tsg render` draws it: at the end of the scene's own `[run]` (the "
-        "hands examples two seconds into their recordings), with the fitted camera, the scale "
+        "edit by hand) as `tsg render` draws it: halfway through the scene's own `[run]` (the "
+        "hands examples two seconds into their recordings; molecules coloured by B-factor), with "
+        "the fitted camera, the scale "
         "bar, the time and the colour legend. Run one with `./tsg view examples/NAME.toml`.\n";
   for (const auto& file : files) {
     const std::string name = file.stem().string();
@@ -59,14 +60,16 @@ void write_gallery(const std::filesystem::path& examples, const std::filesystem:
     o.out = (pictures / (name + ".png")).string();
     o.width = width, o.height = height;
     o.settings.hands = recording_of(file);
-    if (o.settings.hands.empty()) {
+    if (o.settings.hands.empty()) {  // halfway: a fold folded, a bend bent, a pull pulling
       o.frames = 1;
-      o.settings.cycles_per_frame = scene.cycles;
+      o.settings.cycles_per_frame = std::max<std::uint64_t>(scene.cycles / 2, 1);
     } else {
       o.settings.cycles_per_frame = scene.hands.cycles_per_frame;
       o.frames = std::uint64_t(2 * scene.hands.frame_rate_hz);
     }
-    if (scene.system.nodes.size() > 2000 && o.settings.hands.empty()) o.colour = ColourBy::speed;
+    // Molecules by their B-factors (what a crystallographer's picture shows), the rest by object.
+    for (const SceneObject& obj : scene.objects)
+      if (obj.type == "molecule") o.colour = ColourBy::b_factor;
     const RenderResult r = render_scene(scene, o);
     md << "\n## " << name << "\n\n"
        << first_comment(file) << "\n\n![" << name << "](gallery/" << name << ".png)\n\n`examples/"

@@ -156,7 +156,7 @@ Legend legend(const Scene& scene, const NodeState& state, ColourBy by) {
         l.ramp_labels = {"0", si_quantity(si / 2, "m/s"), si_quantity(si, "m/s")};
       } else {
         l.title = "speed (simulation units)";
-        l.ramp_labels = {"0", number("%.3g", top / 2), number("%.3g", top)};
+        l.ramp_labels = {"0", number("%.2g", top / 2), number("%.2g", top)};
       }
       break;
     }
