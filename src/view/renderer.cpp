@@ -16,8 +16,10 @@ namespace {
 // exactly: its x (y) edges are where the two planes through the eye that contain the y (x) axis
 // and touch the sphere cross that plane. (The silhouette of a sphere off the axis is an ellipse
 // whose centre lies further out than the sphere's: a square about the centre clips it.) A sphere
-// that reaches behind the eye's plane gets a quad over the whole viewport. The fragment shader's
-// ray-cast trims the quad to the sphere.
+// that reaches across the eye's plane gets a quad over the whole viewport, one wholly behind it
+// none (a headset's view has much of the scene behind the eye: a quad over the view for each of
+// those made a frame 20 times slower in software). The fragment shader's ray-cast trims the quad
+// to the sphere.
 const char* sphere_vs = R"(#version 410 core
 layout(location = 0) in vec4 sphere;
 layout(location = 1) in vec3 colour;
@@ -42,7 +44,11 @@ void main() {
   v_centre = c;
   v_radius = r;
   v_colour = colour;
-  if (w0 > r * 1.001) {
+  if (w0 < -r) {
+    // Wholly behind the eye: nothing to draw (a quad of no area, outside the view).
+    v_point = vec3(0.0, 0.0, -1.0);
+    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+  } else if (w0 > r * 1.001) {
     float rr = r * 1.002;  // a pixel's rounding to spare
     vec3 p = vec3(tangent(c.x, w0, rr, corner.x), tangent(c.y, w0, rr, corner.y), c.z);
     v_point = p;
