@@ -7,6 +7,7 @@ namespace tsg {
 
 SpringSlices SpringSlices::build(const SpringAdjacency<float>& a, std::size_t node_count) {
   SpringSlices s;
+  s.last_node = node_count ? std::uint32_t(node_count - 1) : 0;
   const std::size_t count = (node_count + lanes - 1) / lanes;
   s.start.assign(count + 1, 0);
   for (std::size_t g = 0; g < count; ++g) {

@@ -24,6 +24,7 @@ struct SpringSlices {
   std::vector<std::uint32_t> start;
   std::vector<std::uint32_t> other;
   std::vector<float> rest, k;
+  std::uint32_t last_node = 0;  // node count - 1
 
   std::size_t slices() const { return start.empty() ? 0 : start.size() - 1; }
 

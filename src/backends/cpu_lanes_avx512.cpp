@@ -90,12 +90,36 @@ __m512i nodes_from(std::uint32_t first) {
                           _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
 }
 
+// The points p[index[l]], none of them the array's last, by sixteen loads of four floats (a
+// point and the next one's x, not used) and a transpose in each quarter of the registers: the
+// same bits as gather's three gathers, and on AMD Zen 4, whose gathers are slow, the spring loop
+// in 0.6 of the time (docs/performance.md).
+Vec3<F16> load_points(const Vec3f* p, const std::uint32_t* index) {
+  auto at = [&](int l) { return _mm_loadu_ps(&p[index[l]].x); };
+  auto four = [&](int l) {
+    __m512 r = _mm512_castps128_ps512(at(l));
+    r = _mm512_insertf32x4(r, at(l + 4), 1);
+    r = _mm512_insertf32x4(r, at(l + 8), 2);
+    return _mm512_insertf32x4(r, at(l + 12), 3);
+  };
+  const __m512 a = four(0), b = four(1), c = four(2), d = four(3);
+  const __m512 ab_lo = _mm512_unpacklo_ps(a, b), ab_hi = _mm512_unpackhi_ps(a, b);
+  const __m512 cd_lo = _mm512_unpacklo_ps(c, d), cd_hi = _mm512_unpackhi_ps(c, d);
+  return {F16(_mm512_shuffle_ps(ab_lo, cd_lo, 0x44)), F16(_mm512_shuffle_ps(ab_lo, cd_lo, 0xEE)),
+          F16(_mm512_shuffle_ps(ab_hi, cd_hi, 0x44))};
+}
+
 // f plus the springs of slice s, whose nodes are at xi.
 Vec3<F16> add_springs(const SpringSlices& slices, std::size_t s, const Vec3f* x, Vec3<F16> xi,
                       Vec3<F16> f) {
+  const __m512i last = _mm512_set1_epi32(int(slices.last_node));
   for (std::uint32_t e = slices.start[s]; e < slices.start[s + 1]; e += SpringSlices::lanes) {
     const __m512i other = _mm512_loadu_si512(slices.other.data() + e);
-    f += spring_force(xi, gather(x, other), F16(_mm512_loadu_ps(slices.rest.data() + e)),
+    // The last point would be read beyond the array's end: a gather for the few such entries.
+    const Vec3<F16> xj = _mm512_cmpeq_epi32_mask(other, last)
+                             ? gather(x, other)
+                             : load_points(x, slices.other.data() + e);
+    f += spring_force(xi, xj, F16(_mm512_loadu_ps(slices.rest.data() + e)),
                       F16(_mm512_loadu_ps(slices.k.data() + e)));
   }
   return f;

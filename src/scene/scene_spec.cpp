@@ -38,7 +38,8 @@ const ParameterTable<SceneOutput>& parameters<SceneOutput>() {
         "and NAME.pdb beside it (docs/outputs.md); relative to --out; empty: none"},
        {"trajectory_every", &O::trajectory_every, "cycles", at_least_one, "between frames"},
        {"observables", &O::observables, "", any_finite,
-        "CSV of cycle, time_s, kinetic_temperature, max_speed, contacts, capped_contacts"},
+        "CSV of cycle, time_s, kinetic_temperature, max_speed, contacts, capped_contacts (the "
+        "pairs touching in that cycle)"},
        {"observables_every", &O::observables_every, "cycles", at_least_one, "between rows"}}};
   return table;
 }

@@ -159,11 +159,17 @@ EndResult run_to_end(const Scene& scene, std::unique_ptr<Backend> backend, std::
       if (every) stop = std::min(stop, (sim.cycle() / every + 1) * every);
     const double before = clock.now_s();
     const std::uint64_t before_cycle = sim.cycle();
-    last = run.advance(stop - sim.cycle());
-    result.total.cycles += last.cycles;
-    result.total.contacts += last.contacts;
-    result.total.capped_contacts += last.capped_contacts;
-    result.total.neighbour_list_builds += last.neighbour_list_builds;
+    auto advance = [&](std::uint64_t n) {
+      last = run.advance(n);
+      result.total.cycles += last.cycles;
+      result.total.contacts += last.contacts;
+      result.total.capped_contacts += last.capped_contacts;
+      result.total.neighbour_list_builds += last.neighbour_list_builds;
+    };
+    // A row's contacts are those of its own cycle, whatever the chunks: its cycle runs alone.
+    const bool row_due = observables && (stop % out.observables_every == 0 || stop == cycles);
+    if (row_due && stop - sim.cycle() > 1) advance(stop - 1 - sim.cycle());
+    advance(stop - sim.cycle());
     record();
     const double took = clock.now_s() - before;
     if (took < 0.05 && stop - before_cycle == chunk)

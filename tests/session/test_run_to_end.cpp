@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include "backends/registry.h"
 #include "core/error.h"
@@ -21,6 +22,7 @@ const char* scene_text = R"(
 [environment]
 drag = 0.05
 temperature = 1e-4
+exclude_bonded_contacts = false  # neighbours at one diameter jiggle in and out of touch
 
 [run]
 cycles = 250
@@ -74,8 +76,20 @@ TEST(RunToEnd, OutputsLandOnTheirCyclesWhateverTheClock) {
     csv.push_back(read(r.observables));
   }
   EXPECT_GT(calls, 2u);
-  // Rows at 0, 30, ..., 240 and 250, the same under both clocks (the noise is keyed by cycle).
+  // Rows at 0, 30, ..., 240 and 250, the same under both clocks (the noise is keyed by cycle),
+  // contacts included (a row's are those of its cycle, not of however many cycles its chunk ran).
   EXPECT_EQ(std::count(csv[0].begin(), csv[0].end(), '\n'), 1 + 9 + 1);
+  EXPECT_NE(csv[0].find("\n240,"), std::string::npos);
+  std::uint64_t touching = 0;
+  for (std::size_t at = csv[0].find('\n'); at != std::string::npos;
+       at = csv[0].find('\n', at + 1)) {
+    std::istringstream row(csv[0].substr(at + 1, csv[0].find('\n', at + 1) - at - 1));
+    std::string field;
+    for (int k = 0; k < 5 && std::getline(row, field, ','); ++k) {
+    }
+    if (!field.empty()) touching = std::max<std::uint64_t>(touching, std::stoull(field));
+  }
+  EXPECT_GT(touching, 0u);  // contacts were counted, so the comparison below can tell
   EXPECT_NE(csv[0].find("\n240,"), std::string::npos);
   EXPECT_NE(csv[0].find("\n250,"), std::string::npos);
   EXPECT_EQ(csv[0], csv[1]);
