@@ -132,9 +132,9 @@ class CpuExec {
     const std::size_t blocks = (n + lanes - 1) / lanes;
     counted(body, [&](const cuda::Integrate<float>& b) {
       const cuda::CycleData<float>& d = b.d;
-      const LaneStep in{d.x[b.parity],        d.contact,         d.trap, d.external, d.x_build,
-                        d.is_particle,        d.x[1 - b.parity], d.v,    *d.params,  d.run->cycle,
-                        rebuild_move2(d.skin)};
+      const LaneStep in{d.x[b.parity], d.contact,         d.trap, d.external, d.x_build,
+                        d.is_particle, d.x[1 - b.parity], d.v,    *d.params,  d.run->cycle,
+                        d.build->move2};
       bool rebuild = false;
 #pragma omp for schedule(static)
       for (std::size_t s = 0; s < blocks; ++s) {
@@ -154,7 +154,8 @@ class CpuExec {
 
   // ListRow's rows, stored one after another and each in full (the device's rows, a fixed
   // number of entries apart, would waste the caches here): each thread lists a contiguous range
-  // of rows into its own buffer, and the buffers are joined in row order.
+  // of rows into its own buffer, and the buffers are joined in row order. Counts what ListRow
+  // counts for the skin's tuning.
   void list_rows(std::size_t members, const cuda::ListRow<R>& body) {
     const ListSource<R> source = cuda::list_source(body.d);
     std::uint32_t* count = body.d.row_count;
@@ -172,7 +173,8 @@ class CpuExec {
 #pragma omp critical(tsg_cpu_list_failed)
       if (!failed) failed = std::current_exception();
     };
-#pragma omp parallel num_threads(threads_)
+    unsigned long long tested = 0;
+#pragma omp parallel num_threads(threads_) reduction(+ : tested)
     {
       const std::size_t t = std::size_t(omp_get_thread_num());
       const std::size_t team = std::size_t(omp_get_num_threads());
@@ -185,7 +187,7 @@ class CpuExec {
         for (std::size_t k = k0; k < k1; ++k) {
           row_start_[k] = std::uint32_t(out.node.size());  // in the buffer; made global below
           if (out.node.size() > mine) throw std::bad_alloc();
-          for_each_listed(source, std::uint32_t(k), [&](std::uint32_t node, R touch) {
+          tested += for_each_listed(source, std::uint32_t(k), [&](std::uint32_t node, R touch) {
             out.node.push_back(node);
             out.touch.push_back(touch);
           });
@@ -218,6 +220,10 @@ class CpuExec {
         std::copy(out.node.begin(), out.node.end(), row_node_.begin() + std::ptrdiff_t(base));
         std::copy(out.touch.begin(), out.touch.end(), row_touch_.begin() + std::ptrdiff_t(base));
       }
+    }
+    if (!body.always && !failed) {
+      body.d.build->candidates += tested;
+      body.d.build->listed += row_start_[members];
     }
     if (failed) {
       try {

@@ -17,12 +17,12 @@ namespace tsg {
 // tests compare with the reference backend to separate algorithm errors from float rounding.
 // threads = 0 uses all available cores, or one for systems too small to gain from more
 // (automatic_threads in cpu.cpp). Contacts come from a Verlet neighbour list with the
-// given skin (diameters), rebuilt when a particle has moved 0.45 skin (core/neighbour_list.h).
-// lanes = false keeps to the node-by-node code even where the processor has AVX-512 (the tests
-// run both).
-inline constexpr double default_skin = 0.8;
+// given skin (diameters; tuned_skin: it tunes itself, core/neighbour_list.h's SkinTuner),
+// rebuilt when a particle has moved 0.45 skin. lanes = false keeps to the node-by-node code even
+// where the processor has AVX-512 (the tests run both).
+inline constexpr double tuned_skin = 0;
 template <class R>
-std::unique_ptr<Backend> make_cpu_backend(int threads = 0, double skin = default_skin,
+std::unique_ptr<Backend> make_cpu_backend(int threads = 0, double skin = tuned_skin,
                                           bool lanes = true);
 
 }  // namespace tsg

@@ -12,8 +12,9 @@
 namespace tsg {
 
 struct BackendOptions {
-  int threads = 0;             // cpu: OpenMP threads, 0 = all cores
-  double skin = default_skin;  // cpu: neighbour-list skin, diameters (speed, not results)
+  int threads = 0;           // cpu: OpenMP threads, 0 = all cores
+  double skin = tuned_skin;  // cpu, cuda: neighbour-list skin, diameters, or 0: tuned (speed,
+                             // not results)
 };
 
 // Names of the backends built into this program, the reference first.

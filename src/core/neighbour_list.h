@@ -37,12 +37,76 @@ TSG_HD R rebuild_move2(R skin) {
   return trigger * trigger;
 }
 
-// Whether a particle that moved by `moved` since the build calls for a rebuild (a move that is
-// not a number does).
+// Whether a particle that moved by `moved` since the build calls for a rebuild, `move2` being
+// rebuild_move2 of the list's skin (a move that is not a number does).
 template <class R>
-TSG_HD bool calls_for_rebuild(Vec3<R> moved, R skin) {
-  return !(dot(moved, moved) < rebuild_move2(skin));
+TSG_HD bool calls_for_rebuild(Vec3<R> moved, R move2) {
+  return !(dot(moved, moved) < move2);
 }
+
+// The skin that tunes itself (a backend's skin 0, the default). Which skin is fastest depends on
+// the system: Brownian chains, whose particles wander freely, want a thin one (a thicker one
+// lists more pairs and is rebuilt barely less often); tensegrity filaments, whose particles
+// jiggle about their anchors, a thick one (mt_swarm_512: a list lives 13 cycles at skin 0.8,
+// 127 at 1.6; docs/performance.md). Each list's cost per cycle of its life is counted (not
+// timed, so that a system gives the same skins, and so the same lists, on any machine and
+// thread count): (build_cost_per_member x members + the candidates its build tested) / its
+// cycles + listed_cost x the pairs it holds (the contact step tests each every cycle). The
+// tuner searches the skins a factor `step` apart, upwards from where it stands and then
+// downwards from the best, each way until `patience` lists in a row cost more than the best,
+// stays at the best for `settled_lists` lists, and searches again (the system may change). The
+// first search waits until the lists have lived `warmup_cycles`: a system set up at rest or
+// overlapping first lives through a transient whose lists say little of its skin. Nor does it
+// thicken a skin whose list holds `most_listed_per_member` pairs per member (memory).
+struct SkinTuner {
+  static constexpr double step = 1.25, least = 0.1, most = 3.0;  // skins in diameters
+  // Measured on mt_swarm_512 (docs/performance.md): the cost of a build per member (cells,
+  // sort, the 27 cells' ranges) and of a listed pair per cycle, in candidate tests.
+  static constexpr double build_cost_per_member = 6, listed_cost = 0.125;
+  static constexpr int patience = 2;
+  static constexpr unsigned settled_lists = 64;
+  static constexpr double warmup_cycles = 200, most_listed_per_member = 32;
+  double skin = 0.8;                       // the current list's
+  double best_skin = 0.8, best_cost = -1;  // of this search (< 0: nothing measured yet)
+  double lived = 0;                        // cycles, all lists together
+  int direction = 0;                       // searching up (+1) or down (-1), or settled (0)
+  int worse = 0;                           // lists in a row that cost more than the best
+  unsigned settled = settled_lists - 1;    // lists since the last search ended
+
+  TSG_HD void list_ended(std::uint64_t cycles, std::uint64_t members, std::uint64_t candidates,
+                         std::uint64_t listed) {
+    if (cycles == 0) return;  // rebuilt at once (a move between runs): says nothing of the skin
+    const double cost = (build_cost_per_member * double(members) + double(candidates)) /
+                            double(cycles) +
+                        listed_cost * double(listed);
+    lived += double(cycles);
+    if (direction == 0) {
+      if (lived < warmup_cycles || ++settled < settled_lists) return;
+      direction = 1;  // search again, from this list's cost
+      best_cost = -1;
+    }
+    if (best_cost < 0 || cost < best_cost) {
+      best_cost = cost;
+      best_skin = skin;
+      worse = 0;
+    } else {
+      ++worse;
+    }
+    const double next = direction > 0 ? skin * step : skin / step;
+    const bool crowded = direction > 0 && double(listed) > most_listed_per_member * double(members);
+    if (worse < patience && next >= least && next <= most && !crowded) {
+      skin = next;
+    } else if (direction > 0 && best_skin / step >= least) {
+      direction = -1;  // then downwards from the best
+      worse = 0;
+      skin = best_skin / step;
+    } else {
+      direction = 0;
+      settled = 0;
+      skin = best_skin;
+    }
+  }
+};
 
 // Whether row k (particle node i) lists sorted member s (node j) once within reach: not itself,
 // not when both are fixed (neither would move), not when bonded if bonded pairs are excluded.
@@ -72,20 +136,24 @@ struct ListSource {
   }
 };
 
-// Calls f(node, sum of radii) for each neighbour row k lists, in cell order.
+// Calls f(node, sum of radii) for each neighbour row k lists, in cell order; returns how many
+// candidates (members of the 27 cells) it tested.
 template <class R, class F>
-TSG_HD void for_each_listed(const ListSource<R>& src, std::uint32_t k, F&& f) {
+TSG_HD std::uint32_t for_each_listed(const ListSource<R>& src, std::uint32_t k, F&& f) {
   const SortedParticle<R> p = src.sorted[k];
   std::int32_t c[3];
   src.grid.coords(p.x, c);
+  std::uint32_t tested = 0;
   for_each_neighbour_range(src.grid, src.cell_start, c,
                            [&](std::uint32_t first, std::uint32_t last) {
+                             tested += last - first;
                              for (std::uint32_t s = first; s < last; ++s) {
                                const SortedParticle<R> q = src.sorted[s];
                                if (within_reach(p.x, p.r, q.x, q.r, src.skin) && src.listed(k, s))
                                  f(src.sorted_node[s], p.r + q.r);
                              }
                            });
+  return tested;
 }
 
 }  // namespace tsg

@@ -31,7 +31,7 @@ inline std::vector<BackendCase> all_backends() {
   cases.push_back({"cpu_1_thread", [] { return make_cpu_backend<float>(1); }, ""});
   cases.push_back({"cpu_2_threads", [] { return make_cpu_backend<float>(2); }, ""});
   cases.push_back(
-      {"cpu_without_lanes", [] { return make_cpu_backend<float>(1, default_skin, false); }, ""});
+      {"cpu_without_lanes", [] { return make_cpu_backend<float>(1, tuned_skin, false); }, ""});
   cases.push_back({"cuda_bodies_on_host", [] { return make_cuda_bodies_on_host<float>(); }, ""});
   cases.push_back(
       {"cuda_bodies_on_host_double", [] { return make_cuda_bodies_on_host<double>(); }, ""});

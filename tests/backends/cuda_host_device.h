@@ -36,7 +36,7 @@ struct SerialExec {
 
 template <class R>
 std::unique_ptr<Backend> make_cuda_bodies_on_host(
-    std::uint32_t row_capacity = cuda::initial_row_capacity, double skin = default_skin) {
+    std::uint32_t row_capacity = cuda::initial_row_capacity, double skin = tuned_skin) {
   return std::make_unique<cuda::ResidentBackend<R, HostDevice<SerialExec>>>(
       HostDevice<SerialExec>(SerialExec{}, "host"), "cuda bodies on the host", skin, row_capacity);
 }

@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "interact/haptic_device.h"
 #include "model/chain_swarm.h"
+#include "scene/scene.h"
 #include "session/hands_run.h"
 
 namespace tsg::test {
@@ -67,9 +68,57 @@ TEST(CudaBodies, ReproduceTheCpuBackendBitForBit) {
     ASSERT_EQ(bodies.reactions.size(), 3u);
     EXPECT_EQ(std::memcmp(cpu.reactions.data(), bodies.reactions.data(), 3 * sizeof(Vec3d)), 0);
     // and the cpu backend's node-by-node code (what a processor without AVX-512 runs) too
-    const Outcome rows = run_swarm(make_cpu_backend<float>(1, default_skin, false), exclude);
+    const Outcome rows = run_swarm(make_cpu_backend<float>(1, tuned_skin, false), exclude);
     EXPECT_TRUE(bitwise_equal(rows.state, bodies.state)) << "exclude bonded " << exclude;
   }
+}
+
+// The skin that tunes itself (core/neighbour_list.h) counts what it weighs, so it takes the same
+// skins, and so builds the same lists, on every executor and thread count: tensegrity filaments
+// through the tuner's warm-up and searches, bit for bit. It thickens their skin, as it should
+// for filaments (mt_swarm_512: docs/performance.md): a quarter fewer builds than the fixed 0.8
+// at the least (measured: 19 against 31).
+TEST(CudaBodies, TheTunedSkinIsTheSameOnEveryExecutorAndThickensAFilamentsSkin) {
+  const Scene scene = parse_scene(R"(
+[units]
+preset = "microtubule"
+[environment]
+drag = 0.05
+temperature = 1e-4
+[[object]]
+name = "mt"
+type = "tensegrity"
+n_sections = 4
+section_length = 10
+placement = "random"
+count = 16
+box_min = [0, 0, 0]
+box_max = [40, 40, 40]
+placement_seed = 7
+)",
+                                  "swarm.toml");
+  struct Outcome {
+    NodeState state;
+    RunReport report;
+  };
+  auto run = [&](std::unique_ptr<Backend> backend) {
+    Simulation sim(scene.system, std::move(backend), scene.environment);
+    RunReport r = sim.run(700);
+    const RunReport more = sim.run(700);  // a second run goes on with the tuner's state
+    r.neighbour_list_builds += more.neighbour_list_builds;
+    return Outcome{sim.state(), r};
+  };
+  const Outcome one = run(make_cpu_backend<float>(1));
+  const Outcome two = run(make_cpu_backend<float>(2));
+  const Outcome bodies = run(make_cuda_bodies_on_host<float>());
+  const Outcome fixed = run(make_cpu_backend<float>(1, 0.8));
+  EXPECT_EQ(one.report.neighbour_list_builds, two.report.neighbour_list_builds);
+  EXPECT_EQ(one.report.neighbour_list_builds, bodies.report.neighbour_list_builds);
+  EXPECT_TRUE(bitwise_equal(one.state, two.state));
+  EXPECT_TRUE(bitwise_equal(one.state, bodies.state));
+  EXPECT_LT(4 * one.report.neighbour_list_builds, 3 * fixed.report.neighbour_list_builds)
+      << one.report.neighbour_list_builds << " builds tuned, " << fixed.report.neighbour_list_builds
+      << " at 0.8";
 }
 
 // A recorded hand pushing and one pinching (kinematic hand particles moved every frame, their

@@ -135,20 +135,22 @@ TEST(NeighbourList, AnySkinGivesTheReferenceResult) {
   env.drag = 0.01;
   Simulation ref(scene.system, make_reference_backend(), env);
   ref.run(60);
-  for (double skin : {0.05, 0.8, 3.0}) {
+  for (double skin : {0.05, 0.8, 3.0, tuned_skin}) {
     Simulation sim(scene.system, make_cpu_backend<double>(2, skin), env);
     const RunReport r = sim.run(60);
     // The bullet moves more than 0.45 skin for every skin, so each list is rebuilt mid-run.
-    EXPECT_GT(r.neighbour_list_builds, skin < 0.1 ? 30u : 1u) << "skin " << skin;
+    EXPECT_GT(r.neighbour_list_builds, skin == tuned_skin || skin > 0.1 ? 1u : 30u)
+        << "skin " << skin;
     const Deviation d = deviation(ref.state(), sim.state());
     EXPECT_LT(d.position, 1e-9) << "skin " << skin;
   }
   EXPECT_GT(ref.state().position[bullet].x, 1.5) << "the bullet entered the lattice";
 }
 
-TEST(NeighbourList, NonPositiveSkinIsRefused) {
-  EXPECT_THROW(make_cpu_backend<float>(1, 0.0), ParameterError);
+TEST(NeighbourList, ANegativeOrNanSkinIsRefusedAndZeroTunesItself) {
+  EXPECT_THROW(make_cpu_backend<float>(1, -0.5), ParameterError);
   EXPECT_THROW(make_cpu_backend<float>(1, std::nan("")), ParameterError);
+  EXPECT_NO_THROW(make_cpu_backend<float>(1, tuned_skin));
 }
 
 }  // namespace

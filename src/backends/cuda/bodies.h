@@ -24,7 +24,7 @@ namespace tsg::cuda {
 // Marks the neighbour list for a rebuild when particle i, now at x, calls for one.
 template <class R>
 TSG_HD void check_moved(const CycleData<R>& d, std::uint32_t i, Vec3<R> x) {
-  if (calls_for_rebuild(x - d.x_build[i], d.skin)) atomic_set(&d.build->rebuild);
+  if (calls_for_rebuild(x - d.x_build[i], d.build->move2)) atomic_set(&d.build->rebuild);
 }
 
 // Where entry e of neighbour row k is stored: entry-major (a warp's rows side by side), or,
@@ -45,7 +45,8 @@ struct BuildingBody {
   TSG_HD bool active() const { return d.build->building != 0; }
 };
 
-// Decides whether this cycle rebuilds the neighbour list and resets the bounds.
+// Decides whether this cycle rebuilds the neighbour list, resets the bounds and, where the skin
+// tunes itself, gives the new list its skin from the life of the one that ends.
 template <class R>
 struct BeginBuild : RunningBody<R> {
   TSG_HD void operator()(std::uint32_t) const {
@@ -56,6 +57,15 @@ struct BeginBuild : RunningBody<R> {
     b.rebuild = 0;
     run.force_rebuild = 0;
     ++run.builds;
+    if (b.tunes) {
+      if (b.lists > 0)
+        b.tuner.list_ended(run.cycle - b.built_at, this->d.members, b.candidates, b.listed);
+      b.skin = R(b.tuner.skin);
+      b.move2 = rebuild_move2(b.skin);
+    }
+    b.built_at = run.cycle;
+    b.candidates = b.listed = 0;
+    ++b.lists;
     for (int a = 0; a < 3; ++a) {
       b.lo[a] = ordered_key(std::numeric_limits<R>::max());
       b.hi[a] = ordered_key(std::numeric_limits<R>::lowest());
@@ -91,7 +101,7 @@ struct PlanGrid : BuildingBody<R> {
                      from_ordered_key<R>(b.lo[2])};
     const Vec3<R> hi{from_ordered_key<R>(b.hi[0]), from_ordered_key<R>(b.hi[1]),
                      from_ordered_key<R>(b.hi[2])};
-    b.grid = neighbour_list_grid<R>(lo, hi, this->d.max_radius, this->d.skin, this->d.members);
+    b.grid = neighbour_list_grid<R>(lo, hi, this->d.max_radius, b.skin, this->d.members);
     b.excludes_bonded = this->d.params->exclude_bonded;
   }
 };
@@ -160,10 +170,11 @@ template <class R>
 TSG_HD ListSource<R> list_source(const CycleData<R>& d) {
   const BuildState<R>& b = *d.build;
   return {b.grid,          d.cell_start,   d.sorted, d.sorted_node,         d.fixed,
-          d.spring_offset, d.spring_other, d.skin,   b.excludes_bonded != 0};
+          d.spring_offset, d.spring_other, b.skin,   b.excludes_bonded != 0};
 }
 
-// Row k of the neighbour list: its first row_capacity entries and its full length.
+// Row k of the neighbour list: its first row_capacity entries and its full length; a build's
+// rows count the candidates they tested and the pairs they hold (for the skin's tuning).
 template <class R>
 struct ListRow {
   CycleData<R> d;
@@ -171,15 +182,20 @@ struct ListRow {
   TSG_HD bool active() const { return always || d.build->building != 0; }
   TSG_HD void operator()(std::uint32_t k) const {
     std::uint32_t count = 0;
-    for_each_listed(list_source(d), k, [&](std::uint32_t node, R touch) {
-      if (count < d.row_capacity) {
-        d.row_node[row_at(d, k, count)] = node;
-        d.row_touch[row_at(d, k, count)] = touch;
-      }
-      ++count;
-    });
+    const std::uint32_t tested = for_each_listed(list_source(d), k,
+                                                 [&](std::uint32_t node, R touch) {
+                                                   if (count < d.row_capacity) {
+                                                     d.row_node[row_at(d, k, count)] = node;
+                                                     d.row_touch[row_at(d, k, count)] = touch;
+                                                   }
+                                                   ++count;
+                                                 });
     d.row_count[k] = count;
     if (count > d.row_capacity) atomic_max(&d.run->max_row, count);
+    if (!always) {
+      warp_add(&d.build->candidates, tested);
+      warp_add(&d.build->listed, count);
+    }
   }
 };
 

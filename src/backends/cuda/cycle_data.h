@@ -32,6 +32,12 @@ struct BuildState {
   std::uint32_t rebuild = 1;   // a particle moved 0.45 skin since the build (or nothing built)
   std::uint32_t building = 0;  // this cycle rebuilds
   std::uint32_t excludes_bonded = 0;  // the exclusion the list was built with
+  std::uint32_t tunes = 0;            // the skin tunes itself (core/neighbour_list.h)
+  R skin = 0, move2 = 0;              // the list's skin and its rebuild_move2
+  SkinTuner tuner;
+  // The current list: the cycle of its build (its first), the candidates its build tested, the
+  // pairs it holds; and how many lists there were.
+  unsigned long long built_at = 0, candidates = 0, listed = 0, lists = 0;
 };
 
 // Every array of the resident state, as raw pointers (device or host memory alike).
@@ -43,7 +49,7 @@ struct CycleData {
                                          // enumerated again from the cell list when used
   std::uint32_t trap_groups = 0;         // nodes with traps
   std::uint32_t spring_entries = 0;      // of the CSR (two per spring)
-  R max_radius = 0, skin = 0;
+  R max_radius = 0;
   Vec3<R>* x[2] = {};  // positions: x[p] is current at parity p, the cycle writes x[1 - p]
   Vec3<R>* v = nullptr;
   const R* radius = nullptr;

@@ -45,7 +45,7 @@ class ResidentBackend final : public Backend {
         name_(std::move(name)),
         skin_(R(skin)),
         row_capacity_(row_capacity) {
-    require_positive(name_ + " backend: neighbour-list skin", skin);
+    if (skin != 0) require_positive(name_ + " backend: neighbour-list skin (0: tuned)", skin);
   }
 
   std::string name() const override { return name_; }
@@ -109,7 +109,11 @@ class ResidentBackend final : public Backend {
     dev_.zero(sorted_, members_);
     dev_.zero(row_count_, members_);
     allocate_rows();
-    dev_.upload(build_, std::vector<BuildState<R>>(1));
+    BuildState<R> build;
+    build.tunes = skin_ == 0 ? 1 : 0;
+    build.skin = skin_ == 0 ? R(build.tuner.skin) : skin_;
+    build.move2 = rebuild_move2(build.skin);
+    dev_.upload(build_, std::vector<BuildState<R>>{build});
     dev_.zero(run_, 1);
     dev_.zero(params_, 1);
     external_host_.clear();
@@ -303,7 +307,6 @@ class ResidentBackend final : public Backend {
     d.trap_groups = trap_groups_;
     d.spring_entries = spring_entries_;
     d.max_radius = max_radius_;
-    d.skin = skin_;
     d.x[0] = x_[0].data();
     d.x[1] = x_[1].data();
     d.v = v_.data();
