@@ -152,12 +152,13 @@ target_link_libraries(tsg_xr PUBLIC tsg_view tsg_session tsg_interact OpenXR::he
 # The network server (docs/network.md): NanoVer's protocol, WebSocket and MessagePack of our own
 # on POSIX sockets. Nothing below depends on it.
 add_library(tsg_net
+  net/discovery.cpp
   net/msgpack.cpp
   net/nanover.cpp
   net/server.cpp
   net/websocket.cpp)
 target_link_libraries(tsg_net PUBLIC tsg_view tsg_session tsg_scene tsg_io tsg_core
-                      PRIVATE Threads::Threads)
+                      PRIVATE Threads::Threads nlohmann_json::nlohmann_json)
 
 # The mechanics lab's jobs as JSON documents, for the command line and Python alike.
 add_library(tsg_lab

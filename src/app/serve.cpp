@@ -73,6 +73,13 @@ void add_serve_command(CLI::App& app) {
   cmd->add_option("--web", o->serve.web_dir, "Folder of the browser client to serve")
       ->capture_default_str();
   cmd->add_option("--port-file", o->port_file, "Write the port listened on to this file");
+  cmd->add_option("--discovery-port", o->serve.discovery_port,
+                  "UDP port of NanoVer's discovery, where the server is announced twice a second "
+                  "(0: not announced)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--name", o->serve.name,
+                  "Name announced to NanoVer's clients (default: tsg: SCENE)");
   add_json_option(cmd, o->json, "a summary when the server stops");
   cmd->callback([o] {
     if (!o->token_file.empty()) o->serve.token = read_token(o->token_file);

@@ -176,12 +176,27 @@ class Server {
     const Steady::time_point start = Steady::now();
     const double tick_s = 1 / session_.scene().hands.frame_rate_hz;
     const double publish_s = 1 / o_.rate_hz;
-    double next_tick = 0, next_publish = 0;
+    double next_tick = 0, next_publish = 0, next_announce = 0;
+    std::unique_ptr<EssdAnnouncer> announcer;
+    if (o_.discovery_port > 0) {
+      const std::string name = o_.name.empty() ? "tsg: " + scene_.file.filename().string()
+                                               : o_.name;
+      announcer = std::make_unique<EssdAnnouncer>(name, o_.bind, report_.port, o_.discovery_port);
+      for (const EssdTarget& t : announcer->targets())
+        say_("discovery: announced as " + t.address + ":" + std::to_string(report_.port) +
+             " to UDP " + t.broadcast + ":" + std::to_string(o_.discovery_port));
+    } else {
+      next_announce = HUGE_VAL;
+    }
     while (!stop) {
       const double now = seconds_since(start);
-      const double wait = std::max(0.0, std::min(next_tick, next_publish) - now);
+      const double wait = std::max(0.0, std::min({next_tick, next_publish, next_announce}) - now);
       poll_sockets(int(std::ceil(wait * 1000)));
       const double t = seconds_since(start);
+      if (t >= next_announce) {
+        for (const std::string& line : announcer->announce()) say_(line);
+        next_announce = t + EssdAnnouncer::every_s;
+      }
       if (t >= next_tick) {
         tick();
         next_tick = std::max(next_tick + tick_s, t);

@@ -2,8 +2,9 @@
 // WebSocket + MessagePack on one port, frames published at a fixed rate, the shared state
 // (avatars, interactions) relayed, interactions turned into traps, commands (NanoVer's
 // commands/list and playback/*, and ours: tsg/set, tsg/parameters) run between two batches of
-// the simulation; the browser client served over HTTP from the same port. One thread polls
-// every socket; the simulation runs on the viewer's session (its worker) at the scene's pace.
+// the simulation; the browser client served over HTTP from the same port; announced to
+// NanoVer's clients on the networks it listens on (net/discovery.h). One thread polls every
+// socket; the simulation runs on the viewer's session (its worker) at the scene's pace.
 #pragma once
 
 #include <atomic>
@@ -11,6 +12,7 @@
 #include <functional>
 #include <string>
 
+#include "net/discovery.h"
 #include "scene/scene.h"
 
 namespace tsg {
@@ -27,6 +29,8 @@ struct ServeOptions {
   std::string web_dir;                      // the browser client's files (empty: none served)
   bool paused = false;                      // start paused
   std::uint64_t cycles_per_frame = 0;       // 0: the scene's [hands] pace
+  int discovery_port = essd_port;           // NanoVer's discovery (net/discovery.h); 0: none
+  std::string name;                         // announced there (empty: "tsg: " + the scene's file)
 };
 
 struct ServeReport {

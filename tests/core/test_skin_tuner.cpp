@@ -18,10 +18,13 @@ namespace {
 // step with a local minimum below it.
 struct ModelSystem {
   std::uint64_t members = 51200;
-  std::uint64_t life(double skin) const { return std::uint64_t(std::lround(13.0 * std::pow(skin / 0.8, 3.3))); }
+  std::uint64_t life(double skin) const {
+    return std::uint64_t(std::lround(13.0 * std::pow(skin / 0.8, 3.3)));
+  }
   std::uint64_t candidates(double skin) const { return std::uint64_t(members * (8 + 4 * skin)); }
   std::uint64_t listed(double skin) const {
-    return skin < 1.1 ? members / 2 : std::uint64_t(double(members) * (4.0 + 0.05 * skin * skin * skin));
+    return skin < 1.1 ? members / 2
+                      : std::uint64_t(double(members) * (4.0 + 0.05 * skin * skin * skin));
   }
   double cost(double skin) const {
     return (SkinTuner::build_cost_per_member * double(members) + double(candidates(skin))) /

@@ -5,8 +5,10 @@ WebSocket messages, one MessagePack map each, keyed frame / state / command). Lo
 Run by ctest (tests/CMakeLists.txt) with TSG_BINARY and TSG_EXAMPLES_DIR set."""
 
 import asyncio
+import json
 import math
 import os
+import socket
 import struct
 import subprocess
 import sys
@@ -375,6 +377,73 @@ class Security(unittest.TestCase):
         finally:
             server.stop()
 
+
+class Discovery(unittest.TestCase):
+    """NanoVer's Extremely Simple Service Discovery, heard as nanover.essd's DiscoveryClient
+    hears it: a UDP socket on the port, each message one UTF-8 JSON object of at most 1024
+    bytes with name, address, id, essd_version and services."""
+
+    def listen(self):
+        s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        s.bind(("", 0))  # a free port, so that no other server's announcements reach it
+        s.settimeout(TIMEOUT)
+        return s
+
+    def test_a_server_announces_where_nanover_clients_connect(self):
+        listener = self.listen()
+        server = Server("cantilever.toml", "--discovery-port", str(listener.getsockname()[1]),
+                        "--name", "swarm on the lab machine")
+        try:
+            messages, times = [], []
+            while len(messages) < 3:
+                data, _ = listener.recvfrom(4096)
+                self.assertLessEqual(len(data), 1024)
+                messages.append(json.loads(data.decode("utf-8")))
+                times.append(time.time())
+            m = messages[0]
+            self.assertEqual(set(m), {"name", "address", "id", "essd_version", "services"})
+            self.assertEqual(m["name"], "swarm on the lab machine")
+            self.assertEqual(m["address"], "127.0.0.1")  # bound to loopback: announced there
+            self.assertEqual(m["essd_version"].split(".")[0], "1")
+            self.assertEqual(m["services"], {"ws": server.port})
+            self.assertTrue(all(x == m for x in messages), "one identity, every time")
+            self.assertLess(times[2] - times[0], 3.0, "announced twice a second")
+
+            async def check():  # what was announced is where a client finds the scene
+                url = "ws://%s:%d/" % (m["address"], m["services"]["ws"])
+                c = await Client.connect(url)
+                await c.until(lambda: "particle.count" in c.frame, "a frame from the address")
+            run(check())
+        finally:
+            server.stop()
+            listener.close()
+
+    def announced_on_nanovers_port(self, *args, wait=TIMEOUT):
+        """Whether a server started with args is heard on NanoVer's port 54545 within wait
+        seconds (other servers may be announcing there too: only this one's port counts)."""
+        listener = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        listener.bind(("", 54545))
+        server = Server("cantilever.toml", *args)
+        try:
+            deadline = time.time() + wait
+            while time.time() < deadline:
+                listener.settimeout(max(0.01, deadline - time.time()))
+                try:
+                    data, _ = listener.recvfrom(4096)
+                except socket.timeout:
+                    break
+                if json.loads(data.decode("utf-8")).get("services", {}).get("ws") == server.port:
+                    return True
+            return False
+        finally:
+            server.stop()
+            listener.close()
+
+    def test_by_default_on_nanovers_port_and_not_with_port_0(self):
+        self.assertTrue(self.announced_on_nanovers_port())
+        self.assertFalse(self.announced_on_nanovers_port("--discovery-port", "0", wait=2.0))
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)
