@@ -93,6 +93,30 @@ else()
   message(STATUS "cuda backend: off (TSG_CUDA=OFF)")
 endif()
 
+# The lammps backend (docs/mpi.md), built when CMake finds LAMMPS's library and MPI (Debian:
+# liblammps-dev, libopenmpi-dev); -DTSG_LAMMPS=OFF builds without it. Not in the sanitizer builds:
+# Open MPI's allocations at MPI_Init are reported as leaks (LeakSanitizer) and its progress
+# threads as races (ThreadSanitizer); the release build runs its tests.
+option(TSG_LAMMPS "Build the lammps backend when LAMMPS and MPI are found" ON)
+if(TSG_LAMMPS AND NOT TSG_SANITIZE)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    find_package(LAMMPS CONFIG QUIET)
+  endif()
+  if(MPI_CXX_FOUND AND LAMMPS_FOUND)
+    set(TSG_HAVE_LAMMPS ON)
+    message(STATUS "lammps backend: on (LAMMPS ${LAMMPS_VERSION}, MPI ${MPI_CXX_VERSION}, ${MPIEXEC_EXECUTABLE})")
+  elseif(NOT MPI_CXX_FOUND)
+    message(STATUS "lammps backend: off (no MPI found: apt-get install libopenmpi-dev openmpi-bin)")
+  else()
+    message(STATUS "lammps backend: off (no LAMMPS library found: apt-get install liblammps-dev)")
+  endif()
+elseif(TSG_LAMMPS)
+  message(STATUS "lammps backend: off (not in the sanitizer builds)")
+else()
+  message(STATUS "lammps backend: off (TSG_LAMMPS=OFF)")
+endif()
+
 # The Python module `tensegrity` (docs/python.md): pybind11 and numpy from Debian, for Debian's
 # python3 (/usr/bin/python3 where it exists, so that a Python of one's own on PATH is not
 # taken). Not in the sanitizer builds: an instrumented module cannot load into an uninstrumented

@@ -34,6 +34,27 @@ if(TSG_HAVE_CUDA)
   target_link_libraries(tsg_backends PRIVATE CUDA::cudart_static)
 endif()
 
+if(TSG_HAVE_LAMMPS)
+  # LAMMPS's headers include fmt/format.h, which Debian does not ship for them:
+  # backends/lammps/compat declares the little they name (its first include folder).
+  add_library(tsg_lammps STATIC
+    backends/lammps/bond_tsg_spring.cpp
+    backends/lammps/collective.cpp
+    backends/lammps/fix_tsg_springs.cpp
+    backends/lammps/fix_tsg_update.cpp
+    backends/lammps/instance.cpp
+    backends/lammps/lammps_backend.cpp
+    backends/lammps/pair_tsg_contact.cpp
+    backends/lammps/ranks.cpp
+    backends/lammps/screen.cpp)
+  target_include_directories(tsg_lammps BEFORE PRIVATE
+                             ${CMAKE_CURRENT_SOURCE_DIR}/backends/lammps/compat)
+  target_link_libraries(tsg_lammps PUBLIC tsg_core PRIVATE LAMMPS::lammps MPI::MPI_CXX)
+  target_sources(tsg_backends PRIVATE backends/lammps.h)
+  target_compile_definitions(tsg_backends PUBLIC TSG_HAVE_LAMMPS)
+  target_link_libraries(tsg_backends PUBLIC tsg_lammps)
+endif()
+
 add_library(tsg_model
   model/centre_line.cpp
   model/chain_swarm.cpp

@@ -46,9 +46,23 @@ tsg_test(tsg_backend_tests
   backends/test_cuda_bodies.cpp
   backends/test_overdamped.cpp
   backends/test_parity.cpp
-  backends/test_cpu_lanes.cpp)
+  backends/test_cpu_lanes.cpp
+  backends/test_lammps_ranks.cpp)
 target_compile_definitions(tsg_backend_tests PRIVATE
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+# The lammps backend on 2 ranks (2 cores, oversubscribed where there are fewer): its suites of
+# the program above, and 1 against 2 ranks (test_lammps_ranks.cpp). Open MPI refuses root
+# unless told (CI's containers run as root).
+if(TSG_HAVE_LAMMPS)
+  add_test(NAME lammps_2_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
+                   $<TARGET_FILE:tsg_backend_tests> --gtest_filter=*/lammps:*Lammps*)
+  add_test(NAME lammps_2_ranks_run
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/backends/lammps_ranks_run.sh $<TARGET_FILE:tsg>
+                   ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/cantilever.toml)
+  set_tests_properties(lammps_2_ranks lammps_2_ranks_run PROPERTIES PROCESSORS 2 ENVIRONMENT
+                       "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
 
 tsg_test(tsg_app_tests
   app/test_cli.cpp)

@@ -63,6 +63,8 @@ void refuse_wrapped_counts(CLI::App& app) {
 
 int main(int argc, char** argv) {
   passive_openmp_for_shared_cores(argc, argv);
+  // Under mpirun rank 0 runs the job; the other ranks serve its lammps backends (docs/mpi.md).
+  if (const std::optional<int> status = tsg::join_ranks()) return *status;
   CLI::App app{"Tensegrity: interactive simulation of large biomolecules as tensegrity objects",
                "tsg"};
   app.set_version_flag("--version", "tsg " TSG_VERSION);

@@ -22,7 +22,8 @@ struct RunStatus {
   std::uint64_t contacts = 0;               // touching particle pairs, summed over the cycles
   std::uint64_t capped_contacts = 0;        // of those, the ones whose force hit the cap
   std::uint64_t neighbour_list_builds = 0;  // backends with a neighbour list: its rebuilds
-  std::uint32_t bad_node = no_node;         // first node whose state became NaN/Inf (run stopped)
+  std::uint32_t bad_node = no_node;         // first node whose state became NaN/Inf (run stopped;
+                                     // lammps: or ran beyond 1e6 diameters, which it cannot bin)
 };
 
 // Time spent in one step of the cycle (a kernel), over the runs since the backend was made.

@@ -149,7 +149,7 @@ RunReport Simulation::run(std::uint64_t cycles) {
   if (s.bad_node != RunStatus::no_node) {
     const std::uint64_t bad_cycle = cycle_ - 1;
     throw NumericalError("the simulation became unstable: node " + std::to_string(s.bad_node) +
-                             " has a non-finite position or velocity after cycle " +
+                             " has a non-finite (or runaway) position or velocity after cycle " +
                              std::to_string(bad_cycle) +
                              " (spring constants, collision strength or forces too large "
                              "for this drag; see docs/model.md, stability)",

@@ -22,6 +22,7 @@ class Overdamped : public testing::TestWithParam<BackendCase> {
   void SetUp() override {
     TSG_SKIP_IF_UNAVAILABLE(GetParam());
     if (GetParam().label == "cuda") GTEST_SKIP() << "the overdamped step runs on the host";
+    if (GetParam().label == "lammps") GTEST_SKIP() << "the lammps backend refuses it (below)";
   }
   Simulation simulate(System s, Environment env) {
     return Simulation(std::move(s), GetParam().make(), env);
@@ -137,6 +138,23 @@ TEST(OverdampedOnCuda, RefusesWithTheBackendsThatRunIt) {
   s.nodes.add(NodeKind::particle, {}, 0.5);
   Simulation sim(s, cuda->make(), liquid(1e-3, 0));
   EXPECT_THROW(sim.run(1), ParameterError);
+}
+
+// So does the lammps backend (its implicit solve is not distributed over ranks).
+TEST(OverdampedOnLammps, RefusesNamingWhatIsUnsupported) {
+  const std::vector<std::string> names = backend_names();
+  if (std::find(names.begin(), names.end(), "lammps") == names.end())
+    GTEST_SKIP() << "this build has no lammps backend";
+  System s;
+  s.nodes.add(NodeKind::particle, {}, 0.5);
+  Simulation sim(s, make_backend("lammps"), liquid(1e-3, 0));
+  try {
+    sim.run(1);
+    ADD_FAILURE() << "the overdamped dynamics ran on lammps";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("overdamped"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lammps"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace tsg::test

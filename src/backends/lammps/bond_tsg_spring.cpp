@@ -1,0 +1,69 @@
+#include "backends/lammps/bond_tsg_spring.h"
+
+#include <cmath>
+
+#include "atom.h"
+#include "core/physics.h"
+#include "memory.h"
+#include "neighbor.h"
+
+namespace tsg::lammps {
+
+BondTsgSpring::BondTsgSpring(LAMMPS_NS::LAMMPS* lmp) : Bond(lmp) { writedata = 0; }
+
+BondTsgSpring::~BondTsgSpring() {
+  if (allocated) memory->destroy(setflag);
+}
+
+void BondTsgSpring::set_springs(const std::vector<Spring>& springs) {
+  rest_.resize(springs.size());
+  k_.resize(springs.size());
+  for (std::size_t s = 0; s < springs.size(); ++s) {
+    rest_[s] = springs[s].rest;
+    k_[s] = 0.5 * (springs[s].k_a + springs[s].k_b);
+  }
+}
+
+void BondTsgSpring::compute(int eflag, int vflag) {
+  ev_init(eflag, vflag);
+  double** x = atom->x;
+  double** f = atom->f;
+  const int nlocal = atom->nlocal;
+  for (int n = 0; n < neighbor->nbondlist; ++n) {
+    const int* bond = neighbor->bondlist[n];
+    const int a = bond[0], b = bond[1];
+    const std::size_t s = std::size_t(bond[2] - 1);
+    const Vec3d fa = spring_force(Vec3d{x[a][0], x[a][1], x[a][2]},
+                                  Vec3d{x[b][0], x[b][1], x[b][2]}, rest_[s], k_[s]);
+    if (a < nlocal) {
+      f[a][0] += fa.x;
+      f[a][1] += fa.y;
+      f[a][2] += fa.z;
+    }
+    if (b < nlocal) {
+      f[b][0] -= fa.x;
+      f[b][1] -= fa.y;
+      f[b][2] -= fa.z;
+    }
+  }
+}
+
+// `bond_coeff *`: every type, from set_springs.
+void BondTsgSpring::coeff(int, char**) {
+  if (!allocated) {
+    allocated = 1;
+    memory->create(setflag, atom->nbondtypes + 1, "bond:setflag");
+  }
+  for (int t = 0; t <= atom->nbondtypes; ++t) setflag[t] = t > 0;
+}
+
+double BondTsgSpring::equilibrium_distance(int type) { return rest_[std::size_t(type - 1)]; }
+
+double BondTsgSpring::single(int type, double rsq, int, int, double& fforce) {
+  const double r = std::sqrt(rsq), k = k_[std::size_t(type - 1)],
+               rest = rest_[std::size_t(type - 1)];
+  fforce = r > 0 ? -k * (r - rest) / r : 0;
+  return 0.5 * k * (r - rest) * (r - rest);
+}
+
+}  // namespace tsg::lammps

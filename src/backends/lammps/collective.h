@@ -1,0 +1,61 @@
+// What every rank of a lammps backend's communicator must be told, and how: the payloads of the
+// backend's calls, each shared from rank 0 by MPI_Bcast (`share`, called by every rank: rank 0's
+// value is sent, the others' overwritten). Under `mpirun tsg ...` only rank 0 runs the job; the
+// other ranks wait in `serve_ranks` for a Header naming the call, then take its payload.
+#pragma once
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "backends/lammps/pair_tsg_contact.h"
+#include "core/backend.h"
+#include "core/cycle_constants.h"
+
+namespace tsg::lammps {
+
+enum class Call : std::int32_t {
+  make,
+  load,
+  set_external,
+  move_fixed,
+  update_springs,
+  run,
+  state,
+  destroy,
+  quit
+};
+
+struct Header {
+  Call call = Call::quit;
+  std::int32_t instance = 0;  // which backend of rank 0
+  double skin = 0;            // Call::make
+};
+
+// What an instance needs to load a system that rank 0 has written as a LAMMPS data file.
+struct LoadData {
+  std::string data_file;            // on rank 0
+  std::vector<AtomClass> classes;   // atom type - 1
+  std::vector<Spring> springs;      // bond type - 1
+  std::vector<std::uint8_t> fixed;  // per node
+  double ghost_cutoff = 0, sort_bin = 0;
+  std::uint64_t nodes = 0;
+};
+
+struct RunRequest {
+  CycleConstants<double> constants;
+  double collision_strength = 0, contact_force_cap = 0;
+  std::uint8_t exclude_bonded_contacts = 1;
+  std::uint64_t first_cycle = 0, cycles = 0;
+};
+
+void share(Header& h, MPI_Comm comm);
+void share(LoadData& d, MPI_Comm comm);
+void share(RunRequest& r, MPI_Comm comm);
+void share(ExternalForces& e, MPI_Comm comm);
+void share(std::vector<KinematicMove>& moves, MPI_Comm comm);
+void share(std::vector<Spring>& springs, MPI_Comm comm);
+
+}  // namespace tsg::lammps

@@ -1,0 +1,168 @@
+#include "backends/lammps/instance.h"
+
+#include <algorithm>
+#include <climits>
+#include <cstdio>
+#include <filesystem>
+
+#include "atom.h"
+#include "backends/lammps/bond_tsg_spring.h"
+#include "backends/lammps/fix_tsg_springs.h"
+#include "backends/lammps/fix_tsg_update.h"
+#include "backends/lammps/screen.h"
+#include "force.h"
+#include "lammps.h"
+#include "library.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "timer.h"
+#include "update.h"
+
+namespace tsg::lammps {
+namespace {
+
+using LAMMPS_NS::LAMMPS;
+
+template <class T>
+LAMMPS_NS::Fix* make_fix(LAMMPS* lmp, int narg, char** arg) {
+  return new T(lmp, narg, arg);
+}
+LAMMPS_NS::Pair* make_contact_pair(LAMMPS* lmp) { return new PairTsgContact(lmp); }
+LAMMPS_NS::Bond* make_spring_bond(LAMMPS* lmp) { return new BondTsgSpring(lmp); }
+
+void register_styles(LAMMPS* lmp) {
+  (*lmp->modify->fix_map)["tsg/springs"] = &make_fix<FixTsgSprings>;
+  (*lmp->modify->fix_map)["tsg/update"] = &make_fix<FixTsgUpdate>;
+  (*lmp->force->pair_map)["tsg/contact"] = &make_contact_pair;
+  (*lmp->force->bond_map)["tsg/spring"] = &make_spring_bond;
+}
+
+std::string number17(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+Instance::Instance(MPI_Comm comm, double skin) : comm_(comm), skin_(skin) {}
+
+Instance::~Instance() { delete lmp_; }
+
+void Instance::command(const std::string& c) { lammps_command(lmp_, c.c_str()); }
+
+void Instance::load(const LoadData& d) {
+  delete lmp_;
+  lmp_ = nullptr;
+  bond_ = nullptr;
+  nodes_ = d.nodes;
+  int rank = 0;
+  MPI_Comm_rank(comm_, &rank);
+  const char* args[] = {"tsg", "-screen", "none", "-log", "none", "-nocite", nullptr};
+  lmp_ = new LAMMPS(6, const_cast<char**>(args), comm_);
+  if (rank == 0) lmp_->screen = errors_and_warnings_to_stderr();
+  register_styles(lmp_);
+  exclude_bonded_ = true;
+  command("units lj");
+  command("atom_style bond");
+  command("atom_modify map yes sort 1000 " + number17(d.sort_bin));
+  command("boundary m m m");
+  command("newton off");  // every style adds forces to the atoms its rank owns
+  command("comm_modify cutoff " + number17(d.ghost_cutoff));
+  command("neighbor " + number17(skin_) + " bin");
+  command("neigh_modify delay 0 every 1 check yes");
+  if (!d.springs.empty()) command("bond_style tsg/spring");
+  command("special_bonds lj/coul 0.0 1.0 1.0");
+  command("read_data " + d.data_file);
+  if (rank == 0) std::filesystem::remove(d.data_file);
+  command("pair_style tsg/contact");
+  pair_ = static_cast<PairTsgContact*>(lmp_->force->pair);
+  pair_->set_classes(d.classes);
+  command("pair_coeff * *");
+  if (!d.springs.empty()) {
+    bond_ = static_cast<BondTsgSpring*>(lmp_->force->bond);
+    bond_->set_springs(d.springs);
+    command("bond_coeff *");
+  }
+  command("fix tsg_springs all tsg/springs");
+  command("fix tsg_update all tsg/update");
+  springs_fix_ = static_cast<FixTsgSprings*>(
+      lmp_->modify->fix[lmp_->modify->find_fix("tsg_springs")]);
+  update_fix_ = static_cast<FixTsgUpdate*>(lmp_->modify->fix[lmp_->modify->find_fix("tsg_update")]);
+  springs_fix_->set_springs(d.springs);
+  update_fix_->set_fixed(d.fixed);
+  command("thermo_style custom step");
+  command("thermo 0");
+  times_ = {{"contacts (pair tsg/contact)"},
+            {"springs (bond tsg/spring)"},
+            {"neighbour lists"},
+            {"communication"},
+            {"update and non-reciprocal springs (fixes)"}};
+}
+
+void Instance::set_external(const ExternalForces& external) { update_fix_->set_external(external); }
+
+void Instance::move_fixed(const std::vector<KinematicMove>& moves) {
+  if (moves.empty()) return;
+  std::vector<int> ids;
+  std::vector<double> x, v;
+  for (const KinematicMove& m : moves) {
+    ids.push_back(int(m.node) + 1);
+    x.insert(x.end(), {m.position.x, m.position.y, m.position.z});
+    v.insert(v.end(), {m.velocity.x, m.velocity.y, m.velocity.z});
+  }
+  lammps_scatter_atoms_subset(lmp_, const_cast<char*>("x"), 1, 3, int(ids.size()), ids.data(),
+                              x.data());
+  lammps_scatter_atoms_subset(lmp_, const_cast<char*>("v"), 1, 3, int(ids.size()), ids.data(),
+                              v.data());
+}
+
+void Instance::update_springs(const std::vector<Spring>& springs) {
+  springs_fix_->set_springs(springs);
+  if (bond_) bond_->set_springs(springs);
+}
+
+RunResult Instance::run(const RunRequest& r) {
+  RunResult result;
+  RunStatus& status = result.status;
+  if (r.exclude_bonded_contacts != exclude_bonded_) {
+    exclude_bonded_ = r.exclude_bonded_contacts;
+    command(std::string("special_bonds lj/coul ") + (exclude_bonded_ ? "0.0" : "1.0") + " 1.0 1.0");
+  }
+  pair_->set_environment(r.collision_strength, r.contact_force_cap);
+  update_fix_->start(r.constants, r.first_cycle);
+  const LAMMPS_NS::bigint first_step = lmp_->update->ntimestep;
+  const LAMMPS_NS::bigint builds = lmp_->neighbor->ncalls;
+  for (std::uint64_t left = r.cycles; left > 0 && status.bad_node == RunStatus::no_node;) {
+    const std::uint64_t n = std::min<std::uint64_t>(left, INT_MAX / 2);  // LAMMPS's int steps
+    command("run " + std::to_string(n) + " post no");
+    lmp_->timer->reset_timeout();
+    const LAMMPS_NS::Timer::ttype category[] = {LAMMPS_NS::Timer::PAIR, LAMMPS_NS::Timer::BOND,
+                                                LAMMPS_NS::Timer::NEIGH, LAMMPS_NS::Timer::COMM,
+                                                LAMMPS_NS::Timer::MODIFY};
+    for (std::size_t k = 0; k < times_.size(); ++k) {
+      times_[k].launches += std::uint64_t(lmp_->update->nsteps);
+      times_[k].seconds += lmp_->timer->get_wall(category[k]);
+    }
+    times_[3].bytes_per_launch = 24.0 * lmp_->atom->nghost;
+    status.bad_node = update_fix_->bad_node();
+    left -= n;
+  }
+  status.cycles_done = std::uint64_t(lmp_->update->ntimestep - first_step);
+  status.neighbour_list_builds = std::uint64_t(lmp_->neighbor->ncalls - builds);
+  std::uint64_t counts[2] = {0, 0}, sums[2] = {0, 0};
+  pair_->take_counts(counts[0], counts[1]);
+  MPI_Allreduce(counts, sums, 2, MPI_UINT64_T, MPI_SUM, comm_);
+  status.contacts = sums[0];
+  status.capped_contacts = sums[1];
+  result.reactions = update_fix_->reactions();
+  return result;
+}
+
+std::vector<Vec3d> Instance::gather(const char* name) const {
+  std::vector<Vec3d> out(nodes_);
+  if (nodes_ > 0) lammps_gather_atoms(lmp_, const_cast<char*>(name), 1, 3, out.data());
+  return out;
+}
+
+}  // namespace tsg::lammps

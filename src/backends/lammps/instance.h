@@ -1,0 +1,63 @@
+// One LAMMPS on one communicator with the styles of backends/lammps/ (our fixes, bond and pair
+// styles registered in its style maps, as its own factory does: Debian's LAMMPS loads no
+// plugins). Every rank of the communicator makes the same calls in the same order; rank 0 alone
+// reads the data file. The lammps backend (lammps_backend.cpp) drives it.
+#pragma once
+
+#include <mpi.h>
+
+#include <vector>
+
+#include "backends/lammps/collective.h"
+
+namespace LAMMPS_NS {
+class LAMMPS;
+}
+
+namespace tsg::lammps {
+
+class BondTsgSpring;
+class FixTsgSprings;
+class FixTsgUpdate;
+
+struct RunResult {
+  RunStatus status;
+  std::vector<Vec3d> reactions;  // per fixed node, summed over the ranks
+};
+
+class Instance {
+ public:
+  Instance(MPI_Comm comm, double skin);
+  ~Instance();
+  Instance(const Instance&) = delete;
+  Instance& operator=(const Instance&) = delete;
+
+  void load(const LoadData& d);
+  void set_external(const ExternalForces& external);
+  void move_fixed(const std::vector<KinematicMove>& moves);
+  void update_springs(const std::vector<Spring>& springs);
+  RunResult run(const RunRequest& r);
+  // Positions ("x") or velocities ("v") by node, on every rank.
+  std::vector<Vec3d> gather(const char* name) const;
+  // This rank's time in LAMMPS's timer categories over the runs since load (contacts, springs,
+  // neighbour lists, communication, our fixes); the communication's bytes per step are its
+  // ghost atoms' positions (24 bytes each) at the last run's end (`newton off`: nothing else
+  // travels in a step without a rebuild).
+  std::vector<StepTime> step_times() const { return times_; }
+
+ private:
+  void command(const std::string& c);
+
+  MPI_Comm comm_;
+  double skin_;
+  LAMMPS_NS::LAMMPS* lmp_ = nullptr;
+  PairTsgContact* pair_ = nullptr;
+  BondTsgSpring* bond_ = nullptr;
+  FixTsgSprings* springs_fix_ = nullptr;
+  FixTsgUpdate* update_fix_ = nullptr;
+  std::uint64_t nodes_ = 0;
+  bool exclude_bonded_ = true;
+  std::vector<StepTime> times_;
+};
+
+}  // namespace tsg::lammps

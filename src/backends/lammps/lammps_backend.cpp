@@ -1,0 +1,225 @@
+// The lammps backend (backends/lammps.h): rank 0 writes the System as a LAMMPS data file, and
+// every rank's Instance reads its share of it and runs it; the calls go to the other ranks as
+// backends/lammps/collective.h says.
+#include <mpi.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <climits>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <tuple>
+
+#include "backends/lammps.h"
+#include "backends/lammps/collective.h"
+#include "backends/lammps/instance.h"
+#include "backends/lammps/ranks.h"
+#include "core/error.h"
+
+namespace tsg {
+namespace {
+
+using lammps::Call;
+
+// The atom types: one per class of node (kind, fixed, radius, contact scale), in order of first
+// appearance.
+struct AtomTypes {
+  std::vector<lammps::AtomClass> classes;
+  std::vector<int> of_node;  // 1-based
+};
+
+AtomTypes atom_types(const Nodes& n) {
+  AtomTypes t;
+  std::map<std::tuple<bool, bool, double, double>, int> index;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const bool particle = n.kind[i] == NodeKind::particle, fixed = n.fixed[i] != 0;
+    const auto [it, added] = index.try_emplace({particle, fixed, n.radius[i], n.contact_scale[i]},
+                                               int(t.classes.size()) + 1);
+    if (added) t.classes.push_back({n.radius[i], n.contact_scale[i], particle, fixed});
+    t.of_node.push_back(it->second);
+  }
+  return t;
+}
+
+// How far beyond its subdomain a rank holds ghost atoms: every bond partner of an atom it owns
+// must be among them, so the longest spring (now or at rest) with half of it again for its
+// stretching, plus the skin the atoms may move between rebuilds.
+double ghost_cutoff(const System& s, double skin) {
+  double longest = 1;
+  for (const Spring& sp : s.springs)
+    longest = std::max({longest, sp.rest, norm(s.nodes.position[sp.b] - s.nodes.position[sp.a])});
+  return 1.5 * longest + skin;
+}
+
+// The system as a LAMMPS data file (atom_style bond): atom id = node + 1, bond type and id =
+// spring + 1 (their constants are set in the styles). Positions and velocities in %.17g, which
+// reads back exactly.
+void write_data(const std::string& path, const System& s, const AtomTypes& types, double margin) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("lammps backend: cannot write " + path);
+  const Nodes& n = s.nodes;
+  Vec3d lo{-1, -1, -1}, hi{1, 1, 1};
+  if (n.size() > 0) lo = hi = n.position[0];
+  for (const Vec3d& x : n.position) {
+    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+  }
+  std::fprintf(f, "tsg system\n\n%zu atoms\n%zu bonds\n%zu atom types\n%zu bond types\n\n",
+               n.size(), s.springs.size(), types.classes.size(), s.springs.size());
+  std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nMasses\n\n",
+               lo.x - margin, hi.x + margin, lo.y - margin, hi.y + margin, lo.z - margin,
+               hi.z + margin);
+  for (std::size_t t = 1; t <= types.classes.size(); ++t) std::fprintf(f, "%zu 1\n", t);
+  std::fprintf(f, "\nAtoms # bond\n\n");
+  for (std::size_t i = 0; i < n.size(); ++i)
+    std::fprintf(f, "%zu %u %d %.17g %.17g %.17g\n", i + 1, n.object[i] + 1, types.of_node[i],
+                 n.position[i].x, n.position[i].y, n.position[i].z);
+  std::fprintf(f, "\nVelocities\n\n");
+  for (std::size_t i = 0; i < n.size(); ++i)
+    std::fprintf(f, "%zu %.17g %.17g %.17g\n", i + 1, n.velocity[i].x, n.velocity[i].y,
+                 n.velocity[i].z);
+  if (!s.springs.empty()) {
+    std::fprintf(f, "\nBonds\n\n");
+    for (std::size_t b = 0; b < s.springs.size(); ++b)
+      std::fprintf(f, "%zu %zu %u %u\n", b + 1, b + 1, s.springs[b].a + 1, s.springs[b].b + 1);
+  }
+  if (std::fclose(f) != 0) throw std::runtime_error("lammps backend: cannot write " + path);
+}
+
+std::string temporary_data_file() {
+  static int serial = 0;
+  return (std::filesystem::temp_directory_path() /
+          ("tsg_lammps_" + std::to_string(::getpid()) + "_" + std::to_string(serial++) + ".data"))
+      .string();
+}
+
+class LammpsBackend final : public Backend {
+ public:
+  LammpsBackend(double skin, MPI_Comm comm, bool drive)
+      : skin_((require_positive("skin", skin), skin)),
+        comm_(comm),
+        drive_(drive),
+        instance_(comm, skin) {
+    static std::int32_t instances = 0;
+    id_ = instances++;
+    MPI_Comm_rank(comm_, &rank_);
+    MPI_Comm_size(comm_, &ranks_);
+    lammps::Header h;
+    h.skin = skin_;
+    tell(Call::make, h);
+  }
+  ~LammpsBackend() override { tell(Call::destroy); }
+
+  std::string name() const override { return "lammps"; }
+  double epsilon() const override { return std::numeric_limits<double>::epsilon(); }
+  // Rank 0's share (LAMMPS's timer), for `tsg bench`.
+  std::vector<StepTime> step_times() const override { return instance_.step_times(); }
+  std::string device() const override {
+    return "host, LAMMPS on " + std::to_string(ranks_) + " MPI rank" + (ranks_ > 1 ? "s" : "");
+  }
+
+  void load(const System& system) override {
+    if (system.nodes.size() >= std::size_t(INT_MAX) || system.springs.size() >= INT_MAX)
+      throw ParameterError("lammps backend: at most 2^31 - 2 nodes and springs (LAMMPS's ids)");
+    const AtomTypes types = atom_types(system.nodes);
+    lammps::LoadData d;
+    d.classes = types.classes;
+    d.springs = system.springs;
+    d.fixed = system.nodes.fixed;
+    d.nodes = system.nodes.size();
+    d.ghost_cutoff = ghost_cutoff(system, skin_);
+    // Atoms sorted by space every 1000 steps, in bins of half the largest contact's cut-off.
+    double largest = 0;
+    for (const lammps::AtomClass& c : types.classes) largest = std::max(largest, c.radius);
+    d.sort_bin = 0.5 * std::max(2 * largest + skin_, 1.0);
+    if (rank_ == 0) {
+      d.data_file = temporary_data_file();
+      write_data(d.data_file, system, types, d.ghost_cutoff);
+    }
+    tell(Call::load);
+    lammps::share(d, comm_);
+    instance_.load(d);
+    reactions_.assign(std::size_t(std::count(d.fixed.begin(), d.fixed.end(), 1)), {});
+  }
+
+  void set_external(const ExternalForces& external) override {
+    ExternalForces e = external;
+    tell(Call::set_external);
+    lammps::share(e, comm_);
+    instance_.set_external(e);
+  }
+
+  NodeState state() const override {
+    tell(Call::state);
+    return {instance_.gather("x"), instance_.gather("v")};
+  }
+
+  void move_fixed(const std::vector<KinematicMove>& moves) override {
+    std::vector<KinematicMove> m = moves;
+    tell(Call::move_fixed);
+    lammps::share(m, comm_);
+    instance_.move_fixed(m);
+  }
+
+  std::vector<Vec3d> fixed_reactions() const override { return reactions_; }
+
+  void update_springs(const std::vector<Spring>& springs) override {
+    std::vector<Spring> s = springs;
+    tell(Call::update_springs);
+    lammps::share(s, comm_);
+    instance_.update_springs(s);
+  }
+
+  RunStatus run(const Environment& env, std::uint64_t first_cycle, std::uint64_t cycles) override {
+    if (env.overdamped())
+      throw ParameterError(
+          "dynamics = \"overdamped\" is not available on the lammps backend (its implicit "
+          "solve of each spring network is not distributed over ranks): use --backend cpu or "
+          "reference, or the thesis's dynamics");
+    if (cycles == 0) return {};
+    lammps::RunRequest r;
+    r.constants = cycle_constants<double>(env);
+    r.collision_strength = env.collision_strength;
+    r.contact_force_cap = env.contact_force_cap;
+    r.exclude_bonded_contacts = env.exclude_bonded_contacts;
+    r.first_cycle = first_cycle;
+    r.cycles = cycles;
+    tell(Call::run);
+    lammps::share(r, comm_);
+    lammps::RunResult result = instance_.run(r);
+    reactions_ = std::move(result.reactions);
+    return result.status;
+  }
+
+ private:
+  // Names the call to the other ranks when they serve this one (after lammps_join_ranks).
+  void tell(Call call, lammps::Header h = {}) const {
+    if (!drive_) return;
+    h.call = call;
+    h.instance = id_;
+    lammps::share(h, comm_);
+  }
+
+  double skin_;
+  MPI_Comm comm_;
+  bool drive_;
+  std::int32_t id_ = 0;
+  int rank_ = 0, ranks_ = 1;
+  lammps::Instance instance_;
+  std::vector<Vec3d> reactions_;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_lammps_backend(double skin) {
+  lammps::start_mpi();
+  return std::make_unique<LammpsBackend>(skin, MPI_COMM_WORLD, lammps::drives_other_ranks());
+}
+
+std::unique_ptr<Backend> make_lammps_backend_on_this_rank(double skin) {
+  lammps::start_mpi();
+  return std::make_unique<LammpsBackend>(skin, MPI_COMM_SELF, false);
+}
+
+}  // namespace tsg

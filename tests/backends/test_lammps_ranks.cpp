@@ -1,0 +1,69 @@
+// The lammps backend on two ranks against the same backend on one, in one MPI job: ctest's
+// lammps_2_ranks runs this program under `mpirun -np 2` (with the backend suites, which run on
+// both ranks there, each rank making the same calls: closed forms, parity against the
+// reference, reactions). Alone it skips.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "backends/random_scene.h"
+#include "backends/registry.h"
+#if defined(TSG_HAVE_LAMMPS)
+#include "backends/lammps.h"
+#endif
+
+namespace tsg::test {
+namespace {
+
+#if defined(TSG_HAVE_LAMMPS)
+Simulation start(const RandomScene& scene, std::unique_ptr<Backend> backend) {
+  Simulation sim(scene.system, std::move(backend), random_scene_environment());
+  for (std::uint32_t i = 0; i < scene.external.force.size(); ++i)
+    if (!(scene.external.force[i] == Vec3d{})) sim.set_force(i, scene.external.force[i]);
+  for (const Trap& t : scene.external.traps) sim.add_trap(t.node, t.target, t.stiffness);
+  return sim;
+}
+
+// The random scene (343 nodes, every force term, Brownian kicks) for 500 cycles. The two
+// decompositions differ only in the order LAMMPS sums each atom's forces (its neighbour and bond
+// lists are built per rank) and in the reactions' sum over ranks: differences of 1e-16 per
+// operation, which this scene roughly doubles every 40 cycles, so the parity suite's double
+// bound of 1e-9 diameters applies (test_parity.cpp); the kicks are keyed by node and cycle, so
+// they do not depend on the ranks at all.
+TEST(LammpsRanks, TwoRanksAgreeWithOne) {
+  if (lammps_rank_count() < 2)
+    GTEST_SKIP() << "needs 2 MPI ranks: ctest runs it as lammps_2_ranks (mpirun -np 2)";
+  const RandomScene scene = random_scene(3);
+  Simulation one = start(scene, make_lammps_backend_on_this_rank(default_skin));
+  Simulation two = start(scene, make_lammps_backend(default_skin));
+  EXPECT_NE(two.backend().device().find("2 MPI ranks"), std::string::npos);
+  RunReport r1, r2;
+  for (int chunk = 0; chunk < 5; ++chunk) {
+    r1 = one.run(100);
+    r2 = two.run(100);
+    one.move_trap(0, {2.0 + 0.1 * chunk, 2.5, 3.0});
+    two.move_trap(0, {2.0 + 0.1 * chunk, 2.5, 3.0});
+  }
+  ASSERT_GT(r1.contacts, 2000u) << "the scene must exercise contacts";
+  EXPECT_EQ(r1.contacts, r2.contacts);
+  const NodeState a = one.state(), b = two.state();
+  double dx = 0, dv = 0;
+  for (std::size_t i = 0; i < a.position.size(); ++i) {
+    dx = std::max(dx, norm(a.position[i] - b.position[i]));
+    dv = std::max(dv, norm(a.velocity[i] - b.velocity[i]));
+  }
+  EXPECT_LT(dx, 1e-9);
+  EXPECT_LT(dv, 1e-9);
+  // Reactions: 100 forces each within 0.2 x the state's tolerance (test_parity.cpp).
+  const std::vector<Vec3d> f1 = one.fixed_reactions(), f2 = two.fixed_reactions();
+  ASSERT_EQ(f1.size(), f2.size());
+  ASSERT_GT(f1.size(), 0u);
+  double df = 0;
+  for (std::size_t i = 0; i < f1.size(); ++i) df = std::max(df, norm(f1[i] - f2[i]));
+  EXPECT_LT(df, 100 * 0.2 * 1e-9);
+  std::printf("[ lammps 1 vs 2 ranks ] position %.3g, velocity %.3g, reaction %.3g\n", dx, dv, df);
+}
+#endif
+
+}  // namespace
+}  // namespace tsg::test
