@@ -63,6 +63,7 @@ void Instance::load(const LoadData& d) {
   if (rank == 0) lmp_->screen = errors_and_warnings_to_stderr();
   register_styles(lmp_);
   exclude_bonded_ = true;
+  ran_ = false;
   command("units lj");
   command("atom_style bond");
   command("atom_modify map yes sort 1000 " + number17(d.sort_bin));
@@ -125,17 +126,27 @@ void Instance::update_springs(const std::vector<Spring>& springs) {
 RunResult Instance::run(const RunRequest& r) {
   RunResult result;
   RunStatus& status = result.status;
+  // LAMMPS's setup (re-initialised styles, atoms exchanged, ghosts and lists built anew, forces
+  // computed once) is needed by the first run and after a change of the special bonds; later
+  // runs go on as one run would (`pre no`: a moved kinematic node is a displacement its
+  // neighbour-list check sees; our styles' tables need no re-initialisation).
+  bool setup = !ran_;
   if (r.exclude_bonded_contacts != exclude_bonded_) {
     exclude_bonded_ = r.exclude_bonded_contacts;
     command(std::string("special_bonds lj/coul ") + (exclude_bonded_ ? "0.0" : "1.0") + " 1.0 1.0");
+    setup = true;
   }
+  ran_ = true;
   pair_->set_environment(r.collision_strength, r.contact_force_cap);
   update_fix_->start(r.constants, r.first_cycle);
   const LAMMPS_NS::bigint first_step = lmp_->update->ntimestep;
-  const LAMMPS_NS::bigint builds = lmp_->neighbor->ncalls;
   for (std::uint64_t left = r.cycles; left > 0 && status.bad_node == RunStatus::no_node;) {
     const std::uint64_t n = std::min<std::uint64_t>(left, INT_MAX / 2);  // LAMMPS's int steps
-    command("run " + std::to_string(n) + " post no");
+    // The list builds of the steps (a setup's own build resets the count).
+    const LAMMPS_NS::bigint builds = setup ? 0 : lmp_->neighbor->ncalls;
+    command("run " + std::to_string(n) + (setup ? " pre yes" : " pre no") + " post no");
+    setup = false;
+    status.neighbour_list_builds += std::uint64_t(lmp_->neighbor->ncalls - builds);
     lmp_->timer->reset_timeout();
     const LAMMPS_NS::Timer::ttype category[] = {LAMMPS_NS::Timer::PAIR, LAMMPS_NS::Timer::BOND,
                                                 LAMMPS_NS::Timer::NEIGH, LAMMPS_NS::Timer::COMM,
@@ -149,7 +160,6 @@ RunResult Instance::run(const RunRequest& r) {
     left -= n;
   }
   status.cycles_done = std::uint64_t(lmp_->update->ntimestep - first_step);
-  status.neighbour_list_builds = std::uint64_t(lmp_->neighbor->ncalls - builds);
   std::uint64_t counts[2] = {0, 0}, sums[2] = {0, 0};
   pair_->take_counts(counts[0], counts[1]);
   MPI_Allreduce(counts, sums, 2, MPI_UINT64_T, MPI_SUM, comm_);

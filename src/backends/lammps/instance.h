@@ -57,6 +57,7 @@ class Instance {
   FixTsgUpdate* update_fix_ = nullptr;
   std::uint64_t nodes_ = 0;
   bool exclude_bonded_ = true;
+  bool ran_ = false;  // since load
   std::vector<StepTime> times_;
 };
 
