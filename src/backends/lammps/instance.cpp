@@ -66,12 +66,16 @@ void Instance::load(const LoadData& d) {
   ran_ = false;
   command("units lj");
   command("atom_style bond");
-  command("atom_modify map yes sort 1000 " + number17(d.sort_bin));
+  // Atoms sorted by space every 1000 steps, in bins of half the lists' (LAMMPS's default).
+  command("atom_modify map yes sort 1000 " + number17(0.5 * d.list_bin));
   command("boundary m m m");
   command("newton off");  // every style adds forces to the atoms its rank owns
   command("comm_modify cutoff " + number17(d.ghost_cutoff));
   command("neighbor " + number17(skin_) + " bin");
-  command("neigh_modify delay 0 every 1 check yes");
+  // Bins of the whole list cut-off (LAMMPS's default is half): the cells of the cpu backend.
+  // Measured on chains_1e6 (docs/performance.md): half-size bins, 8 times as many and nearly
+  // all empty at these densities, took 85-92 ms per step for the builds against 64.
+  command("neigh_modify delay 0 every 1 check yes binsize " + number17(d.list_bin));
   if (!d.springs.empty()) command("bond_style tsg/spring");
   command("special_bonds lj/coul 0.0 1.0 1.0");
   command("read_data " + d.data_file);

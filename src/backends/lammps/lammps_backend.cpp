@@ -129,10 +129,9 @@ class LammpsBackend final : public Backend {
     d.fixed = system.nodes.fixed;
     d.nodes = system.nodes.size();
     d.ghost_cutoff = ghost_cutoff(system, skin_);
-    // Atoms sorted by space every 1000 steps, in bins of half the largest contact's cut-off.
     double largest = 0;
     for (const lammps::AtomClass& c : types.classes) largest = std::max(largest, c.radius);
-    d.sort_bin = 0.5 * std::max(2 * largest + skin_, 1.0);
+    d.list_bin = std::max(2 * largest + skin_, 1.0);
     if (rank_ == 0) {
       d.data_file = temporary_data_file();
       write_data(d.data_file, system, types, d.ghost_cutoff);
