@@ -1,6 +1,5 @@
 #include "backends/lammps/screen.h"
 
-#include <cstring>
 #include <string>
 
 namespace tsg::lammps {
