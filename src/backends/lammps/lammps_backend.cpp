@@ -94,13 +94,15 @@ std::string temporary_data_file() {
       .string();
 }
 
+double checked_skin(double skin) {
+  require_positive("skin", skin);
+  return skin;
+}
+
 class LammpsBackend final : public Backend {
  public:
   LammpsBackend(double skin, MPI_Comm comm, bool drive)
-      : skin_((require_positive("skin", skin), skin)),
-        comm_(comm),
-        drive_(drive),
-        instance_(comm, skin) {
+      : skin_(checked_skin(skin)), comm_(comm), drive_(drive), instance_(comm, skin) {
     static std::int32_t instances = 0;
     id_ = instances++;
     MPI_Comm_rank(comm_, &rank_);
