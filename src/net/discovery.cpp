@@ -57,8 +57,8 @@ std::vector<EssdTarget> essd_targets(const std::string& bind) {
   return out;
 }
 
-std::string essd_message(const std::string& name, const std::string& id,
-                         const std::string& address, int ws_port) {
+std::string essd_message(const std::string& name, const std::string& id, const std::string& address,
+                         int ws_port) {
   nlohmann::json m = {{"name", name},
                       {"address", address},
                       {"id", id},

@@ -24,8 +24,8 @@ struct EssdTarget {
 std::vector<EssdTarget> essd_targets(const std::string& bind);
 
 // The message announcing a WebSocket server on `ws_port` at `address`.
-std::string essd_message(const std::string& name, const std::string& id,
-                         const std::string& address, int ws_port);
+std::string essd_message(const std::string& name, const std::string& id, const std::string& address,
+                         int ws_port);
 
 class EssdAnnouncer {
  public:
