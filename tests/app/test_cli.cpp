@@ -507,7 +507,17 @@ TEST(Cli, ViewAndRenderSayWhatIsWrong) {
   EXPECT_NE(r.output.find("--screenshot needs --frames"), std::string::npos) << r.output;
   if (std::getenv("DISPLAY")) {  // an OpenGL that is too old, as Mesa can pretend
     ::setenv("MESA_GL_VERSION_OVERRIDE", "3.3", 1);
+    // Mesa's GLX leaks 128 bytes when it refuses the context, in a driver it unloads before
+    // LeakSanitizer reports (no frame to suppress by name): no leak check for this one, as for
+    // the OpenGL tests (tests/CMakeLists.txt).
+    const char* lsan = std::getenv("LSAN_OPTIONS");
+    const std::string kept = lsan ? lsan : "";
+    ::setenv("LSAN_OPTIONS", "detect_leaks=0", 1);
     r = run("view " + scene + " --frames 1");
+    if (lsan)
+      ::setenv("LSAN_OPTIONS", kept.c_str(), 1);
+    else
+      ::unsetenv("LSAN_OPTIONS");
     ::unsetenv("MESA_GL_VERSION_OVERRIDE");
     if (r.status == 0) {  // a display whose OpenGL is not Mesa's ignores the override
       std::printf("note: this display's OpenGL ignores MESA_GL_VERSION_OVERRIDE; not checked\n");

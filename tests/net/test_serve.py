@@ -385,8 +385,7 @@ class Discovery(unittest.TestCase):
 
     def listen(self):
         s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        s.bind(("", 0))  # a free port, so that no other server's announcements reach it
+        s.bind(("", 0))  # a free port of its own, so that no other server's announcements reach it
         s.settimeout(TIMEOUT)
         return s
 
@@ -397,7 +396,12 @@ class Discovery(unittest.TestCase):
         try:
             messages, times = [], []
             while len(messages) < 3:
-                data, _ = listener.recvfrom(4096)
+                try:
+                    data, _ = listener.recvfrom(4096)
+                except socket.timeout:
+                    self.fail("no announcement on port %d after %d (server exit status %s); it "
+                              "said:\n%s" % (listener.getsockname()[1], len(messages),
+                                             server.process.poll(), server.output()))
                 self.assertLessEqual(len(data), 1024)
                 messages.append(json.loads(data.decode("utf-8")))
                 times.append(time.time())
