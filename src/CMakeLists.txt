@@ -9,6 +9,7 @@ target_include_directories(tsg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(tsg_backends
   backends/cpu.cpp
+  backends/block_factor.cpp
   backends/overdamped.cpp
   backends/reference.cpp
   backends/registry.cpp

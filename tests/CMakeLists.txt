@@ -45,6 +45,7 @@ tsg_test(tsg_backend_tests
   backends/test_closed_form.cpp
   backends/test_determinism.cpp
   backends/test_cuda_bodies.cpp
+  backends/test_block_factor.cpp
   backends/test_overdamped.cpp
   backends/test_parity.cpp
   backends/test_cpu_lanes.cpp

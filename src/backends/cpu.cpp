@@ -52,6 +52,8 @@ class CpuExec {
       if (lanes_) slices_ = SpringSlices::build(springs, nodes);
   }
 
+  int threads() const { return threads_; }
+
   template <class Body>
   void for_each(const char*, std::size_t n, const Body& body) {
     if (!body.active()) return;

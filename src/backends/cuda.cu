@@ -309,6 +309,7 @@ class CudaDevice {
   }
   std::size_t scan_scratch(std::size_t n) const { return blocks(n, scan_tile); }
   void prepare(std::size_t, const SpringAdjacency<float>&) {}
+  int host_threads() const { return 1; }  // for the host's share of a cycle (none runs here)
   std::string name() const { return cuda_device_name(); }
 
   void run_cycles(const cuda::CycleData<float>& d, int parity, std::uint64_t cycles) {

@@ -5,7 +5,7 @@
 //
 // Besides cycle.h's three calls, such an executor provides prepare(nodes, springs), called
 // when a system is loaded and when its springs change (the cpu backend picks its threads and
-// slices the springs for its lanes there).
+// slices the springs for its lanes there), and threads(), how many it runs on.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +42,8 @@ class HostDevice {
   std::size_t scan_scratch(std::size_t) const { return 0; }
   std::string name() const { return name_; }
   std::vector<StepTime> step_times() const { return {}; }
+  // The threads of the host's own share of a cycle (the overdamped step): the executor's.
+  int host_threads() const { return exec_.threads(); }
 
   template <class R>
   void prepare(std::size_t nodes, const SpringAdjacency<R>& springs) {

@@ -1,15 +1,13 @@
 #include "backends/overdamped.h"
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseLU>
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <numeric>
 #include <string>
 
+#include "backends/block_factor.h"
 #include "core/error.h"
 #include "core/philox.h"
 #include "core/physics.h"
@@ -38,34 +36,30 @@ Vec3d gaussian3(const Philox4& w) {
   return {r1 * std::cos(a1), r1 * std::sin(a1), r2 * std::cos(a2)};
 }
 
-// Where the nine entries of one 3x3 block lie in the matrix's values.
-using Block = std::array<std::ptrdiff_t, 9>;
-
-struct SpringEnd {
+// A spring of a component: the local rows of its free ends (no_node: a fixed end) and where
+// its blocks lie in the component's factor.
+struct Link {
   std::uint32_t spring;
-  bool is_b;                    // the end felt is spring.b (else spring.a)
-  std::uint32_t row;            // local node of the end felt
-  Block diagonal;               // its own block
-  Block off = {};               // the block coupling it to the other end, if that end is free
-  bool coupled = false;         // the other end is free (in the component)
-  std::uint32_t other_row = 0;  // local node of the other end, when coupled
+  std::uint32_t a = no_node, b = no_node;
+  std::uint32_t diagonal_a = 0, diagonal_b = 0;
+  std::uint32_t ab = 0, ba = 0;  // blocks (a, b) and (b, a); symmetric: the stored one in ab
 };
 
 struct Component {
   std::vector<std::uint32_t> nodes;  // free nodes, increasing
-  std::vector<SpringEnd> ends;
-  std::vector<Block> drag_block;  // per local node: its diagonal block
+  std::vector<Link> links;
   std::vector<double> gamma;      // per local node: drag length (0: an anchor, no drag)
-  std::vector<double> stiffness;  // per local node: the constants it feels, this step
-  // A spanning tree of the network (breadth first from local node 0): each other node's end
+  std::vector<double> stiffness;  // per local node: the constants it feels
+  std::vector<double> theta;      // per local node: its rows' implicitness
+  // A spanning tree of the network (breadth first from local node 0): each other node's link
   // towards its parent, in an order where the parent comes first.
-  std::vector<std::uint32_t> tree_order, tree_end;
-  std::vector<double> scale;  // per local node: its rows' factor that makes A symmetric
-  Eigen::SparseMatrix<double> A;
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> llt;
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  bool lu_analysed = false;
-  Eigen::VectorXd b, u;
+  std::vector<std::uint32_t> tree_order, tree_link;
+  std::vector<double> scale;  // per local node: its rows' factor that makes A symmetric (or 1)
+  BlockFactor factor;
+  bool analysed = false;
+  bool changed = true;      // the spring constants or the implicitness changed
+  double implicitness = 0;  // of the last step
+  std::vector<double> b;
 };
 
 // Union-find over the free nodes joined by springs.
@@ -74,25 +68,25 @@ std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t i) {
   return i;
 }
 
-Block block_at(Eigen::SparseMatrix<double>& A, Eigen::Index row, Eigen::Index col) {
-  Block b;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) b[3 * r + c] = &A.coeffRef(row + r, col + c) - A.valuePtr();
-  return b;
-}
-
-// K's block of one spring end: the derivative of the force it feels by the other end's
-// position, k [P + max(0, 1 - rest/len)(I - P)], P the projector on the spring. The transverse
-// term of a compressed spring (negative) is left out, so that the matrix stays well posed.
-std::array<double, 9> spring_block(Vec3d d, double rest, double k) {
+// K's block of a spring of unit constant: the derivative of the force one end feels by the
+// other end's position, P + max(0, 1 - rest/len)(I - P), P the projector on the spring. The
+// transverse term of a compressed spring (negative) is left out, so that the matrix stays well
+// posed: an anchor set's free spin would otherwise become unstable.
+std::array<double, 9> spring_block(Vec3d d, double rest) {
   const double len = norm(d);
   std::array<double, 9> m{};
   if (len == 0) return m;
   const double e[3] = {d.x / len, d.y / len, d.z / len};
   const double t = std::max(0.0, 1 - rest / len);
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m[3 * r + c] = k * ((1 - t) * e[r] * e[c] + (r == c ? t : 0));
+    for (int c = 0; c < 3; ++c) m[3 * r + c] = (1 - t) * e[r] * e[c] + (r == c ? t : 0);
   return m;
+}
+
+// values[block] += c m.
+void add_block(double* values, std::uint32_t block, const std::array<double, 9>& m, double c) {
+  double* v = values + 9 * std::size_t(block);
+  for (int q = 0; q < 9; ++q) v[q] += c * m[q];
 }
 
 }  // namespace
@@ -101,7 +95,7 @@ struct OverdampedStep::Impl {
   std::vector<Spring> springs;
   std::vector<double> drag_length;
   std::vector<std::uint8_t> fixed;
-  std::deque<Component> components;  // a deque: SparseLU cannot move
+  std::vector<Component> components;
   bool analysed = false;
 
   void analyse() {
@@ -124,41 +118,15 @@ struct OverdampedStep::Impl {
       local[i] = std::uint32_t(c.nodes.size());
       c.nodes.push_back(i);
     }
-    for (std::uint32_t s = 0; s < springs.size(); ++s)
-      for (bool is_b : {false, true}) {
-        const std::uint32_t i = is_b ? springs[s].b : springs[s].a;
-        const std::uint32_t j = is_b ? springs[s].a : springs[s].b;
-        if (fixed[i]) continue;
-        SpringEnd e{};
-        e.spring = s;
-        e.is_b = is_b;
-        e.row = local[i];
-        e.coupled = !fixed[j];
-        e.other_row = e.coupled ? local[j] : 0;
-        components[component_of[i]].ends.push_back(e);
-      }
+    for (std::uint32_t s = 0; s < springs.size(); ++s) {
+      const Spring& sp = springs[s];
+      if (fixed[sp.a] && fixed[sp.b]) continue;
+      Link l{s};
+      if (!fixed[sp.a]) l.a = local[sp.a];
+      if (!fixed[sp.b]) l.b = local[sp.b];
+      components[component_of[fixed[sp.a] ? sp.b : sp.a]].links.push_back(l);
+    }
     for (Component& c : components) {
-      const auto size = Eigen::Index(3 * c.nodes.size());
-      std::vector<Eigen::Triplet<double>> t;
-      auto pattern = [&](std::uint32_t r, std::uint32_t col) {
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) t.emplace_back(3 * r + a, 3 * col + b, 1.0);
-      };
-      for (std::uint32_t l = 0; l < c.nodes.size(); ++l) pattern(l, l);
-      for (const SpringEnd& e : c.ends) {
-        const Spring& s = springs[e.spring];
-        if (e.coupled) pattern(e.row, local[e.is_b ? s.a : s.b]);
-      }
-      c.A.resize(size, size);
-      c.A.setFromTriplets(t.begin(), t.end());
-      c.A.makeCompressed();
-      for (std::uint32_t l = 0; l < c.nodes.size(); ++l)
-        c.drag_block.push_back(block_at(c.A, 3 * l, 3 * l));
-      for (SpringEnd& e : c.ends) {
-        const Spring& s = springs[e.spring];
-        e.diagonal = block_at(c.A, 3 * e.row, 3 * e.row);
-        if (e.coupled) e.off = block_at(c.A, 3 * e.row, 3 * local[e.is_b ? s.a : s.b]);
-      }
       bool any = false;
       for (std::uint32_t i : c.nodes) {
         c.gamma.push_back(drag_length[i]);
@@ -168,113 +136,137 @@ struct OverdampedStep::Impl {
         throw ParameterError("overdamped dynamics: node " + std::to_string(c.nodes[0]) +
                              " and the nodes joined to it have no drag (drag length 0): "
                              "nothing holds them in a liquid");
-      c.stiffness.resize(c.nodes.size());
       spanning_tree(c);
-      c.llt.analyzePattern(c.A);
-      c.b.resize(size);
+      c.b.resize(3 * c.nodes.size());
     }
     analysed = true;
   }
 
   static void spanning_tree(Component& c) {
-    std::vector<std::vector<std::uint32_t>> ends_of(c.nodes.size());
-    for (std::uint32_t e = 0; e < c.ends.size(); ++e)
-      if (c.ends[e].coupled) ends_of[c.ends[e].other_row].push_back(e);  // ends felt from it
+    std::vector<std::vector<std::uint32_t>> links_of(c.nodes.size());
+    for (std::uint32_t e = 0; e < c.links.size(); ++e)
+      if (c.links[e].a != no_node && c.links[e].b != no_node) {
+        links_of[c.links[e].a].push_back(e);
+        links_of[c.links[e].b].push_back(e);
+      }
     std::vector<std::uint8_t> seen(c.nodes.size(), 0);
-    c.tree_end.assign(c.nodes.size(), 0);
+    c.tree_link.assign(c.nodes.size(), 0);
     c.tree_order = {0};
     seen[0] = 1;
-    for (std::size_t q = 0; q < c.tree_order.size(); ++q)
-      for (std::uint32_t e : ends_of[c.tree_order[q]])
-        if (!seen[c.ends[e].row]) {
-          seen[c.ends[e].row] = 1;
-          c.tree_end[c.ends[e].row] = e;
-          c.tree_order.push_back(c.ends[e].row);
-        }
-    c.scale.resize(c.nodes.size());
+    for (std::size_t q = 0; q < c.tree_order.size(); ++q) {
+      const std::uint32_t from = c.tree_order[q];
+      for (std::uint32_t e : links_of[from]) {
+        const std::uint32_t to = c.links[e].a == from ? c.links[e].b : c.links[e].a;
+        if (seen[to]) continue;
+        seen[to] = 1;
+        c.tree_link[to] = e;
+        c.tree_order.push_back(to);
+      }
+    }
+  }
+
+  // The constant a link's end at local node l feels.
+  double felt(const Component& c, const Link& e, std::uint32_t l) const {
+    const Spring& s = springs[e.spring];
+    return c.theta[l] * (l == e.a ? s.k_a : s.k_b);
   }
 
   // Row factors s_i with s_i theta_i k_i = s_j theta_j k_j for every spring (k_i the constant
   // node i feels): they exist when the forces have an energy after scaling (the overdamped
   // dynamics' tensegrity objects, with one k_pa: docs/model.md), and then s A is symmetric
-  // positive definite and Cholesky solves it. Found along the spanning tree, checked on every
-  // spring; false (LU then) where they do not exist.
-  bool symmetric_scales(Component& c, const OverdampedConstants& k) const {
-    const auto felt = [&](const SpringEnd& e, bool own) {
-      const Spring& s = springs[e.spring];
-      return (own == e.is_b) ? s.k_b : s.k_a;  // own: the end's node; else the other node
-    };
-    const auto theta = [&](std::uint32_t l) { return c.gamma[l] > 0 ? k.implicitness : 1.0; };
-    c.scale[0] = 1;
-    for (std::size_t q = 1; q < c.tree_order.size(); ++q) {
+  // and factorised as such. Found along the spanning tree, checked on every spring; false
+  // (every factor 1, the matrix as it is) where they do not exist.
+  bool symmetric_scales(Component& c) const {
+    c.scale.assign(c.nodes.size(), 1.0);
+    bool exist = c.tree_order.size() == c.nodes.size();
+    for (std::size_t q = 1; exist && q < c.tree_order.size(); ++q) {
       const std::uint32_t l = c.tree_order[q];
-      const SpringEnd& e = c.ends[c.tree_end[l]];
-      const double mine = theta(l) * felt(e, true), theirs = theta(e.other_row) * felt(e, false);
-      if (!(mine > 0 && theirs > 0)) return false;
-      c.scale[l] = c.scale[e.other_row] * theirs / mine;
+      const Link& e = c.links[c.tree_link[l]];
+      const std::uint32_t p = l == e.a ? e.b : e.a;
+      const double mine = felt(c, e, l), theirs = felt(c, e, p);
+      exist = mine > 0 && theirs > 0;
+      if (exist) c.scale[l] = c.scale[p] * theirs / mine;
     }
-    if (c.tree_order.size() != c.nodes.size()) return false;
-    for (const SpringEnd& e : c.ends) {
-      if (!e.coupled) continue;
-      const double mine = c.scale[e.row] * theta(e.row) * felt(e, true);
-      const double theirs = c.scale[e.other_row] * theta(e.other_row) * felt(e, false);
-      if (!(std::abs(mine - theirs) <= 1e-12 * std::max(mine, theirs))) return false;
+    for (const Link& e : c.links) {
+      if (!exist) break;
+      if (e.a == no_node || e.b == no_node) continue;
+      const double mine = c.scale[e.a] * felt(c, e, e.a), theirs = c.scale[e.b] * felt(c, e, e.b);
+      exist = std::abs(mine - theirs) <= 1e-12 * std::max(mine, theirs);
     }
-    return true;
+    if (!exist) c.scale.assign(c.nodes.size(), 1.0);
+    return exist;
+  }
+
+  // After new spring constants or implicitness: the rows' constants and factors, and the
+  // factor's pattern where the matrix turned symmetric or not.
+  void prepare(Component& c, double implicitness) {
+    c.implicitness = implicitness;
+    c.theta.resize(c.nodes.size());
+    c.stiffness.assign(c.nodes.size(), 0.0);
+    for (std::uint32_t l = 0; l < c.nodes.size(); ++l)
+      c.theta[l] = c.gamma[l] > 0 ? implicitness : 1.0;
+    for (const Link& e : c.links) {
+      if (e.a != no_node) c.stiffness[e.a] += springs[e.spring].k_a;
+      if (e.b != no_node) c.stiffness[e.b] += springs[e.spring].k_b;
+    }
+    const bool symmetric = symmetric_scales(c);
+    if (!c.analysed || symmetric != c.factor.symmetric()) {
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> couplings;
+      for (const Link& e : c.links)
+        if (e.a != no_node && e.b != no_node) couplings.emplace_back(e.a, e.b);
+      c.factor.analyse(std::uint32_t(c.nodes.size()), couplings, symmetric);
+      for (Link& e : c.links) {
+        if (e.a != no_node) e.diagonal_a = c.factor.block(e.a, e.a);
+        if (e.b != no_node) e.diagonal_b = c.factor.block(e.b, e.b);
+        if (e.a == no_node || e.b == no_node) continue;
+        e.ab = c.factor.stored(e.a, e.b) ? c.factor.block(e.a, e.b) : c.factor.block(e.b, e.a);
+        e.ba = c.factor.block(e.b, e.a);
+      }
+      c.analysed = true;
+    }
+    c.changed = false;
   }
 
   // One component's step; returns false when its solve fails or leaves it non-finite.
   bool step(Component& c, const OverdampedConstants& k, std::uint64_t cycle, std::vector<Vec3d>& x,
             const std::vector<Vec3d>& f, std::vector<Vec3d>& dx) {
-    double* value = c.A.valuePtr();
-    std::fill(value, value + c.A.nonZeros(), 0.0);
-    std::fill(c.stiffness.begin(), c.stiffness.end(), 0.0);
-    for (const SpringEnd& e : c.ends) {
-      const Spring& s = springs[e.spring];
-      c.stiffness[e.row] += e.is_b ? s.k_b : s.k_a;
-    }
+    if (c.changed || c.implicitness != k.implicitness) prepare(c, k.implicitness);
+    c.factor.zero();
+    double* v = c.factor.values();
     for (std::uint32_t l = 0; l < c.nodes.size(); ++l) {
       const std::uint32_t i = c.nodes[l];
       const double gamma = k.viscosity * c.gamma[l];
       const double diagonal = gamma > 0 ? gamma / k.time_step
                                         : anchor_regularisation * c.stiffness[l];
-      for (int a = 0; a < 3; ++a) value[c.drag_block[l][4 * a]] = diagonal;
+      double* d = v + 9 * std::size_t(c.factor.block(l, l));
+      for (int a = 0; a < 3; ++a) d[4 * a] = c.scale[l] * diagonal;
       Vec3d force = f[i];
       if (gamma > 0 && k.kT > 0)
         force += gaussian3(random_words(k.seed, i, cycle, 1)) *
                  std::sqrt(2 * k.kT * gamma / k.time_step);
-      c.b.segment<3>(3 * l) << force.x, force.y, force.z;
+      c.b[3 * l] = force.x, c.b[3 * l + 1] = force.y, c.b[3 * l + 2] = force.z;
     }
-    for (const SpringEnd& e : c.ends) {
+    const bool symmetric = c.factor.symmetric();
+    for (const Link& e : c.links) {
       const Spring& s = springs[e.spring];
-      const std::uint32_t i = e.is_b ? s.b : s.a, j = e.is_b ? s.a : s.b;
-      const double k_i = e.is_b ? s.k_b : s.k_a;
-      const double theta = c.gamma[e.row] > 0 ? k.implicitness : 1.0;
-      const Vec3d fs = spring_force(x[i], x[j], s.rest, k_i);
-      c.b.segment<3>(3 * e.row) += Eigen::Vector3d(fs.x, fs.y, fs.z);
-      const std::array<double, 9> m = spring_block(x[j] - x[i], s.rest, theta * k_i);
-      for (int q = 0; q < 9; ++q) {
-        value[e.diagonal[q]] += m[q];
-        if (e.coupled) value[e.off[q]] -= m[q];
+      const std::array<double, 9> m = spring_block(x[s.b] - x[s.a], s.rest);
+      if (e.a != no_node) {
+        const Vec3d fs = spring_force(x[s.a], x[s.b], s.rest, s.k_a);
+        c.b[3 * e.a] += fs.x, c.b[3 * e.a + 1] += fs.y, c.b[3 * e.a + 2] += fs.z;
+        add_block(v, e.diagonal_a, m, c.scale[e.a] * c.theta[e.a] * s.k_a);
       }
-    }
-    if (symmetric_scales(c, k)) {
-      const int* row = c.A.innerIndexPtr();
-      for (Eigen::Index n = 0; n < c.A.nonZeros(); ++n) value[n] *= c.scale[row[n] / 3];
-      for (Eigen::Index r = 0; r < c.b.size(); ++r) c.b[r] *= c.scale[r / 3];
-      c.llt.factorize(c.A);
-      if (c.llt.info() == Eigen::Success) {
-        c.u = c.llt.solve(c.b);
-        return advance(c, x, dx);
+      if (e.b != no_node) {
+        const Vec3d fs = spring_force(x[s.b], x[s.a], s.rest, s.k_b);
+        c.b[3 * e.b] += fs.x, c.b[3 * e.b + 1] += fs.y, c.b[3 * e.b + 2] += fs.z;
+        add_block(v, e.diagonal_b, m, c.scale[e.b] * c.theta[e.b] * s.k_b);
       }
+      if (e.a == no_node || e.b == no_node) continue;
+      add_block(v, e.ab, m, -c.scale[e.a] * c.theta[e.a] * s.k_a);
+      if (!symmetric) add_block(v, e.ba, m, -c.scale[e.b] * c.theta[e.b] * s.k_b);
     }
-    if (!c.lu_analysed) {
-      c.lu.analyzePattern(c.A);
-      c.lu_analysed = true;
-    }
-    c.lu.factorize(c.A);
-    if (c.lu.info() != Eigen::Success) return false;
-    c.u = c.lu.solve(c.b);
+    for (std::size_t r = 0; r < c.b.size(); ++r) c.b[r] *= c.scale[r / 3];
+    if (!c.factor.factorize()) return false;
+    c.factor.solve(c.b);
     return advance(c, x, dx);
   }
 
@@ -283,7 +275,7 @@ struct OverdampedStep::Impl {
     bool finite = true;
     for (std::uint32_t l = 0; l < c.nodes.size(); ++l) {
       const std::uint32_t i = c.nodes[l];
-      dx[i] = {c.u[3 * l], c.u[3 * l + 1], c.u[3 * l + 2]};
+      dx[i] = {c.b[3 * l], c.b[3 * l + 1], c.b[3 * l + 2]};
       x[i] += dx[i];
       finite = finite && is_finite(x[i]);
     }
@@ -310,17 +302,20 @@ void OverdampedStep::update_springs(const std::vector<Spring>& springs) {
     impl_->springs[s].k_a = springs[s].k_a;
     impl_->springs[s].k_b = springs[s].k_b;
   }
+  for (Component& c : impl_->components) c.changed = true;
 }
 
 std::uint32_t OverdampedStep::step(const OverdampedConstants& c, std::uint64_t cycle,
                                    std::vector<Vec3d>& x, const std::vector<Vec3d>& f,
-                                   std::vector<Vec3d>& dx) {
+                                   std::vector<Vec3d>& dx, int threads) {
   if (!impl_->analysed) impl_->analyse();
-  std::deque<Component>& parts = impl_->components;
+  std::vector<Component>& parts = impl_->components;
   std::uint32_t bad = no_node;
   // Components are independent: each thread takes whole ones, so the result does not depend on
   // the threads.
-#pragma omp parallel for schedule(dynamic, 1) reduction(min : bad) if (parts.size() > 1)
+#pragma omp parallel for schedule(dynamic, 1) reduction(min    \
+                                                        : bad) \
+    num_threads(threads) if (parts.size() > 1 && threads > 1)
   for (std::size_t p = 0; p < parts.size(); ++p)
     if (!impl_->step(parts[p], c, cycle, x, f, dx)) bad = std::min(bad, parts[p].nodes[0]);
   return bad;

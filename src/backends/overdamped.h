@@ -8,8 +8,9 @@
 // the implicitness of each row (the environment's for a node with drag, 1 for an anchor), and
 // xi the thermal force of variance 2 kT gamma_i / dt per component. Springs are summed here in
 // double; contacts, traps, hands and constant forces arrive as F_explicit from the backend's
-// cycle. Components are independent and solved in parallel, each by a sparse LU whose pattern
-// is analysed once.
+// cycle. Components are independent and solved in parallel, each by a block factorisation
+// (backends/block_factor.h) whose pattern is analysed once: LDL^T where row factors make the
+// matrix symmetric (the forces have an energy after scaling), LU otherwise.
 #pragma once
 
 #include <cstdint>
@@ -37,9 +38,9 @@ class OverdampedStep {
   // One step: x holds every node's position (free ones are advanced, fixed ones only read), f
   // the explicit forces on the free nodes; dx receives each free node's displacement. Returns
   // the first node of a component whose solve failed or left it non-finite, else
-  // RunStatus-style no_node (UINT32_MAX).
+  // RunStatus-style no_node (UINT32_MAX). Components are shared among `threads` threads.
   std::uint32_t step(const OverdampedConstants& c, std::uint64_t cycle, std::vector<Vec3d>& x,
-                     const std::vector<Vec3d>& f, std::vector<Vec3d>& dx);
+                     const std::vector<Vec3d>& f, std::vector<Vec3d>& dx, int threads = 1);
 
  private:
   struct Impl;

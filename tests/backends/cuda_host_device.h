@@ -17,6 +17,7 @@ namespace tsg::test {
 struct SerialExec {
   template <class R>
   void prepare(std::size_t, const SpringAdjacency<R>&) {}
+  int threads() const { return 1; }
   template <class Body>
   void for_each(const char*, std::size_t n, const Body& body) {
     if (!body.active()) return;

@@ -276,7 +276,8 @@ class ResidentBackend final : public Backend {
           force_[i] = convert<double>(explicit_[i]);
           if (fixed_[i]) solved_[i] = convert<double>(x_[parity][i]);
         }
-        const std::uint32_t bad = overdamped_.step(k, run.cycle, solved_, force_, step_);
+        const std::uint32_t bad = overdamped_.step(k, run.cycle, solved_, force_, step_,
+                                                   dev_.host_threads());
         dev_.apply(nodes_, Displace<R>{{d}, parity, solved_.data(), step_.data()});
         run.bad_node = std::min(run.bad_node, bad);
         dev_.apply(1, EndCycle<R>{{d}});
