@@ -16,12 +16,14 @@
 #include "app/machine.h"
 #include "app/output.h"
 #include "backends/registry.h"
+#include "core/cycle_constants.h"
 #include "core/simulation.h"
 #include "interact/haptic_device.h"
 #include "interact/procedural_hand.h"
 #include "io/atomic_file.h"
 #include "measure/bend.h"
 #include "measure/calibrate.h"
+#include "measure/thermal.h"
 #include "model/chain_swarm.h"
 #include "molecule/molecule_model.h"
 #include "scene/scene.h"
@@ -45,6 +47,10 @@ struct BenchCase {
   System system;
   Environment env;
   nlohmann::json about;  // what the case is, for the JSON
+  // Overdamped filaments: their tangent correlation is sampled during the timed run (the Lp
+  // check at the case's dt); empty: none.
+  std::vector<ObjectNodes> filaments = {};
+  TensegrityParams filament_params = {};
 };
 
 // Chains of 100 particles: three densities at 10^5 nodes (the cost per cycle should not depend
@@ -95,12 +101,15 @@ std::vector<BenchCase> bench_cases(bool quick, const std::vector<double>& swarm_
   if (!quick && wanted("overdamped_swarm")) {
     const std::string file = std::string(TSG_EXAMPLES_DIR) + "/overdamped_swarm.toml";
     Scene scene = load_scene(file);
-    cases.push_back({"overdamped_swarm",
-                     std::move(scene.system),
-                     scene.environment,
-                     {{"scene", file},
-                      {"time_step_s", scene.environment.time_step},
-                      {"goal_simulated_s_per_wall_s", 0.07}}});
+    BenchCase c{"overdamped_swarm",
+                std::move(scene.system),
+                scene.environment,
+                {{"scene", file},
+                 {"time_step_s", scene.environment.time_step},
+                 {"goal_simulated_s_per_wall_s", 0.07}}};
+    for (const SceneObject& o : scene.objects) c.filaments.push_back(o.nodes);
+    c.filament_params = scene.objects.front().params;
+    cases.push_back(std::move(c));
   }
   // The tubulin dimer 1JFF (shipped with the examples) as an atomic model (6702 particles).
   const std::string pdb = std::string(TSG_EXAMPLES_DIR) + "/data/1jff.pdb.gz";
@@ -157,6 +166,57 @@ nlohmann::json step_times(const Backend& backend) {
   return steps;
 }
 
+// The free filaments' tangent correlation sampled every `every` cycles of a timed run, once
+// `equilibration_tau` free first-mode times from the straight start have passed (as
+// free_filament_shapes does), and its Lp against EI / kT.
+struct LpSampler {
+  static constexpr double equilibration_tau = 5;
+  const BenchCase& c;
+  FreeFilament filament;
+  std::uint64_t every = 0, first_cycle = 0;
+  TangentCorrelation correlation;
+  double seconds = 0;  // spent sampling
+
+  explicit LpSampler(const BenchCase& bench) : c(bench) {
+    if (c.filaments.empty()) return;
+    filament = free_filament(c.filament_params, c.env);
+    const double cycles_per_tau = filament.tau_free_s / c.env.time_step;
+    every = std::max<std::uint64_t>(1, std::uint64_t(cycles_per_tau / 4));
+    first_cycle = std::uint64_t(std::ceil(equilibration_tau * cycles_per_tau));
+  }
+  void sample(const Simulation& sim) {
+    if (every == 0 || sim.cycle() < first_cycle) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<Vec3d> x = sim.state().position;
+    for (const ObjectNodes& f : c.filaments) correlation.add(section_centroids(x, f));
+    seconds += seconds_since(t0);
+  }
+  void report(nlohmann::json& r, std::uint64_t cycles, double wall) const {
+    if (every == 0) return;
+    const double kT = boltzmann_j_per_k * c.env.temperature_kelvin;
+    const double segment_m = microtubule_units().length_m(c.filament_params.section_length);
+    const double tau_covered = double(cycles) * c.env.time_step / filament.tau_free_s;
+    r["lp_expected_m"] = filament.ei_n_m2 / kT;
+    r["lp_ei_n_m2"] = filament.ei_n_m2;
+    r["lp_tau_free_s"] = filament.tau_free_s;
+    r["lp_first_mode_times_covered"] = tau_covered;
+    r["lp_sample_every_cycles"] = every;
+    r["lp_samples"] = correlation.axes();  // filament shapes: filaments x times
+    r["lp_sampling_fraction_of_wall"] = seconds / wall;
+    if (correlation.axes() == 0) {
+      r["lp_note"] = "run shorter than " + std::to_string(int(equilibration_tau)) +
+                     " first-mode times: the straight start is not forgotten, Lp not measured";
+      return;
+    }
+    const std::vector<double> corr = correlation.mean();
+    const double lp = fit_persistence_length(corr, segment_m).lp;
+    r["lp_measured_m"] = lp;
+    r["lp_ratio"] = lp / (filament.ei_n_m2 / kT);
+    r["lp_correlation"] = corr;
+    r["lp_segment_m"] = segment_m;
+  }
+};
+
 nlohmann::json run_case(const BenchCase& c, const std::string& backend, int threads,
                         double min_seconds) {
   const std::size_t nodes = c.system.nodes.size(), springs = c.system.springs.size();
@@ -166,10 +226,13 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
                                            // first-touch memory (and the solver's patterns)
   const double memory_per_node = (resident_bytes() - rss_before) / double(nodes);
   std::uint64_t cycles = 0, contacts = 0, capped = 0, builds = 0, batch = 5;
+  LpSampler lp(c);
   const auto t0 = std::chrono::steady_clock::now();
   double wall = 0;
   while (wall < min_seconds) {
+    if (lp.every) batch = lp.every;  // the sampling interval, outside the engine's cycles
     const RunReport r = sim.run(batch);
+    lp.sample(sim);
     cycles += r.cycles;
     contacts += r.contacts;
     capped += r.capped_contacts;
@@ -197,6 +260,7 @@ nlohmann::json run_case(const BenchCase& c, const std::string& backend, int thre
     r["profiled"] = true;
   }
   if (c.env.overdamped()) r["simulated_seconds_per_wall_second"] = cps * c.env.time_step;
+  lp.report(r, sim.cycle(), wall);
   r["resident_bytes_per_node"] = memory_per_node;  // the simulation's growth of the process
   r.update(c.about);
   return r;
@@ -398,6 +462,18 @@ void add_bench_command(CLI::App& app) {
         std::fprintf(stderr, "%-14s %9zu %14.1f %18.3e %12.0f\n", c.name.c_str(),
                      r["nodes"].get<std::size_t>(), r["cycles_per_s"].get<double>(),
                      r["node_cycles_per_s"].get<double>(), r["contacts_per_cycle"].get<double>());
+        if (r.contains("lp_expected_m")) {
+          if (r.contains("lp_measured_m"))
+            std::fprintf(stderr, "  Lp %.4g m against EI/kT %.4g m (ratio %.3f), %llu shapes",
+                         r["lp_measured_m"].get<double>(), r["lp_expected_m"].get<double>(),
+                         r["lp_ratio"].get<double>(),
+                         (unsigned long long)r["lp_samples"].get<std::uint64_t>());
+          else
+            std::fprintf(stderr, "  Lp not measured: %s", r["lp_note"].get<std::string>().c_str());
+          std::fprintf(stderr, "; %.1f first-mode times run, sampling %.2f %% of the wall time\n",
+                       r["lp_first_mode_times_covered"].get<double>(),
+                       100 * r["lp_sampling_fraction_of_wall"].get<double>());
+        }
         results.push_back(std::move(r));
       }
       if (!opt->quick && wanted("bend_default")) results.push_back(bend_case(opt->backend));

@@ -1,6 +1,7 @@
 // tsg thermal: the overdamped dynamics checked against physics at full size (docs/validation.md):
 // a free bead's diffusion, the end fluctuation of a clamped filament and of the real microtubule,
-// and a clamped filament's relaxation after release. Measured beside expected, in SI.
+// a clamped filament's relaxation after release and the free real microtubule's persistence
+// length. Measured beside expected, in SI.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -54,6 +55,36 @@ nlohmann::json fluctuation_json(const EndFluctuation& f) {
           {"expected_m2", f.expected_m2},
           {"ratio", f.measured_m2 / f.expected_m2},
           {"mean_strain", f.mean_strain}};
+}
+
+nlohmann::json shapes_json(const FreeFilamentShapes& s, const FreeFilamentRun& run) {
+  std::vector<double> separation_m;
+  std::vector<std::size_t> separation_sections;
+  for (std::size_t k = 0; k < s.correlation.size(); ++k) {
+    separation_sections.push_back(k);
+    separation_m.push_back(double(k) * s.segment_m);
+  }
+  return {{"length_m", s.filament.length_m},
+          {"ei_n_m2", s.filament.ei_n_m2},
+          {"zeta_pa_s", s.filament.zeta_pa_s},
+          {"tau_free_s", s.filament.tau_free_s},
+          {"time_step_s", s.time_step_s},
+          {"kT_j", s.kT_j},
+          {"measured_lp_m", s.measured_lp_m},
+          {"lp_standard_error_m", s.lp_error_m},
+          {"expected_lp_m", s.expected_lp_m},
+          {"ratio", s.measured_lp_m / s.expected_lp_m},
+          {"fit_amplitude", s.amplitude},
+          {"fitted_sections", {s.first_fitted, s.last_fitted}},
+          {"separation_sections", separation_sections},
+          {"separation_m", separation_m},
+          {"correlation", s.correlation},
+          {"samples", s.samples},
+          {"sample_every_tau_free", run.sample_every_tau},
+          {"equilibration_tau_free", run.equilibration_tau},
+          {"steps_per_tau_free", run.steps_per_tau},
+          {"equilibration_steps", s.equilibration_steps},
+          {"steps", s.steps}};
 }
 
 // The clamped end's <y^2> against the step, for theta = 1/2 and 1 (3 x 5 particles, rms 0.5 %
@@ -130,6 +161,14 @@ void run(const Options& o) {
                                            {"k_pa", c.params.k_pa},
                                            {"anchor_distance", c.params.anchor_distance},
                                            {"ei_n_m2", units.flexural_rigidity_si(c.ei_sim)}};
+  FreeFilamentRun free;
+  free.samples = 20000 / scale;
+  const FreeFilamentShapes lp = free_filament_shapes(backend, c.params, liquid(1e-3, 300), free);
+  line("free microtubule Lp (2.4 um)", lp.measured_lp_m, lp.expected_lp_m, "m");
+  std::printf("  +- %.2g m (standard error), %llu shapes every %g tau_free = %.3g s, dt %.3g s\n",
+              lp.lp_error_m, (unsigned long long)lp.samples, free.sample_every_tau,
+              lp.filament.tau_free_s, lp.time_step_s);
+  doc["free_filament_lp"] = shapes_json(lp, free);
   if (!o.plot.empty()) {
     doc["dt_study"] = dt_study(backend, 100000 / scale);
     doc["dt_first_mode"] = first_mode_curve();
@@ -148,7 +187,7 @@ void add_thermal_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "thermal",
       "Check the overdamped dynamics against physics: diffusion, equipartition, relaxation, the "
-      "real microtubule (docs/validation.md)");
+      "real microtubule clamped and free (docs/validation.md)");
   cmd->add_option("--backend", opt->backend, "reference or cpu")->capture_default_str();
   cmd->add_flag("--quick", opt->quick, "A tenth of the samples (a few seconds)");
   add_plot_option(cmd, opt->plot,

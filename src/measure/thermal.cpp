@@ -1,5 +1,6 @@
 #include "measure/thermal.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -10,8 +11,6 @@
 
 namespace tsg {
 namespace {
-
-constexpr double beta_clamped = 1.8751040687;
 
 double kelvin_for(double kT_sim, const Units& u) {
   return kT_sim * u.energy_j(1) / boltzmann_j_per_k;
@@ -33,7 +32,7 @@ Linear linear(const Cantilever& c, const Environment& env) {
   l.ei = cantilever_ei(1, c.length, l.compliance);
   const OverdampedConstants k = overdamped_constants(env, c.system.units);
   l.zeta = k.viscosity * c.system.nodes.drag_length[c.object.particles.back()];
-  l.tau1 = l.zeta * std::pow(c.length, 4) / (l.ei * std::pow(beta_clamped, 4));
+  l.tau1 = first_mode_time(l.zeta, c.length, l.ei, beta_clamped);
   return l;
 }
 
@@ -48,7 +47,103 @@ ClampedFilament in_si(const Linear& l, const Cantilever& c) {
   return f;
 }
 
+// A free filament's shapes accumulated over independent blocks of the run, whose spread gives
+// the statistical error of the fitted Lp.
+struct Blocks {
+  std::vector<TangentCorrelation> block;
+  TangentCorrelation all() const {
+    TangentCorrelation t;
+    for (const TangentCorrelation& b : block) t.merge(b);
+    return t;
+  }
+  // The standard error of the mean of the blocks' Lp (in segments).
+  double lp_error() const {
+    double sum = 0, sum2 = 0;
+    for (const TangentCorrelation& b : block) {
+      const double lp = fit_persistence_length(b.mean(), 1).lp;
+      sum += lp;
+      sum2 += lp * lp;
+    }
+    const double n = double(block.size());
+    return std::sqrt(std::max(0.0, sum2 / n - sum * sum / (n * n)) / (n - 1));
+  }
+};
+
 }  // namespace
+
+double first_mode_time(double zeta, double length, double ei, double beta) {
+  return zeta * std::pow(length, 4) / (ei * std::pow(beta, 4));
+}
+
+std::vector<Vec3d> section_centroids(const std::vector<Vec3d>& position, const ObjectNodes& f) {
+  const std::size_t sections = f.anchor_sets.size() - 1;
+  const std::size_t per = f.particles.size() / sections;
+  std::vector<Vec3d> c(sections);
+  for (std::size_t k = 0; k < sections; ++k) {
+    Vec3d sum{};
+    for (std::size_t i = 0; i < per; ++i) sum += position[f.particles[k * per + i]];
+    c[k] = sum * (1 / double(per));
+  }
+  return c;
+}
+
+void TangentCorrelation::add(const std::vector<Vec3d>& axis) {
+  std::vector<Vec3d> t(axis.size() - 1);
+  for (std::size_t k = 0; k + 1 < axis.size(); ++k) {
+    const Vec3d d = axis[k + 1] - axis[k];
+    t[k] = d * (1 / norm(d));
+  }
+  if (sum_.empty()) {
+    sum_.assign(t.size(), 0);
+    pairs_.assign(t.size(), 0);
+  }
+  for (std::size_t s = 0; s < t.size(); ++s)
+    for (std::size_t k = 0; k + s < t.size(); ++k) {
+      sum_[s] += dot(t[k], t[k + s]);
+      ++pairs_[s];
+    }
+  ++axes_;
+}
+
+std::vector<double> TangentCorrelation::mean() const {
+  std::vector<double> c(sum_.size());
+  for (std::size_t s = 0; s < c.size(); ++s) c[s] = sum_[s] / double(pairs_[s]);
+  return c;
+}
+
+void TangentCorrelation::merge(const TangentCorrelation& other) {
+  if (sum_.empty()) {
+    *this = other;
+    return;
+  }
+  for (std::size_t s = 0; s < sum_.size(); ++s) {
+    sum_[s] += other.sum_[s];
+    pairs_[s] += other.pairs_[s];
+  }
+  axes_ += other.axes_;
+}
+
+PersistenceFit fit_persistence_length(const std::vector<double>& correlation, double spacing) {
+  // Separations from 2 segments (tangents that share no axis point), while C(s) > 0.1 (its
+  // logarithm's noise grows as 1 / C); unweighted, with a free intercept.
+  PersistenceFit f;
+  f.first = 2;
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::uint32_t s = f.first; s < correlation.size() && correlation[s] > 0.1; ++s) {
+    const double x = s * spacing, y = std::log(correlation[s]);
+    n += 1;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    f.last = s;
+  }
+  if (n < 2) return f;
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  f.lp = -1 / slope;
+  f.amplitude = std::exp((sy - slope * sx) / n);
+  return f;
+}
 
 Environment liquid(double viscosity, double kelvin, double implicitness) {
   Environment env;
@@ -159,6 +254,62 @@ Relaxation released_cantilever(const BackendFactory& backend, const TensegrityPa
   Relaxation r;
   r.filament = in_si(l, c);
   r.measured_tau_s = -(n * stt - st * st) / (n * sty - st * sy);
+  return r;
+}
+
+FreeFilament free_filament(const TensegrityParams& p, const Environment& env) {
+  const Cantilever c = physical_cantilever(p);
+  const Linear l = linear(c, env);
+  const double ei = bend_static(make_small_deflection_cantilever(overdamped_params(p))).ei_sim;
+  const ClampedFilament clamped = in_si(l, c);
+  FreeFilament f;
+  f.length_m = clamped.length_m;
+  f.ei_n_m2 = c.system.units.flexural_rigidity_si(ei);
+  f.zeta_pa_s = clamped.zeta_pa_s;
+  f.tau_free_s = first_mode_time(l.zeta, c.length, ei, beta_free);
+  return f;
+}
+
+FreeFilamentShapes free_filament_shapes(const BackendFactory& backend, const TensegrityParams& p,
+                                        Environment env, const FreeFilamentRun& run) {
+  const Units u = microtubule_units();
+  FreeFilamentShapes r;
+  r.filament = free_filament(p, env);
+  if (run.lp_over_length > 0)
+    env.temperature_kelvin = r.filament.ei_n_m2 / (run.lp_over_length * r.filament.length_m) /
+                             boltzmann_j_per_k;
+  const double tau = r.filament.tau_free_s;
+  env.time_step = tau / run.steps_per_tau;
+  System s;
+  s.units = u;
+  const ObjectNodes f = add_tensegrity(s, overdamped_params(p), CentreLine::straight({}, {1, 0, 0}),
+                                       0);
+  Simulation sim(s, backend(), env);
+  r.equilibration_steps = std::uint64_t(std::ceil(run.equilibration_tau * run.steps_per_tau));
+  r.steps_between_samples = std::max<std::uint64_t>(
+      1, std::llround(run.sample_every_tau * run.steps_per_tau));
+  sim.run(r.equilibration_steps);
+  Blocks sections;
+  const std::uint32_t blocks = 10;
+  sections.block.resize(blocks);
+  for (std::uint32_t i = 0; i < run.samples; ++i) {
+    sim.run(r.steps_between_samples);
+    sections.block[std::uint64_t(i) * blocks / run.samples].add(
+        section_centroids(sim.state().position, f));
+  }
+  r.time_step_s = env.time_step;
+  r.kT_j = u.energy_j(overdamped_constants(env, u).kT);
+  r.samples = run.samples;
+  r.steps = std::uint64_t(run.samples) * r.steps_between_samples;
+  r.segment_m = u.length_m(p.section_length);
+  r.correlation = sections.all().mean();
+  const PersistenceFit fit = fit_persistence_length(r.correlation, 1);
+  r.measured_lp_m = u.length_m(fit.lp * p.section_length);
+  r.lp_error_m = u.length_m(sections.lp_error() * p.section_length);
+  r.amplitude = fit.amplitude;
+  r.first_fitted = fit.first;
+  r.last_fitted = fit.last;
+  r.expected_lp_m = r.filament.ei_n_m2 / r.kT_j;
   return r;
 }
 
