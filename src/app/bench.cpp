@@ -415,7 +415,7 @@ void add_bench_command(CLI::App& app) {
     std::string json, backend = "cpu";
     int threads = 0;
     bool quick = false, view = false;
-    double min_seconds = 1.0;
+    double min_seconds = 1.0, time_step = 0;
     std::vector<double> swarm_nodes;
     std::string only;
   };
@@ -430,6 +430,10 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--case", opt->only, "Only the cases whose name starts with this (e.g. hands)");
   cmd->add_option("--min-time", opt->min_seconds, "Seconds to time each case")
       ->capture_default_str();
+  cmd->add_option("--time-step", opt->time_step,
+                  "The overdamped cases' time step (s) instead of their scene's (speed and the Lp "
+                  "check at another dt)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--swarm-nodes", opt->swarm_nodes,
                   "Also generated chain swarms of about these many nodes (e.g. 1e6,1e7)")
       ->delimiter(',')
@@ -457,7 +461,11 @@ void add_bench_command(CLI::App& app) {
       const auto wanted = [&](const std::string& name) { return name.rfind(opt->only, 0) == 0; };
       std::fprintf(stderr, "%-14s %9s %14s %18s %12s\n", "case", "nodes", "cycles/s",
                    "node-cycles/s", "contacts");
-      for (const BenchCase& c : bench_cases(opt->quick, opt->swarm_nodes, wanted)) {
+      for (BenchCase& c : bench_cases(opt->quick, opt->swarm_nodes, wanted)) {
+        if (opt->time_step > 0 && c.env.overdamped()) {
+          c.env.time_step = opt->time_step;
+          c.about["time_step_s"] = opt->time_step;
+        }
         nlohmann::json r = run_case(c, opt->backend, opt->threads, min_seconds);
         std::fprintf(stderr, "%-14s %9zu %14.1f %18.3e %12.0f\n", c.name.c_str(),
                      r["nodes"].get<std::size_t>(), r["cycles_per_s"].get<double>(),
