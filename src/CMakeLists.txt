@@ -91,6 +91,7 @@ add_library(tsg_scene
   scene/scene_spec.cpp
   scene/scene_topology.cpp
   scene/spring_compound_object.cpp
+  scene/step_advice.cpp
   scene/tensegrity_object.cpp
   scene/toml_table.cpp)
 target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core tsg_interact tsg_io PRIVATE tsg_measure tsg_molecule

@@ -14,6 +14,7 @@
 #include "app/run_scene.h"
 #include "io/checkpoint.h"
 #include "io/trajectory.h"
+#include "scene/step_advice.h"
 #include "session/run_to_end.h"
 #include "session/scene_backend.h"
 
@@ -47,6 +48,8 @@ SceneResult run_scene(const Scene& scene, const RunSettings& settings) {
     std::fprintf(stderr,
                  "warning: drag = 0: nothing takes energy out of the motion, so loads and kicks "
                  "accelerate the objects without bound (give drag > 0 for a viscous medium)\n");
+  if (const std::string advice = time_step_advice(scene); !advice.empty())
+    std::fprintf(stderr, "warning: %s\n", advice.c_str());
   std::optional<Checkpoint> resume;
   if (!settings.resume.empty()) resume = read_checkpoint(settings.resume);
   const SteadyClock clock;

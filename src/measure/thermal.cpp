@@ -16,9 +16,10 @@ double kelvin_for(double kT_sim, const Units& u) {
   return kT_sim * u.energy_j(1) / boltzmann_j_per_k;
 }
 
-Cantilever physical_cantilever(const TensegrityParams& p) {
+Cantilever physical_cantilever(const TensegrityParams& p,
+                               const Units& units = microtubule_units()) {
   Cantilever c = make_cantilever(overdamped_params(p), 1, 1e-4);
-  c.system.units = microtubule_units();
+  c.system.units = units;
   return c;
 }
 
@@ -257,8 +258,8 @@ Relaxation released_cantilever(const BackendFactory& backend, const TensegrityPa
   return r;
 }
 
-FreeFilament free_filament(const TensegrityParams& p, const Environment& env) {
-  const Cantilever c = physical_cantilever(p);
+FreeFilament free_filament(const TensegrityParams& p, const Environment& env, const Units& units) {
+  const Cantilever c = physical_cantilever(p, units);
   const Linear l = linear(c, env);
   const double ei = bend_static(make_small_deflection_cantilever(overdamped_params(p))).ei_sim;
   const ClampedFilament clamped = in_si(l, c);

@@ -11,6 +11,7 @@
 
 #include "core/backend.h"
 #include "core/environment.h"
+#include "core/units.h"
 #include "core/vec3.h"
 #include "model/object.h"
 #include "model/tensegrity.h"
@@ -110,7 +111,9 @@ struct FreeFilament {
   double zeta_pa_s = 0;   // the particles' drag per length
   double tau_free_s = 0;  // zeta L^4 / (EI beta_free^4)
 };
-FreeFilament free_filament(const TensegrityParams& p, const Environment& env);
+// In `units` (a scene's; the thesis's microtubule units unless given).
+FreeFilament free_filament(const TensegrityParams& p, const Environment& env,
+                           const Units& units = microtubule_units());
 
 struct FreeFilamentShapes {
   FreeFilament filament;

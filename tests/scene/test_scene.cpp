@@ -9,11 +9,14 @@
 #include <sstream>
 
 #include "backends/registry.h"
+#include "core/error.h"
 #include "core/units.h"
+#include "measure/thermal.h"
 #include "model/centre_line.h"
 #include "scene/key_docs.h"
 #include "scene/scene.h"
 #include "scene/scene_text.h"
+#include "scene/step_advice.h"
 #include "session/scene_run.h"
 
 namespace tsg::test {
@@ -295,6 +298,42 @@ TEST(Scene, ShapeTransformationFoldsIntoTheLAndBack) {
   EXPECT_NEAR(arm_angle(folded), l_angle, 0.1);
   EXPECT_LT(rms_strain(scene, bar, back, "initial"), 1e-3);
   EXPECT_NEAR(arm_angle(back), 0.0, 1.0);
+}
+
+// The overdamped dynamics warns where its step is too long for a free filament's thermal
+// bending (docs/model.md: a sixth of the free first-mode time keeps Lp within 2 %), naming the
+// filament; not where the step is shorter, nothing is thermal, the filament is clamped, or the
+// dynamics is the thesis's.
+std::string overdamped_scene(double time_step, double kelvin, const char* extra = "") {
+  return std::string(R"(
+[units]
+preset = "microtubule"
+[environment]
+dynamics = "overdamped"
+viscosity = 1e-3
+temperature_kelvin = )") +
+         std::to_string(kelvin) + "\ntime_step = " + number(time_step) + R"(
+[[object]]
+name = "free_one"
+n_sections = 4
+section_length = 5
+)" + extra;
+}
+
+TEST(Scene, AnOverdampedStepTooLongForAFreeFilamentIsSaid) {
+  const Scene probe = parse_scene(overdamped_scene(1e-6, 300), "probe.toml");
+  const double tau =
+      free_filament(probe.objects[0].params, probe.environment, probe.units).tau_free_s;
+  ASSERT_GT(tau, 0);
+  const std::string said = time_step_advice(parse_scene(overdamped_scene(tau / 3, 300), "a.toml"));
+  EXPECT_NE(said.find("'free_one'"), std::string::npos) << said;
+  EXPECT_NE(said.find("first-mode times"), std::string::npos) << said;
+  EXPECT_EQ(time_step_advice(parse_scene(overdamped_scene(tau / 7, 300), "b.toml")), "");
+  EXPECT_EQ(time_step_advice(parse_scene(overdamped_scene(tau / 3, 0), "c.toml")), "");
+  EXPECT_EQ(time_step_advice(parse_scene(overdamped_scene(tau / 3, 300, "fix_anchor_sets = [0]\n"),
+                                         "clamped.toml")),
+            "");
+  EXPECT_EQ(time_step_advice(parse_scene(minimal, "d.toml")), "");
 }
 
 }  // namespace

@@ -1,0 +1,21 @@
+// Whether a scene's overdamped time step is short enough for the thermal bending of its free
+// tensegrity filaments (docs/model.md, "Free filaments need shorter steps": at a sixth of a
+// free filament's first-mode time its Lp is within 2 % of EI / kT, at 1.6 times it 63 % off).
+#pragma once
+
+#include <string>
+
+#include "scene/scene.h"
+
+namespace tsg {
+
+// The longest step, as a fraction of the free first-mode time, that keeps Lp within 2 %.
+inline constexpr double free_mode_steps = 6;
+
+// A sentence naming the free filament whose first mode the step does not resolve (the first
+// such, in the scene's order), its first-mode time and the step that would; empty where the
+// step is short enough, the dynamics is the thesis's, or nothing is thermal. Filaments with a
+// fixed node are clamped (their first mode is 40 times slower) and not checked.
+std::string time_step_advice(const Scene& scene);
+
+}  // namespace tsg
