@@ -11,6 +11,7 @@ Python on Debian's websockets and msgpack; loopback. Writes JSON.
 import argparse
 import asyncio
 import json
+import multiprocessing
 import os
 import struct
 import subprocess
@@ -30,7 +31,7 @@ def serve(tsg, scene, seconds, clients, results):
             time.sleep(0.05)
         port = int(open(port_file).read())
         if clients:
-            asyncio.run(run_clients(port, clients, seconds, results))
+            run_clients(port, clients, seconds, results)
         else:
             time.sleep(seconds)
         with open("/proc/%d/status" % p.pid) as f:
@@ -87,19 +88,39 @@ async def prober(url, stop, latencies):
         stop.set()
 
 
-async def run_clients(port, n, seconds, results):
-    url = "ws://127.0.0.1:%d/" % port
+async def receivers(url, n, seconds):
     stop = asyncio.Event()
     stats = [{"bytes": 0, "messages": 0} for _ in range(n)]
-    latencies = []
     t0 = time.perf_counter()
     tasks = [asyncio.create_task(receiver(url, stop, s)) for s in stats]
-    probe = asyncio.create_task(prober(url, stop, latencies))
     await asyncio.sleep(seconds)
     stop.set()
     await asyncio.gather(*tasks, return_exceptions=True)
+    return stats, time.perf_counter() - t0
+
+
+def receivers_process(url, n, seconds, out):
+    out.put(asyncio.run(receivers(url, n, seconds)))
+
+
+async def probe_for(url, seconds, latencies):
+    probe = asyncio.create_task(prober(url, asyncio.Event(), latencies))
+    await asyncio.sleep(seconds)
     probe.cancel()
-    elapsed = time.perf_counter() - t0
+
+
+def run_clients(port, n, seconds, results):
+    """The N clients in a process of their own, the probe in this one: sharing one Python
+    loop, a probe and a receiver of the swarm's 154 kB frames read 21 of its 30 frames a
+    second, and the probe's own backlog entered its latency."""
+    url = "ws://127.0.0.1:%d/" % port
+    out = multiprocessing.Queue()
+    others = multiprocessing.Process(target=receivers_process, args=(url, n, seconds, out))
+    others.start()
+    latencies = []
+    asyncio.run(probe_for(url, seconds, latencies))
+    stats, elapsed = out.get()
+    others.join()
     results["bytes_per_client_per_s"] = sum(s["bytes"] for s in stats) / n / elapsed
     results["messages_per_client_per_s"] = sum(s["messages"] for s in stats) / n / elapsed
     results["interaction_latency_ms"] = sorted(1e3 * x for x in latencies)

@@ -124,20 +124,21 @@ TEST_P(Overdamped, TheRealMicrotubuleIsPossible) {
 
 // A free filament's thermal shapes: the tangent correlation of its section centroids decays as
 // exp(-s / Lp) with Lp = EI / kT (EI the static one of the thesis's protocol). 12 sections of 5,
-// kT set so that Lp = 10^4 L, dt = tau_free / 10 (tau_free = zeta L^4 / (EI 4.730^4)), 4000
+// kT set so that Lp = 10^4 L, dt = tau_free / 10 (tau_free = zeta L^4 / (EI 4.730^4)), 12,000
 // shapes every tau_free / 2 after 5 tau_free. Not Lp ~ L: the network is then outside its
 // linear regime and the filament is stiffer than its static EI (measured on this filament with
 // this seed: ratio 1.21 at Lp = 100 L, 1.11 at 300 L, 1.05 at 10^3 L, 1.00 at 10^4 L, 0.98 at
 // 10^5 L; the 10 x 10 filament falls apart at 100 L). Seeds 1-6 gave 1.000, 1.003, 0.961,
-// 1.005, 1.001, 1.039: a standard deviation of 2.6 %, as the blocks' estimate says (2-3 %).
+// 1.005, 1.001, 1.039 with 4000 shapes: a standard deviation of 2.6 %, as the blocks' estimate
+// says (2-3 %); with 12,000 shapes this seed gives 1.027, the blocks' error 1.5 %.
 // The step's bias (docs/model.md: theta = 1/2 keeps a linear mode's variance at any step; the
 // clamped end's <y^2> is 2.5-4 % low at dt = tau_1 / 10, 4 tau_free) was not resolved here:
 // the 10 x 10 filament at Lp = 10^3 L changed by 2 % from dt = tau_free / 10 to / 100, within
-// its 9 % error. The 5 % is 2 standard deviations: a test at its limit, seeded.
+// its 9 % error. The 5 % is then about 3 standard deviations (seeded).
 TEST_P(Overdamped, AFreeFilamentsTangentsDecorrelateOverEIOverKT) {
   if (GetParam().label != "cpu") GTEST_SKIP() << "a statistical test: run on the cpu backend";
   FreeFilamentRun run;
-  run.samples = 4000;
+  run.samples = 12000;
   run.lp_over_length = 1e4;
   const FreeFilamentShapes s = free_filament_shapes(GetParam().make, filament(12, 5),
                                                     liquid(1e-3, 0), run);
