@@ -185,7 +185,8 @@ target_link_libraries(tsg_net PUBLIC tsg_view tsg_session tsg_scene tsg_io tsg_c
 
 # The mechanics lab's jobs as JSON documents, for the command line and Python alike.
 add_library(tsg_lab
-  lab/lab_jobs.cpp)
+  lab/lab_jobs.cpp
+  lab/thermal_job.cpp)
 target_link_libraries(tsg_lab PUBLIC tsg_measure tsg_io tsg_core nlohmann_json::nlohmann_json)
 
 add_subdirectory(app)

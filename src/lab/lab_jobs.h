@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -55,5 +56,13 @@ nlohmann::json sweep_job(const SweepPlan& plan, const Units& units);
 
 // Eq. 31's form fitted to the default parameter study.
 nlohmann::json fit_job();
+
+// The overdamped dynamics' checks at full size (docs/model.md): a free bead's diffusion, a
+// clamped 10 x 10 filament's end fluctuation, a 12 x 10 filament's relaxation after release,
+// and the real microtubule (2.4 um, EI 2.2e-23 N m^2, water, 300 K) clamped and free (its Lp).
+// `scale` divides the samples (10: a quick look). "checks" lists each one's measured beside
+// expected, in SI, with its ratio; `done`, when given, is told each as it is finished.
+nlohmann::json thermal_job(const BackendFactory& backend, std::uint32_t scale = 1,
+                           const std::function<void(const nlohmann::json&)>& done = {});
 
 }  // namespace tsg
