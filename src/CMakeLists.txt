@@ -181,7 +181,7 @@ add_library(tsg_net
   net/server.cpp
   net/websocket.cpp)
 target_link_libraries(tsg_net PUBLIC tsg_view tsg_session tsg_scene tsg_io tsg_core
-                      PRIVATE Threads::Threads nlohmann_json::nlohmann_json)
+                      PRIVATE tsg_lab tsg_measure Threads::Threads nlohmann_json::nlohmann_json)
 
 # The mechanics lab's jobs as JSON documents, for the command line and Python alike.
 add_library(tsg_lab

@@ -21,6 +21,8 @@
 
 #include "core/error.h"
 #include "io/parameter_json.h"
+#include "lab/lab_jobs.h"
+#include "measure/calibrate.h"
 #include "net/nanover.h"
 #include "net/websocket.h"
 #include "session/clock.h"
@@ -577,6 +579,59 @@ class Server {
         {"paused", session_.paused}};
   }
 
+  // The first tensegrity object of that name (copies of a placement share it).
+  std::size_t tensegrity_index(const std::string& object) const {
+    const std::vector<SceneObject>& objects = session_.scene().objects;
+    for (std::size_t k = 0; k < objects.size(); ++k)
+      if (objects[k].name == object && objects[k].type == "tensegrity" &&
+          k < session_.params.size())
+        return k;
+    throw std::invalid_argument("no tensegrity object is named '" + object +
+                                "' (tsg/parameters lists the objects)");
+  }
+
+  // The cantilever bend of an object's parameters now, by the static solve (tsg bend --method
+  // static): EI and the profile against Eq. 28, at once (the dynamic protocol would hold the
+  // server for seconds).
+  Value bend_now(const std::string& object) {
+    BendJob job;
+    job.params = session_.params[tensegrity_index(object)];
+    job.units = session_.scene().units;
+    job.method = "static";
+    return from_json(bend_job(job, []() -> std::unique_ptr<Backend> {
+      throw std::logic_error("a static bend runs no backend");
+    }));
+  }
+
+  // k_ap of every copy of the object set so that its static EI is `ei_n_m2` (tsg calibrate at
+  // the object's formation and anchor distance, which a running object keeps; in the thesis's
+  // dynamics within its stability limit at the environment's drag).
+  Value calibrate_now(const std::string& object, double ei_n_m2) {
+    const std::size_t k = tensegrity_index(object);
+    const Environment& env = session_.simulation().environment();
+    const double target = ei_n_m2 / session_.scene().units.flexural_rigidity_si(1.0);
+    CalibrateResult r;
+    if (env.overdamped()) {
+      r = calibrate_overdamped(session_.params[k], target);
+    } else {
+      CalibrateRequest q;
+      q.ei_sim = target;
+      q.start = session_.params[k];
+      q.fix_anchor_distance = q.fix_length = true;
+      q.drag = env.drag;
+      r = calibrate(q);
+    }
+    for (std::size_t which : set_object_parameter(session_.simulation(), session_.scene(), object,
+                                                  "k_ap", r.params.k_ap))
+      session_.params[which].k_ap = r.params.k_ap;
+    return msgpack::Map{
+        {"calibrated",
+         msgpack::Map{{"k_ap", r.params.k_ap},
+                      {"ei_n_m2", session_.scene().units.flexural_rigidity_si(r.ei_sim)},
+                      {"relative_error", r.relative_error}}},
+        {"parameters", parameters_now()}};
+  }
+
   Value execute(const std::string& name, const Value* args) {
     if (name == "commands/list") {
       msgpack::Map list;
@@ -604,6 +659,10 @@ class Server {
                 argument(args, "shape").as_string());
       return nullptr;
     }
+    if (name == "tsg/bend") return bend_now(argument(args, "object").as_string());
+    if (name == "tsg/calibrate")
+      return calibrate_now(argument(args, "object").as_string(),
+                           argument(args, "ei_n_m2").as_double());
     if (name == "tsg/set") {
       const std::string table = argument(args, "table").as_string();
       const std::string key = argument(args, "key").as_string();
@@ -628,8 +687,9 @@ class Server {
   }
 
   static constexpr const char* command_names[] = {
-      "commands/list", "playback/play", "playback/pause", "playback/step", "playback/reset",
-      "playback/load", "playback/list", "tsg/parameters", "tsg/set",       "tsg/shape"};
+      "commands/list",  "playback/play", "playback/pause", "playback/step",
+      "playback/reset", "playback/load", "playback/list",  "tsg/parameters",
+      "tsg/set",        "tsg/shape",     "tsg/bend",       "tsg/calibrate"};
 
   void publish() {
     // State first: what changed since the last publication, to every client.

@@ -290,6 +290,41 @@ class Commands(unittest.TestCase):
             self.assertEqual(server.stop(), 0, server.output())
 
 
+class LabCommands(unittest.TestCase):
+    def test_bend_and_calibrate_a_running_filament(self):
+        server = Server("cantilever.toml", "--paused")
+        try:
+            async def check():
+                c = await Client.connect(server.url)
+                listed = (await c.command("commands/list"))["response"]["list"]
+                self.assertIn("tsg/bend", listed)
+                self.assertIn("tsg/calibrate", listed)
+                p = (await c.command("tsg/parameters"))["response"]["objects"][0]
+                name, ei = p["name"], p["parameters"]["ei_n_m2"]
+                # The static bend: its EI is the one the parameters predict, its profile Eq. 28's.
+                bend = (await c.command("tsg/bend", object=name))["response"]
+                self.assertAlmostEqual(bend["ei_si"] / ei, 1.0, places=6)
+                self.assertLess(bend["static"]["profile_max_error"], 0.02)
+                # Calibrated to twice its EI: k_ap doubles (EI is linear in k_ap) and the
+                # parameters say the new EI, within the calibration's tolerance.
+                k = p["parameters"]["k_ap"]
+                r = (await c.command("tsg/calibrate", object=name, ei_n_m2=2 * ei))["response"]
+                self.assertAlmostEqual(r["calibrated"]["k_ap"] / k, 2.0, places=3)
+                now = r["parameters"]["objects"][0]["parameters"]
+                self.assertAlmostEqual(now["k_ap"], r["calibrated"]["k_ap"])
+                self.assertAlmostEqual(now["ei_n_m2"] / (2 * ei), 1.0, places=3)
+                # Asked the impossible: a reply saying why, the object unchanged, the server on.
+                bad = await c.command("tsg/calibrate", object=name, ei_n_m2=1e-10)
+                self.assertIn("exception", bad)
+                again = (await c.command("tsg/parameters"))["response"]["objects"][0]
+                self.assertAlmostEqual(again["parameters"]["k_ap"], now["k_ap"])
+                unknown = await c.command("tsg/bend", object="no_such")
+                self.assertIn("no tensegrity object", unknown["exception"])
+            run(check())
+        finally:
+            self.assertEqual(server.stop(), 0, server.output())
+
+
 class Shapes(unittest.TestCase):
     def test_a_shape_command_folds_the_bar(self):
         # fold_l.toml: a straight bar along x with a second set of rest lengths, an L (its own
