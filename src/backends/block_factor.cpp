@@ -94,21 +94,13 @@ void BlockFactor::analyse(std::uint32_t nodes,
   values_.assign(9 * std::size_t(n + (symmetric ? 1 : 2) * lower), 0.0);
 
   // Each elimination's targets: block (i, k) of rows i, k of column j.
-  const auto where = [&](std::uint32_t i, std::uint32_t k) -> std::uint32_t {
-    if (i == k) return i;
-    const std::uint32_t col = std::min(i, k), row = std::max(i, k);
-    const auto first = column_row_.begin() + column_begin_[col];
-    const auto last = column_row_.begin() + column_begin_[col + 1];
-    const auto at = std::uint32_t(std::lower_bound(first, last, row) - column_row_.begin());
-    return (i > k ? lower_base_ : upper_base_) + at;
-  };
   target_begin_.assign(1, 0);
   target_.clear();
   for (std::uint32_t j = 0; j < n; ++j) {
     for (std::uint32_t a = column_begin_[j]; a < column_begin_[j + 1]; ++a)
       for (std::uint32_t b = column_begin_[j]; b < column_begin_[j + 1]; ++b) {
         if (symmetric && b > a) break;
-        target_.push_back(where(column_row_[a], column_row_[b]));
+        target_.push_back(placed(column_row_[a], column_row_[b]));
       }
     target_begin_.push_back(std::uint32_t(target_.size()));
   }
@@ -118,14 +110,17 @@ void BlockFactor::analyse(std::uint32_t nodes,
   scratch_.assign(9 * std::size_t(widest), 0.0);
 }
 
-std::uint32_t BlockFactor::block(std::uint32_t i, std::uint32_t j) const {
-  const std::uint32_t ri = rank_[i], rj = rank_[j];
+std::uint32_t BlockFactor::placed(std::uint32_t ri, std::uint32_t rj) const {
   if (ri == rj) return ri;
   const std::uint32_t col = std::min(ri, rj), row = std::max(ri, rj);
   const auto first = column_row_.begin() + column_begin_[col];
   const auto last = column_row_.begin() + column_begin_[col + 1];
   const auto at = std::uint32_t(std::lower_bound(first, last, row) - column_row_.begin());
   return (ri > rj || symmetric_ ? lower_base_ : upper_base_) + at;
+}
+
+std::uint32_t BlockFactor::block(std::uint32_t i, std::uint32_t j) const {
+  return placed(rank_[i], rank_[j]);
 }
 
 void BlockFactor::zero() { std::fill(values_.begin(), values_.end(), 0.0); }

@@ -52,6 +52,10 @@ class BlockFactor {
   std::uint32_t lower_base_ = 0, upper_base_ = 0;  // first lower / upper block
   std::vector<double> values_;
   std::vector<double> scratch_, work_;
+
+  // Where block (ri, rj) of the elimination order lies (the transpose's place for ri < rj
+  // where symmetric).
+  std::uint32_t placed(std::uint32_t ri, std::uint32_t rj) const;
 };
 
 }  // namespace tsg
