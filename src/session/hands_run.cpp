@@ -27,36 +27,52 @@ std::vector<double> node_b_factors(const Scene& scene) {
 
 }  // namespace
 
-HandsRun::HandsRun(Scene scene, TrackingSource& source, std::unique_ptr<Backend> backend,
-                   HapticDevice* device, const Clock& clock)
+std::string HandsRun::hand_name(std::size_t k) const {
+  const std::string& user = users_[k / 2].name;
+  return (user.empty() ? "" : user + ": ") + to_string(Hand(k % 2)) + " hand";
+}
+
+HandsRun::HandsRun(Scene scene, std::vector<HandsUser> users, std::unique_ptr<Backend> backend,
+                   const Clock& clock)
     : scene_(std::move(scene)),
-      source_(source),
-      device_(device),
+      users_(std::move(users)),
+      hands_(2 * users_.size()),
+      haptics_(2 * users_.size()),
+      grabbers_(2 * users_.size()),
+      tracked_(2 * users_.size(), true),
       clock_(clock),
       start_s_(clock.now_s()),
-      pacer_(clock, 1 / scene_.hands.frame_rate_hz, scene_.hands.cycles_per_frame) {
+      pacer_(clock, 1 / scene_.hands.frame_rate_hz, scene_.hands.cycles_per_frame),
+      device_lost_reported_(users_.size(), false) {
   const HandsSetup& setup = scene_.hands;
-  for (Hand h : {Hand::left, Hand::right}) {
-    if (!source_.present(h)) continue;
-    const TrackedHand start = source_.sample(h, 0);
-    tracked_[std::size_t(h)] = start.tracked;  // a hand not yet seen is not "lost" at once
-    const auto id = std::uint32_t(scene_.objects.size() + hand_objects_.size());
-    hands_[std::size_t(h)] = add_particle_hand(scene_.system, h, start.skeleton, setup.hand, id);
-    hand_objects_.push_back(id);
-  }
+  for (std::size_t u = 0; u < users_.size(); ++u)
+    for (Hand h : {Hand::left, Hand::right}) {
+      TrackingSource& source = *users_[u].source;
+      if (!source.present(h)) continue;
+      const TrackedHand start = source.sample(h, 0);
+      const std::size_t k = 2 * u + std::size_t(h);
+      tracked_[k] = start.tracked;  // a hand not yet seen is not "lost" at once
+      const auto id = std::uint32_t(scene_.objects.size() + hand_objects_.size());
+      hands_[k] = add_particle_hand(scene_.system, h, start.skeleton, setup.hand, id);
+      hand_objects_.push_back(id);
+    }
   if (hand_objects_.empty())
     throw ParameterError("the tracking source has no tracked hand (is the recording empty?)");
   if (!scene_.loads.empty()) scene_.loads.resize(scene_.system.nodes.size());
   b_factor_ = node_b_factors(scene_);
   run_ = std::make_unique<SceneRun>(scene_, std::move(backend));
-  for (Hand h : {Hand::left, Hand::right})
-    if (hands_[std::size_t(h)])
-      haptics_[std::size_t(h)].emplace(run_->simulation(), *hands_[std::size_t(h)],
-                                       h == Hand::left ? setup.parts_left : setup.parts_right,
-                                       setup.haptic);
+  for (std::size_t k = 0; k < hands_.size(); ++k)
+    if (hands_[k])
+      haptics_[k].emplace(run_->simulation(), *hands_[k],
+                          k % 2 == std::size_t(Hand::left) ? setup.parts_left : setup.parts_right,
+                          setup.haptic);
 }
 
-bool HandsRun::done() const { return time_s_ >= source_.duration_s(); }
+bool HandsRun::done() const {
+  for (const HandsUser& u : users_)
+    if (time_s_ < u.source->duration_s()) return false;
+  return true;
+}
 
 HandsFrame HandsRun::frame() {
   const Tick tick = pacer_.tick();
@@ -75,16 +91,18 @@ void HandsRun::begin(double clock_s, std::uint64_t cycles) {
   const HandsSetup& setup = scene_.hands;
   Simulation& sim = run_->simulation();
   pending_ = HandsFrame{};
+  pending_.hands.resize(hands_.size());
   pending_.frame = ++frame_;
   time_s_ = clock_s - start_s_;
   pending_.time_s = time_s_;
   sampled_ = std::chrono::steady_clock::now();
-  for (Hand h : {Hand::left, Hand::right}) {
-    const std::size_t k = std::size_t(h);
+  for (std::size_t k = 0; k < hands_.size(); ++k) {
     if (!hands_[k]) continue;
-    const TrackedHand next = source_.sample(h, time_s_);
+    const Hand h = Hand(k % 2);
+    const TrackedHand next = users_[k / 2].source->sample(h, time_s_);
+    const std::string who = hand_name(k);
     if (next.tracked != tracked_[k])
-      events_.push_back(std::string(to_string(h)) + " hand: tracking " +
+      events_.push_back(who + ": tracking " +
                         (next.tracked ? "found again" : "lost, the hand is frozen") +
                         at_time(time_s_));
     tracked_[k] = next.tracked;
@@ -93,7 +111,7 @@ void HandsRun::begin(double clock_s, std::uint64_t cycles) {
     const Gesture now = grabbers_[k].gesture();
     if (now != before)
       events_.push_back(
-          std::string(to_string(h)) + " hand: " + to_string(now) +
+          who + ": " + to_string(now) +
           (now == Gesture::open
                ? ", released"
                : " holds " + std::to_string(grabbers_[k].held().size()) + " particles") +
@@ -113,14 +131,14 @@ HandsFrame HandsRun::end_frame(const RunReport& run) {
     if (!state) state = sim.state();
     return *state;
   };
-  for (Hand h : {Hand::left, Hand::right}) {
-    const std::size_t k = std::size_t(h);
+  for (std::size_t k = 0; k < hands_.size(); ++k) {
     if (!hands_[k]) continue;
     out.hands[k]->sites = haptics_[k]->frame(sim, *hands_[k], reactions, get_state, b_factor_,
                                              std::max<std::uint64_t>(run.cycles, 1), time_s_);
-    if (!device_) continue;
+    HapticDevice* device = users_[k / 2].device;
+    if (!device) continue;
     for (const HapticSiteFrame& site : out.hands[k]->sites) {
-      if (device_->send(site.command, time_s_))
+      if (device->send(site.command, time_s_))
         ++out.commands_sent;
       else
         ++out.commands_dropped;
@@ -128,9 +146,11 @@ HandsFrame HandsRun::end_frame(const RunReport& run) {
   }
   out.latency_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - sampled_).count();
-  if (device_ && device_->lost() && !device_lost_reported_) {
-    events_.push_back(device_->lost_reason() + "; the simulation goes on" + at_time(time_s_));
-    device_lost_reported_ = true;
+  for (std::size_t u = 0; u < users_.size(); ++u) {
+    HapticDevice* device = users_[u].device;
+    if (!device || !device->lost() || device_lost_reported_[u]) continue;
+    events_.push_back(device->lost_reason() + "; the simulation goes on" + at_time(time_s_));
+    device_lost_reported_[u] = true;
   }
   return out;
 }

@@ -6,8 +6,8 @@
 namespace tsg {
 
 LiveRun::LiveRun(const Scene& scene, BackendFactory backend, const Clock& clock,
-                 TrackingSource* hands, HapticDevice* device)
-    : scene_(scene), backend_(std::move(backend)), clock_(clock), source_(hands), device_(device) {
+                 std::vector<HandsUser> hands)
+    : scene_(scene), backend_(std::move(backend)), clock_(clock), users_(std::move(hands)) {
   reset();
   worker_ = std::thread([this] { work(); });
 }
@@ -24,9 +24,9 @@ LiveRun::~LiveRun() {
 void LiveRun::reset() {
   hands_frame_.reset();
   hands_in_flight_ = false;
-  if (source_) {
+  if (!users_.empty()) {
     hands_.reset();  // the scene run refers to its scene
-    hands_ = std::make_unique<HandsRun>(scene_, *source_, backend_(), device_, clock_);
+    hands_ = std::make_unique<HandsRun>(scene_, users_, backend_(), clock_);
   } else {
     run_ = std::make_unique<SceneRun>(scene_, backend_());
   }

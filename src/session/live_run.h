@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "core/backend.h"
 #include "session/hands_run.h"
@@ -21,11 +22,11 @@ namespace tsg {
 
 class LiveRun {
  public:
-  // It and each reset take a fresh backend from `backend`. With a tracking source the scene
-  // runs with its particle hands (HandsRun, tracking time from `clock`): each batch is one hands
-  // frame, its feedback sent to `device` (may be null).
+  // It and each reset take a fresh backend from `backend`. With users' hands the scene runs
+  // with their particle hands (HandsRun, tracking time from `clock`): each batch is one hands
+  // frame, each user's feedback sent to their device.
   LiveRun(const Scene& scene, BackendFactory backend, const Clock& clock,
-          TrackingSource* hands = nullptr, HapticDevice* device = nullptr);
+          std::vector<HandsUser> hands = {});
   ~LiveRun();
   LiveRun(const LiveRun&) = delete;
   LiveRun& operator=(const LiveRun&) = delete;
@@ -59,8 +60,7 @@ class LiveRun {
   const Scene& scene_;
   BackendFactory backend_;
   const Clock& clock_;
-  TrackingSource* source_;
-  HapticDevice* device_;
+  std::vector<HandsUser> users_;
   std::unique_ptr<SceneRun> run_;    // without hands
   std::unique_ptr<HandsRun> hands_;  // with
   std::optional<HandsFrame> hands_frame_;

@@ -131,7 +131,7 @@ void Panel::hands(ViewSession& session) {
   if (session.has_mouse_hand())
     ImGui::Checkbox("hand mode: the mouse moves the hand (h)", &session.hand_mode);
   const HandsFrame& f = *session.hands_frame();
-  for (std::size_t h = 0; h < 2; ++h) {
+  for (std::size_t h = 0; h < std::min<std::size_t>(2, f.hands.size()); ++h) {
     if (!f.hands[h]) continue;
     const HandFrame& hand = *f.hands[h];
     ImGui::Text("%s hand: %s, %s%s", to_string(Hand(h)),

@@ -18,6 +18,13 @@ std::vector<TensegrityParams> scene_params(const Scene& scene) {
   return p;
 }
 
+// The session's own hands (if any) with their device, then the guests'.
+std::vector<HandsUser> with_own(TrackingSource* own, HapticDevice* device,
+                                std::vector<HandsUser> guests) {
+  if (own) guests.insert(guests.begin(), HandsUser{own, device, ""});
+  return guests;
+}
+
 }  // namespace
 
 double frame_rate_hz(const Scene& scene, const ViewSettings& settings) {
@@ -26,13 +33,14 @@ double frame_rate_hz(const Scene& scene, const ViewSettings& settings) {
 }
 
 ViewSession::ViewSession(const Scene& scene, ViewSettings settings, const Clock& clock,
-                         std::unique_ptr<TrackingSource> hands)
+                         std::unique_ptr<TrackingSource> hands, std::vector<HandsUser> guests)
     : params(scene_params(scene)),
       settings_(std::move(settings)),
       hands_(hands ? std::move(hands) : open_tracking_source(settings_.hands)),
       mouse_hand_(dynamic_cast<PointerSource*>(hands_.get())),
       device_(open_haptic_device(settings_.haptic_device)),
-      live_(scene, scene_backend(scene, settings_.backend), clock, hands_.get(), device_.get()),
+      live_(scene, scene_backend(scene, settings_.backend), clock,
+            with_own(hands_.get(), device_.get(), std::move(guests))),
       pacer_(clock, 1 / frame_rate_hz(scene, settings_), settings_.cycles_per_frame) {
   state_ = live_.simulation().state();
   reset_view();

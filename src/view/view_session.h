@@ -61,9 +61,10 @@ class ViewSession {
  public:
   // `clock` paces the simulation and the hands' tracking: the window's wall time, or whole
   // frames (scripted and headless runs, tests).
-  // `hands`, when given, drives the particle hands instead of settings.hands (the headset's).
+  // `hands`, when given, drives the particle hands instead of settings.hands (the headset's);
+  // `guests` bring their hands too, after those (the network server's remote users).
   ViewSession(const Scene& scene, ViewSettings settings, const Clock& clock,
-              std::unique_ptr<TrackingSource> hands = nullptr);
+              std::unique_ptr<TrackingSource> hands = nullptr, std::vector<HandsUser> guests = {});
 
   // Returns false, changing nothing, when the batch in flight still runs (only without
   // wait_for_batch); handle() and end_frame() then wait for a later frame. A NumericalError of

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "core/pose.h"
 #include "interact/tracking.h"
 #include "xr/controls.h"
-#include "xr/pose.h"
 #include "xr/stereo.h"
 
 namespace tsg {

@@ -8,9 +8,9 @@
 #include <optional>
 #include <vector>
 
+#include "core/pose.h"
 #include "interact/particle_hand.h"
 #include "view/matrix.h"
-#include "xr/pose.h"
 
 namespace tsg {
 

@@ -4,8 +4,8 @@
 // scale, which the renderer reads off its first column).
 #pragma once
 
+#include "core/pose.h"
 #include "view/matrix.h"
-#include "xr/pose.h"
 #include "xr/room.h"
 
 namespace tsg {

@@ -7,8 +7,8 @@
 #include <array>
 #include <optional>
 
+#include "core/pose.h"
 #include "view/panel.h"
-#include "xr/pose.h"
 
 struct ImGuiContext;
 

@@ -3,7 +3,8 @@
 // free end and lets go; the sweep's amplitude rises on the rough filament without dropping in
 // the gap. Tracking time comes from the clock: a late frame runs the cycles of the frames it
 // missed, a very late one at most four frames', and dropped frames end where the whole replay
-// does. A scene's [hands] and [haptics] tables and their errors.
+// does. Two users' hands, each user's feedback to their own device. A scene's [hands] and
+// [haptics] tables and their errors.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -107,6 +108,46 @@ TEST(HandsRun, SweepFeelsTheRoughFilamentAndKeepsFeedbackAcrossTheGap) {
   EXPECT_FALSE(dropped) << "the feedback holds across the gap";
   EXPECT_GT(rough_amplitude, smooth_amplitude);
   EXPECT_GT(speed, 0.0005) << "sliding is felt";
+}
+
+// Two users (the server's remote users): each brings a hand, each hand's feedback goes to its own
+// user's device only, and a user's events carry their name.
+TEST(HandsRun, EachUsersFeedbackGoesToTheirOwnDevice) {
+  const Scene scene = load_scene(examples + "/hands_push.toml");
+  ProceduralSource pushing(gesture_script("push"), Hand::right);
+  PointerSource away(Hand::left);
+  away.set({0, 0.5, 0}, false);  // 50 diameters above the filament: never touches it
+  std::unique_ptr<HapticDevice> a = open_simulated_device(), b = open_simulated_device();
+  FrameClock clock(scene.hands.frame_rate_hz);
+  HandsRun run(scene, {{&pushing, a.get(), "ann"}, {&away, b.get(), "bob"}},
+               make_backend("cpu", {1}), clock);
+  ASSERT_TRUE(run.hand(Hand::right, 0) && run.hand(Hand::left, 1));
+  EXPECT_FALSE(run.hand(Hand::left, 0) || run.hand(Hand::right, 1));
+  EXPECT_EQ(run.scene().system.nodes.size(), scene.system.nodes.size() +
+                                                 run.hand(Hand::right, 0)->nodes.size() +
+                                                 run.hand(Hand::left, 1)->nodes.size());
+  int ann_pressed = 0, bob_touched = 0;
+  std::vector<std::string> events;
+  const auto frames = std::size_t(gesture_script("push").duration_s * scene.hands.frame_rate_hz);
+  for (std::size_t i = 0; i < frames; ++i) {
+    clock.next();
+    const HandsFrame f = run.frame();
+    ASSERT_EQ(f.hands.size(), 4u);
+    EXPECT_EQ(f.commands_sent, 12u) << "six sites per hand, two hands";
+    ann_pressed += f.hands[1]->sites[index_site].command.pressure > 0;
+    for (const HapticSiteFrame& site : f.hands[2]->sites) bob_touched += site.contact.touching;
+    events.insert(events.end(), run.events().begin(), run.events().end());
+    run.events().clear();
+  }
+  EXPECT_FALSE(run.done()) << "bob's pointer runs as long as he likes";
+  EXPECT_GT(ann_pressed, 30);
+  EXPECT_EQ(bob_touched, 0);
+  ASSERT_FALSE(events.empty());
+  for (const std::string& e : events) EXPECT_EQ(e.rfind("ann: right hand: ", 0), 0u) << e;
+  EXPECT_NE(a->summary().find("decoded " + std::to_string(6 * frames)), std::string::npos)
+      << a->summary();
+  EXPECT_NE(b->summary().find("decoded " + std::to_string(6 * frames)), std::string::npos)
+      << b->summary();
 }
 
 TEST(HandsRun, TrackingTimeComesFromTheClock) {

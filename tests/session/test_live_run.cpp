@@ -14,13 +14,12 @@ TEST(LiveRun, ResetTakesAFreshBackendAndRestartsTrackingTime) {
   ProceduralSource source(gesture_script("push"), Hand::right);
   ManualClock clock;
   int made = 0;
-  LiveRun live(
-      scene,
-      [&] {
-        ++made;
-        return make_backend("cpu", {1});
-      },
-      clock, &source);
+  LiveRun live(scene,
+               [&] {
+                 ++made;
+                 return make_backend("cpu", {1});
+               },
+               clock, {{&source, nullptr, ""}});
   EXPECT_EQ(made, 1);
   clock.set(0.5);
   live.start(40);
