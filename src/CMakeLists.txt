@@ -175,6 +175,7 @@ target_link_libraries(tsg_xr PUBLIC tsg_view tsg_session tsg_interact OpenXR::he
 # The network server (docs/network.md): NanoVer's protocol, WebSocket and MessagePack of our own
 # on POSIX sockets. Nothing below depends on it.
 add_library(tsg_net
+  net/avatar_hands.cpp
   net/discovery.cpp
   net/msgpack.cpp
   net/nanover.cpp

@@ -137,6 +137,7 @@ add_dependencies(tsg_xr_tests tsg tsg_xr_test_runtime)
 # The network server: its codec and protocol pieces here; `tsg serve` end to end from a Python
 # client on Debian's websockets and msgpack (tests/net/test_serve.py).
 tsg_test(tsg_net_tests
+  net/test_avatar_hands.cpp
   net/test_net.cpp)
 target_link_libraries(tsg_net_tests PRIVATE tsg_net)
 add_test(NAME net_python_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/net/test_serve.py)

@@ -69,6 +69,11 @@ void add_serve_command(CLI::App& app) {
   cmd->add_option("--cycles-per-frame", o->serve.cycles_per_frame,
                   "Cycles per hands frame (default: the scene's [hands] pace)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--hands", o->serve.hands,
+                  "Users whose avatar hands become particle hands, parked below the scene until "
+                  "a user's avatar takes a pair (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 64));
   cmd->add_flag("--paused", o->serve.paused, "Start paused (playback/play starts it)");
   cmd->add_option("--web", o->serve.web_dir, "Folder of the browser client to serve")
       ->capture_default_str();

@@ -136,4 +136,15 @@ void follow(Simulation& sim, ParticleHand& hand, const HandSkeleton& next, const
   hand.position = target;
 }
 
+void place(Simulation& sim, ParticleHand& hand, const HandSkeleton& next,
+           const HandConfig& config) {
+  hand.position = particle_positions(hand, next, config);
+  std::vector<KinematicMove> moves(hand.position.size());
+  for (std::size_t i = 0; i < moves.size(); ++i) {
+    hand.velocity[i] = {};
+    moves[i] = {hand.nodes[i], hand.position[i], {}};
+  }
+  sim.move_fixed(moves);
+}
+
 }  // namespace tsg

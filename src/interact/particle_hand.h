@@ -68,5 +68,7 @@ std::vector<Vec3d> particle_positions(const ParticleHand& hand, const HandSkelet
 // straight line at constant velocity (tracking is sampled once per frame).
 void follow(Simulation& sim, ParticleHand& hand, const HandSkeleton& next, const HandConfig& config,
             std::uint64_t cycles);
+// Puts the hand's particles on `next` at once, at rest.
+void place(Simulation& sim, ParticleHand& hand, const HandSkeleton& next, const HandConfig& config);
 
 }  // namespace tsg

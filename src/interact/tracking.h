@@ -17,6 +17,9 @@ const char* to_string(Hand hand);  // "left", "right"
 struct TrackedHand {
   HandSkeleton skeleton{};
   bool tracked = false;  // false: tracking lost, skeleton is the last pose seen (frozen)
+  // The hand is put there at once instead of moving there through the frame's cycles (it
+  // appears, or goes back to where it waits): it sweeps through nothing on the way.
+  bool placed = false;
 };
 
 class TrackingSource {

@@ -59,7 +59,8 @@ msgpack::Map full_frame(const Scene& scene, const FrameTopology& t, const NodeSt
       colours.push_back(std::uint8_t(std::lround(std::clamp(c, 0.f, 1.f) * 255)));
     colours.push_back(255);
   }
-  // Each object is a residue of its own, all in one chain.
+  // Each object is a residue of its own, all in one chain; so is each particle hand added after
+  // the objects (named "hand"; the server's remote users' hands).
   std::vector<std::uint32_t> residue_of(n, 0);
   msgpack::Array residue_names, residue_ids;
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {
@@ -67,6 +68,13 @@ msgpack::Map full_frame(const Scene& scene, const FrameTopology& t, const NodeSt
       if (t.index[node] >= 0) residue_of[std::size_t(t.index[node])] = std::uint32_t(k);
     residue_names.push_back(scene.objects[k].name);
     residue_ids.push_back(std::to_string(k + 1));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t object = scene.system.nodes.object[t.nodes[i]];
+    if (object < scene.objects.size()) continue;
+    residue_of[i] = object;
+    while (residue_names.size() <= object)
+      residue_names.push_back("hand"), residue_ids.push_back(std::to_string(residue_names.size()));
   }
   if (residue_names.empty()) residue_names.push_back("none"), residue_ids.push_back("1");
   return {{"frame.index", 0},

@@ -23,6 +23,7 @@
 #include "io/parameter_json.h"
 #include "lab/lab_jobs.h"
 #include "measure/calibrate.h"
+#include "net/avatar_hands.h"
 #include "net/nanover.h"
 #include "net/websocket.h"
 #include "session/clock.h"
@@ -142,10 +143,14 @@ class Server {
       : scene_(scene),
         o_(o),
         say_(say),
-        session_(scene, settings(scene, o), clock_),
         units_(scene.units),
+        scene_pose_(fitted_scene_pose(particle_positions_nm(scene.system, units_))),
+        slots_(hand_slots(scene, o.hands,
+                          RoomToHands{scene_pose_, units_.nm_per_length, scene.hands.hand})),
+        session_(scene, settings(scene, o), clock_, nullptr, hands_users(slots_)),
         topology_(frame_topology(session_.scene().system)) {
     session_.paused = o.paused;
+    shared_["scene"] = scene_pose_value(scene_pose_);
   }
   ~Server() {
     for (auto& [fd, c] : clients_) ::close(fd);
@@ -224,6 +229,110 @@ class Server {
     s.keep_frame_rate = true;  // not faster than the machine: a slow one drops time, not frames
     s.wait_for_batch = false;
     return s;
+  }
+
+  // --- remote hands --------------------------------------------------------------------------
+  static std::vector<Vec3d> particle_positions_nm(const System& system, const NanoverUnits& u) {
+    std::vector<Vec3d> nm;
+    for (std::size_t i = 0; i < system.nodes.size(); ++i)
+      if (system.nodes.kind[i] == NodeKind::particle)
+        nm.push_back(system.nodes.position[i] * u.nm_per_length);
+    return nm;
+  }
+
+  // `users` users' hands, parked in a row 0.4 m below the scene as it first stands in the room,
+  // 0.45 m apart, palms down, fingers along +x.
+  static std::vector<std::unique_ptr<AvatarHands>> hand_slots(const Scene& scene, std::size_t users,
+                                                              const RoomToHands& map) {
+    double bottom = HUGE_VAL, left = HUGE_VAL, right = -HUGE_VAL, front = HUGE_VAL,
+           back = -HUGE_VAL;
+    for (std::size_t i = 0; i < scene.system.nodes.size(); ++i) {
+      const Vec3d r = nm_to_room(map.pose, scene.system.nodes.position[i] * map.nm_per_length);
+      bottom = std::min(bottom, r.y), left = std::min(left, r.x), right = std::max(right, r.x);
+      front = std::min(front, r.z), back = std::max(back, r.z);
+    }
+    const Quat fingers_along_x = yaw_rotation(-std::acos(0.0));
+    std::vector<std::unique_ptr<AvatarHands>> slots;
+    for (std::size_t j = 0; j < users; ++j) {
+      const double x = (left + right) / 2 + (double(j) - double(users - 1) / 2) * 0.45;
+      const Vec3d park{x, bottom - 0.4, (front + back) / 2};
+      slots.push_back(std::make_unique<AvatarHands>(std::array<HandSkeleton, 2>{
+          hand_in_room(Hand::left, {park + Vec3d{-0.22, 0, 0}, fingers_along_x}, map),
+          hand_in_room(Hand::right, {park, fingers_along_x}, map)}));
+    }
+    return slots;
+  }
+
+  static std::vector<HandsUser> hands_users(
+      const std::vector<std::unique_ptr<AvatarHands>>& slots) {
+    std::vector<HandsUser> users;
+    for (std::size_t j = 0; j < slots.size(); ++j)
+      users.push_back({slots[j].get(), nullptr, "hands " + std::to_string(j + 1)});
+    return users;
+  }
+
+  // A user's first avatar takes a free pair of hands.
+  void give_hands(const Client& c) {
+    for (const auto& slot : slots_)
+      if (slot->user == c.user) return;  // another client of the same user holds them
+    for (std::size_t j = 0; j < slots_.size(); ++j) {
+      if (!slots_[j]->user.empty()) continue;
+      slots_[j]->user = c.user;
+      say_("client " + std::to_string(c.id) + " (" + c.user + "): hands " + std::to_string(j + 1) +
+           " follow its avatar");
+      return;
+    }
+    if (!slots_.empty())
+      say_("client " + std::to_string(c.id) + " (" + c.user + "): no hands free (--hands " +
+           std::to_string(slots_.size()) + "), its avatar moves none");
+  }
+
+  // Each held pair of hands at its avatar's hands now (before the batch that moves them there).
+  void move_hands() {
+    const RoomToHands map{scene_pose_, units_.nm_per_length, session_.scene().hands.hand};
+    for (const auto& slot : slots_) {
+      if (slot->user.empty()) continue;
+      const auto avatar = shared_.find("avatar." + slot->user);
+      const auto hands = avatar == shared_.end() ? std::array<std::optional<Pose>, 2>{}
+                                                 : avatar_hands(avatar->second);
+      for (Hand h : {Hand::left, Hand::right}) slot->set(h, hands[std::size_t(h)], map);
+    }
+  }
+
+  // Each held pair's feedback of the last batch as haptics.<user>, when it changed: per hand
+  // and site (thumb, index, middle, ring, little, wrist) the contact force in newtons and the
+  // glove's levels (pressure, vibration frequency and amplitude, 0-255; docs/haptics.md).
+  void publish_haptics() {
+    const auto& frame = session_.hands_frame();
+    if (!frame) return;
+    for (std::size_t j = 0; j < slots_.size(); ++j) {
+      if (slots_[j]->user.empty()) continue;
+      msgpack::Array sites;
+      for (std::size_t s = 0; s < haptic_site_count; ++s) sites.push_back(to_string(HapticSite(s)));
+      msgpack::Map value{{"sites", sites}};
+      for (Hand h : {Hand::left, Hand::right}) {
+        const auto& hand = frame->hands[2 * j + std::size_t(h)];
+        if (!hand) continue;
+        msgpack::Array force, pressure, frequency, amplitude;
+        for (const HapticSiteFrame& site : hand->sites) {
+          force.push_back(session_.scene().units.force_n(site.contact.force));
+          pressure.push_back(std::int64_t(site.command.pressure));
+          frequency.push_back(std::int64_t(site.command.frequency));
+          amplitude.push_back(std::int64_t(site.command.amplitude));
+        }
+        value.emplace_back(std::string("hand.") + to_string(h),
+                           msgpack::Map{{"force_n", force},
+                                        {"pressure", pressure},
+                                        {"frequency", frequency},
+                                        {"amplitude", amplitude}});
+      }
+      const std::string key = "haptics." + slots_[j]->user;
+      const auto it = shared_.find(key);
+      if (it != shared_.end() && it->second == Value(value)) continue;
+      shared_[key] = value;
+      pending_updates_[key] = value;
+      pending_removals_.erase(key);
+    }
   }
 
   // --- sockets -------------------------------------------------------------------------------
@@ -452,7 +561,11 @@ class Server {
           interactions_[key] = parse_interaction(value, topology_.nodes.size());
           interactions_[key].owner = c.user.empty() ? interactions_[key].owner : c.user;
         }
-        if (c.user.empty() && key.rfind("avatar.", 0) == 0) c.user = key.substr(7);
+        if (key == "scene") scene_pose_ = read_scene_pose(value);
+        if (c.user.empty() && key.rfind("avatar.", 0) == 0) {
+          c.user = key.substr(7);
+          give_hands(c);
+        }
         shared_[key] = value;
         pending_updates_[key] = value;
         pending_removals_.erase(key);
@@ -478,6 +591,8 @@ class Server {
     for (const auto& [k, i] : interactions_)
       if (!c.user.empty() && i.owner == c.user) gone.push_back(k);
     for (const std::string& k : gone) remove_key(k);
+    for (const auto& slot : slots_)
+      if (!c.user.empty() && slot->user == c.user) slot->user.clear(), slot->park();
   }
 
   void request(Client& c, const Value& command) {
@@ -492,9 +607,11 @@ class Server {
   void tick() {
     if (!session_.begin_frame()) return;  // the batch still runs
     const NodeState& state = session_.state();
+    publish_haptics();
     refresh_traps(state);
     for (const Pending& p : commands_) run_command(p);
     commands_.clear();
+    move_hands();
     session_.end_frame();
   }
 
@@ -747,8 +864,10 @@ class Server {
   ServeOptions o_;
   std::function<void(const std::string&)> say_;
   SteadyClock clock_;
-  ViewSession session_;
   NanoverUnits units_;
+  ScenePose scene_pose_;  // the shared `scene`: where the simulation stands in the room
+  std::vector<std::unique_ptr<AvatarHands>> slots_;  // the users' hands (ViewSession's guests)
+  ViewSession session_;
   FrameTopology topology_;
   int listener_ = -1;
   std::map<int, Client> clients_;

@@ -2,7 +2,8 @@
 // WebSocket + MessagePack on one port, frames published at a fixed rate, the shared state
 // (avatars, interactions) relayed, interactions turned into traps, commands (NanoVer's
 // commands/list and playback/*, and ours: tsg/set, tsg/parameters) run between two batches of
-// the simulation; the browser client served over HTTP from the same port; announced to
+// the simulation; the avatars' hands as particle hands, each user's haptic feedback in the shared
+// state (haptics.<id>); the browser client served over HTTP from the same port; announced to
 // NanoVer's clients on the networks it listens on (net/discovery.h). One thread polls every
 // socket; the simulation runs on the viewer's session (its worker) at the scene's pace.
 #pragma once
@@ -31,6 +32,7 @@ struct ServeOptions {
   std::uint64_t cycles_per_frame = 0;       // 0: the scene's [hands] pace
   int discovery_port = essd_port;           // NanoVer's discovery (net/discovery.h); 0: none
   std::string name;                         // announced there (empty: "tsg: " + the scene's file)
+  std::size_t hands = 2;  // users whose avatar hands become particle hands (net/avatar_hands.h)
 };
 
 struct ServeReport {

@@ -116,7 +116,10 @@ void HandsRun::begin(double clock_s, std::uint64_t cycles) {
                ? ", released"
                : " holds " + std::to_string(grabbers_[k].held().size()) + " particles") +
           at_time(time_s_));
-    if (cycles) follow(sim, *hands_[k], next.skeleton, setup.hand, cycles);
+    if (next.placed)
+      place(sim, *hands_[k], next.skeleton, setup.hand);
+    else if (cycles)
+      follow(sim, *hands_[k], next.skeleton, setup.hand, cycles);
     pending_.hands[k] = HandFrame{next.tracked, now, grabbers_[k].held().size(), {}};
   }
 }

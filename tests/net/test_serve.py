@@ -153,7 +153,7 @@ def initial_particles(scene):
 
 class Frames(unittest.TestCase):
     def test_the_first_frame_is_the_whole_scene_in_nanometres(self):
-        server = Server("cantilever.toml", "--paused")
+        server = Server("cantilever.toml", "--paused", "--hands", "0")
         try:
             async def check():
                 c = await Client.connect(server.url)
@@ -185,8 +185,10 @@ class Frames(unittest.TestCase):
         try:
             async def check():
                 c = await Client.connect(server.url)
-                first = await c.receive()  # the whole state
-                self.assertEqual(first, {"state": {"updates": {}, "removals": []}})
+                first = await c.receive()  # the whole state: where the scene stands in the room
+                self.assertEqual(list(first["state"]["updates"]), ["scene"])
+                self.assertEqual(len(first["state"]["updates"]["scene"]), 10)
+                self.assertEqual(first["state"]["removals"], [])
                 indices, keys = [], set()
                 while len(indices) < 4:
                     m = await c.receive()
@@ -241,6 +243,99 @@ class Interactions(unittest.TestCase):
         finally:
             server.stop()
         self.assertIn("client 1", server.output())
+
+
+class AvatarHands(unittest.TestCase):
+    """A user's avatar hand is a particle hand: it waits parked below the scene, comes to where
+    the avatar's hand is in the room (through the shared `scene` pose), pushes the filament, the
+    user gets the feedback as haptics.<id>, and the hand goes back when the user leaves."""
+
+    def test_an_avatar_hand_pushes_the_filament_and_its_user_feels_it(self):
+        server = Server("hands_push.toml", "--hands", "2")
+        try:
+            async def check():
+                c = await Client.connect(server.url)
+                other = await Client.connect(server.url)
+                await c.until(lambda: "particle.count" in c.frame and "scene" in c.state,
+                              "the first frame and the scene's pose")
+                pose = c.state["scene"]
+                self.assertEqual(pose[3:7], [0, 0, 0, 1])  # not turned: room = t + s * nm
+                t, s = pose[0:3], pose[7]
+                self.assertEqual(pose[7:10], [s, s, s])
+                # The hands are residues named "hand", after the scene's particles.
+                names = c.frame["residue.names"]
+                residues = struct.unpack("<%dI" % c.frame["particle.count"],
+                                         c.frame["particle.residues"])
+                hand = [names[r] == "hand" for r in residues]
+                scene_n = hand.index(True)
+                self.assertEqual(scene_n, 40)  # tsg run says so
+                self.assertTrue(all(hand[scene_n:]))
+                self.assertEqual(names.count("hand"), 4)  # 2 users, 2 hands each
+                hand_n = (c.frame["particle.count"] - scene_n) // 4
+                self.assertEqual(scene_n + 4 * hand_n, c.frame["particle.count"])
+                self.assertGreater(hand_n, 20)
+                bottom = min(p[1] for p in c.positions()[:scene_n])
+                # Every hand waits parked 0.4 m (in the room) below the scene.
+                for p in c.positions()[scene_n:]:
+                    self.assertLess(p[1], bottom - 0.3 / s)
+                xs = [p[0] for p in c.positions()[:scene_n]]
+                end = xs.index(max(xs))
+                e0 = c.positions()[end]
+                room_end = [t[k] + s * e0[k] for k in range(3)]
+                right = range(scene_n + hand_n, scene_n + 2 * hand_n)  # the first pair's right
+                fingers_along_x = [0, -math.sqrt(0.5), 0, math.sqrt(0.5)]  # a turn about y
+
+                def mean_y():
+                    return sum(c.positions()[i][1] for i in right) / hand_n
+
+                async def hand_at(dy):
+                    # The wrist 17 cm behind the end, so the fingertips lie on it, dy above it.
+                    wrist = [room_end[0] - 0.17, room_end[1] + dy, room_end[2]]
+                    await c.send({"state": {"updates": {"avatar.bob": {
+                        "playerid": "bob", "name": "bob", "color": [0, 1, 0, 1],
+                        "components": [{"name": "headset", "position": [0, 1.6, 0],
+                                        "rotation": [0, 0, 0, 1]},
+                                       {"name": "hand.right", "position": wrist,
+                                        "rotation": fingers_along_x}]}}, "removals": []}})
+                    # The hand's particles around the wrist's height within its thickness
+                    # (the joints' radii, about 1 cm).
+                    await c.until(lambda: abs(mean_y() - (e0[1] + dy / s)) < 0.015 / s,
+                                  "bob's right hand %g m above the end" % dy)
+
+                await hand_at(0.05)
+                for p in c.positions()[scene_n:scene_n + hand_n]:  # bob has no left hand
+                    self.assertLess(p[1], bottom - 0.3 / s)
+                for dy in [0.03, 0.02, 0.01, 0.0]:
+                    await hand_at(dy)
+                await c.until(lambda: c.positions()[end][1] < e0[1] - 10,
+                              "the end pushed down 10 nm")
+                await c.until(lambda: "haptics.bob" in c.state
+                              and max(c.state["haptics.bob"]["hand.right"]["pressure"]) > 0,
+                              "bob's glove pressed")
+                h = c.state["haptics.bob"]
+                self.assertEqual(h["sites"], ["thumb", "index", "middle", "ring", "little",
+                                              "wrist"])
+                for key in ["force_n", "pressure", "frequency", "amplitude"]:
+                    self.assertEqual(len(h["hand.right"][key]), 6)
+                self.assertGreater(max(h["hand.right"]["force_n"]), 0)
+                self.assertLess(max(h["hand.right"]["force_n"]), 1e-9)  # piconewtons at most
+                # A malformed scene pose closes that client only.
+                await other.until(lambda: "haptics.bob" in other.state, "bob's haptics relayed")
+                await other.send({"state": {"updates": {"scene": [1, 2]}, "removals": []}})
+                with self.assertRaises(websockets.ConnectionClosed):
+                    await other.until(lambda: False, "the close")
+                await c.ws.close()
+                watcher = await Client.connect(server.url)
+                await watcher.until(lambda: "particle.count" in watcher.frame, "a first frame")
+                self.assertNotIn("haptics.bob", watcher.state)
+                await watcher.until(
+                    lambda: max(watcher.positions()[i][1] for i in right) < bottom - 0.3 / s,
+                    "bob's hand parked again")
+            run(check())
+        finally:
+            server.stop()
+        self.assertIn("client 1 (bob): hands 1 follow its avatar", server.output())
+        self.assertIn("scene: not 10 finite numbers", server.output())
 
 
 class Commands(unittest.TestCase):

@@ -104,6 +104,22 @@ async function litPixels(locator, name) {
   return { lit, width, height };
 }
 
+/** How many of a frame's particles are the scene's (not the users' particle hands, residues named "hand"). */
+function sceneParticles(frame) {
+  const names = frame['residue.names'] ?? [];
+  const residues = frame['particle.residues'] ?? [];
+  let n = 0;
+  for (let i = 0; i < (frame['particle.count'] ?? 0); i++) n += names[residues[i]] !== 'hand';
+  return n;
+}
+
+/** v rotated by the unit quaternion q = [x, y, z, w]. */
+function rotate(q, v) {
+  const [x, y, z, w] = q;
+  const t = [2 * (y * v[2] - z * v[1]), 2 * (z * v[0] - x * v[2]), 2 * (x * v[1] - y * v[0])];
+  return [v[0] + w * t[0] + (y * t[2] - z * t[1]), v[1] + w * t[1] + (z * t[0] - x * t[2]), v[2] + w * t[2] + (x * t[1] - y * t[0])];
+}
+
 /** The interactions in a client's state owned by `player`. */
 function interactionsOf(client, player) {
   return [...client.state].filter(([k, v]) => k.startsWith('interaction.') && v?.['owner.id'] === player);
@@ -150,8 +166,14 @@ try {
     await page.goto(url);
     await page.waitForFunction(() => window.tsg?.frameCount > 0 && document.body.dataset.frameIndex !== undefined, null, { timeout: 15000 });
     const n = await page.evaluate(() => window.tsg.view.count);
-    if (n !== 100) throw new Error(`${n} particles shown, not 100`);
-    return `${n} particles, frame ${await page.evaluate(() => document.body.dataset.frameIndex)}`;
+    const frame = await page.evaluate(() => ({
+      'particle.count': window.tsg.client.frame['particle.count'],
+      'residue.names': window.tsg.client.frame['residue.names'],
+      'particle.residues': Array.from(window.tsg.client.frame['particle.residues']),
+    }));
+    if (n !== frame['particle.count'] || sceneParticles(frame) !== 100)
+      throw new Error(`${n} particles shown, ${sceneParticles(frame)} of the scene, not 100`);
+    return `${n} particles (100 of the filament, ${n - 100} of two users' parked hands), frame ${await page.evaluate(() => document.body.dataset.frameIndex)}`;
   }, { required: true });
 
   await check('the canvas shows the filament (not blank)', async () => {
@@ -163,8 +185,17 @@ try {
 
   await check('a second client in Node connects', async () => {
     watcher = await TestClient.connect(`ws://127.0.0.1:${server.port}/`);
-    await watcher.until(() => watcher.frame['particle.count'] === 100 && watcher.positions, 'the first frame');
+    await watcher.until(() => sceneParticles(watcher.frame) === 100 && watcher.positions, 'the first frame');
   }, { required: true });
+
+  await check("the page stands the model where the server's `scene` pose says", async () => {
+    const pose = watcher.state.get('scene');
+    if (!Array.isArray(pose) || pose.length !== 10) throw new Error(`scene = ${JSON.stringify(pose)}`);
+    const model = await page.evaluate(() => [...window.tsg.view.model.position.toArray(), ...window.tsg.view.model.quaternion.toArray(), ...window.tsg.view.model.scale.toArray()]);
+    if (model.some((x, k) => Math.abs(x - pose[k]) > 1e-6 * Math.max(1, Math.abs(pose[k]))))
+      throw new Error(`model at ${model}, the pose ${pose}`);
+    return `${(1e3 * pose[7]).toFixed(4)} mm per nm, the origin at (${pose.slice(0, 3).map((x) => x.toFixed(3))}) m`;
+  });
 
   const playerId = page && (await page.evaluate(() => window.tsg.playerId));
   let end = -1;
@@ -340,6 +371,54 @@ try {
     await xrPage.evaluate(() => window.iwerDevice.hands.right.updatePinchValue(0));
     await watcher.until(() => interactionsOf(watcher, xrPlayer).length === 0, 'the interaction to go at unpinch');
     return `particle ${end} from (${fmt(before)}) to (${fmt(after)}) nm, target (${fmt(pull)}); released`;
+  });
+
+  await check("WebXR: the controller's avatar hand presses the free end and the controller vibrates", async () => {
+    if (!xrReady) throw new Error('no session');
+    await xrPage.evaluate(() => (window.iwerDevice.primaryInputMode = 'controller'));
+    await xrPage.waitForFunction(() => window.tsg.xr.slots.some((s) => s.source?.handedness === 'right' && !s.source.hand), null, { timeout: 10000 });
+    const controller = [0, 1.0, -0.3];
+    await xrPage.evaluate((at) => {
+      const c = window.iwerDevice.controllers.right;
+      c.position.set(at[0], at[1], at[2]);
+      c.quaternion.set(0, 0, 0, 1);
+    }, controller);
+    // Where the avatar's hand.right lands for that controller pose, and which way its fingers point.
+    const published = () => watcher.state.get(`avatar.${xrPlayer}`)?.components?.find((c) => c.name === 'hand.right');
+    await watcher.until(() => {
+      const h = published();
+      return h && Math.hypot(...h.position.map((x, k) => x - controller[k])) < 0.2;
+    }, "the avatar's hand.right near the controller");
+    const hand = published();
+    const offset = hand.position.map((x, k) => x - controller[k]);
+    const fingers = rotate(hand.rotation, [0, 0, -1]);
+    const before = watcher.position(end);
+    // The wrist 17 cm behind the end along the fingers, so that the fingertips lie over it, then
+    // lowered onto it (where the end is now: it may still swing from the pulls before).
+    for (const dy of [0.05, 0.03, 0.02, 0.01, 0.0, -0.01]) {
+      const endRoom = await xrPage.evaluate((i) => window.tsg.worldPosition(i), end);
+      const wrist = endRoom.map((x, k) => x - 0.17 * fingers[k] + (k === 1 ? dy : 0));
+      await xrPage.evaluate((at) => window.iwerDevice.controllers.right.position.set(at[0], at[1], at[2]), wrist.map((x, k) => x - offset[k]));
+      await frames(20);
+    }
+    const key = `haptics.${xrPlayer}`;
+    const nearest = () => {
+      let best = Infinity;
+      const e = watcher.position(end);
+      for (let i = 100; i < watcher.frame['particle.count']; i++) best = Math.min(best, Math.hypot(...watcher.position(i).map((x, k) => x - e[k])));
+      return best;
+    };
+    await watcher.until(() => Math.max(...(watcher.state.get(key)?.['hand.right']?.force_n ?? [0])) > 0, `${key} with a force (the nearest hand particle ${nearest().toFixed(1)} nm from the end; offset ${fmt(offset)}, fingers ${fmt(fingers)}, hand now ${fmt(published().position)} rot ${published().rotation})`);
+    await xrPage.waitForFunction(() => window.tsg.xr.pulseCount > 0, null, { timeout: 10000 });
+    const pulse = await xrPage.evaluate(() => {
+      const slot = window.tsg.xr.slots.find((s) => s.source?.handedness === 'right');
+      const a = slot.source.gamepad.hapticActuators[0];
+      const p = Object.getOwnPropertySymbols(a).map((k) => a[k]).find((v) => v && 'lastPulse' in v)?.lastPulse;
+      return { count: window.tsg.xr.pulseCount, value: p?.value ?? null };
+    });
+    if (!(pulse.value > 0)) throw new Error(`the actuator's last pulse ${JSON.stringify(pulse)}`);
+    const h = watcher.state.get(key)['hand.right'];
+    return `the end from y ${before[1].toFixed(1)} to ${watcher.position(end)[1].toFixed(1)} nm; pressures ${h.pressure}, up to ${Math.max(...h.force_n).toExponential(2)} N; ${pulse.count} pulses, the last at ${pulse.value.toFixed(2)}`;
   });
 
   await check('WebXR: the session draws the filament, no errors on the page', async () => {

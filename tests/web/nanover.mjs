@@ -17,6 +17,14 @@ function float32s(b) {
   return out;
 }
 
+/** @param {Uint8Array} b @returns {Uint32Array} little-endian uint32s */
+function uint32s(b) {
+  const view = new DataView(b.buffer, b.byteOffset, b.byteLength);
+  const out = new Uint32Array(b.byteLength / 4);
+  for (let i = 0; i < out.length; i++) out[i] = view.getUint32(4 * i, true);
+  return out;
+}
+
 export class TestClient {
   /** @param {string} url */
   static async connect(url) {
@@ -44,6 +52,7 @@ export class TestClient {
       if (m.frame['frame.index'] === 0) this.frame = {};
       Object.assign(this.frame, m.frame);
       if (m.frame['particle.positions']) this.positions = float32s(m.frame['particle.positions']);
+      if (m.frame['particle.residues']) this.frame['particle.residues'] = uint32s(m.frame['particle.residues']);
     }
     if (m.state) {
       for (const [k, v] of Object.entries(m.state.updates ?? {})) this.state.set(k, v);

@@ -24,6 +24,13 @@ const drag = new ParticleDrag(view, client, () => playerId);
 const panel = new Panel(/** @type {HTMLElement} */ (document.getElementById('panel')), client, () => playerId);
 const xr = new XRInput(view, client, avatars, /** @type {HTMLElement} */ (document.getElementById('panel')));
 
+let pose = null; // the shared `scene` pose last applied
+client.addEventListener('state', () => {
+  if (client.state.get('scene') === pose) return;
+  pose = client.state.get('scene');
+  view.setPose(pose);
+});
+
 client.addEventListener('frame', (e) => {
   const { frame, reset } = e.detail;
   view.setFrame(frame, reset);

@@ -1,8 +1,10 @@
 /**
  * The three.js scene: particles as one InstancedMesh of spheres, bonds as LineSegments, both
- * inside `model`, a group that maps nanometres (simulation space) to metres in the room: the
- * first frame's largest extent becomes `MODEL_SIZE_M`, centred at `ANCHOR` (about 1 m in front
- * of someone standing at the origin, for VR). The desktop camera orbits `ANCHOR`.
+ * inside `model`, a group that maps nanometres (simulation space) to metres in the room: where
+ * the shared `scene` pose says (NanoVer's key, which our server sets: the same for every user,
+ * and how the server puts our avatar's hands into the simulation), or else with the first
+ * frame's largest extent `MODEL_SIZE_M`, centred at `ANCHOR` (about 1 m in front of someone
+ * standing at the origin, for VR). The desktop camera orbits `ANCHOR`.
  * @module scene
  */
 import * as THREE from 'three';
@@ -48,6 +50,8 @@ export class MoleculeView {
     this.radii = new Float32Array(0);
     /** The model's bounding sphere in the room (metres), from the last fit. */
     this.modelRadius = MODEL_SIZE_M / 2;
+    /** @type {number[]|null} the shared `scene` pose, when there is one */
+    this.pose = null;
 
     this.fitCamera();
     new ResizeObserver(() => this.resize()).observe(container);
@@ -146,19 +150,44 @@ export class MoleculeView {
     }
   }
 
-  /** Scales and places `model` so the current particles fill MODEL_SIZE_M around ANCHOR. */
-  fitModel() {
+  /**
+   * Places the model where the shared `scene` pose says: [px, py, pz, qx, qy, qz, qw, sx, sy,
+   * sz], the room position (metres), rotation and metres per nm of the simulation's origin.
+   * @param {unknown} pose ignored unless 10 finite numbers with positive scales
+   */
+  setPose(pose) {
+    if (!Array.isArray(pose) || pose.length !== 10 || !pose.every(Number.isFinite)) return;
+    if (!(pose[7] > 0 && pose[8] > 0 && pose[9] > 0)) return;
+    this.pose = pose.slice();
+    this.fitModel();
+  }
+
+  /** The particles' bounding box (nm). */
+  bounds() {
     const box = new THREE.Box3();
     const v = new THREE.Vector3();
     for (let i = 0; i < this.count; i++) box.expandByPoint(v.fromArray(this.positions, 3 * i));
-    if (box.isEmpty()) return;
+    return box;
+  }
+
+  /** Places `model` by the shared pose, or scales it so the particles fill MODEL_SIZE_M around ANCHOR. */
+  fitModel() {
+    const box = this.bounds();
     const size = box.getSize(new THREE.Vector3());
-    const extent = Math.max(size.x, size.y, size.z, 1e-6);
-    const s = MODEL_SIZE_M / extent;
-    const centre = box.getCenter(new THREE.Vector3());
-    this.modelRadius = (size.length() / 2) * s;
-    this.model.scale.setScalar(s);
-    this.model.position.copy(ANCHOR).addScaledVector(centre, -s);
+    if (this.pose) {
+      this.model.position.fromArray(this.pose, 0);
+      this.model.quaternion.fromArray(this.pose, 3).normalize();
+      this.model.scale.fromArray(this.pose, 7);
+      if (!box.isEmpty()) this.modelRadius = (size.length() / 2) * this.model.scale.x;
+    } else {
+      if (box.isEmpty()) return;
+      const extent = Math.max(size.x, size.y, size.z, 1e-6);
+      const s = MODEL_SIZE_M / extent;
+      const centre = box.getCenter(new THREE.Vector3());
+      this.modelRadius = (size.length() / 2) * s;
+      this.model.scale.setScalar(s);
+      this.model.position.copy(ANCHOR).addScaledVector(centre, -s);
+    }
     this.model.updateMatrixWorld(true);
   }
 

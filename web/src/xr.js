@@ -5,7 +5,9 @@
  * `PINCH_M`), within `GRAB_M` of a particle's surface starts an Interaction on the nearest
  * particle that follows the controller or the pinch point until selectend or unpinch.
  * The model stays where scene.js puts it: about 1 m in front of the origin of 'local-floor',
- * 1 m across.
+ * 1 m across. On a server that makes our avatar's hands particle hands, their feedback comes
+ * back as `haptics.<playerid>`: each controller pulses while its hand touches, at its strongest
+ * glove pressure (a light touch at TOUCH_LEVEL).
  * @module xr
  */
 import * as THREE from 'three';
@@ -17,12 +19,16 @@ export const PINCH_M = 0.025;
 const UNPINCH_M = 0.035;
 /** How near a particle a grab must start (metres in the room). */
 export const GRAB_M = 0.05;
+/** Each pulse of a controller's vibration while its hand touches (ms). */
+const PULSE_MS = 50;
+/** The vibration of a touch too light for the glove's first pressure level (of 1). */
+const TOUCH_LEVEL = 0.2;
 
 /**
  * One input source's slot (three.js numbers them 0 and 1).
  * @typedef {{
  *   controller: THREE.Group, hand: THREE.XRHandSpace, cursor: THREE.Mesh,
- *   source: XRInputSource|null, pinched: boolean, grab: Interaction|null
+ *   source: XRInputSource|null, pinched: boolean, grab: Interaction|null, pulsed?: number
  * }} Slot
  */
 
@@ -42,8 +48,9 @@ export class XRInput {
     this.session = null;
     /** @type {HTMLButtonElement|null} */
     this.button = null;
-    /** How many grabs have started (for tests). */
+    /** How many grabs have started, and how many haptic pulses (for tests). */
     this.grabCount = 0;
+    this.pulseCount = 0;
     view.renderer.xr.enabled = true;
     view.renderer.xr.setReferenceSpaceType('local-floor');
     /** @type {Slot[]} */
@@ -155,9 +162,31 @@ export class XRInput {
     slot.grab = null;
   }
 
-  /** Each frame in the session: pinches, grabs following, our avatar's hands. */
+  /**
+   * Our hands' feedback from the server: while any of a hand's six sites feels a force, its
+   * controller vibrates at the strongest glove pressure (0-255 as a fraction), at least
+   * TOUCH_LEVEL, a pulse every PULSE_MS.
+   */
+  feel() {
+    const haptics = this.client.state.get(`haptics.${this.avatars.playerId}`);
+    const now = performance.now();
+    for (const slot of this.slots) {
+      const side = slot.source?.handedness;
+      const hand = haptics?.[`hand.${side}`];
+      const most = (/** @type {unknown} */ a) => (Array.isArray(a) ? Math.max(0, ...a.filter(Number.isFinite)) : 0);
+      const level = most(hand?.force_n) > 0 ? Math.max(most(hand?.pressure) / 255, TOUCH_LEVEL) : 0;
+      const actuator = slot.source?.gamepad?.hapticActuators?.[0];
+      if (level <= 0 || !actuator || now - (slot.pulsed ?? -Infinity) < PULSE_MS) continue;
+      actuator.pulse(Math.min(level, 1), PULSE_MS);
+      slot.pulsed = now;
+      this.pulseCount++;
+    }
+  }
+
+  /** Each frame in the session: pinches, grabs following, our avatar's hands and their feedback. */
   update() {
     if (!this.view.renderer.xr.isPresenting) return;
+    this.feel();
     this.view.scene.updateMatrixWorld();
     for (const slot of this.slots) {
       const side = slot.source?.handedness;
