@@ -7,14 +7,19 @@ add_library(tsg_core
   core/units.cpp)
 target_include_directories(tsg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
+# The overdamped dynamics' step, which the host backends and the lammps backend's fix share.
+add_library(tsg_overdamped STATIC
+  backends/block_factor.cpp
+  backends/overdamped.cpp)
+target_link_libraries(tsg_overdamped PUBLIC tsg_core PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
+
 add_library(tsg_backends
   backends/cpu.cpp
-  backends/block_factor.cpp
-  backends/overdamped.cpp
   backends/reference.cpp
   backends/registry.cpp
   backends/cpu_lanes.cpp)
-target_link_libraries(tsg_backends PUBLIC tsg_core PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
+target_link_libraries(tsg_backends PUBLIC tsg_core tsg_overdamped
+                      PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
 # The cpu backend's spring gather on AVX-512, chosen at run time (backends/cpu_lanes.h). No
 # fused multiply-adds there either, so that it rounds as the scalar code does. (GCC 12 warns of
 # uninitialised values inside its own AVX-512 headers, bug 105593: those warnings are off there.)
@@ -50,7 +55,7 @@ if(TSG_HAVE_LAMMPS)
     backends/lammps/screen.cpp)
   target_include_directories(tsg_lammps BEFORE PRIVATE
                              ${CMAKE_CURRENT_SOURCE_DIR}/backends/lammps/compat)
-  target_link_libraries(tsg_lammps PUBLIC tsg_core PRIVATE LAMMPS::lammps MPI::MPI_CXX)
+  target_link_libraries(tsg_lammps PUBLIC tsg_core PRIVATE tsg_overdamped LAMMPS::lammps MPI::MPI_CXX)
   target_sources(tsg_backends PRIVATE backends/lammps.h)
   target_compile_definitions(tsg_backends PUBLIC TSG_HAVE_LAMMPS)
   target_link_libraries(tsg_backends PUBLIC tsg_lammps)

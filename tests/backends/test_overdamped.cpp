@@ -1,6 +1,7 @@
 // The overdamped dynamics (docs/model.md) against closed forms and polymer physics, one test
 // body per backend that runs it (the cuda backend's sparse solves do not exist yet: it refuses
-// with a message, checked once).
+// with a message, checked once), and the double-precision backends step by step against the
+// reference.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "backends/backend_cases.h"
+#include "backends/overdamped_scene.h"
 #include "core/error.h"
 #include "core/simulation.h"
 #include "measure/bend.h"
@@ -22,7 +24,6 @@ class Overdamped : public testing::TestWithParam<BackendCase> {
   void SetUp() override {
     TSG_SKIP_IF_UNAVAILABLE(GetParam());
     if (GetParam().label == "cuda") GTEST_SKIP() << "the overdamped step runs on the host";
-    if (GetParam().label == "lammps") GTEST_SKIP() << "the lammps backend refuses it (below)";
   }
   Simulation simulate(System s, Environment env) {
     return Simulation(std::move(s), GetParam().make(), env);
@@ -149,6 +150,44 @@ TEST_P(Overdamped, AFreeFilamentsTangentsDecorrelateOverEIOverKT) {
       << s.filament.tau_free_s << " s";
 }
 
+// Every term of the step (springs, contacts, a trap, a constant force, gravity, thermal forces,
+// reactions) as the reference computes it, 200 steps. The backends sum the contacts in other
+// orders (the lammps backend per rank, its springs' reactions on rank 0), differences of 1e-16
+// per operation; the implicit step damps rather than amplifies them (no mode grows), so the
+// parity suite's double bound of 1e-9 diameters applies (test_parity.cpp), and to the
+// reactions 0.2 of it per unit force as there.
+TEST_P(Overdamped, StepsAsTheReferenceDoes) {
+  const std::string& label = GetParam().label;
+  if (label != "cpu_double" && label != "lammps")
+    GTEST_SKIP() << "the double-precision backends (cpu_double, lammps)";
+  const OverdampedScene scene = overdamped_scene();
+  Simulation reference = start(scene, make_backend("reference"));
+  Simulation other = start(scene, GetParam().make());
+  RunReport a, b;
+  for (int chunk = 0; chunk < 4; ++chunk) {
+    a = reference.run(50);
+    b = other.run(50);
+  }
+  EXPECT_GT(a.contacts, 0u) << "the beads must touch the filament";
+  EXPECT_EQ(a.contacts, b.contacts);
+  const NodeState x = reference.state(), y = other.state();
+  double dx = 0, moved = 0;
+  for (std::size_t i = 0; i < x.position.size(); ++i) {
+    dx = std::max(dx, norm(x.position[i] - y.position[i]));
+    moved = std::max(moved, norm(x.position[i] - scene.system.nodes.position[i]));
+  }
+  EXPECT_GT(moved, 0.05) << "the scene must move";
+  EXPECT_LT(dx, 1e-9);
+  const std::vector<Vec3d> f = reference.fixed_reactions(), g = other.fixed_reactions();
+  ASSERT_EQ(f.size(), g.size());
+  ASSERT_GT(f.size(), 0u);
+  double df = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) df = std::max(df, norm(f[i] - g[i]));
+  EXPECT_LT(df, 50 * 0.2 * 1e-9);
+  std::printf("[ overdamped vs reference ] position %.3g (moved %.3g), reaction %.3g\n", dx, moved,
+              df);
+}
+
 }  // namespace
 
 INSTANTIATE_TEST_SUITE_P(Backends, Overdamped, testing::ValuesIn(all_backends()),
@@ -165,23 +204,6 @@ TEST(OverdampedOnCuda, RefusesWithTheBackendsThatRunIt) {
   s.nodes.add(NodeKind::particle, {}, 0.5);
   Simulation sim(s, cuda->make(), liquid(1e-3, 0));
   EXPECT_THROW(sim.run(1), ParameterError);
-}
-
-// So does the lammps backend (its implicit solve is not distributed over ranks).
-TEST(OverdampedOnLammps, RefusesNamingWhatIsUnsupported) {
-  const std::vector<std::string> names = backend_names();
-  if (std::find(names.begin(), names.end(), "lammps") == names.end())
-    GTEST_SKIP() << "this build has no lammps backend";
-  System s;
-  s.nodes.add(NodeKind::particle, {}, 0.5);
-  Simulation sim(s, make_backend("lammps"), liquid(1e-3, 0));
-  try {
-    sim.run(1);
-    ADD_FAILURE() << "the overdamped dynamics ran on lammps";
-  } catch (const ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("overdamped"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("lammps"), std::string::npos) << e.what();
-  }
 }
 
 }  // namespace tsg::test

@@ -26,6 +26,7 @@ void BondTsgSpring::set_springs(const std::vector<Spring>& springs) {
 
 void BondTsgSpring::compute(int eflag, int vflag) {
   ev_init(eflag, vflag);
+  if (!enabled_) return;
   double** x = atom->x;
   double** f = atom->f;
   const int nlocal = atom->nlocal;

@@ -17,6 +17,8 @@ class BondTsgSpring final : public LAMMPS_NS::Bond {
   ~BondTsgSpring() override;
 
   void set_springs(const std::vector<Spring>& springs);
+  // Off in the overdamped dynamics, whose step sums the springs itself.
+  void set_enabled(bool on) { enabled_ = on; }
 
   void compute(int eflag, int vflag) override;
   void coeff(int narg, char** arg) override;
@@ -27,6 +29,7 @@ class BondTsgSpring final : public LAMMPS_NS::Bond {
 
  private:
   std::vector<double> rest_, k_;  // per bond type - 1
+  bool enabled_ = true;
 };
 
 }  // namespace tsg::lammps

@@ -47,6 +47,8 @@ struct LoadData {
 
 struct RunRequest {
   CycleConstants<double> constants;
+  std::uint8_t overdamped = 0;  // the overdamped dynamics, with these constants:
+  OverdampedConstants step;
   double collision_strength = 0, contact_force_cap = 0;
   std::uint8_t exclude_bonded_contacts = 1;
   std::uint64_t first_cycle = 0, cycles = 0;

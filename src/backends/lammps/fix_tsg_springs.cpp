@@ -23,7 +23,7 @@ void FixTsgSprings::set_springs(const std::vector<Spring>& springs) {
 }
 
 void FixTsgSprings::post_force(int) {
-  if (!force->bond) return;  // no springs: LAMMPS builds no bond list
+  if (!force->bond || !enabled_) return;  // no springs: LAMMPS builds no bond list
   double** x = atom->x;
   double** f = atom->f;
   const LAMMPS_NS::tagint* tag = atom->tag;

@@ -20,8 +20,11 @@ class FixTsgSprings final : public LAMMPS_NS::Fix {
   void post_force(int vflag) override;
 
   void set_springs(const std::vector<Spring>& springs);
+  // Off in the overdamped dynamics, whose step sums the springs itself.
+  void set_enabled(bool on) { enabled_ = on; }
 
  private:
+  bool enabled_ = true;
   std::vector<LAMMPS_NS::tagint> end_a_;  // per bond type - 1: the atom id of end a
   std::vector<double> rest_, k_;          // and its rest length and (k_a - k_b) / 2
 };

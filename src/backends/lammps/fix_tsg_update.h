@@ -2,15 +2,21 @@
 // summed the contacts and springs into f (final_integrate): core/physics.h's step_node with the
 // forces from outside (traps, gravity, constant forces, Brownian kicks from Philox keyed by the
 // global node id and the cycle, so that the result does not depend on the ranks), the fixed
-// nodes' kinematic move and their reactions. After a cycle that leaves a node non-finite, or
-// farther than `runaway` from the origin (LAMMPS bins space: a domain of ~1e9 diameters it
-// cannot bin, and one node far out makes it allocate bins all the way), it stops the run
-// (LAMMPS's timeout, as fix halt does).
+// nodes' kinematic move and their reactions. Or the overdamped dynamics' step: LAMMPS sums the
+// contacts only (the springs' styles are off), each rank sends its atoms' positions and explicit
+// forces to rank 0, which solves every spring network (backends/overdamped.h, as the host
+// backends do) and sends each rank its atoms' displacements: the solve is not distributed, and
+// its traffic to and from rank 0 grows with the whole system (docs/mpi.md). After a cycle that
+// leaves a node non-finite, or farther than `runaway` from the origin (LAMMPS bins space: a domain
+// of ~1e9 diameters it cannot bin, and one node far out makes it allocate bins all the way), it
+// stops the run (LAMMPS's timeout, as fix halt does).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "backends/overdamped.h"
 #include "core/backend.h"
 #include "core/cycle_constants.h"
 #include "fix.h"
@@ -27,8 +33,14 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
 
   void set_fixed(const std::vector<std::uint8_t>& fixed);  // per node
   void set_external(const ExternalForces& external);
-  // Before a run of cycles first_cycle, first_cycle + 1, ...: clears the reactions.
-  void start(const CycleConstants<double>& constants, std::uint64_t first_cycle);
+  // Rank 0 only: the system the overdamped step solves (its springs, drag and units), and its
+  // springs' new rest lengths and constants.
+  void load_step(const System& system);
+  void update_springs(const std::vector<Spring>& springs);
+  // Before a run of cycles first_cycle, first_cycle + 1, ...: clears the reactions. `step`:
+  // the overdamped dynamics' constants, null for the thesis's update.
+  void start(const CycleConstants<double>& constants, std::uint64_t first_cycle,
+             const OverdampedConstants* step = nullptr);
   // After it: the reactions summed over the ranks (in increasing node index), and the first
   // node left non-finite (RunStatus::no_node if none).
   std::vector<Vec3d> reactions() const;
@@ -36,6 +48,8 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
 
  private:
   Vec3d traps(std::uint32_t node, Vec3d x) const;
+  // One overdamped step of this rank's atoms; returns its first bad node.
+  std::uint32_t overdamped_step(std::uint64_t cycle);
 
   static constexpr std::uint32_t not_fixed = RunStatus::no_node;
   std::vector<std::uint32_t> fixed_slot_;  // per node: its index among the fixed nodes
@@ -46,6 +60,13 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   std::uint64_t first_cycle_ = 0;
   LAMMPS_NS::bigint first_step_ = 0;
   std::uint32_t bad_node_ = RunStatus::no_node;
+  // The overdamped dynamics: its constants, and on rank 0 the step, the springs with a fixed
+  // end (their forces on it are reactions) and every node's position, force and displacement.
+  bool overdamped_ = false;
+  OverdampedConstants step_constants_;
+  std::unique_ptr<OverdampedStep> step_;
+  std::vector<Spring> fixed_springs_;
+  std::vector<Vec3d> all_x_, all_f_, all_dx_;
 };
 
 }  // namespace tsg::lammps

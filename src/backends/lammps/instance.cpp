@@ -51,7 +51,7 @@ Instance::~Instance() { delete lmp_; }
 
 void Instance::command(const std::string& c) { lammps_command(lmp_, c.c_str()); }
 
-void Instance::load(const LoadData& d) {
+void Instance::load(const LoadData& d, const System* system) {
   delete lmp_;
   lmp_ = nullptr;
   bond_ = nullptr;
@@ -96,6 +96,7 @@ void Instance::load(const LoadData& d) {
   update_fix_ = static_cast<FixTsgUpdate*>(lmp_->modify->fix[lmp_->modify->find_fix("tsg_update")]);
   springs_fix_->set_springs(d.springs);
   update_fix_->set_fixed(d.fixed);
+  if (system) update_fix_->load_step(*system);
   command("thermo_style custom step");
   command("thermo 0");
   times_ = {{"contacts (pair tsg/contact)"},
@@ -125,6 +126,7 @@ void Instance::move_fixed(const std::vector<KinematicMove>& moves) {
 void Instance::update_springs(const std::vector<Spring>& springs) {
   springs_fix_->set_springs(springs);
   if (bond_) bond_->set_springs(springs);
+  update_fix_->update_springs(springs);
 }
 
 RunResult Instance::run(const RunRequest& r) {
@@ -142,7 +144,10 @@ RunResult Instance::run(const RunRequest& r) {
   }
   ran_ = true;
   pair_->set_environment(r.collision_strength, r.contact_force_cap);
-  update_fix_->start(r.constants, r.first_cycle);
+  // The overdamped step sums the springs itself: their styles are off then.
+  springs_fix_->set_enabled(!r.overdamped);
+  if (bond_) bond_->set_enabled(!r.overdamped);
+  update_fix_->start(r.constants, r.first_cycle, r.overdamped ? &r.step : nullptr);
   const LAMMPS_NS::bigint first_step = lmp_->update->ntimestep;
   for (std::uint64_t left = r.cycles; left > 0 && status.bad_node == RunStatus::no_node;) {
     const std::uint64_t n = std::min<std::uint64_t>(left, INT_MAX / 2);  // LAMMPS's int steps

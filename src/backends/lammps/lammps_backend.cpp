@@ -141,7 +141,8 @@ class LammpsBackend final : public Backend {
     }
     tell(Call::load);
     lammps::share(d, comm_);
-    instance_.load(d);
+    instance_.load(d, rank_ == 0 ? &system : nullptr);  // the overdamped step solves on rank 0
+    units_ = system.units;
     reactions_.assign(std::size_t(std::count(d.fixed.begin(), d.fixed.end(), 1)), {});
   }
 
@@ -174,14 +175,11 @@ class LammpsBackend final : public Backend {
   }
 
   RunStatus run(const Environment& env, std::uint64_t first_cycle, std::uint64_t cycles) override {
-    if (env.overdamped())
-      throw ParameterError(
-          "dynamics = \"overdamped\" is not available on the lammps backend (its implicit "
-          "solve of each spring network is not distributed over ranks): use --backend cpu or "
-          "reference, or the thesis's dynamics");
     if (cycles == 0) return {};
     lammps::RunRequest r;
     r.constants = cycle_constants<double>(env);
+    r.overdamped = env.overdamped();
+    if (r.overdamped) r.step = overdamped_constants(env, units_);
     r.collision_strength = env.collision_strength;
     r.contact_force_cap = env.contact_force_cap;
     r.exclude_bonded_contacts = env.exclude_bonded_contacts;
@@ -210,6 +208,7 @@ class LammpsBackend final : public Backend {
   int rank_ = 0, ranks_ = 1;
   lammps::Instance instance_;
   std::vector<Vec3d> reactions_;
+  Units units_;  // of the loaded system: the overdamped dynamics' constants
 };
 
 }  // namespace
