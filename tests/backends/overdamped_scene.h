@@ -1,7 +1,7 @@
 // A small scene for the overdamped dynamics that touches every term of its step: a clamped
-// filament (3 sections of 5) in water at 300 K, three free beads pressed into it (contacts),
-// a trap on its end, a constant force on a bead and gravity; the clamp's fixed nodes feel the
-// springs and contacts as reactions. For comparing backends step by step.
+// filament (3 sections of 5, stiff springs) in water at 300 K, three free beads pressed into it
+// (contacts), a trap on its end, a constant force on a bead and gravity; the clamp's fixed nodes
+// feel the springs and contacts as reactions. For comparing backends step by step.
 #pragma once
 
 #include "core/simulation.h"
@@ -20,11 +20,15 @@ inline OverdampedScene overdamped_scene() {
   TensegrityParams p;
   p.n_sections = 3;
   p.section_length = 5;
+  // Stiff enough that kT at 300 K (2.2 here) stretches a spring by about sqrt(kT / k) = 0.2
+  // diameters: the thesis's default 0.1 would stretch them by 5 (and LAMMPS loses a bond whose
+  // ends drift farther apart than its ghost cut-off).
+  p.k_pp = p.k_aa = p.k_ap = 50;
   Cantilever c = make_small_deflection_cantilever(p, 1);
   OverdampedScene s{std::move(c.system), liquid(1e-3, 300), c.object.particles.back(), 0};
   s.system.units = microtubule_units();
   const double tau1 = clamped_filament(p, s.environment).tau1_s;
-  s.environment.time_step = tau1 / 20;
+  s.environment.time_step = tau1 / 10;
   s.environment.gravity = {0, -1e-3, 0};
   // Beads 0.8 diameters above three particles of the filament: overlapping it by 0.2.
   for (std::size_t k : {4u, 8u, 12u}) {

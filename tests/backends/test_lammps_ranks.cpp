@@ -73,6 +73,7 @@ TEST(LammpsRanks, TwoRanksAgreeWithOneInTheOverdampedDynamics) {
   const OverdampedScene scene = overdamped_scene();
   Simulation one = start(scene, make_lammps_backend_on_this_rank(lammps_skin));
   Simulation two = start(scene, make_lammps_backend(lammps_skin));
+  EXPECT_NE(two.backend().device().find("2 MPI ranks"), std::string::npos);
   const RunReport r1 = one.run(200), r2 = two.run(200);
   ASSERT_GT(r1.contacts, 0u);
   EXPECT_EQ(r1.contacts, r2.contacts);

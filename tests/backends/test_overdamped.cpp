@@ -173,6 +173,7 @@ TEST_P(Overdamped, StepsAsTheReferenceDoes) {
   const NodeState x = reference.state(), y = other.state();
   double dx = 0, moved = 0;
   for (std::size_t i = 0; i < x.position.size(); ++i) {
+    ASSERT_TRUE(is_finite(x.position[i]) && is_finite(y.position[i])) << "node " << i;
     dx = std::max(dx, norm(x.position[i] - y.position[i]));
     moved = std::max(moved, norm(x.position[i] - scene.system.nodes.position[i]));
   }
@@ -184,8 +185,8 @@ TEST_P(Overdamped, StepsAsTheReferenceDoes) {
   double df = 0;
   for (std::size_t i = 0; i < f.size(); ++i) df = std::max(df, norm(f[i] - g[i]));
   EXPECT_LT(df, 50 * 0.2 * 1e-9);
-  std::printf("[ overdamped vs reference ] position %.3g (moved %.3g), reaction %.3g\n", dx, moved,
-              df);
+  std::printf("[ overdamped vs reference ] position %.3g (nodes moved up to %.3g), reaction %.3g\n",
+              dx, moved, df);
 }
 
 }  // namespace

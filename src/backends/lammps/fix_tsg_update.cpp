@@ -112,7 +112,8 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   MPI_Comm_size(world, &ranks);
   MPI_Comm_rank(world, &rank);
   const int count = 7 * nlocal;
-  std::vector<int> counts(std::size_t(ranks)), offsets(std::size_t(ranks), 0);
+  const auto n_ranks = std::size_t(ranks);
+  std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
   MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
   std::vector<double> all;
   if (rank == 0) {
