@@ -96,6 +96,7 @@ struct OverdampedStep::Impl {
   std::vector<double> drag_length;
   std::vector<std::uint8_t> fixed;
   std::vector<Component> components;
+  std::vector<std::uint32_t> component_of;  // per node; no_node for a fixed one
   bool analysed = false;
 
   void analyse() {
@@ -104,7 +105,8 @@ struct OverdampedStep::Impl {
     std::iota(parent.begin(), parent.end(), 0u);
     for (const Spring& s : springs)
       if (!fixed[s.a] && !fixed[s.b]) parent[find(parent, s.a)] = find(parent, s.b);
-    std::vector<std::uint32_t> index_of_root(n, no_node), local(n, no_node), component_of(n);
+    std::vector<std::uint32_t> index_of_root(n, no_node), local(n, no_node);
+    component_of.assign(n, no_node);
     components.clear();
     for (std::uint32_t i = 0; i < n; ++i) {
       if (fixed[i]) continue;
@@ -289,11 +291,29 @@ OverdampedStep::OverdampedStep(OverdampedStep&&) noexcept = default;
 OverdampedStep& OverdampedStep::operator=(OverdampedStep&&) noexcept = default;
 
 void OverdampedStep::load(const System& system) {
-  impl_->springs = system.springs;
-  impl_->drag_length = system.nodes.drag_length;
-  impl_->fixed = system.nodes.fixed;
+  load(system.springs, system.nodes.fixed, system.nodes.drag_length);
+}
+
+void OverdampedStep::load(const std::vector<Spring>& springs,
+                          const std::vector<std::uint8_t>& fixed,
+                          const std::vector<double>& drag_length) {
+  impl_->springs = springs;
+  impl_->drag_length = drag_length;
+  impl_->fixed = fixed;
   impl_->components.clear();
   impl_->analysed = false;
+}
+
+const std::vector<std::uint32_t>& OverdampedStep::component_of() {
+  if (!impl_->analysed) impl_->analyse();
+  return impl_->component_of;
+}
+
+std::vector<std::size_t> OverdampedStep::component_sizes() {
+  if (!impl_->analysed) impl_->analyse();
+  std::vector<std::size_t> sizes;
+  for (const Component& c : impl_->components) sizes.push_back(c.nodes.size());
+  return sizes;
 }
 
 void OverdampedStep::update_springs(const std::vector<Spring>& springs) {
@@ -307,7 +327,8 @@ void OverdampedStep::update_springs(const std::vector<Spring>& springs) {
 
 std::uint32_t OverdampedStep::step(const OverdampedConstants& c, std::uint64_t cycle,
                                    std::vector<Vec3d>& x, const std::vector<Vec3d>& f,
-                                   std::vector<Vec3d>& dx, int threads) {
+                                   std::vector<Vec3d>& dx, int threads,
+                                   const std::vector<std::uint8_t>* solve) {
   if (!impl_->analysed) impl_->analyse();
   std::vector<Component>& parts = impl_->components;
   std::uint32_t bad = no_node;
@@ -317,7 +338,8 @@ std::uint32_t OverdampedStep::step(const OverdampedConstants& c, std::uint64_t c
                                                         : bad) \
     num_threads(threads) if (parts.size() > 1 && threads > 1)
   for (std::size_t p = 0; p < parts.size(); ++p)
-    if (!impl_->step(parts[p], c, cycle, x, f, dx)) bad = std::min(bad, parts[p].nodes[0]);
+    if ((!solve || (*solve)[p]) && !impl_->step(parts[p], c, cycle, x, f, dx))
+      bad = std::min(bad, parts[p].nodes[0]);
   return bad;
 }
 

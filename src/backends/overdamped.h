@@ -1,6 +1,6 @@
-// The overdamped dynamics' step (docs/model.md), shared by the reference and cpu backends: each
-// connected spring network of free nodes (a component: an object, or objects joined by joints)
-// is advanced by one semi-implicit step
+// The overdamped dynamics' step (docs/model.md), shared by the reference, cpu and lammps
+// backends: each connected spring network of free nodes (a component: an object, or objects
+// joined by joints) is advanced by one semi-implicit step
 //
 //     (Gamma / dt + Theta K(x)) dx = F_springs(x) + F_explicit + xi
 //
@@ -13,6 +13,7 @@
 // matrix symmetric (the forces have an energy after scaling), LU otherwise.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -32,6 +33,8 @@ class OverdampedStep {
   // The springs, nodes and drag of the system; throws ParameterError for a component with no
   // drag at all (nothing would hold it). Components are found and analysed at the first step.
   void load(const System& system);
+  void load(const std::vector<Spring>& springs, const std::vector<std::uint8_t>& fixed,
+            const std::vector<double>& drag_length);
   // New rest lengths and constants (same springs).
   void update_springs(const std::vector<Spring>& springs);
 
@@ -39,8 +42,17 @@ class OverdampedStep {
   // the explicit forces on the free nodes; dx receives each free node's displacement. Returns
   // the first node of a component whose solve failed or left it non-finite, else
   // RunStatus-style no_node (UINT32_MAX). Components are shared among `threads` threads.
+  // `solve`, when not null, marks the components this step solves (the others are left as they
+  // are: another process solves them).
   std::uint32_t step(const OverdampedConstants& c, std::uint64_t cycle, std::vector<Vec3d>& x,
-                     const std::vector<Vec3d>& f, std::vector<Vec3d>& dx, int threads = 1);
+                     const std::vector<Vec3d>& f, std::vector<Vec3d>& dx, int threads = 1,
+                     const std::vector<std::uint8_t>* solve = nullptr);
+
+  // The components (found now if not yet; throws as load says): each node's (no_component for
+  // a fixed node) and each component's number of free nodes.
+  static constexpr std::uint32_t no_component = UINT32_MAX;
+  const std::vector<std::uint32_t>& component_of();
+  std::vector<std::size_t> component_sizes();
 
  private:
   struct Impl;

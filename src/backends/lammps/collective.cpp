@@ -36,6 +36,7 @@ void share(LoadData& d, MPI_Comm comm) {
   share_bytes(d.classes, comm);
   share_bytes(d.springs, comm);
   share_bytes(d.fixed, comm);
+  share_bytes(d.drag_length, comm);
   share_bytes(d.ghost_cutoff, comm);
   share_bytes(d.list_bin, comm);
   share_bytes(d.nodes, comm);

@@ -40,6 +40,7 @@ struct LoadData {
   std::vector<AtomClass> classes;   // atom type - 1
   std::vector<Spring> springs;      // bond type - 1
   std::vector<std::uint8_t> fixed;  // per node
+  std::vector<double> drag_length;  // per node (the overdamped dynamics)
   double ghost_cutoff = 0;
   double list_bin = 0;  // the neighbour lists' bins: the largest contact's list cut-off
   std::uint64_t nodes = 0;

@@ -36,27 +36,60 @@ void FixTsgUpdate::set_external(const ExternalForces& external) {
   });
 }
 
-void FixTsgUpdate::load_step(const System& system) {
+void FixTsgUpdate::load_step(const std::vector<Spring>& springs,
+                             const std::vector<std::uint8_t>& fixed,
+                             const std::vector<double>& drag_length) {
   step_ = std::make_unique<OverdampedStep>();
-  step_->load(system);
-  update_springs(system.springs);
-  all_x_.assign(system.nodes.size(), {});
-  all_f_.assign(system.nodes.size(), {});
-  all_dx_.assign(system.nodes.size(), {});
+  step_->load(springs, fixed, drag_length);
+  springs_ = springs;
+  owner_.clear();  // assigned at the first overdamped run
+  all_x_.assign(fixed.size(), {});
+  all_f_.assign(fixed.size(), {});
+  all_dx_.assign(fixed.size(), {});
 }
 
 void FixTsgUpdate::update_springs(const std::vector<Spring>& springs) {
   if (!step_) return;
   step_->update_springs(springs);
-  fixed_springs_.clear();
-  for (const Spring& s : springs)
-    if (fixed_slot_[s.a] != not_fixed || fixed_slot_[s.b] != not_fixed) fixed_springs_.push_back(s);
+  springs_ = springs;
+  if (!owner_.empty()) assign_components();
+}
+
+void FixTsgUpdate::assign_components() {
+  int ranks = 1, rank = 0;
+  MPI_Comm_size(world, &ranks);
+  MPI_Comm_rank(world, &rank);
+  const std::vector<std::size_t> sizes = step_->component_sizes();
+  const std::vector<std::uint32_t>& component = step_->component_of();
+  std::vector<std::size_t> order(sizes.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t p, std::size_t q) { return sizes[p] > sizes[q]; });
+  std::vector<std::size_t> nodes(std::size_t(ranks), 0);
+  owner_.assign(sizes.size(), 0);
+  for (std::size_t p : order) {
+    const auto least = std::min_element(nodes.begin(), nodes.end());
+    owner_[p] = int(least - nodes.begin());
+    *least += sizes[p];
+  }
+  mine_.assign(sizes.size(), 0);
+  for (std::size_t p = 0; p < sizes.size(); ++p) mine_[p] = owner_[p] == rank;
+  // A spring with a fixed end: summed by the rank of its free end's component, or by rank 0
+  // when both ends are fixed.
+  reaction_springs_.clear();
+  for (const Spring& sp : springs_) {
+    const bool fa = fixed_slot_[sp.a] != not_fixed, fb = fixed_slot_[sp.b] != not_fixed;
+    if (!fa && !fb) continue;
+    const int by = fa && fb ? 0 : owner_[component[fa ? sp.b : sp.a]];
+    if (by == rank) reaction_springs_.push_back(sp);
+  }
 }
 
 void FixTsgUpdate::start(const CycleConstants<double>& constants, std::uint64_t first_cycle,
                          const OverdampedConstants* step) {
   overdamped_ = step != nullptr;
   if (step) step_constants_ = *step;
+  if (step && owner_.empty()) assign_components();  // throws for a network without drag
   constants_ = constants;
   first_cycle_ = first_cycle;
   first_step_ = update->ntimestep;
@@ -82,12 +115,13 @@ Vec3d FixTsgUpdate::traps(std::uint32_t node, Vec3d x) const {
   return sum;
 }
 
-// Each rank's atoms go to rank 0 as (node, x, f): a free atom's explicit force (its contacts,
-// with the forces from outside but no kick: the step draws the thermal forces itself), a fixed
-// atom's position. Rank 0 adds the springs' forces on the fixed nodes to their reactions,
-// solves, and returns the displacements in the order it was sent the atoms. Then each rank
-// moves its atoms: a free one by its displacement (its velocity is that), a fixed one by its
-// kinematic velocity, its contacts added to its reaction.
+// Every rank's fixed atoms' positions go to every rank; each free atom goes as (node, x, f) to
+// the rank of its component: its explicit force (its contacts, with the forces from outside
+// but no kick: the step draws the thermal forces itself). Each rank adds the springs' forces
+// on the fixed nodes it sums to their reactions, solves its components, and returns each atom's
+// displacement to the rank it came from, in the order it came. Then each rank moves its atoms:
+// a free one by its displacement (its velocity is that), a fixed one by its kinematic
+// velocity, its contacts added to its reaction.
 std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   double** x = atom->x;
   double** v = atom->v;
@@ -96,71 +130,94 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   const int nlocal = atom->nlocal;
   const CycleConstants<double>& c = constants_;
   const bool has_external = !external_.force.empty();
-  std::vector<double> sent;
-  sent.reserve(7 * std::size_t(nlocal));
+  const std::vector<std::uint32_t>& component = step_->component_of();
+  int ranks = 1;
+  MPI_Comm_size(world, &ranks);
+  const auto n_ranks = std::size_t(ranks);
+  std::vector<double> fixed_mine;
+  std::vector<std::vector<double>> out(n_ranks);
+  std::vector<std::vector<int>> sent(n_ranks);  // per destination, the local atoms sent
   for (int i = 0; i < nlocal; ++i) {
     const std::uint32_t node = std::uint32_t(tag[i] - 1);
     const Vec3d xi{x[i][0], x[i][1], x[i][2]};
+    if (fixed_slot_[node] != not_fixed) {
+      fixed_mine.insert(fixed_mine.end(), {double(node), xi.x, xi.y, xi.z});
+      continue;
+    }
     Vec3d fi{f[i][0], f[i][1], f[i][2]};
-    if (fixed_slot_[node] == not_fixed)
-      add_outside(
-          fi, traps(node, xi), c.gravity, has_external, [&] { return external_.force[node]; },
-          false, [] { return Vec3d{}; });
-    sent.insert(sent.end(), {double(node), xi.x, xi.y, xi.z, fi.x, fi.y, fi.z});
+    add_outside(
+        fi, traps(node, xi), c.gravity, has_external, [&] { return external_.force[node]; }, false,
+        [] { return Vec3d{}; });
+    const auto to = std::size_t(owner_[component[node]]);
+    out[to].insert(out[to].end(), {double(node), xi.x, xi.y, xi.z, fi.x, fi.y, fi.z});
+    sent[to].push_back(i);
   }
-  int ranks = 1, rank = 0;
-  MPI_Comm_size(world, &ranks);
-  MPI_Comm_rank(world, &rank);
-  const int count = 7 * nlocal;
-  const auto n_ranks = std::size_t(ranks);
+  // The fixed nodes' positions, on every rank.
+  const int fixed_count = int(fixed_mine.size());
   std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
-  std::vector<double> all;
-  if (rank == 0) {
-    for (std::size_t r = 1; r < counts.size(); ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-    all.resize(std::size_t(offsets.back() + counts.back()));
+  MPI_Allgather(&fixed_count, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (std::size_t r = 1; r < n_ranks; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+  std::vector<double> fixed_all(std::size_t(offsets.back() + counts.back()));
+  MPI_Allgatherv(fixed_mine.data(), fixed_count, MPI_DOUBLE, fixed_all.data(), counts.data(),
+                 offsets.data(), MPI_DOUBLE, world);
+  for (std::size_t k = 0; k < fixed_all.size(); k += 4)
+    all_x_[std::size_t(fixed_all[k])] = {fixed_all[k + 1], fixed_all[k + 2], fixed_all[k + 3]};
+  // The free atoms to their components' ranks.
+  std::vector<int> send_counts(n_ranks), send_offsets(n_ranks, 0), receive_counts(n_ranks),
+      receive_offsets(n_ranks, 0);
+  std::vector<double> send;
+  for (std::size_t r = 0; r < n_ranks; ++r) {
+    send_counts[r] = int(out[r].size());
+    if (r > 0) send_offsets[r] = send_offsets[r - 1] + send_counts[r - 1];
+    send.insert(send.end(), out[r].begin(), out[r].end());
   }
-  MPI_Gatherv(sent.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
-              0, world);
-  std::uint32_t bad = RunStatus::no_node;
-  std::vector<double> back;  // 3 per atom, in the order received
-  if (rank == 0) {
-    for (std::size_t k = 0; k < all.size(); k += 7) {
-      const auto node = std::size_t(all[k]);
-      all_x_[node] = {all[k + 1], all[k + 2], all[k + 3]};
-      all_f_[node] = {all[k + 4], all[k + 5], all[k + 6]};
-    }
-    for (const Spring& s : fixed_springs_) {  // at the cycle's start, as the reference sums them
-      if (fixed_slot_[s.a] != not_fixed)
-        reactions_[fixed_slot_[s.a]] += spring_force(all_x_[s.a], all_x_[s.b], s.rest, s.k_a);
-      if (fixed_slot_[s.b] != not_fixed)
-        reactions_[fixed_slot_[s.b]] += spring_force(all_x_[s.b], all_x_[s.a], s.rest, s.k_b);
-    }
-    bad = step_->step(step_constants_, cycle, all_x_, all_f_, all_dx_);
-    back.reserve(all.size() / 7 * 3);
-    for (std::size_t k = 0; k < all.size(); k += 7) {
-      const Vec3d d = all_dx_[std::size_t(all[k])];
-      back.insert(back.end(), {d.x, d.y, d.z});
-    }
-    for (std::size_t r = 0; r < counts.size(); ++r)
-      counts[r] = counts[r] / 7 * 3, offsets[r] = offsets[r] / 7 * 3;
+  MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT, world);
+  for (std::size_t r = 1; r < n_ranks; ++r)
+    receive_offsets[r] = receive_offsets[r - 1] + receive_counts[r - 1];
+  std::vector<double> received(std::size_t(receive_offsets.back() + receive_counts.back()));
+  MPI_Alltoallv(send.data(), send_counts.data(), send_offsets.data(), MPI_DOUBLE, received.data(),
+                receive_counts.data(), receive_offsets.data(), MPI_DOUBLE, world);
+  for (std::size_t k = 0; k < received.size(); k += 7) {
+    const auto node = std::size_t(received[k]);
+    all_x_[node] = {received[k + 1], received[k + 2], received[k + 3]};
+    all_f_[node] = {received[k + 4], received[k + 5], received[k + 6]};
   }
-  std::vector<double> mine(3 * std::size_t(nlocal));
-  MPI_Scatterv(back.data(), counts.data(), offsets.data(), MPI_DOUBLE, mine.data(), 3 * nlocal,
-               MPI_DOUBLE, 0, world);
+  for (const Spring& sp : reaction_springs_) {  // at the cycle's start, as the reference
+    if (fixed_slot_[sp.a] != not_fixed)
+      reactions_[fixed_slot_[sp.a]] += spring_force(all_x_[sp.a], all_x_[sp.b], sp.rest, sp.k_a);
+    if (fixed_slot_[sp.b] != not_fixed)
+      reactions_[fixed_slot_[sp.b]] += spring_force(all_x_[sp.b], all_x_[sp.a], sp.rest, sp.k_b);
+  }
+  std::uint32_t bad = step_->step(step_constants_, cycle, all_x_, all_f_, all_dx_, 1, &mine_);
+  // The displacements back, 3 numbers for each 7 received, in the order received.
+  std::vector<double> back;
+  back.reserve(received.size() / 7 * 3);
+  for (std::size_t k = 0; k < received.size(); k += 7) {
+    const Vec3d d = all_dx_[std::size_t(received[k])];
+    back.insert(back.end(), {d.x, d.y, d.z});
+  }
+  for (std::size_t r = 0; r < n_ranks; ++r) {
+    send_counts[r] = send_counts[r] / 7 * 3, send_offsets[r] = send_offsets[r] / 7 * 3;
+    receive_counts[r] = receive_counts[r] / 7 * 3;
+    receive_offsets[r] = receive_offsets[r] / 7 * 3;
+  }
+  std::vector<double> displacement(send.size() / 7 * 3);
+  MPI_Alltoallv(back.data(), receive_counts.data(), receive_offsets.data(), MPI_DOUBLE,
+                displacement.data(), send_counts.data(), send_offsets.data(), MPI_DOUBLE, world);
+  for (std::size_t r = 0; r < n_ranks; ++r)
+    for (std::size_t k = 0; k < sent[r].size(); ++k) {
+      const int i = sent[r][k];
+      const double* d = displacement.data() + send_offsets[r] + 3 * k;
+      v[i][0] = d[0], v[i][1] = d[1], v[i][2] = d[2];
+      x[i][0] += d[0], x[i][1] += d[1], x[i][2] += d[2];
+    }
   for (int i = 0; i < nlocal; ++i) {
     const std::uint32_t node = std::uint32_t(tag[i] - 1);
     Vec3d xi{x[i][0], x[i][1], x[i][2]}, vi{v[i][0], v[i][1], v[i][2]};
-    const std::uint32_t slot = fixed_slot_[node];
-    if (slot == not_fixed) {
-      const std::size_t k = 3 * std::size_t(i);
-      vi = {mine[k], mine[k + 1], mine[k + 2]};
-      xi += vi;
-    } else {
+    if (const std::uint32_t slot = fixed_slot_[node]; slot != not_fixed) {
       step_node(xi, vi, Vec3d{f[i][0], f[i][1], f[i][2]}, &reactions_[slot], c.keep, [](Vec3d&) {});
+      x[i][0] = xi.x, x[i][1] = xi.y, x[i][2] = xi.z;
     }
-    x[i][0] = xi.x, x[i][1] = xi.y, x[i][2] = xi.z;
-    v[i][0] = vi.x, v[i][1] = vi.y, v[i][2] = vi.z;
     const bool runaway_x = std::max({std::abs(xi.x), std::abs(xi.y), std::abs(xi.z)}) > runaway;
     if (!(is_finite(xi) && is_finite(vi)) || runaway_x) bad = std::min(bad, node);
   }

@@ -3,13 +3,14 @@
 // forces from outside (traps, gravity, constant forces, Brownian kicks from Philox keyed by the
 // global node id and the cycle, so that the result does not depend on the ranks), the fixed
 // nodes' kinematic move and their reactions. Or the overdamped dynamics' step: LAMMPS sums the
-// contacts only (the springs' styles are off), each rank sends its atoms' positions and explicit
-// forces to rank 0, which solves every spring network (backends/overdamped.h, as the host
-// backends do) and sends each rank its atoms' displacements: the solve is not distributed, and
-// its traffic to and from rank 0 grows with the whole system (docs/mpi.md). After a cycle that
-// leaves a node non-finite, or farther than `runaway` from the origin (LAMMPS bins space: a domain
-// of ~1e9 diameters it cannot bin, and one node far out makes it allocate bins all the way), it
-// stops the run (LAMMPS's timeout, as fix halt does).
+// contacts only (the springs' styles are off); each spring network (component) is solved by
+// one rank (backends/overdamped.h, as the host backends solve it), the components shared out
+// by their sizes; each cycle every rank sends its free atoms' positions and explicit forces to
+// the ranks that solve their components, its fixed atoms' positions to every rank, and gets
+// back its atoms' displacements (docs/mpi.md). After a cycle that leaves a node non-finite, or
+// farther than `runaway` from the origin (LAMMPS bins space: a domain of ~1e9 diameters it
+// cannot bin, and one node far out makes it allocate bins all the way), it stops the run
+// (LAMMPS's timeout, as fix halt does).
 #pragma once
 
 #include <cstdint>
@@ -33,9 +34,10 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
 
   void set_fixed(const std::vector<std::uint8_t>& fixed);  // per node
   void set_external(const ExternalForces& external);
-  // Rank 0 only: the system the overdamped step solves (its springs, drag and units), and its
-  // springs' new rest lengths and constants.
-  void load_step(const System& system);
+  // What the overdamped step solves (the springs, fixed nodes and drag lengths; set_fixed
+  // first), and the springs' new rest lengths and constants.
+  void load_step(const std::vector<Spring>& springs, const std::vector<std::uint8_t>& fixed,
+                 const std::vector<double>& drag_length);
   void update_springs(const std::vector<Spring>& springs);
   // Before a run of cycles first_cycle, first_cycle + 1, ...: clears the reactions. `step`:
   // the overdamped dynamics' constants, null for the thesis's update.
@@ -48,6 +50,9 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
 
  private:
   Vec3d traps(std::uint32_t node, Vec3d x) const;
+  // Each component to a rank, the largest first to the rank with the fewest nodes so far (every
+  // rank computes the same); and the springs whose forces on fixed nodes this rank sums.
+  void assign_components();
   // One overdamped step of this rank's atoms; returns its first bad node.
   std::uint32_t overdamped_step(std::uint64_t cycle);
 
@@ -60,12 +65,17 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   std::uint64_t first_cycle_ = 0;
   LAMMPS_NS::bigint first_step_ = 0;
   std::uint32_t bad_node_ = RunStatus::no_node;
-  // The overdamped dynamics: its constants, and on rank 0 the step, the springs with a fixed
-  // end (their forces on it are reactions) and every node's position, force and displacement.
+  // The overdamped dynamics: its constants and step, each component's rank and which are this
+  // rank's, the springs whose forces on their fixed ends this rank sums into the reactions, and
+  // per node the position, force and displacement (those of this rank's components and of the
+  // fixed nodes are current).
   bool overdamped_ = false;
   OverdampedConstants step_constants_;
   std::unique_ptr<OverdampedStep> step_;
-  std::vector<Spring> fixed_springs_;
+  std::vector<Spring> springs_;
+  std::vector<int> owner_;
+  std::vector<std::uint8_t> mine_;
+  std::vector<Spring> reaction_springs_;
   std::vector<Vec3d> all_x_, all_f_, all_dx_;
 };
 

@@ -51,7 +51,7 @@ Instance::~Instance() { delete lmp_; }
 
 void Instance::command(const std::string& c) { lammps_command(lmp_, c.c_str()); }
 
-void Instance::load(const LoadData& d, const System* system) {
+void Instance::load(const LoadData& d) {
   delete lmp_;
   lmp_ = nullptr;
   bond_ = nullptr;
@@ -96,7 +96,7 @@ void Instance::load(const LoadData& d, const System* system) {
   update_fix_ = static_cast<FixTsgUpdate*>(lmp_->modify->fix[lmp_->modify->find_fix("tsg_update")]);
   springs_fix_->set_springs(d.springs);
   update_fix_->set_fixed(d.fixed);
-  if (system) update_fix_->load_step(*system);
+  update_fix_->load_step(d.springs, d.fixed, d.drag_length);
   command("thermo_style custom step");
   command("thermo 0");
   times_ = {{"contacts (pair tsg/contact)"},

@@ -32,8 +32,7 @@ class Instance {
   Instance(const Instance&) = delete;
   Instance& operator=(const Instance&) = delete;
 
-  // `system`: on rank 0, the system itself, which the overdamped dynamics' step solves there.
-  void load(const LoadData& d, const System* system = nullptr);
+  void load(const LoadData& d);
   void set_external(const ExternalForces& external);
   void move_fixed(const std::vector<KinematicMove>& moves);
   void update_springs(const std::vector<Spring>& springs);

@@ -130,6 +130,7 @@ class LammpsBackend final : public Backend {
     d.classes = types.classes;
     d.springs = system.springs;
     d.fixed = system.nodes.fixed;
+    d.drag_length = system.nodes.drag_length;
     d.nodes = system.nodes.size();
     d.ghost_cutoff = ghost_cutoff(system, skin_);
     double largest = 0;
@@ -141,7 +142,7 @@ class LammpsBackend final : public Backend {
     }
     tell(Call::load);
     lammps::share(d, comm_);
-    instance_.load(d, rank_ == 0 ? &system : nullptr);  // the overdamped step solves on rank 0
+    instance_.load(d);
     units_ = system.units;
     reactions_.assign(std::size_t(std::count(d.fixed.begin(), d.fixed.end(), 1)), {});
   }
