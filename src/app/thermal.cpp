@@ -105,7 +105,8 @@ void add_thermal_command(CLI::App& app) {
       "thermal",
       "Check the overdamped dynamics against physics: diffusion, equipartition, relaxation, the "
       "real microtubule clamped and free (docs/validation.md)");
-  cmd->add_option("--backend", opt->backend, "reference or cpu")->capture_default_str();
+  cmd->add_option("--backend", opt->backend, "Backend (reference, cpu, lammps)")
+      ->capture_default_str();
   cmd->add_flag("--quick", opt->quick, "A tenth of the samples (a few seconds)");
   add_plot_option(cmd, opt->plot,
                   "(measured too) the end fluctuation against dt for theta = 1/2 and 1");

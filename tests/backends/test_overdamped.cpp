@@ -1,7 +1,7 @@
 // The overdamped dynamics (docs/model.md) against closed forms and polymer physics, one test
 // body per backend that runs it (the cuda backend's sparse solves do not exist yet: it refuses
-// with a message, checked once), and the double-precision backends step by step against the
-// reference.
+// with a message, checked once), the double-precision backends step by step against the
+// reference, and the step's components solved apart as together.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "backends/backend_cases.h"
+#include "backends/overdamped.h"
 #include "backends/overdamped_scene.h"
 #include "core/error.h"
 #include "core/simulation.h"
@@ -193,6 +194,48 @@ TEST_P(Overdamped, StepsAsTheReferenceDoes) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, Overdamped, testing::ValuesIn(all_backends()),
                          [](const auto& info) { return info.param.label; });
+
+// The step names its components (what the lammps backend shares among its ranks) and solves
+// a subset of them as it solves them all: the filament and beads of overdamped_scene.h, each
+// network solved alone equal to its part of the whole step, bit for bit (the same arithmetic).
+TEST(OverdampedStep, SolvesTheComponentsItIsGivenAsTheWholeStepDoes) {
+  const OverdampedScene scene = overdamped_scene();
+  const System& s = scene.system;
+  OverdampedStep step;
+  step.load(s);
+  const std::vector<std::uint32_t>& of = step.component_of();
+  const std::vector<std::size_t> sizes = step.component_sizes();
+  ASSERT_EQ(sizes.size(), 4u) << "the filament and three beads";
+  std::size_t free_nodes = 0;
+  for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+    EXPECT_EQ(of[i] == OverdampedStep::no_component, s.nodes.fixed[i] != 0) << "node " << i;
+    free_nodes += of[i] != OverdampedStep::no_component;
+  }
+  std::size_t total = 0;
+  for (std::size_t n : sizes) total += n;
+  EXPECT_EQ(total, free_nodes);
+  EXPECT_EQ(sizes[of[scene.bead]], 1u);
+  const OverdampedConstants k = overdamped_constants(scene.environment, s.units);
+  const std::vector<Vec3d> f(s.nodes.size(), Vec3d{0.01, 0, 0});
+  std::vector<Vec3d> x_all = s.nodes.position, dx_all(s.nodes.size());
+  ASSERT_EQ(step.step(k, 7, x_all, f, dx_all), RunStatus::no_node);
+  for (std::size_t p = 0; p < sizes.size(); ++p) {
+    OverdampedStep alone;
+    alone.load(s);
+    std::vector<std::uint8_t> solve(sizes.size(), 0);
+    solve[p] = 1;
+    std::vector<Vec3d> x = s.nodes.position, dx(s.nodes.size());
+    ASSERT_EQ(alone.step(k, 7, x, f, dx, 1, &solve), RunStatus::no_node);
+    for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+      if (of[i] == p) {
+        EXPECT_EQ(dx[i], dx_all[i]) << "node " << i;
+        EXPECT_EQ(x[i], x_all[i]) << "node " << i;
+      } else {
+        EXPECT_EQ(x[i], s.nodes.position[i]) << "node " << i << " is not component " << p << "'s";
+      }
+    }
+  }
+}
 
 // The cuda backend says where the overdamped dynamics runs instead.
 TEST(OverdampedOnCuda, RefusesWithTheBackendsThatRunIt) {
