@@ -61,17 +61,19 @@ void FixTsgUpdate::assign_components() {
   MPI_Comm_rank(world, &rank);
   const std::vector<std::size_t> sizes = step_->component_sizes();
   const std::vector<std::uint32_t>& component = step_->component_of();
-  std::vector<std::size_t> order(sizes.size());
-  std::iota(order.begin(), order.end(), std::size_t(0));
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t p, std::size_t q) { return sizes[p] > sizes[q]; });
-  std::vector<std::size_t> nodes(std::size_t(ranks), 0);
-  owner_.assign(sizes.size(), 0);
-  for (std::size_t p : order) {
-    const auto least = std::min_element(nodes.begin(), nodes.end());
-    owner_[p] = int(least - nodes.begin());
-    *least += sizes[p];
+  // Each component to the rank that holds most of its atoms now (the lowest of a tie), so that
+  // most atoms stay where LAMMPS keeps them: the load then follows its spatial decomposition.
+  struct Held {
+    int atoms, rank;
+  };
+  std::vector<Held> mine(sizes.size(), Held{0, rank}), most(sizes.size());
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const std::uint32_t p = component[std::size_t(atom->tag[i] - 1)];
+    if (p != OverdampedStep::no_component) ++mine[p].atoms;
   }
+  MPI_Allreduce(mine.data(), most.data(), int(mine.size()), MPI_2INT, MPI_MAXLOC, world);
+  owner_.assign(sizes.size(), 0);
+  for (std::size_t p = 0; p < sizes.size(); ++p) owner_[p] = most[p].rank;
   mine_.assign(sizes.size(), 0);
   for (std::size_t p = 0; p < sizes.size(); ++p) mine_[p] = owner_[p] == rank;
   // A spring with a fixed end: summed by the rank of its free end's component, or by rank 0

@@ -4,10 +4,10 @@
 // global node id and the cycle, so that the result does not depend on the ranks), the fixed
 // nodes' kinematic move and their reactions. Or the overdamped dynamics' step: LAMMPS sums the
 // contacts only (the springs' styles are off); each spring network (component) is solved by
-// one rank (backends/overdamped.h, as the host backends solve it), the components shared out
-// by their sizes; each cycle every rank sends its free atoms' positions and explicit forces to
-// the ranks that solve their components, its fixed atoms' positions to every rank, and gets
-// back its atoms' displacements (docs/mpi.md). After a cycle that leaves a node non-finite, or
+// one rank (backends/overdamped.h, as the host backends solve it), the rank that held most of
+// its atoms when the run began; each cycle every rank sends its free atoms' positions and explicit
+// forces to the ranks that solve their components, its fixed atoms' positions to every rank, and
+// gets back its atoms' displacements (docs/mpi.md). After a cycle that leaves a node non-finite, or
 // farther than `runaway` from the origin (LAMMPS bins space: a domain of ~1e9 diameters it
 // cannot bin, and one node far out makes it allocate bins all the way), it stops the run
 // (LAMMPS's timeout, as fix halt does).
@@ -50,8 +50,9 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
 
  private:
   Vec3d traps(std::uint32_t node, Vec3d x) const;
-  // Each component to a rank, the largest first to the rank with the fewest nodes so far (every
-  // rank computes the same); and the springs whose forces on fixed nodes this rank sums.
+  // Each component to the rank that holds most of its atoms (every rank computes the same, at
+  // the first overdamped run and after a change of springs); and the springs whose forces on
+  // fixed nodes this rank sums.
   void assign_components();
   // One overdamped step of this rank's atoms; returns its first bad node.
   std::uint32_t overdamped_step(std::uint64_t cycle);
