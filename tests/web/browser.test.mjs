@@ -137,10 +137,10 @@ async function risen(i, before, player) {
 
 const work = mkdtempSync(join(tmpdir(), 'tsg-web-test-'));
 const deadline = setTimeout(() => {
-  console.log('not ok - the whole test within 110 s: timed out');
+  console.log('not ok - the whole test within 240 s: timed out');
   server?.process.kill('SIGKILL');
   process.exit(1);
-}, 110_000);
+}, 240_000); // beside the other tests on 2 cores it has taken 110 s; ctest stops it at 300
 let server = null;
 let browser = null;
 let watcher = null;
@@ -399,7 +399,7 @@ try {
       const endRoom = await xrPage.evaluate((i) => window.tsg.worldPosition(i), end);
       const wrist = endRoom.map((x, k) => x - 0.17 * fingers[k] + (k === 1 ? dy : 0));
       await xrPage.evaluate((at) => window.iwerDevice.controllers.right.position.set(at[0], at[1], at[2]), wrist.map((x, k) => x - offset[k]));
-      await frames(20);
+      await frames(10);
     }
     const key = `haptics.${xrPlayer}`;
     const nearest = () => {
