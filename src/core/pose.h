@@ -23,6 +23,13 @@ inline Quat multiply(const Quat& a, const Quat& b) {
           a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2]};
 }
 inline Quat conjugate(const Quat& q) { return {-q[0], -q[1], -q[2], q[3]}; }
+inline double squared_norm(const Quat& q) {
+  return q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+}
+inline Quat normalised(const Quat& q) {
+  const double n = std::sqrt(squared_norm(q));
+  return {q[0] / n, q[1] / n, q[2] / n, q[3] / n};
+}
 // The rotation by `angle` radians about the room's vertical (+y).
 inline Quat yaw_rotation(double angle) { return {0, std::sin(angle / 2), 0, std::cos(angle / 2)}; }
 // v rotated by the unit quaternion q.

@@ -20,11 +20,6 @@ std::optional<std::vector<double>> numbers(const msgpack::Value* v, std::size_t 
   return out;
 }
 
-Quat normalised(Quat q) {
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  return {q[0] / n, q[1] / n, q[2] / n, q[3] / n};
-}
-
 // The procedural hand's frame (fingers +x, back +y) in OpenXR's wrist frame (fingers -z, back
 // +y): a quarter turn about y.
 const Quat procedural_to_wrist = yaw_rotation(std::acos(0.0));
@@ -36,8 +31,7 @@ ScenePose read_scene_pose(const msgpack::Value& value) {
   if (!n) throw std::invalid_argument("scene: not 10 finite numbers (position, rotation, scale)");
   const std::vector<double>& a = *n;
   ScenePose p{{a[0], a[1], a[2]}, {a[3], a[4], a[5], a[6]}, {a[7], a[8], a[9]}};
-  const double q2 = a[3] * a[3] + a[4] * a[4] + a[5] * a[5] + a[6] * a[6];
-  if (std::abs(q2 - 1) > 1e-3)
+  if (std::abs(squared_norm(p.rotation) - 1) > 1e-3)
     throw std::invalid_argument("scene: the rotation is not a unit quaternion");
   if (!(p.scale.x > 0 && p.scale.y > 0 && p.scale.z > 0))
     throw std::invalid_argument("scene: a scale that is not positive");
@@ -85,8 +79,7 @@ std::array<std::optional<Pose>, 2> avatar_hands(const msgpack::Value& avatar) {
     const auto rotation = numbers(c.find("rotation"), 4);
     if (!position || !rotation) continue;
     const Quat q{(*rotation)[0], (*rotation)[1], (*rotation)[2], (*rotation)[3]};
-    const double q2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
-    if (!(q2 > 0.5 && q2 < 2)) continue;  // not a rotation
+    if (const double q2 = squared_norm(q); !(q2 > 0.5 && q2 < 2)) continue;  // not a rotation
     out[n == "hand.left" ? 0 : 1] = Pose{{(*position)[0], (*position)[1], (*position)[2]},
                                          normalised(q)};
   }
