@@ -51,6 +51,7 @@ if(TSG_HAVE_LAMMPS)
     backends/lammps/instance.cpp
     backends/lammps/lammps_backend.cpp
     backends/lammps/pair_tsg_contact.cpp
+    backends/lammps/spring_types.cpp
     backends/lammps/ranks.cpp
     backends/lammps/screen.cpp)
   target_include_directories(tsg_lammps BEFORE PRIVATE

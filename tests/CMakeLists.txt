@@ -49,7 +49,8 @@ tsg_test(tsg_backend_tests
   backends/test_overdamped.cpp
   backends/test_parity.cpp
   backends/test_cpu_lanes.cpp
-  backends/test_lammps_ranks.cpp)
+  backends/test_lammps_ranks.cpp
+  backends/test_spring_types.cpp)
 target_compile_definitions(tsg_backend_tests PRIVATE
                            TSG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 # The lammps backend on 2 ranks (2 cores, oversubscribed where there are fewer): its suites of

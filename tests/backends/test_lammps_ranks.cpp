@@ -8,6 +8,7 @@
 
 #include "backends/overdamped_scene.h"
 #include "backends/random_scene.h"
+#include "backends/reference.h"
 #include "backends/registry.h"
 #if defined(TSG_HAVE_LAMMPS)
 #include "backends/lammps.h"
@@ -88,6 +89,43 @@ TEST(LammpsRanks, TwoRanksAgreeWithOneInTheOverdampedDynamics) {
   for (std::size_t i = 0; i < f1.size(); ++i) df = std::max(df, norm(f1[i] - f2[i]));
   EXPECT_LT(df, 200 * 0.2 * 1e-9);
   std::printf("[ lammps 1 vs 2 ranks, overdamped ] position %.3g, reaction %.3g\n", dx, df);
+}
+
+// Live changes of rest lengths and constants where springs share bond types (spring_types.h):
+// the random scene with its springs of four kinds, then a change of some springs' rest lengths
+// (they leave their kinds for new ones), of every constant (each kind rewritten in place) and of
+// a few rest lengths back to an existing kind. On one rank in ctest's run of the suite and on
+// two under lammps_2_ranks, against the reference: the parity suite's double bound (1e-9
+// diameters after 500 cycles, test_parity.cpp). A bond left with its old type would be off by
+// the change itself (rest lengths 5 % apart).
+TEST(LammpsSprings, LiveChangesOfSharedKindsActAsOnTheReference) {
+  RandomScene scene = random_scene(4);
+  for (std::size_t s = 0; s < scene.system.springs.size(); ++s) {
+    Spring& sp = scene.system.springs[s];
+    sp.rest = s % 2 ? 1.0 : 0.9;
+    sp.k_a = s % 4 < 2 ? 0.05 : 0.1;
+    sp.k_b = 0.08;
+  }
+  Simulation ref = start(scene, make_reference_backend());
+  Simulation lmp = start(scene, make_lammps_backend(lammps_skin));
+  const std::size_t springs = scene.system.springs.size();
+  ASSERT_GT(springs, 300u);
+  const std::vector<double> longer(100, 0.95), back(20, 1.0);
+  for (int chunk = 0; chunk < 5; ++chunk) {
+    for (Simulation* sim : {&ref, &lmp}) {
+      sim->run(100);
+      if (chunk == 0) sim->set_rest_lengths(100, longer);
+      if (chunk == 1) sim->set_spring_constants(0, SpringRole::generic, 0.06);
+      if (chunk == 2) sim->set_rest_lengths(150, back);
+      if (chunk == 3) sim->set_spring_constants(0, SpringRole::generic, 0.09);
+    }
+  }
+  const NodeState a = ref.state(), b = lmp.state();
+  double dx = 0;
+  for (std::size_t i = 0; i < a.position.size(); ++i)
+    dx = std::max(dx, norm(a.position[i] - b.position[i]));
+  EXPECT_LT(dx, 1e-9);
+  std::printf("[ lammps live spring changes ] position %.3g against the reference\n", dx);
 }
 #endif
 

@@ -15,12 +15,12 @@ BondTsgSpring::~BondTsgSpring() {
   if (allocated) memory->destroy(setflag);
 }
 
-void BondTsgSpring::set_springs(const std::vector<Spring>& springs) {
-  rest_.resize(springs.size());
-  k_.resize(springs.size());
-  for (std::size_t s = 0; s < springs.size(); ++s) {
-    rest_[s] = springs[s].rest;
-    k_[s] = 0.5 * (springs[s].k_a + springs[s].k_b);
+void BondTsgSpring::set_classes(const std::vector<SpringClass>& classes) {
+  rest_.resize(classes.size());
+  k_.resize(classes.size());
+  for (std::size_t t = 0; t < classes.size(); ++t) {
+    rest_[t] = classes[t].rest;
+    k_[t] = 0.5 * (classes[t].k_low + classes[t].k_high);
   }
 }
 
@@ -49,7 +49,7 @@ void BondTsgSpring::compute(int eflag, int vflag) {
   }
 }
 
-// `bond_coeff *`: every type, from set_springs.
+// `bond_coeff *`: every type, from set_classes.
 void BondTsgSpring::coeff(int, char**) {
   if (!allocated) {
     allocated = 1;

@@ -1,13 +1,14 @@
 // Bond style tsg/spring: the symmetric part of every spring, a harmonic (Hooke) bond of constant
 // (k_a + k_b) / 2 (core/physics.h's spring_force, equal and opposite on the two ends). Bond type
-// t is spring t - 1, so a spring's rest length and constants change in place. fix tsg/springs
-// adds the non-reciprocal rest. Needs `newton off` (each rank adds the force on its own atoms).
+// t is a kind of spring (spring_types.h), whose rest length and constants change in place.
+// fix tsg/springs adds the non-reciprocal rest. Needs `newton off` (each rank adds the force on
+// its own atoms).
 #pragma once
 
 #include <vector>
 
+#include "backends/lammps/spring_types.h"
 #include "bond.h"
-#include "core/system.h"
 
 namespace tsg::lammps {
 
@@ -16,7 +17,7 @@ class BondTsgSpring final : public LAMMPS_NS::Bond {
   explicit BondTsgSpring(LAMMPS_NS::LAMMPS* lmp);
   ~BondTsgSpring() override;
 
-  void set_springs(const std::vector<Spring>& springs);
+  void set_classes(const std::vector<SpringClass>& classes);  // per bond type - 1
   // Off in the overdamped dynamics, whose step sums the springs itself.
   void set_enabled(bool on) { enabled_ = on; }
 

@@ -34,12 +34,22 @@ void share(LoadData& d, MPI_Comm comm) {
   share_bytes(path, comm);
   d.data_file.assign(path.begin(), path.end());
   share_bytes(d.classes, comm);
-  share_bytes(d.springs, comm);
-  share_bytes(d.fixed, comm);
-  share_bytes(d.drag_length, comm);
+  share_bytes(d.spring_classes, comm);
+  share_bytes(d.fixed_nodes, comm);
   share_bytes(d.ghost_cutoff, comm);
   share_bytes(d.list_bin, comm);
   share_bytes(d.nodes, comm);
+}
+
+void share(StepData& d, MPI_Comm comm) {
+  share_bytes(d.springs, comm);
+  share_bytes(d.drag_length, comm);
+}
+
+void share(SpringTypesUpdate& u, MPI_Comm comm) {
+  share_bytes(u.classes, comm);
+  share_bytes(u.retypes, comm);
+  share_bytes(u.step_springs, comm);
 }
 
 void share(RunRequest& r, MPI_Comm comm) { share_bytes(r, comm); }
@@ -50,7 +60,5 @@ void share(ExternalForces& e, MPI_Comm comm) {
 }
 
 void share(std::vector<KinematicMove>& moves, MPI_Comm comm) { share_bytes(moves, comm); }
-
-void share(std::vector<Spring>& springs, MPI_Comm comm) { share_bytes(springs, comm); }
 
 }  // namespace tsg::lammps

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "backends/lammps/pair_tsg_contact.h"
+#include "backends/lammps/spring_types.h"
 #include "core/backend.h"
 #include "core/cycle_constants.h"
 
@@ -19,6 +20,7 @@ namespace tsg::lammps {
 enum class Call : std::int32_t {
   make,
   load,
+  load_step,
   set_external,
   move_fixed,
   update_springs,
@@ -34,16 +36,23 @@ struct Header {
   double skin = 0;            // Call::make
 };
 
-// What an instance needs to load a system that rank 0 has written as a LAMMPS data file.
+// What an instance needs to load a system that rank 0 has written as a LAMMPS data file: no
+// more than tables of its kinds of atom and spring and its fixed nodes' ids.
 struct LoadData {
-  std::string data_file;            // on rank 0
-  std::vector<AtomClass> classes;   // atom type - 1
-  std::vector<Spring> springs;      // bond type - 1
-  std::vector<std::uint8_t> fixed;  // per node
-  std::vector<double> drag_length;  // per node (the overdamped dynamics)
+  std::string data_file;                    // on rank 0
+  std::vector<AtomClass> classes;           // atom type - 1
+  std::vector<SpringClass> spring_classes;  // bond type - 1 (spring_types.h)
+  std::vector<std::uint32_t> fixed_nodes;   // increasing: a fixed node's reaction slot
   double ghost_cutoff = 0;
   double list_bin = 0;  // the neighbour lists' bins: the largest contact's list cut-off
   std::uint64_t nodes = 0;
+};
+
+// What the overdamped step needs beyond that, sent before its first run: every spring and
+// every node's drag length (it solves whole spring networks, docs/mpi.md).
+struct StepData {
+  std::vector<Spring> springs;
+  std::vector<double> drag_length;
 };
 
 struct RunRequest {
@@ -57,9 +66,10 @@ struct RunRequest {
 
 void share(Header& h, MPI_Comm comm);
 void share(LoadData& d, MPI_Comm comm);
+void share(StepData& d, MPI_Comm comm);
+void share(SpringTypesUpdate& u, MPI_Comm comm);
 void share(RunRequest& r, MPI_Comm comm);
 void share(ExternalForces& e, MPI_Comm comm);
 void share(std::vector<KinematicMove>& moves, MPI_Comm comm);
-void share(std::vector<Spring>& springs, MPI_Comm comm);
 
 }  // namespace tsg::lammps

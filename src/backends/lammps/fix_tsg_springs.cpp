@@ -11,14 +11,12 @@ FixTsgSprings::FixTsgSprings(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) : Fix
 
 int FixTsgSprings::setmask() { return LAMMPS_NS::FixConst::POST_FORCE; }
 
-void FixTsgSprings::set_springs(const std::vector<Spring>& springs) {
-  end_a_.resize(springs.size());
-  rest_.resize(springs.size());
-  k_.resize(springs.size());
-  for (std::size_t s = 0; s < springs.size(); ++s) {
-    end_a_[s] = LAMMPS_NS::tagint(springs[s].a) + 1;
-    rest_[s] = springs[s].rest;
-    k_[s] = 0.5 * (springs[s].k_a - springs[s].k_b);
+void FixTsgSprings::set_classes(const std::vector<SpringClass>& classes) {
+  rest_.resize(classes.size());
+  k_.resize(classes.size());
+  for (std::size_t t = 0; t < classes.size(); ++t) {
+    rest_[t] = classes[t].rest;
+    k_[t] = 0.5 * (classes[t].k_low - classes[t].k_high);
   }
 }
 
@@ -32,8 +30,8 @@ void FixTsgSprings::post_force(int) {
     const int* bond = neighbor->bondlist[n];
     const std::size_t s = std::size_t(bond[2] - 1);
     if (k_[s] == 0) continue;
-    // The bond list names the ends in the order the rank found them: put a first.
-    const bool a_first = tag[bond[0]] == end_a_[s];
+    // The bond list names the ends in the order the rank found them: the lower id first.
+    const bool a_first = tag[bond[0]] < tag[bond[1]];
     const int a = a_first ? bond[0] : bond[1], b = a_first ? bond[1] : bond[0];
     const Vec3d fa = spring_force(Vec3d{x[a][0], x[a][1], x[a][2]},
                                   Vec3d{x[b][0], x[b][1], x[b][2]}, rest_[s], k_[s]);

@@ -19,12 +19,18 @@ FixTsgUpdate::FixTsgUpdate(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) : Fix(l
 
 int FixTsgUpdate::setmask() { return LAMMPS_NS::FixConst::FINAL_INTEGRATE; }
 
-void FixTsgUpdate::set_fixed(const std::vector<std::uint8_t>& fixed) {
-  fixed_slot_.assign(fixed.size(), not_fixed);
-  std::uint32_t slots = 0;
-  for (std::size_t i = 0; i < fixed.size(); ++i)
-    if (fixed[i]) fixed_slot_[i] = slots++;
-  reactions_.assign(slots, {});
+void FixTsgUpdate::set_fixed(const std::vector<AtomClass>& types,
+                             const std::vector<std::uint32_t>& fixed) {
+  fixed_type_.clear();
+  for (const AtomClass& t : types) fixed_type_.push_back(t.fixed);
+  fixed_nodes_ = fixed;
+  reactions_.assign(fixed.size(), {});
+}
+
+std::uint32_t FixTsgUpdate::slot(std::uint32_t node) const {
+  const auto it = std::lower_bound(fixed_nodes_.begin(), fixed_nodes_.end(), node);
+  return it != fixed_nodes_.end() && *it == node ? std::uint32_t(it - fixed_nodes_.begin())
+                                                 : not_fixed;
 }
 
 void FixTsgUpdate::set_external(const ExternalForces& external) {
@@ -37,8 +43,9 @@ void FixTsgUpdate::set_external(const ExternalForces& external) {
 }
 
 void FixTsgUpdate::load_step(const std::vector<Spring>& springs,
-                             const std::vector<std::uint8_t>& fixed,
                              const std::vector<double>& drag_length) {
+  std::vector<std::uint8_t> fixed(drag_length.size(), 0);
+  for (std::uint32_t node : fixed_nodes_) fixed[node] = 1;
   step_ = std::make_unique<OverdampedStep>();
   step_->load(springs, fixed, drag_length);
   springs_ = springs;
@@ -80,7 +87,7 @@ void FixTsgUpdate::assign_components() {
   // when both ends are fixed.
   reaction_springs_.clear();
   for (const Spring& sp : springs_) {
-    const bool fa = fixed_slot_[sp.a] != not_fixed, fb = fixed_slot_[sp.b] != not_fixed;
+    const bool fa = slot(sp.a) != not_fixed, fb = slot(sp.b) != not_fixed;
     if (!fa && !fb) continue;
     const int by = fa && fb ? 0 : owner_[component[fa ? sp.b : sp.a]];
     if (by == rank) reaction_springs_.push_back(sp);
@@ -129,6 +136,7 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   double** v = atom->v;
   double** f = atom->f;
   const LAMMPS_NS::tagint* tag = atom->tag;
+  const int* type = atom->type;
   const int nlocal = atom->nlocal;
   const CycleConstants<double>& c = constants_;
   const bool has_external = !external_.force.empty();
@@ -142,7 +150,7 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   for (int i = 0; i < nlocal; ++i) {
     const std::uint32_t node = std::uint32_t(tag[i] - 1);
     const Vec3d xi{x[i][0], x[i][1], x[i][2]};
-    if (fixed_slot_[node] != not_fixed) {
+    if (fixed_type_[std::size_t(type[i] - 1)]) {
       fixed_mine.insert(fixed_mine.end(), {double(node), xi.x, xi.y, xi.z});
       continue;
     }
@@ -185,10 +193,10 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
     all_f_[node] = {received[k + 4], received[k + 5], received[k + 6]};
   }
   for (const Spring& sp : reaction_springs_) {  // at the cycle's start, as the reference
-    if (fixed_slot_[sp.a] != not_fixed)
-      reactions_[fixed_slot_[sp.a]] += spring_force(all_x_[sp.a], all_x_[sp.b], sp.rest, sp.k_a);
-    if (fixed_slot_[sp.b] != not_fixed)
-      reactions_[fixed_slot_[sp.b]] += spring_force(all_x_[sp.b], all_x_[sp.a], sp.rest, sp.k_b);
+    if (const std::uint32_t a = slot(sp.a); a != not_fixed)
+      reactions_[a] += spring_force(all_x_[sp.a], all_x_[sp.b], sp.rest, sp.k_a);
+    if (const std::uint32_t b = slot(sp.b); b != not_fixed)
+      reactions_[b] += spring_force(all_x_[sp.b], all_x_[sp.a], sp.rest, sp.k_b);
   }
   std::uint32_t bad = step_->step(step_constants_, cycle, all_x_, all_f_, all_dx_, 1, &mine_);
   // The displacements back, 3 numbers for each 7 received, in the order received.
@@ -216,8 +224,9 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   for (int i = 0; i < nlocal; ++i) {
     const std::uint32_t node = std::uint32_t(tag[i] - 1);
     Vec3d xi{x[i][0], x[i][1], x[i][2]}, vi{v[i][0], v[i][1], v[i][2]};
-    if (const std::uint32_t slot = fixed_slot_[node]; slot != not_fixed) {
-      step_node(xi, vi, Vec3d{f[i][0], f[i][1], f[i][2]}, &reactions_[slot], c.keep, [](Vec3d&) {});
+    if (fixed_type_[std::size_t(type[i] - 1)]) {
+      step_node(xi, vi, Vec3d{f[i][0], f[i][1], f[i][2]}, &reactions_[slot(node)], c.keep,
+                [](Vec3d&) {});
       x[i][0] = xi.x, x[i][1] = xi.y, x[i][2] = xi.z;
     }
     const bool runaway_x = std::max({std::abs(xi.x), std::abs(xi.y), std::abs(xi.z)}) > runaway;
@@ -240,15 +249,16 @@ void FixTsgUpdate::final_integrate() {
   double** v = atom->v;
   double** f = atom->f;
   const LAMMPS_NS::tagint* tag = atom->tag;
+  const int* type = atom->type;
   const CycleConstants<double>& c = constants_;
   const bool has_external = !external_.force.empty();
   std::uint32_t bad = RunStatus::no_node;
   for (int i = 0; i < atom->nlocal; ++i) {
     const std::uint32_t node = std::uint32_t(tag[i] - 1);
     Vec3d xi{x[i][0], x[i][1], x[i][2]}, vi{v[i][0], v[i][1], v[i][2]};
-    const std::uint32_t slot = fixed_slot_[node];
-    step_node(xi, vi, Vec3d{f[i][0], f[i][1], f[i][2]},
-              slot == not_fixed ? nullptr : &reactions_[slot], c.keep, [&](Vec3d& fi) {
+    const bool fixed = fixed_type_[std::size_t(type[i] - 1)];
+    step_node(xi, vi, Vec3d{f[i][0], f[i][1], f[i][2]}, fixed ? &reactions_[slot(node)] : nullptr,
+              c.keep, [&](Vec3d& fi) {
                 add_outside(
                     fi, traps(node, xi), c.gravity, has_external,
                     [&] { return external_.force[node]; }, c.kick > 0,

@@ -17,6 +17,7 @@
 #include <memory>
 #include <vector>
 
+#include "backends/lammps/pair_tsg_contact.h"
 #include "backends/overdamped.h"
 #include "core/backend.h"
 #include "core/cycle_constants.h"
@@ -32,12 +33,12 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   int setmask() override;
   void final_integrate() override;
 
-  void set_fixed(const std::vector<std::uint8_t>& fixed);  // per node
+  // The atom types (which are fixed) and the fixed nodes' ids, increasing.
+  void set_fixed(const std::vector<AtomClass>& types, const std::vector<std::uint32_t>& fixed);
   void set_external(const ExternalForces& external);
-  // What the overdamped step solves (the springs, fixed nodes and drag lengths; set_fixed
-  // first), and the springs' new rest lengths and constants.
-  void load_step(const std::vector<Spring>& springs, const std::vector<std::uint8_t>& fixed,
-                 const std::vector<double>& drag_length);
+  // What the overdamped step solves (every spring and node's drag length; set_fixed first), and
+  // the springs' new rest lengths and constants.
+  void load_step(const std::vector<Spring>& springs, const std::vector<double>& drag_length);
   void update_springs(const std::vector<Spring>& springs);
   // Before a run of cycles first_cycle, first_cycle + 1, ...: clears the reactions. `step`:
   // the overdamped dynamics' constants, null for the thesis's update.
@@ -58,8 +59,11 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   std::uint32_t overdamped_step(std::uint64_t cycle);
 
   static constexpr std::uint32_t not_fixed = RunStatus::no_node;
-  std::vector<std::uint32_t> fixed_slot_;  // per node: its index among the fixed nodes
-  std::vector<Vec3d> reactions_;           // this rank's share, per fixed node
+  // A fixed node's index among the fixed nodes (not_fixed for a free one).
+  std::uint32_t slot(std::uint32_t node) const;
+  std::vector<std::uint8_t> fixed_type_;    // per atom type - 1
+  std::vector<std::uint32_t> fixed_nodes_;  // increasing
+  std::vector<Vec3d> reactions_;            // this rank's share, per fixed node
   ExternalForces external_;
   std::vector<std::uint32_t> trap_order_;  // trap indices by node (stable)
   CycleConstants<double> constants_;

@@ -4,6 +4,8 @@
 #include <climits>
 #include <cstdio>
 #include <filesystem>
+#include <set>
+#include <utility>
 
 #include "atom.h"
 #include "backends/lammps/bond_tsg_spring.h"
@@ -76,7 +78,8 @@ void Instance::load(const LoadData& d) {
   // Measured on chains_1e6 (docs/performance.md): half-size bins, 8 times as many and nearly
   // all empty at these densities, took 85-92 ms per step for the builds against 64.
   command("neigh_modify delay 0 every 1 check yes binsize " + number17(d.list_bin));
-  if (!d.springs.empty()) command("bond_style tsg/spring");
+  const bool springs = !d.spring_classes.empty();
+  if (springs) command("bond_style tsg/spring");
   command("special_bonds lj/coul 0.0 1.0 1.0");
   command("read_data " + d.data_file);
   if (rank == 0) std::filesystem::remove(d.data_file);
@@ -84,9 +87,9 @@ void Instance::load(const LoadData& d) {
   pair_ = static_cast<PairTsgContact*>(lmp_->force->pair);
   pair_->set_classes(d.classes);
   command("pair_coeff * *");
-  if (!d.springs.empty()) {
+  if (springs) {
     bond_ = static_cast<BondTsgSpring*>(lmp_->force->bond);
-    bond_->set_springs(d.springs);
+    bond_->set_classes(d.spring_classes);
     command("bond_coeff *");
   }
   command("fix tsg_springs all tsg/springs");
@@ -94,9 +97,8 @@ void Instance::load(const LoadData& d) {
   springs_fix_ = static_cast<FixTsgSprings*>(
       lmp_->modify->fix[lmp_->modify->find_fix("tsg_springs")]);
   update_fix_ = static_cast<FixTsgUpdate*>(lmp_->modify->fix[lmp_->modify->find_fix("tsg_update")]);
-  springs_fix_->set_springs(d.springs);
-  update_fix_->set_fixed(d.fixed);
-  update_fix_->load_step(d.springs, d.fixed, d.drag_length);
+  springs_fix_->set_classes(d.spring_classes);
+  update_fix_->set_fixed(d.classes, d.fixed_nodes);
   command("thermo_style custom step");
   command("thermo 0");
   times_ = {{"contacts (pair tsg/contact)"},
@@ -105,6 +107,8 @@ void Instance::load(const LoadData& d) {
             {"communication"},
             {"update and non-reciprocal springs (fixes)"}};
 }
+
+void Instance::load_step(const StepData& d) { update_fix_->load_step(d.springs, d.drag_length); }
 
 void Instance::set_external(const ExternalForces& external) { update_fix_->set_external(external); }
 
@@ -123,10 +127,35 @@ void Instance::move_fixed(const std::vector<KinematicMove>& moves) {
                               v.data());
 }
 
-void Instance::update_springs(const std::vector<Spring>& springs) {
-  springs_fix_->set_springs(springs);
-  if (bond_) bond_->set_springs(springs);
-  update_fix_->update_springs(springs);
+void Instance::update_springs(const SpringTypesUpdate& u) {
+  springs_fix_->set_classes(u.classes);
+  if (bond_) bond_->set_classes(u.classes);
+  if (!u.step_springs.empty()) update_fix_->update_springs(u.step_springs);
+  retype(u.retypes);
+}
+
+// Each bond that changes type, on each of its ends that this rank owns (`newton off`: both
+// ends hold it); the k-th retype of a pair of atoms and a type takes the k-th such bond, as
+// both ends keep their bonds in the data file's order. Then the bond list again.
+void Instance::retype(const std::vector<Retype>& retypes) {
+  if (retypes.empty()) return;
+  LAMMPS_NS::Atom* atom = lmp_->atom;
+  std::set<std::pair<int, int>> done;  // (local atom, bond slot) retyped by this call
+  const auto at = [&](std::uint32_t node, std::uint32_t partner, const Retype& r) {
+    const int i = atom->map(LAMMPS_NS::tagint(node) + 1);
+    if (i < 0 || i >= atom->nlocal) return;
+    for (int m = 0; m < atom->num_bond[i]; ++m)
+      if (atom->bond_atom[i][m] == LAMMPS_NS::tagint(partner) + 1 &&
+          atom->bond_type[i][m] == r.from && done.insert({i, m}).second) {
+        atom->bond_type[i][m] = r.to;
+        return;
+      }
+  };
+  for (const Retype& r : retypes) {
+    at(r.low, r.high, r);
+    at(r.high, r.low, r);
+  }
+  if (ran_) lmp_->neighbor->build_topology();  // before the first run its setup builds it
 }
 
 RunResult Instance::run(const RunRequest& r) {
@@ -178,9 +207,38 @@ RunResult Instance::run(const RunRequest& r) {
   return result;
 }
 
-std::vector<Vec3d> Instance::gather(const char* name) const {
-  std::vector<Vec3d> out(nodes_);
-  if (nodes_ > 0) lammps_gather_atoms(lmp_, const_cast<char*>(name), 1, 3, out.data());
+std::vector<Vec3d> Instance::gather(const char* name, bool everywhere) const {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm_, &rank);
+  MPI_Comm_size(comm_, &ranks);
+  const LAMMPS_NS::Atom* atom = lmp_->atom;
+  double** values = std::string(name) == "x" ? atom->x : atom->v;
+  // Each rank's atoms as (node, 3 values), to rank 0.
+  std::vector<double> mine;
+  mine.reserve(4 * std::size_t(atom->nlocal));
+  for (int i = 0; i < atom->nlocal; ++i)
+    mine.insert(mine.end(), {double(atom->tag[i] - 1), values[i][0], values[i][1], values[i][2]});
+  // Counted in atoms (4 doubles) and nodes (3), as MPI counts are ints.
+  MPI_Datatype atom_values, node_values;
+  MPI_Type_contiguous(4, MPI_DOUBLE, &atom_values);
+  MPI_Type_contiguous(3, MPI_DOUBLE, &node_values);
+  MPI_Type_commit(&atom_values);
+  MPI_Type_commit(&node_values);
+  const int count = atom->nlocal;
+  const auto n_ranks = static_cast<std::size_t>(ranks);
+  std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
+  for (std::size_t r = 1; r < counts.size(); ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+  std::vector<double> all(rank == 0 ? 4 * std::size_t(offsets.back() + counts.back()) : 0);
+  MPI_Gatherv(mine.data(), count, atom_values, all.data(), counts.data(), offsets.data(),
+              atom_values, 0, comm_);
+  std::vector<Vec3d> out(rank == 0 || everywhere ? nodes_ : 0);
+  for (std::size_t k = 0; k < all.size(); k += 4)
+    out[std::size_t(all[k])] = {all[k + 1], all[k + 2], all[k + 3]};
+  static_assert(sizeof(Vec3d) == 3 * sizeof(double));
+  if (everywhere && ranks > 1) MPI_Bcast(out.data(), int(out.size()), node_values, 0, comm_);
+  MPI_Type_free(&atom_values);
+  MPI_Type_free(&node_values);
   return out;
 }
 

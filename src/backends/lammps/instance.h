@@ -33,12 +33,15 @@ class Instance {
   Instance& operator=(const Instance&) = delete;
 
   void load(const LoadData& d);
+  void load_step(const StepData& d);  // before the first overdamped run
   void set_external(const ExternalForces& external);
   void move_fixed(const std::vector<KinematicMove>& moves);
-  void update_springs(const std::vector<Spring>& springs);
+  // New constants of the bond types, the springs that change type, and (once the overdamped
+  // step is loaded) every spring for it.
+  void update_springs(const SpringTypesUpdate& u);
   RunResult run(const RunRequest& r);
-  // Positions ("x") or velocities ("v") by node, on every rank.
-  std::vector<Vec3d> gather(const char* name) const;
+  // Positions ("x") or velocities ("v") by node, on rank 0 (elsewhere empty) or on every rank.
+  std::vector<Vec3d> gather(const char* name, bool everywhere) const;
   // This rank's time in LAMMPS's timer categories over the runs since load (contacts, springs,
   // neighbour lists, communication, our fixes); the communication's bytes per step are its
   // ghost atoms' positions (24 bytes each) at the last run's end (`newton off`: nothing else
@@ -47,6 +50,7 @@ class Instance {
 
  private:
   void command(const std::string& c);
+  void retype(const std::vector<Retype>& retypes);
 
   MPI_Comm comm_;
   double skin_;

@@ -1,6 +1,7 @@
 // The lammps backend (backends/lammps.h): rank 0 writes the System as a LAMMPS data file, and
 // every rank's Instance reads its share of it and runs it; the calls go to the other ranks as
-// backends/lammps/collective.h says.
+// backends/lammps/collective.h says. Rank 0 keeps each spring's bond type (spring_types.h) and,
+// for the overdamped step's first run, the springs and drag lengths.
 #include <mpi.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <tuple>
 
 #include "backends/lammps.h"
@@ -52,10 +54,11 @@ double ghost_cutoff(const System& s, double skin) {
   return 1.5 * longest + skin;
 }
 
-// The system as a LAMMPS data file (atom_style bond): atom id = node + 1, bond type and id =
-// spring + 1 (their constants are set in the styles). Positions and velocities in %.17g, which
-// reads back exactly.
-void write_data(const std::string& path, const System& s, const AtomTypes& types, double margin) {
+// The system as a LAMMPS data file (atom_style bond): atom id = node + 1, bond id = spring + 1,
+// bond type its kind's (the constants are set in the styles). Positions and velocities in
+// %.17g, which reads back exactly.
+void write_data(const std::string& path, const System& s, const AtomTypes& types,
+                const lammps::SpringTypes& springs, double margin) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("lammps backend: cannot write " + path);
   const Nodes& n = s.nodes;
@@ -66,7 +69,7 @@ void write_data(const std::string& path, const System& s, const AtomTypes& types
     hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
   }
   std::fprintf(f, "tsg system\n\n%zu atoms\n%zu bonds\n%zu atom types\n%zu bond types\n\n",
-               n.size(), s.springs.size(), types.classes.size(), s.springs.size());
+               n.size(), s.springs.size(), types.classes.size(), springs.classes().size());
   std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nMasses\n\n",
                lo.x - margin, hi.x + margin, lo.y - margin, hi.y + margin, lo.z - margin,
                hi.z + margin);
@@ -82,7 +85,8 @@ void write_data(const std::string& path, const System& s, const AtomTypes& types
   if (!s.springs.empty()) {
     std::fprintf(f, "\nBonds\n\n");
     for (std::size_t b = 0; b < s.springs.size(); ++b)
-      std::fprintf(f, "%zu %zu %u %u\n", b + 1, b + 1, s.springs[b].a + 1, s.springs[b].b + 1);
+      std::fprintf(f, "%zu %d %u %u\n", b + 1, springs.type_of(b), s.springs[b].a + 1,
+                   s.springs[b].b + 1);
   }
   if (std::fclose(f) != 0) throw std::runtime_error("lammps backend: cannot write " + path);
 }
@@ -126,11 +130,12 @@ class LammpsBackend final : public Backend {
     if (system.nodes.size() >= std::size_t(INT_MAX) || system.springs.size() >= INT_MAX)
       throw ParameterError("lammps backend: at most 2^31 - 2 nodes and springs (LAMMPS's ids)");
     const AtomTypes types = atom_types(system.nodes);
+    spring_types_ = std::make_unique<lammps::SpringTypes>(system.springs);
     lammps::LoadData d;
     d.classes = types.classes;
-    d.springs = system.springs;
-    d.fixed = system.nodes.fixed;
-    d.drag_length = system.nodes.drag_length;
+    d.spring_classes = spring_types_->classes();
+    for (std::size_t i = 0; i < system.nodes.size(); ++i)
+      if (system.nodes.fixed[i]) d.fixed_nodes.push_back(std::uint32_t(i));
     d.nodes = system.nodes.size();
     d.ghost_cutoff = ghost_cutoff(system, skin_);
     double largest = 0;
@@ -138,13 +143,15 @@ class LammpsBackend final : public Backend {
     d.list_bin = std::max(2 * largest + skin_, 1.0);
     if (rank_ == 0) {
       d.data_file = temporary_data_file();
-      write_data(d.data_file, system, types, d.ghost_cutoff);
+      write_data(d.data_file, system, types, *spring_types_, d.ghost_cutoff);
     }
     tell(Call::load);
     lammps::share(d, comm_);
     instance_.load(d);
     units_ = system.units;
-    reactions_.assign(std::size_t(std::count(d.fixed.begin(), d.fixed.end(), 1)), {});
+    reactions_.assign(d.fixed_nodes.size(), {});
+    step_ = {system.springs, system.nodes.drag_length};
+    step_loaded_ = false;
   }
 
   void set_external(const ExternalForces& external) override {
@@ -156,7 +163,8 @@ class LammpsBackend final : public Backend {
 
   NodeState state() const override {
     tell(Call::state);
-    return {instance_.gather("x"), instance_.gather("v")};
+    // Rank 0 alone needs the state where it drives the other ranks (they only serve).
+    return {instance_.gather("x", !drive_), instance_.gather("v", !drive_)};
   }
 
   void move_fixed(const std::vector<KinematicMove>& moves) override {
@@ -169,10 +177,12 @@ class LammpsBackend final : public Backend {
   std::vector<Vec3d> fixed_reactions() const override { return reactions_; }
 
   void update_springs(const std::vector<Spring>& springs) override {
-    std::vector<Spring> s = springs;
+    lammps::SpringTypesUpdate u = spring_types_->update(springs);
+    step_.springs = springs;
+    if (step_loaded_) u.step_springs = springs;
     tell(Call::update_springs);
-    lammps::share(s, comm_);
-    instance_.update_springs(s);
+    lammps::share(u, comm_);
+    instance_.update_springs(u);
   }
 
   RunStatus run(const Environment& env, std::uint64_t first_cycle, std::uint64_t cycles) override {
@@ -181,6 +191,12 @@ class LammpsBackend final : public Backend {
     r.constants = cycle_constants<double>(env);
     r.overdamped = env.overdamped();
     if (r.overdamped) r.step = overdamped_constants(env, units_);
+    if (r.overdamped && !step_loaded_) {
+      tell(Call::load_step);
+      lammps::share(step_, comm_);
+      instance_.load_step(step_);
+      step_loaded_ = true;
+    }
     r.collision_strength = env.collision_strength;
     r.contact_force_cap = env.contact_force_cap;
     r.exclude_bonded_contacts = env.exclude_bonded_contacts;
@@ -210,6 +226,9 @@ class LammpsBackend final : public Backend {
   lammps::Instance instance_;
   std::vector<Vec3d> reactions_;
   Units units_;  // of the loaded system: the overdamped dynamics' constants
+  std::unique_ptr<lammps::SpringTypes> spring_types_;
+  lammps::StepData step_;  // sent to the ranks before the first overdamped run
+  bool step_loaded_ = false;
 };
 
 }  // namespace

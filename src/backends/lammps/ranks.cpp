@@ -50,6 +50,12 @@ int serve() {
         instances.at(h.instance)->load(d);
         break;
       }
+      case Call::load_step: {
+        StepData d;
+        share(d, MPI_COMM_WORLD);
+        instances.at(h.instance)->load_step(d);
+        break;
+      }
       case Call::set_external: {
         ExternalForces e;
         share(e, MPI_COMM_WORLD);
@@ -63,9 +69,9 @@ int serve() {
         break;
       }
       case Call::update_springs: {
-        std::vector<Spring> springs;
-        share(springs, MPI_COMM_WORLD);
-        instances.at(h.instance)->update_springs(springs);
+        SpringTypesUpdate u;
+        share(u, MPI_COMM_WORLD);
+        instances.at(h.instance)->update_springs(u);
         break;
       }
       case Call::run: {
@@ -75,8 +81,8 @@ int serve() {
         break;
       }
       case Call::state:
-        instances.at(h.instance)->gather("x");
-        instances.at(h.instance)->gather("v");
+        instances.at(h.instance)->gather("x", false);
+        instances.at(h.instance)->gather("v", false);
         break;
       case Call::destroy: instances.erase(h.instance); break;
       case Call::quit: return 0;
