@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <string>
 
@@ -55,12 +56,21 @@ struct Component {
   // towards its parent, in an order where the parent comes first.
   std::vector<std::uint32_t> tree_order, tree_link;
   std::vector<double> scale;  // per local node: its rows' factor that makes A symmetric (or 1)
+  bool symmetric = true;      // with those factors
+  std::uint32_t shape = 0;    // components of one shape have the same nodes and links
+  bool changed = true;        // the spring constants or the implicitness changed
+  double implicitness = 0;    // of the last step
+};
+
+// Components of one shape and symmetry (copies of an object), up to eight, factorised and
+// solved together: one lane each (block_factor.h), the other lanes of a batch of fewer than
+// eight holding the identity.
+struct Batch {
+  std::vector<std::uint32_t> members;
   BlockFactor factor;
-  bool analysed = false;
-  bool changed = true;      // the spring constants or the implicitness changed
-  double implicitness = 0;  // of the last step
   std::vector<double> b;
 };
+constexpr std::uint32_t batch_lanes = 8;
 
 // Union-find over the free nodes joined by springs.
 std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t i) {
@@ -68,12 +78,12 @@ std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t i) {
   return i;
 }
 
-// K's block of a spring of unit constant: the derivative of the force one end feels by the
-// other end's position, P + max(0, 1 - rest/len)(I - P), P the projector on the spring. The
-// transverse term of a compressed spring (negative) is left out, so that the matrix stays well
-// posed: an anchor set's free spin would otherwise become unstable.
-std::array<double, 9> spring_block(Vec3d d, double rest) {
-  const double len = norm(d);
+// K's block of a spring of unit constant (d from one end to the other, len = |d|): the
+// derivative of the force one end feels by the other end's position, P + max(0, 1 - rest/len)(I -
+// P), P the projector on the spring. The transverse term of a compressed spring (negative) is left
+// out, so that the matrix stays well posed: an anchor set's free spin would otherwise become
+// unstable.
+std::array<double, 9> spring_block(Vec3d d, double len, double rest) {
   std::array<double, 9> m{};
   if (len == 0) return m;
   const double e[3] = {d.x / len, d.y / len, d.z / len};
@@ -83,10 +93,11 @@ std::array<double, 9> spring_block(Vec3d d, double rest) {
   return m;
 }
 
-// values[block] += c m.
-void add_block(double* values, std::uint32_t block, const std::array<double, 9>& m, double c) {
-  double* v = values + 9 * std::size_t(block);
-  for (int q = 0; q < 9; ++q) v[q] += c * m[q];
+// Lane `lane` of values[block] += c m (block_factor.h's layout of `lanes` lanes).
+void add_block(double* values, std::uint32_t lanes, std::uint32_t lane, std::uint32_t block,
+               const std::array<double, 9>& m, double c) {
+  double* v = values + 9 * std::size_t(lanes) * block + lane;
+  for (int q = 0; q < 9; ++q) v[q * lanes] += c * m[q];
 }
 
 }  // namespace
@@ -98,6 +109,9 @@ struct OverdampedStep::Impl {
   std::vector<Component> components;
   std::vector<std::uint32_t> component_of;  // per node; no_node for a fixed one
   bool analysed = false;
+  std::vector<Batch> batches;
+  bool grouped = false;
+  std::vector<std::uint8_t> grouped_for;  // the components solved when they were grouped
 
   void analyse() {
     const std::size_t n = fixed.size();
@@ -139,9 +153,16 @@ struct OverdampedStep::Impl {
                              " and the nodes joined to it have no drag (drag length 0): "
                              "nothing holds them in a liquid");
       spanning_tree(c);
-      c.b.resize(3 * c.nodes.size());
+    }
+    // The shapes: components of the same nodes' count and links (local ends) share a pattern.
+    std::map<std::vector<std::uint32_t>, std::uint32_t> shapes;
+    for (Component& c : components) {
+      std::vector<std::uint32_t> key{std::uint32_t(c.nodes.size())};
+      for (const Link& e : c.links) key.insert(key.end(), {e.a, e.b});
+      c.shape = shapes.try_emplace(std::move(key), std::uint32_t(shapes.size())).first->second;
     }
     analysed = true;
+    grouped = false;
   }
 
   static void spanning_tree(Component& c) {
@@ -199,8 +220,7 @@ struct OverdampedStep::Impl {
     return exist;
   }
 
-  // After new spring constants or implicitness: the rows' constants and factors, and the
-  // factor's pattern where the matrix turned symmetric or not.
+  // After new spring constants or implicitness: the rows' constants and factors.
   void prepare(Component& c, double implicitness) {
     c.implicitness = implicitness;
     c.theta.resize(c.nodes.size());
@@ -212,72 +232,137 @@ struct OverdampedStep::Impl {
       if (e.b != no_node) c.stiffness[e.b] += springs[e.spring].k_b;
     }
     const bool symmetric = symmetric_scales(c);
-    if (!c.analysed || symmetric != c.factor.symmetric()) {
-      std::vector<std::pair<std::uint32_t, std::uint32_t>> couplings;
-      for (const Link& e : c.links)
-        if (e.a != no_node && e.b != no_node) couplings.emplace_back(e.a, e.b);
-      c.factor.analyse(std::uint32_t(c.nodes.size()), couplings, symmetric);
-      for (Link& e : c.links) {
-        if (e.a != no_node) e.diagonal_a = c.factor.block(e.a, e.a);
-        if (e.b != no_node) e.diagonal_b = c.factor.block(e.b, e.b);
-        if (e.a == no_node || e.b == no_node) continue;
-        e.ab = c.factor.stored(e.a, e.b) ? c.factor.block(e.a, e.b) : c.factor.block(e.b, e.a);
-        e.ba = c.factor.block(e.b, e.a);
-      }
-      c.analysed = true;
-    }
+    if (symmetric != c.symmetric) grouped = false;
+    c.symmetric = symmetric;
     c.changed = false;
   }
 
-  // One component's step; returns false when its solve fails or leaves it non-finite.
-  bool step(Component& c, const OverdampedConstants& k, std::uint64_t cycle, std::vector<Vec3d>& x,
-            const std::vector<Vec3d>& f, std::vector<Vec3d>& dx) {
-    if (c.changed || c.implicitness != k.implicitness) prepare(c, k.implicitness);
-    c.factor.zero();
-    double* v = c.factor.values();
-    for (std::uint32_t l = 0; l < c.nodes.size(); ++l) {
-      const std::uint32_t i = c.nodes[l];
-      const double gamma = k.viscosity * c.gamma[l];
-      const double diagonal = gamma > 0 ? gamma / k.time_step
-                                        : anchor_regularisation * c.stiffness[l];
-      double* d = v + 9 * std::size_t(c.factor.block(l, l));
-      for (int a = 0; a < 3; ++a) d[4 * a] = c.scale[l] * diagonal;
-      Vec3d force = f[i];
-      if (gamma > 0 && k.kT > 0)
-        force += gaussian3(random_words(k.seed, i, cycle, 1)) *
-                 std::sqrt(2 * k.kT * gamma / k.time_step);
-      c.b[3 * l] = force.x, c.b[3 * l + 1] = force.y, c.b[3 * l + 2] = force.z;
-    }
-    const bool symmetric = c.factor.symmetric();
-    for (const Link& e : c.links) {
-      const Spring& s = springs[e.spring];
-      const std::array<double, 9> m = spring_block(x[s.b] - x[s.a], s.rest);
-      if (e.a != no_node) {
-        const Vec3d fs = spring_force(x[s.a], x[s.b], s.rest, s.k_a);
-        c.b[3 * e.a] += fs.x, c.b[3 * e.a + 1] += fs.y, c.b[3 * e.a + 2] += fs.z;
-        add_block(v, e.diagonal_a, m, c.scale[e.a] * c.theta[e.a] * s.k_a);
+  // The components to solve in batches of one shape and symmetry, in increasing order of
+  // component within each (so that a step does not depend on the threads); each batch's
+  // pattern analysed, and its members' links told where their blocks lie.
+  void group(const std::vector<std::uint8_t>* solve) {
+    std::map<std::pair<std::uint32_t, bool>, std::vector<std::uint32_t>> kinds;
+    for (std::uint32_t p = 0; p < components.size(); ++p)
+      if (!solve || (*solve)[p]) kinds[{components[p].shape, components[p].symmetric}].push_back(p);
+    batches.clear();
+    for (const auto& [kind, members] : kinds)
+      for (std::size_t first = 0; first < members.size(); first += batch_lanes) {
+        Batch& batch = batches.emplace_back();
+        batch.members.assign(members.begin() + first,
+                             members.begin() + std::min(members.size(), first + batch_lanes));
+        const Component& c = components[batch.members[0]];
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> couplings;
+        for (const Link& e : c.links)
+          if (e.a != no_node && e.b != no_node) couplings.emplace_back(e.a, e.b);
+        const std::uint32_t lanes = batch.members.size() > 1 ? batch_lanes : 1;
+        batch.factor.analyse(std::uint32_t(c.nodes.size()), couplings, kind.second, lanes);
+        batch.b.assign(3 * std::size_t(lanes) * c.nodes.size(), 0.0);
+        for (std::uint32_t p : batch.members)
+          for (Link& e : components[p].links) {
+            if (e.a != no_node) e.diagonal_a = batch.factor.block(e.a, e.a);
+            if (e.b != no_node) e.diagonal_b = batch.factor.block(e.b, e.b);
+            if (e.a == no_node || e.b == no_node) continue;
+            e.ab = batch.factor.stored(e.a, e.b) ? batch.factor.block(e.a, e.b)
+                                                 : batch.factor.block(e.b, e.a);
+            e.ba = batch.factor.block(e.b, e.a);
+          }
       }
-      if (e.b != no_node) {
-        const Vec3d fs = spring_force(x[s.b], x[s.a], s.rest, s.k_b);
-        c.b[3 * e.b] += fs.x, c.b[3 * e.b + 1] += fs.y, c.b[3 * e.b + 2] += fs.z;
-        add_block(v, e.diagonal_b, m, c.scale[e.b] * c.theta[e.b] * s.k_b);
-      }
-      if (e.a == no_node || e.b == no_node) continue;
-      add_block(v, e.ab, m, -c.scale[e.a] * c.theta[e.a] * s.k_a);
-      if (!symmetric) add_block(v, e.ba, m, -c.scale[e.b] * c.theta[e.b] * s.k_b);
-    }
-    for (std::size_t r = 0; r < c.b.size(); ++r) c.b[r] *= c.scale[r / 3];
-    if (!c.factor.factorize()) return false;
-    c.factor.solve(c.b);
-    return advance(c, x, dx);
+    grouped_for = solve ? *solve : std::vector<std::uint8_t>{};
+    grouped = true;
   }
 
-  // The component's nodes moved by the solution; false when one became non-finite.
-  static bool advance(Component& c, std::vector<Vec3d>& x, std::vector<Vec3d>& dx) {
+  // The members' matrices and right-hand sides into their lanes of the batch's, a node or a
+  // link of all lanes at a time (the blocks of one place lie together: block_factor.h).
+  void assemble(Batch& batch, const OverdampedConstants& k, std::uint64_t cycle,
+                const std::vector<Vec3d>& x, const std::vector<Vec3d>& f) const {
+    BlockFactor& factor = batch.factor;
+    const std::uint32_t W = factor.lanes();
+    const auto members = std::uint32_t(batch.members.size());
+    double* v = factor.values();
+    double* b = batch.b.data();
+    const Component& shape = components[batch.members[0]];  // the blocks' places
+    const auto nodes = std::uint32_t(shape.nodes.size());
+    for (std::uint32_t l = 0; l < nodes; ++l) {
+      double* d = v + 9 * std::size_t(W) * factor.block(l, l);
+      double* bl = b + 3 * std::size_t(W) * l;
+      for (std::uint32_t lane = 0; lane < members; ++lane) {
+        const Component& c = components[batch.members[lane]];
+        const std::uint32_t i = c.nodes[l];
+        const double gamma = k.viscosity * c.gamma[l];
+        const double diagonal = gamma > 0 ? gamma / k.time_step
+                                          : anchor_regularisation * c.stiffness[l];
+        for (int a = 0; a < 3; ++a) d[4 * a * W + lane] = c.scale[l] * diagonal;
+        Vec3d force = f[i];
+        if (gamma > 0 && k.kT > 0)
+          force += gaussian3(random_words(k.seed, i, cycle, 1)) *
+                   std::sqrt(2 * k.kT * gamma / k.time_step);
+        bl[lane] = force.x, bl[W + lane] = force.y, bl[2 * W + lane] = force.z;
+      }
+      for (std::uint32_t lane = members; lane < W; ++lane)  // the identity
+        for (int a = 0; a < 3; ++a) d[4 * a * W + lane] = 1;
+    }
+    const bool symmetric = factor.symmetric();
+    const auto add_force = [&](std::uint32_t l, std::uint32_t lane, Vec3d fs) {
+      double* bl = b + 3 * std::size_t(W) * l + lane;
+      bl[0] += fs.x, bl[W] += fs.y, bl[2 * W] += fs.z;
+    };
+    for (std::size_t n = 0; n < shape.links.size(); ++n) {
+      const Link& place = shape.links[n];
+      for (std::uint32_t lane = 0; lane < members; ++lane) {
+        const Component& c = components[batch.members[lane]];
+        const Link& e = c.links[n];
+        const Spring& s = springs[e.spring];
+        // The spring's forces on its ends (core/physics.h's spring_force, its length once).
+        const Vec3d d = x[s.b] - x[s.a];
+        const double len = norm(d);
+        const std::array<double, 9> m = spring_block(d, len, s.rest);
+        if (e.a != no_node) {
+          add_force(e.a, lane, len == 0 ? Vec3d{} : d * spring_factor(len, s.rest, s.k_a));
+          add_block(v, W, lane, place.diagonal_a, m, c.scale[e.a] * c.theta[e.a] * s.k_a);
+        }
+        if (e.b != no_node) {
+          add_force(e.b, lane, len == 0 ? Vec3d{} : -(d * spring_factor(len, s.rest, s.k_b)));
+          add_block(v, W, lane, place.diagonal_b, m, c.scale[e.b] * c.theta[e.b] * s.k_b);
+        }
+        if (e.a == no_node || e.b == no_node) continue;
+        add_block(v, W, lane, place.ab, m, -c.scale[e.a] * c.theta[e.a] * s.k_a);
+        if (!symmetric) add_block(v, W, lane, place.ba, m, -c.scale[e.b] * c.theta[e.b] * s.k_b);
+      }
+    }
+    for (std::uint32_t lane = 0; lane < members; ++lane) {
+      const Component& c = components[batch.members[lane]];
+      for (std::size_t r = 0; r < 3 * std::size_t(nodes); ++r) b[r * W + lane] *= c.scale[r / 3];
+    }
+  }
+
+  // One batch's step; returns the first node of a member whose solve failed or left it
+  // non-finite (no_node if none). A member whose factorisation failed does not move.
+  std::uint32_t step(Batch& batch, const OverdampedConstants& k, std::uint64_t cycle,
+                     std::vector<Vec3d>& x, const std::vector<Vec3d>& f, std::vector<Vec3d>& dx) {
+    BlockFactor& factor = batch.factor;
+    const std::uint32_t W = factor.lanes();
+    factor.zero();
+    std::fill(batch.b.begin(), batch.b.end(), 0.0);
+    assemble(batch, k, cycle, x, f);
+    factor.factorize();
+    factor.solve(batch.b);
+    std::uint32_t bad = no_node;
+    for (std::uint32_t lane = 0; lane < batch.members.size(); ++lane) {
+      const Component& c = components[batch.members[lane]];
+      if (factor.failed(lane) || !advance(c, batch.b, W, lane, x, dx))
+        bad = std::min(bad, c.nodes[0]);
+    }
+    return bad;
+  }
+
+  // The component's nodes moved by its lane of the solution; false when one became non-finite.
+  static bool advance(const Component& c, const std::vector<double>& b, std::uint32_t W,
+                      std::uint32_t lane, std::vector<Vec3d>& x, std::vector<Vec3d>& dx) {
     bool finite = true;
     for (std::uint32_t l = 0; l < c.nodes.size(); ++l) {
       const std::uint32_t i = c.nodes[l];
-      dx[i] = {c.b[3 * l], c.b[3 * l + 1], c.b[3 * l + 2]};
+      const double* bl = b.data() + 3 * std::size_t(W) * l + lane;
+      dx[i] = {bl[0], bl[W], bl[2 * W]};
       x[i] += dx[i];
       finite = finite && is_finite(x[i]);
     }
@@ -329,17 +414,20 @@ std::uint32_t OverdampedStep::step(const OverdampedConstants& c, std::uint64_t c
                                    std::vector<Vec3d>& x, const std::vector<Vec3d>& f,
                                    std::vector<Vec3d>& dx, int threads,
                                    const std::vector<std::uint8_t>* solve) {
-  if (!impl_->analysed) impl_->analyse();
-  std::vector<Component>& parts = impl_->components;
+  Impl& m = *impl_;
+  if (!m.analysed) m.analyse();
+  for (Component& part : m.components)
+    if (part.changed || part.implicitness != c.implicitness) m.prepare(part, c.implicitness);
+  if (!m.grouped || (solve ? *solve : std::vector<std::uint8_t>{}) != m.grouped_for) m.group(solve);
+  std::vector<Batch>& batches = m.batches;
   std::uint32_t bad = no_node;
-  // Components are independent: each thread takes whole ones, so the result does not depend on
+  // Batches are independent: each thread takes whole ones, so the result does not depend on
   // the threads.
 #pragma omp parallel for schedule(dynamic, 1) reduction(min    \
                                                         : bad) \
-    num_threads(threads) if (parts.size() > 1 && threads > 1)
-  for (std::size_t p = 0; p < parts.size(); ++p)
-    if ((!solve || (*solve)[p]) && !impl_->step(parts[p], c, cycle, x, f, dx))
-      bad = std::min(bad, parts[p].nodes[0]);
+    num_threads(threads) if (batches.size() > 1 && threads > 1)
+  for (std::size_t p = 0; p < batches.size(); ++p)
+    bad = std::min(bad, m.step(batches[p], c, cycle, x, f, dx));
   return bad;
 }
 
