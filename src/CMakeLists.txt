@@ -8,28 +8,32 @@ add_library(tsg_core
 target_include_directories(tsg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Code on AVX-512 chosen at run time: SOURCE (NAME_avx512.cpp) added to TARGET, compiled alone
-# with -mavx512f and without fused multiply-adds, so that it rounds as the scalar code does;
+# with -mavx512f and without fused multiply-adds, so that it rounds as the scalar code does (and
+# -fno-math-errno: its square roots are instructions, of numbers that are never negative);
 # CALLER (the file that asks the processor) told by the definition DEFINE. (GCC 12 warns of
 # uninitialised values inside its own AVX-512 headers, bug 105593: those warnings are off there.)
 function(tsg_avx512_source target source caller define)
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     target_sources(${target} PRIVATE ${source})
     set_source_files_properties(${source} PROPERTIES COMPILE_OPTIONS
-      "-mavx512f;-ffp-contract=off;-Wno-uninitialized;-Wno-maybe-uninitialized")
+      "-mavx512f;-ffp-contract=off;-fno-math-errno;-Wno-uninitialized;-Wno-maybe-uninitialized")
     set_property(SOURCE ${caller} APPEND PROPERTY COMPILE_DEFINITIONS ${define})
   endif()
 endfunction()
 
 # The overdamped dynamics' step, which the host backends and the lammps backend's fix share;
-# its factorisation on eight lanes with AVX-512 (backends/block_factor.h), every lane rounding
-# as one lane alone does (no fused multiply-adds in either file).
+# its springs and factorisation on eight lanes with AVX-512 (backends/overdamped_lanes.h,
+# block_factor.h), every lane rounding as one lane alone does (no fused multiply-adds anywhere).
 add_library(tsg_overdamped STATIC
   backends/block_factor.cpp
   backends/overdamped.cpp)
 target_link_libraries(tsg_overdamped PUBLIC tsg_core PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
 tsg_avx512_source(tsg_overdamped backends/block_factor_avx512.cpp backends/block_factor.cpp
                   TSG_BLOCK_FACTOR_AVX512)
-set_property(SOURCE backends/block_factor.cpp APPEND PROPERTY COMPILE_OPTIONS -ffp-contract=off)
+tsg_avx512_source(tsg_overdamped backends/overdamped_avx512.cpp backends/overdamped.cpp
+                  TSG_OVERDAMPED_AVX512)
+set_property(SOURCE backends/block_factor.cpp backends/overdamped.cpp APPEND PROPERTY
+             COMPILE_OPTIONS -ffp-contract=off)
 
 add_library(tsg_backends
   backends/cpu.cpp

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "backends/block_factor.h"
+#include "backends/overdamped_lanes.h"
 #include "core/error.h"
 #include "core/philox.h"
 #include "core/physics.h"
@@ -17,6 +18,14 @@ namespace tsg {
 namespace {
 
 constexpr std::uint32_t no_node = std::numeric_limits<std::uint32_t>::max();
+
+// The springs' kernel on eight lanes with AVX-512 where the processor has it (asked here, in
+// code built for any x86-64).
+#if defined(TSG_OVERDAMPED_AVX512)
+const bool avx512 = __builtin_cpu_supports("avx512f");
+#else
+constexpr bool avx512 = false;
+#endif
 
 // A node without drag (an anchor) follows its springs within each step: its rows are force
 // balance, K dx = F, held only by this fraction of its own stiffness (the constants it feels)
@@ -37,14 +46,12 @@ Vec3d gaussian3(const Philox4& w) {
   return {r1 * std::cos(a1), r1 * std::sin(a1), r2 * std::cos(a2)};
 }
 
-// A spring of a component: the local rows of its free ends (no_node: a fixed end) and where
-// its blocks lie in the component's factor.
+// A spring of a component: the local rows of its free ends (no_node: a fixed end).
 struct Link {
   std::uint32_t spring;
   std::uint32_t a = no_node, b = no_node;
-  std::uint32_t diagonal_a = 0, diagonal_b = 0;
-  std::uint32_t ab = 0, ba = 0;  // blocks (a, b) and (b, a); symmetric: the stored one in ab
 };
+static_assert(LinkPlace::no_end == no_node);
 
 struct Component {
   std::vector<std::uint32_t> nodes;  // free nodes, increasing
@@ -69,6 +76,11 @@ struct Batch {
   std::vector<std::uint32_t> members;
   BlockFactor factor;
   std::vector<double> b;
+  // Per link of the shape: where its blocks lie (ab: the stored one of (a, b), (b, a) where
+  // symmetric); per link and lane, what the springs' kernel reads (overdamped_lanes.h).
+  std::vector<LinkPlace> places;
+  std::vector<std::uint32_t> node_a, node_b;
+  std::vector<double> rest, k_a, k_b, c_a, c_b;
 };
 constexpr std::uint32_t batch_lanes = 8;
 
@@ -76,28 +88,6 @@ constexpr std::uint32_t batch_lanes = 8;
 std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t i) {
   while (parent[i] != i) i = parent[i] = parent[parent[i]];
   return i;
-}
-
-// K's block of a spring of unit constant (d from one end to the other, len = |d|): the
-// derivative of the force one end feels by the other end's position, P + max(0, 1 - rest/len)(I -
-// P), P the projector on the spring. The transverse term of a compressed spring (negative) is left
-// out, so that the matrix stays well posed: an anchor set's free spin would otherwise become
-// unstable.
-std::array<double, 9> spring_block(Vec3d d, double len, double rest) {
-  std::array<double, 9> m{};
-  if (len == 0) return m;
-  const double e[3] = {d.x / len, d.y / len, d.z / len};
-  const double t = std::max(0.0, 1 - rest / len);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m[3 * r + c] = (1 - t) * e[r] * e[c] + (r == c ? t : 0);
-  return m;
-}
-
-// Lane `lane` of values[block] += c m (block_factor.h's layout of `lanes` lanes).
-void add_block(double* values, std::uint32_t lanes, std::uint32_t lane, std::uint32_t block,
-               const std::array<double, 9>& m, double c) {
-  double* v = values + 9 * std::size_t(lanes) * block + lane;
-  for (int q = 0; q < 9; ++q) v[q * lanes] += c * m[q];
 }
 
 }  // namespace
@@ -257,18 +247,45 @@ struct OverdampedStep::Impl {
         const std::uint32_t lanes = batch.members.size() > 1 ? batch_lanes : 1;
         batch.factor.analyse(std::uint32_t(c.nodes.size()), couplings, kind.second, lanes);
         batch.b.assign(3 * std::size_t(lanes) * c.nodes.size(), 0.0);
-        for (std::uint32_t p : batch.members)
-          for (Link& e : components[p].links) {
-            if (e.a != no_node) e.diagonal_a = batch.factor.block(e.a, e.a);
-            if (e.b != no_node) e.diagonal_b = batch.factor.block(e.b, e.b);
-            if (e.a == no_node || e.b == no_node) continue;
-            e.ab = batch.factor.stored(e.a, e.b) ? batch.factor.block(e.a, e.b)
-                                                 : batch.factor.block(e.b, e.a);
-            e.ba = batch.factor.block(e.b, e.a);
-          }
+        batch.places.clear();
+        for (const Link& e : c.links) {
+          LinkPlace& p = batch.places.emplace_back();
+          p.a = e.a, p.b = e.b;
+          if (e.a != no_node) p.diagonal_a = batch.factor.block(e.a, e.a);
+          if (e.b != no_node) p.diagonal_b = batch.factor.block(e.b, e.b);
+          if (e.a == no_node || e.b == no_node) continue;
+          p.ab = batch.factor.stored(e.a, e.b) ? batch.factor.block(e.a, e.b)
+                                               : batch.factor.block(e.b, e.a);
+          p.ba = batch.factor.block(e.b, e.a);
+        }
+        refresh(batch);
       }
     grouped_for = solve ? *solve : std::vector<std::uint8_t>{};
     grouped = true;
+  }
+
+  // The springs' ends, constants and block coefficients of every lane (after a prepare); a lane
+  // without a network takes the first one's ends and nothing else (it adds zeros).
+  void refresh(Batch& batch) const {
+    const std::uint32_t W = batch.factor.lanes();
+    const std::size_t links = batch.places.size();
+    for (auto* v : {&batch.node_a, &batch.node_b}) v->assign(links * W, 0);
+    for (auto* v : {&batch.rest, &batch.k_a, &batch.k_b, &batch.c_a, &batch.c_b})
+      v->assign(links * W, 0.0);
+    for (std::uint32_t lane = 0; lane < W; ++lane) {
+      const bool held = lane < batch.members.size();
+      const Component& c = components[batch.members[held ? lane : 0]];
+      for (std::size_t n = 0; n < links; ++n) {
+        const Link& e = c.links[n];
+        const Spring& s = springs[e.spring];
+        const std::size_t at = n * W + lane;
+        batch.node_a[at] = s.a, batch.node_b[at] = s.b;
+        if (!held) continue;
+        batch.rest[at] = s.rest, batch.k_a[at] = s.k_a, batch.k_b[at] = s.k_b;
+        if (e.a != no_node) batch.c_a[at] = c.scale[e.a] * c.theta[e.a] * s.k_a;
+        if (e.b != no_node) batch.c_b[at] = c.scale[e.b] * c.theta[e.b] * s.k_b;
+      }
+    }
   }
 
   // The members' matrices and right-hand sides into their lanes of the batch's, a node or a
@@ -301,34 +318,19 @@ struct OverdampedStep::Impl {
       for (std::uint32_t lane = members; lane < W; ++lane)  // the identity
         for (int a = 0; a < 3; ++a) d[4 * a * W + lane] = 1;
     }
+    const LinkLanes in{batch.node_a.data(), batch.node_b.data(), batch.rest.data(),
+                       batch.k_a.data(),    batch.k_b.data(),    batch.c_a.data(),
+                       batch.c_b.data()};
+    static_assert(sizeof(Vec3d) == 3 * sizeof(double));
+    const auto* xs = reinterpret_cast<const double*>(x.data());
     const bool symmetric = factor.symmetric();
-    const auto add_force = [&](std::uint32_t l, std::uint32_t lane, Vec3d fs) {
-      double* bl = b + 3 * std::size_t(W) * l + lane;
-      bl[0] += fs.x, bl[W] += fs.y, bl[2 * W] += fs.z;
-    };
-    for (std::size_t n = 0; n < shape.links.size(); ++n) {
-      const Link& place = shape.links[n];
-      for (std::uint32_t lane = 0; lane < members; ++lane) {
-        const Component& c = components[batch.members[lane]];
-        const Link& e = c.links[n];
-        const Spring& s = springs[e.spring];
-        // The spring's forces on its ends (core/physics.h's spring_force, its length once).
-        const Vec3d d = x[s.b] - x[s.a];
-        const double len = norm(d);
-        const std::array<double, 9> m = spring_block(d, len, s.rest);
-        if (e.a != no_node) {
-          add_force(e.a, lane, len == 0 ? Vec3d{} : d * spring_factor(len, s.rest, s.k_a));
-          add_block(v, W, lane, place.diagonal_a, m, c.scale[e.a] * c.theta[e.a] * s.k_a);
-        }
-        if (e.b != no_node) {
-          add_force(e.b, lane, len == 0 ? Vec3d{} : -(d * spring_factor(len, s.rest, s.k_b)));
-          add_block(v, W, lane, place.diagonal_b, m, c.scale[e.b] * c.theta[e.b] * s.k_b);
-        }
-        if (e.a == no_node || e.b == no_node) continue;
-        add_block(v, W, lane, place.ab, m, -c.scale[e.a] * c.theta[e.a] * s.k_a);
-        if (!symmetric) add_block(v, W, lane, place.ba, m, -c.scale[e.b] * c.theta[e.b] * s.k_b);
-      }
-    }
+    if (W == 1)
+      lanes::add_springs<1>(batch.places.data(), batch.places.size(), in, xs, symmetric, v, b);
+    else if (avx512)
+      add_springs_8_avx512(batch.places.data(), batch.places.size(), in, xs, symmetric, v, b);
+    else
+      lanes::add_springs<batch_lanes>(batch.places.data(), batch.places.size(), in, xs, symmetric,
+                                      v, b);
     for (std::uint32_t lane = 0; lane < members; ++lane) {
       const Component& c = components[batch.members[lane]];
       for (std::size_t r = 0; r < 3 * std::size_t(nodes); ++r) b[r * W + lane] *= c.scale[r / 3];
@@ -416,9 +418,16 @@ std::uint32_t OverdampedStep::step(const OverdampedConstants& c, std::uint64_t c
                                    const std::vector<std::uint8_t>* solve) {
   Impl& m = *impl_;
   if (!m.analysed) m.analyse();
+  bool prepared = false;
   for (Component& part : m.components)
-    if (part.changed || part.implicitness != c.implicitness) m.prepare(part, c.implicitness);
-  if (!m.grouped || (solve ? *solve : std::vector<std::uint8_t>{}) != m.grouped_for) m.group(solve);
+    if (part.changed || part.implicitness != c.implicitness) {
+      m.prepare(part, c.implicitness);
+      prepared = true;
+    }
+  if (!m.grouped || (solve ? *solve : std::vector<std::uint8_t>{}) != m.grouped_for)
+    m.group(solve);
+  else if (prepared)
+    for (Batch& batch : m.batches) m.refresh(batch);
   std::vector<Batch>& batches = m.batches;
   std::uint32_t bad = no_node;
   // Batches are independent: each thread takes whole ones, so the result does not depend on

@@ -195,6 +195,50 @@ TEST_P(Overdamped, StepsAsTheReferenceDoes) {
 INSTANTIATE_TEST_SUITE_P(Backends, Overdamped, testing::ValuesIn(all_backends()),
                          [](const auto& info) { return info.param.label; });
 
+namespace {
+
+// The positions after steps of cycles first, first + 1, ... (`cycles` of them) of the components
+// `only` marks (all: null), and the last step's displacements.
+struct Stepped {
+  std::vector<Vec3d> x, dx;
+};
+Stepped stepped(const System& s, const OverdampedConstants& k, const std::vector<Vec3d>& f,
+                std::uint64_t first, std::uint64_t cycles,
+                const std::vector<std::uint8_t>* only = nullptr) {
+  OverdampedStep step;
+  step.load(s);
+  Stepped r{s.nodes.position, std::vector<Vec3d>(s.nodes.size())};
+  for (std::uint64_t c = first; c < first + cycles; ++c)
+    EXPECT_EQ(step.step(k, c, r.x, f, r.dx, 1, only), RunStatus::no_node);
+  return r;
+}
+
+// Each component alone (a step told to solve it only) against the whole step: bit for bit.
+void expect_alone_as_whole(const System& s, const OverdampedConstants& k,
+                           const std::vector<Vec3d>& f, std::uint64_t first, std::uint64_t cycles) {
+  OverdampedStep whole;
+  whole.load(s);
+  const std::vector<std::uint32_t> of = whole.component_of();
+  const std::size_t components = whole.component_sizes().size();
+  const Stepped all = stepped(s, k, f, first, cycles);
+  for (std::size_t p = 0; p < components; ++p) {
+    std::vector<std::uint8_t> only(components, 0);
+    only[p] = 1;
+    const Stepped one = stepped(s, k, f, first, cycles, &only);
+    for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+      if (of[i] == p) {
+        ASSERT_EQ(one.dx[i], all.dx[i]) << "node " << i << " of component " << p;
+        ASSERT_EQ(one.x[i], all.x[i]) << "node " << i << " of component " << p;
+      } else {
+        ASSERT_EQ(one.x[i], s.nodes.position[i])
+            << "node " << i << " is not component " << p << "'s";
+      }
+    }
+  }
+}
+
+}  // namespace
+
 // The step names its components (what the lammps backend shares among its ranks) and solves
 // a subset of them as it solves them all: the filament and beads of overdamped_scene.h, each
 // network solved alone equal to its part of the whole step, bit for bit (the same arithmetic).
@@ -216,25 +260,39 @@ TEST(OverdampedStep, SolvesTheComponentsItIsGivenAsTheWholeStepDoes) {
   EXPECT_EQ(total, free_nodes);
   EXPECT_EQ(sizes[of[scene.bead]], 1u);
   const OverdampedConstants k = overdamped_constants(scene.environment, s.units);
-  const std::vector<Vec3d> f(s.nodes.size(), Vec3d{0.01, 0, 0});
-  std::vector<Vec3d> x_all = s.nodes.position, dx_all(s.nodes.size());
-  ASSERT_EQ(step.step(k, 7, x_all, f, dx_all), RunStatus::no_node);
-  for (std::size_t p = 0; p < sizes.size(); ++p) {
-    OverdampedStep alone;
-    alone.load(s);
-    std::vector<std::uint8_t> solve(sizes.size(), 0);
-    solve[p] = 1;
-    std::vector<Vec3d> x = s.nodes.position, dx(s.nodes.size());
-    ASSERT_EQ(alone.step(k, 7, x, f, dx, 1, &solve), RunStatus::no_node);
-    for (std::size_t i = 0; i < s.nodes.size(); ++i) {
-      if (of[i] == p) {
-        EXPECT_EQ(dx[i], dx_all[i]) << "node " << i;
-        EXPECT_EQ(x[i], x_all[i]) << "node " << i;
-      } else {
-        EXPECT_EQ(x[i], s.nodes.position[i]) << "node " << i << " is not component " << p << "'s";
-      }
+  expect_alone_as_whole(s, k, std::vector<Vec3d>(s.nodes.size(), Vec3d{0.01, 0, 0}), 7, 1);
+}
+
+// Copies of one network are solved eight at a time, one lane each (block_factor.h,
+// overdamped_lanes.h): nine copies of the scene's filament and beads, each moved and bent a
+// little (so that every lane has numbers of its own), solved whole (a batch of eight filaments,
+// one of the ninth, batches of beads) and each alone (a batch of one): bit for bit the same.
+TEST(OverdampedStep, CopiesSolvedTogetherGiveWhatEachGivesAlone) {
+  const System one = overdamped_scene().system;
+  System s;
+  s.units = one.units;
+  for (std::uint32_t copy = 0; copy < 9; ++copy) {
+    const auto first = std::uint32_t(s.nodes.size());
+    for (std::uint32_t i = 0; i < one.nodes.size(); ++i) {
+      const Vec3d bend{0, 0.01 * copy * std::sin(0.3 * i), 0.005 * copy * std::cos(0.7 * i)};
+      s.nodes.add(one.nodes.kind[i], one.nodes.position[i] + Vec3d{0, 0, 20.0 * copy} + bend,
+                  one.nodes.radius[i], one.nodes.object[i] + 2 * copy, one.nodes.fixed[i] != 0);
+      s.nodes.drag_length.back() = one.nodes.drag_length[i];
+    }
+    for (Spring sp : one.springs) {
+      sp.a += first, sp.b += first;
+      sp.k_a *= 1 + 0.01 * copy;  // constants of its own too (the forces keep an energy)
+      sp.k_b *= 1 + 0.01 * copy;
+      s.springs.push_back(sp);
     }
   }
+  OverdampedStep whole;
+  whole.load(s);
+  ASSERT_EQ(whole.component_sizes().size(), 36u) << "nine filaments and 27 beads";
+  const OverdampedConstants k = overdamped_constants(overdamped_scene().environment, s.units);
+  std::vector<Vec3d> f(s.nodes.size());
+  for (std::size_t i = 0; i < f.size(); ++i) f[i] = {0.01 * std::sin(double(i)), 0.02, 0};
+  expect_alone_as_whole(s, k, f, 0, 3);
 }
 
 // The cuda backend says where the overdamped dynamics runs instead.
