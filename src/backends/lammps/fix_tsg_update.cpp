@@ -98,7 +98,10 @@ void FixTsgUpdate::start(const CycleConstants<double>& constants, std::uint64_t 
                          const OverdampedConstants* step) {
   overdamped_ = step != nullptr;
   if (step) step_constants_ = *step;
-  if (step && owner_.empty()) assign_components();  // throws for a network without drag
+  // Each network to the rank that holds most of its atoms now, at every run (filaments diffuse
+  // across subdomains; the result does not depend on which rank solves). Throws for a network
+  // without drag.
+  if (step) assign_components();
   constants_ = constants;
   first_cycle_ = first_cycle;
   first_step_ = update->ntimestep;
@@ -144,9 +147,14 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   int ranks = 1;
   MPI_Comm_size(world, &ranks);
   const auto n_ranks = std::size_t(ranks);
-  std::vector<double> fixed_mine;
-  std::vector<std::vector<double>> out(n_ranks);
-  std::vector<std::vector<int>> sent(n_ranks);  // per destination, the local atoms sent
+  Exchange& e = exchange_;  // this cycle's buffers (kept from cycle to cycle)
+  std::vector<double>& fixed_mine = e.fixed_mine;
+  std::vector<std::vector<double>>& out = e.out;
+  std::vector<std::vector<int>>& sent = e.sent;
+  fixed_mine.clear();
+  out.resize(n_ranks);
+  sent.resize(n_ranks);
+  for (std::size_t r = 0; r < n_ranks; ++r) out[r].clear(), sent[r].clear();
   for (int i = 0; i < nlocal; ++i) {
     const std::uint32_t node = std::uint32_t(tag[i] - 1);
     const Vec3d xi{x[i][0], x[i][1], x[i][2]};
@@ -164,18 +172,26 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   }
   // The fixed nodes' positions, on every rank.
   const int fixed_count = int(fixed_mine.size());
-  std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
+  std::vector<int>&counts = e.counts, &offsets = e.offsets;
+  counts.assign(n_ranks, 0);
+  offsets.assign(n_ranks, 0);
   MPI_Allgather(&fixed_count, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
   for (std::size_t r = 1; r < n_ranks; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-  std::vector<double> fixed_all(std::size_t(offsets.back() + counts.back()));
+  std::vector<double>& fixed_all = e.fixed_all;
+  fixed_all.resize(std::size_t(offsets.back() + counts.back()));
   MPI_Allgatherv(fixed_mine.data(), fixed_count, MPI_DOUBLE, fixed_all.data(), counts.data(),
                  offsets.data(), MPI_DOUBLE, world);
   for (std::size_t k = 0; k < fixed_all.size(); k += 4)
     all_x_[std::size_t(fixed_all[k])] = {fixed_all[k + 1], fixed_all[k + 2], fixed_all[k + 3]};
   // The free atoms to their components' ranks.
-  std::vector<int> send_counts(n_ranks), send_offsets(n_ranks, 0), receive_counts(n_ranks),
-      receive_offsets(n_ranks, 0);
-  std::vector<double> send;
+  std::vector<int>&send_counts = e.send_counts, &send_offsets = e.send_offsets,
+  &receive_counts = e.receive_counts, &receive_offsets = e.receive_offsets;
+  send_counts.assign(n_ranks, 0);
+  send_offsets.assign(n_ranks, 0);
+  receive_counts.assign(n_ranks, 0);
+  receive_offsets.assign(n_ranks, 0);
+  std::vector<double>& send = e.send;
+  send.clear();
   for (std::size_t r = 0; r < n_ranks; ++r) {
     send_counts[r] = int(out[r].size());
     if (r > 0) send_offsets[r] = send_offsets[r - 1] + send_counts[r - 1];
@@ -184,7 +200,8 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT, world);
   for (std::size_t r = 1; r < n_ranks; ++r)
     receive_offsets[r] = receive_offsets[r - 1] + receive_counts[r - 1];
-  std::vector<double> received(std::size_t(receive_offsets.back() + receive_counts.back()));
+  std::vector<double>& received = e.received;
+  received.resize(std::size_t(receive_offsets.back() + receive_counts.back()));
   MPI_Alltoallv(send.data(), send_counts.data(), send_offsets.data(), MPI_DOUBLE, received.data(),
                 receive_counts.data(), receive_offsets.data(), MPI_DOUBLE, world);
   for (std::size_t k = 0; k < received.size(); k += 7) {
@@ -200,8 +217,8 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   }
   std::uint32_t bad = step_->step(step_constants_, cycle, all_x_, all_f_, all_dx_, 1, &mine_);
   // The displacements back, 3 numbers for each 7 received, in the order received.
-  std::vector<double> back;
-  back.reserve(received.size() / 7 * 3);
+  std::vector<double>& back = e.back;
+  back.clear();
   for (std::size_t k = 0; k < received.size(); k += 7) {
     const Vec3d d = all_dx_[std::size_t(received[k])];
     back.insert(back.end(), {d.x, d.y, d.z});
@@ -211,7 +228,8 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
     receive_counts[r] = receive_counts[r] / 7 * 3;
     receive_offsets[r] = receive_offsets[r] / 7 * 3;
   }
-  std::vector<double> displacement(send.size() / 7 * 3);
+  std::vector<double>& displacement = e.displacement;
+  displacement.resize(send.size() / 7 * 3);
   MPI_Alltoallv(back.data(), receive_counts.data(), receive_offsets.data(), MPI_DOUBLE,
                 displacement.data(), send_counts.data(), send_offsets.data(), MPI_DOUBLE, world);
   for (std::size_t r = 0; r < n_ranks; ++r)

@@ -5,12 +5,12 @@
 // nodes' kinematic move and their reactions. Or the overdamped dynamics' step: LAMMPS sums the
 // contacts only (the springs' styles are off); each spring network (component) is solved by
 // one rank (backends/overdamped.h, as the host backends solve it), the rank that held most of
-// its atoms when the run began; each cycle every rank sends its free atoms' positions and explicit
-// forces to the ranks that solve their components, its fixed atoms' positions to every rank, and
-// gets back its atoms' displacements (docs/mpi.md). After a cycle that leaves a node non-finite, or
-// farther than `runaway` from the origin (LAMMPS bins space: a domain of ~1e9 diameters it
-// cannot bin, and one node far out makes it allocate bins all the way), it stops the run
-// (LAMMPS's timeout, as fix halt does).
+// its atoms when the run began (each run); each cycle every rank sends its free atoms' positions
+// and explicit forces to the ranks that solve their components, its fixed atoms' positions to every
+// rank, and gets back its atoms' displacements (docs/mpi.md). After a cycle that leaves a node
+// non-finite, or farther than `runaway` from the origin (LAMMPS bins space: a domain of ~1e9
+// diameters it cannot bin, and one node far out makes it allocate bins all the way), it stops the
+// run (LAMMPS's timeout, as fix halt does).
 #pragma once
 
 #include <cstdint>
@@ -52,8 +52,8 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
  private:
   Vec3d traps(std::uint32_t node, Vec3d x) const;
   // Each component to the rank that holds most of its atoms (every rank computes the same, at
-  // the first overdamped run and after a change of springs); and the springs whose forces on
-  // fixed nodes this rank sums.
+  // every overdamped run and after a change of springs); and the springs whose forces on fixed
+  // nodes this rank sums.
   void assign_components();
   // One overdamped step of this rank's atoms; returns its first bad node.
   std::uint32_t overdamped_step(std::uint64_t cycle);
@@ -82,6 +82,14 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   std::vector<std::uint8_t> mine_;
   std::vector<Spring> reaction_springs_;
   std::vector<Vec3d> all_x_, all_f_, all_dx_;
+  // A cycle's exchange (overdamped_step), kept from cycle to cycle so that a cycle allocates
+  // nothing once the sizes have settled.
+  struct Exchange {
+    std::vector<double> fixed_mine, fixed_all, send, received, back, displacement;
+    std::vector<std::vector<double>> out;
+    std::vector<std::vector<int>> sent;
+    std::vector<int> counts, offsets, send_counts, send_offsets, receive_counts, receive_offsets;
+  } exchange_;
 };
 
 }  // namespace tsg::lammps
