@@ -229,7 +229,7 @@ struct OverdampedStep::Impl {
 
   // The components to solve in batches of one shape and symmetry, in increasing order of
   // component within each (so that a step does not depend on the threads); each batch's
-  // pattern analysed, and its members' links told where their blocks lie.
+  // pattern analysed, where its links' blocks lie found, and its lanes' springs read.
   void group(const std::vector<std::uint8_t>* solve) {
     std::map<std::pair<std::uint32_t, bool>, std::vector<std::uint32_t>> kinds;
     for (std::uint32_t p = 0; p < components.size(); ++p)
