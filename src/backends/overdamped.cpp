@@ -76,6 +76,7 @@ struct Batch {
   std::vector<std::uint32_t> members;
   BlockFactor factor;
   std::vector<double> b;
+  std::vector<double> b0, dx;  // Newton's iterations: the first right-hand side, the step
   // Per link of the shape: where its blocks lie (ab: the stored one of (a, b), (b, a) where
   // symmetric); per link and lane, what the springs' kernel reads (overdamped_lanes.h).
   std::vector<LinkPlace> places;
@@ -306,9 +307,7 @@ struct OverdampedStep::Impl {
         const Component& c = components[batch.members[lane]];
         const std::uint32_t i = c.nodes[l];
         const double gamma = k.viscosity * c.gamma[l];
-        const double diagonal = gamma > 0 ? gamma / k.time_step
-                                          : anchor_regularisation * c.stiffness[l];
-        for (int a = 0; a < 3; ++a) d[4 * a * W + lane] = c.scale[l] * diagonal;
+        for (int a = 0; a < 3; ++a) d[4 * a * W + lane] = c.scale[l] * diagonal_of(c, l, k);
         Vec3d force = f[i];
         if (gamma > 0 && k.kT > 0)
           force += gaussian3(random_words(k.seed, i, cycle, 1)) *
@@ -346,8 +345,10 @@ struct OverdampedStep::Impl {
     factor.zero();
     std::fill(batch.b.begin(), batch.b.end(), 0.0);
     assemble(batch, k, cycle, x, f);
+    if (k.newton_iterations > 0) batch.b0 = batch.b;
     factor.factorize();
     factor.solve(batch.b);
+    for (std::uint32_t n = 0; n < k.newton_iterations; ++n) iterate(batch, k, cycle, x, f);
     std::uint32_t bad = no_node;
     for (std::uint32_t lane = 0; lane < batch.members.size(); ++lane) {
       const Component& c = components[batch.members[lane]];
@@ -355,6 +356,55 @@ struct OverdampedStep::Impl {
         bad = std::min(bad, c.nodes[0]);
     }
     return bad;
+  }
+
+  // One Newton iteration on the nonlinear step: with b holding the step dx so far, the step's
+  // equation G(dx) = D dx - (1 - theta) F_s(x) - theta F_s(x + dx) - F_explicit - xi = 0 (D the
+  // diagonal of drag / dt or an anchor's regularisation, theta 1 on an anchor's rows, all rows
+  // scaled) linearised again at x + dx, J(x + dx) delta = -G(dx), and b <- dx + delta. The
+  // explicit and thermal forces stay those of the step's start (the same words of Philox).
+  void iterate(Batch& batch, const OverdampedConstants& k, std::uint64_t cycle,
+               std::vector<Vec3d>& x, const std::vector<Vec3d>& f) {
+    BlockFactor& factor = batch.factor;
+    const std::uint32_t W = factor.lanes();
+    const auto members = std::uint32_t(batch.members.size());
+    const auto nodes = std::uint32_t(components[batch.members[0]].nodes.size());
+    batch.dx = batch.b;
+    // The members' nodes to x + dx while the matrix and forces are taken there (no other batch
+    // reads them: networks share only fixed nodes, which do not move).
+    const auto shift = [&](double sign) {
+      for (std::uint32_t lane = 0; lane < members; ++lane) {
+        const Component& c = components[batch.members[lane]];
+        for (std::uint32_t l = 0; l < nodes; ++l) {
+          const double* d = batch.dx.data() + 3 * std::size_t(W) * l + lane;
+          x[c.nodes[l]] += Vec3d{d[0], d[W], d[2 * W]} * sign;
+        }
+      }
+    };
+    shift(1);
+    factor.zero();
+    std::fill(batch.b.begin(), batch.b.end(), 0.0);
+    assemble(batch, k, cycle, x, f);
+    shift(-1);
+    for (std::uint32_t lane = 0; lane < members; ++lane) {
+      const Component& c = components[batch.members[lane]];
+      for (std::uint32_t l = 0; l < nodes; ++l) {
+        const double theta = c.theta[l], diagonal = c.scale[l] * diagonal_of(c, l, k);
+        for (std::size_t r = 0; r < 3; ++r) {
+          const std::size_t q = (3 * std::size_t(l) + r) * W + lane;
+          batch.b[q] = (1 - theta) * batch.b0[q] + theta * batch.b[q] - diagonal * batch.dx[q];
+        }
+      }
+    }
+    factor.factorize();
+    factor.solve(batch.b);
+    for (std::size_t q = 0; q < batch.b.size(); ++q) batch.b[q] += batch.dx[q];
+  }
+
+  // A node's diagonal: its drag over the step, or an anchor's regularisation.
+  static double diagonal_of(const Component& c, std::uint32_t l, const OverdampedConstants& k) {
+    const double gamma = k.viscosity * c.gamma[l];
+    return gamma > 0 ? gamma / k.time_step : anchor_regularisation * c.stiffness[l];
   }
 
   // The component's nodes moved by its lane of the solution; false when one became non-finite.

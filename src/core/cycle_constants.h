@@ -41,7 +41,8 @@ struct OverdampedConstants {
   double kT = 0;            // simulation energy
   double viscosity = 0;     // force s / diameter^2
   double implicitness = 1;  // theta of the particles' rows
-  std::uint64_t seed = 0;   // key of the random displacements
+  std::uint32_t newton_iterations = 0;
+  std::uint64_t seed = 0;  // key of the random displacements
 };
 
 inline constexpr double boltzmann_j_per_k = 1.380649e-23;
@@ -52,6 +53,7 @@ inline OverdampedConstants overdamped_constants(const Environment& env, const Un
   c.kT = boltzmann_j_per_k * env.temperature_kelvin / u.energy_j(1);
   c.viscosity = env.viscosity * u.diameter_m * u.diameter_m / u.force_n(1);
   c.implicitness = env.implicitness;
+  c.newton_iterations = env.newton_iterations;
   c.seed = env.seed;
   return c;
 }

@@ -37,7 +37,11 @@ const ParameterTable<Environment>& parameters<Environment>() {
        {"time_step", &E::time_step, "s", positive, "overdamped: physical time of one cycle"},
        {"implicitness", &E::implicitness, "", from_to(0.5, 1),
         "overdamped: theta of the particles' semi-implicit step (0.5 keeps the thermal "
-        "fluctuations of every mode at any time step, 1 damps the fast ones: docs/model.md)"}}};
+        "fluctuations of every mode at any time step, 1 damps the fast ones: docs/model.md)"},
+       {"newton_iterations", &E::newton_iterations, "", from_to(0, 10),
+        "overdamped: Newton's iterations on the nonlinear step after the linearised one, each "
+        "a new linearisation and factorisation (1 lets a free filament's bending take a three "
+        "times longer step: docs/model.md)"}}};
   return table;
 }
 

@@ -23,10 +23,11 @@ struct Environment {
   std::uint64_t seed = 1;               // key of the Brownian forces
   bool exclude_bonded_contacts = true;  // no contact force between nodes joined by a spring
   // The overdamped dynamics.
-  double viscosity = 1e-3;        // Pa s (water at 20 C)
-  double temperature_kelvin = 0;  // K; kT = k_B T
-  double time_step = 1e-5;        // s, one cycle
-  double implicitness = 0.5;      // theta of the particles' semi-implicit step, in [0.5, 1]
+  double viscosity = 1e-3;              // Pa s (water at 20 C)
+  double temperature_kelvin = 0;        // K; kT = k_B T
+  double time_step = 1e-5;              // s, one cycle
+  double implicitness = 0.5;            // theta of the particles' semi-implicit step, in [0.5, 1]
+  std::uint32_t newton_iterations = 0;  // on the nonlinear step, after the linearised one
 
   bool overdamped() const { return dynamics == "overdamped"; }
 };

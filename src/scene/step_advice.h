@@ -1,6 +1,7 @@
 // Whether a scene's overdamped time step is short enough for the thermal bending of its free
 // tensegrity filaments (docs/model.md, "Free filaments need shorter steps": at a sixth of a
-// free filament's first-mode time its Lp is within 2 % of EI / kT, at 1.6 times it 63 % off).
+// free filament's first-mode time its Lp is within 2 % of EI / kT, at 1.6 times it 63 % off;
+// with one Newton iteration a step, within 4 % at half of it).
 #pragma once
 
 #include <string>
@@ -9,8 +10,16 @@
 
 namespace tsg {
 
-// The longest step, as a fraction of the free first-mode time, that keeps Lp within 2 %.
-inline constexpr double free_mode_steps = 6;
+// The longest step, as a fraction 1 / steps of the free first-mode time, that keeps Lp within
+// `within` (measured on the 128-microtubule swarm: docs/model.md), without Newton's iterations
+// and with.
+struct FreeModeLimit {
+  double steps;
+  const char* within;
+};
+inline FreeModeLimit free_mode_limit(std::uint32_t newton_iterations) {
+  return newton_iterations == 0 ? FreeModeLimit{6, "2 %"} : FreeModeLimit{2, "4 %"};
+}
 
 // A sentence naming the free filament whose first mode the step does not resolve (the first
 // such, in the scene's order), its first-mode time and the step that would; empty where the

@@ -151,6 +151,31 @@ TEST_P(Overdamped, AFreeFilamentsTangentsDecorrelateOverEIOverKT) {
       << s.filament.tau_free_s << " s";
 }
 
+// Newton's iterations on the nonlinear step (`newton_iterations`) take out the linearisation's
+// bias at long steps: the same free filament, shapes and seed as above at dt = tau_free, ten
+// times the step there, where the linearised step makes it stiffer (measured: Lp/(EI/kT) =
+// 1.148, the blocks' error 0.008; 1.072 at tau_free / 2), with one iteration within the issue's
+// 5 % (measured 0.999, error 0.007; 0.979 at tau_free / 2). Bounds: 1.10 is 3 of the seeds'
+// standard deviations (1.5 % at 12,000 shapes, above) under the measured bias.
+TEST_P(Overdamped, NewtonsIterationTakesOutTheLongStepsBias) {
+  if (GetParam().label != "cpu") GTEST_SKIP() << "a statistical test: run on the cpu backend";
+  FreeFilamentRun run;
+  run.samples = 12000;
+  run.lp_over_length = 1e4;
+  run.steps_per_tau = 1;
+  double ratio[2] = {0, 0};
+  for (std::uint32_t iterations : {0u, 1u}) {
+    Environment env = liquid(1e-3, 0);
+    env.newton_iterations = iterations;
+    const FreeFilamentShapes s = free_filament_shapes(GetParam().make, filament(12, 5), env, run);
+    ratio[iterations] = s.measured_lp_m / s.expected_lp_m;
+    std::printf("[ free filament at tau_free ] %u Newton iterations: Lp / (EI / kT) %.3f +- %.3f\n",
+                iterations, ratio[iterations], s.lp_error_m / s.expected_lp_m);
+  }
+  EXPECT_GT(ratio[0], 1.10) << "the linearised step's bias at this step";
+  EXPECT_NEAR(ratio[1], 1.0, 0.05);
+}
+
 // Every term of the step (springs, contacts, a trap, a constant force, gravity, thermal forces,
 // reactions) as the reference computes it, 200 steps. The backends sum the contacts in other
 // orders (the lammps backend per rank, its springs' reactions on rank 0), differences of 1e-16

@@ -334,6 +334,14 @@ TEST(Scene, AnOverdampedStepTooLongForAFreeFilamentIsSaid) {
                                          "clamped.toml")),
             "");
   EXPECT_EQ(time_step_advice(parse_scene(minimal, "d.toml")), "");
+  // With a Newton iteration a step, up to half the first-mode time (and the advice says so).
+  EXPECT_NE(said.find("newton_iterations = 1"), std::string::npos) << said;
+  const auto with_newton = [](double time_step) {
+    std::string text = overdamped_scene(time_step, 300);
+    return text.insert(text.find("[[object]]"), "newton_iterations = 1\n");
+  };
+  EXPECT_EQ(time_step_advice(parse_scene(with_newton(tau / 3), "e.toml")), "");
+  EXPECT_NE(time_step_advice(parse_scene(with_newton(tau / 1.5), "f.toml")), "");
 }
 
 }  // namespace

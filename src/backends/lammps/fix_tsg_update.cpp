@@ -98,10 +98,13 @@ void FixTsgUpdate::start(const CycleConstants<double>& constants, std::uint64_t 
                          const OverdampedConstants* step) {
   overdamped_ = step != nullptr;
   if (step) step_constants_ = *step;
-  // Each network to the rank that holds most of its atoms now, at every run (filaments diffuse
-  // across subdomains; the result does not depend on which rank solves). Throws for a network
-  // without drag.
-  if (step) assign_components();
+  // Each network to the rank that holds most of its atoms now: at the first run, and again at
+  // a run once `reassign_every` cycles have passed (filaments diffuse across subdomains; the
+  // result does not depend on which rank solves). Throws for a network without drag.
+  if (step && (owner_.empty() || first_cycle >= assigned_at_ + reassign_every)) {
+    assign_components();
+    assigned_at_ = first_cycle;
+  }
   constants_ = constants;
   first_cycle_ = first_cycle;
   first_step_ = update->ntimestep;

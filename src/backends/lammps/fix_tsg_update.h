@@ -5,12 +5,12 @@
 // nodes' kinematic move and their reactions. Or the overdamped dynamics' step: LAMMPS sums the
 // contacts only (the springs' styles are off); each spring network (component) is solved by
 // one rank (backends/overdamped.h, as the host backends solve it), the rank that held most of
-// its atoms when the run began (each run); each cycle every rank sends its free atoms' positions
-// and explicit forces to the ranks that solve their components, its fixed atoms' positions to every
-// rank, and gets back its atoms' displacements (docs/mpi.md). After a cycle that leaves a node
-// non-finite, or farther than `runaway` from the origin (LAMMPS bins space: a domain of ~1e9
-// diameters it cannot bin, and one node far out makes it allocate bins all the way), it stops the
-// run (LAMMPS's timeout, as fix halt does).
+// its atoms when it was last assigned (start()); each cycle every rank sends its free atoms'
+// positions and explicit forces to the ranks that solve their components, its fixed atoms'
+// positions to every rank, and gets back its atoms' displacements (docs/mpi.md). After a cycle that
+// leaves a node non-finite, or farther than `runaway` from the origin (LAMMPS bins space: a domain
+// of ~1e9 diameters it cannot bin, and one node far out makes it allocate bins all the way), it
+// stops the run (LAMMPS's timeout, as fix halt does).
 #pragma once
 
 #include <cstdint>
@@ -52,8 +52,8 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
  private:
   Vec3d traps(std::uint32_t node, Vec3d x) const;
   // Each component to the rank that holds most of its atoms (every rank computes the same, at
-  // every overdamped run and after a change of springs); and the springs whose forces on fixed
-  // nodes this rank sums.
+  // overdamped runs as start() says and after a change of springs); and the springs whose
+  // forces on fixed nodes this rank sums.
   void assign_components();
   // One overdamped step of this rank's atoms; returns its first bad node.
   std::uint32_t overdamped_step(std::uint64_t cycle);
@@ -78,6 +78,10 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   OverdampedConstants step_constants_;
   std::unique_ptr<OverdampedStep> step_;
   std::vector<Spring> springs_;
+  // At a 0.1 ms step, a thousand cycles let a 2.4 um microtubule in 0.1 Pa s diffuse about 70
+  // nm (3 diameters): little beside a rank's subdomain, and reassigning scans every spring.
+  static constexpr std::uint64_t reassign_every = 1000;
+  std::uint64_t assigned_at_ = 0;  // the first cycle of the run that last assigned them
   std::vector<int> owner_;
   std::vector<std::uint8_t> mine_;
   std::vector<Spring> reaction_springs_;
