@@ -1,7 +1,6 @@
 #include "backends/overdamped.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -12,7 +11,7 @@
 #include "backends/overdamped_lanes.h"
 #include "core/error.h"
 #include "core/philox.h"
-#include "core/physics.h"
+#include "core/vec3.h"
 
 namespace tsg {
 namespace {

@@ -5,7 +5,9 @@
 // their order, so that a lane's sums do not depend on its neighbours. Included by overdamped.cpp
 // (for any x86-64) and overdamped_avx512.cpp (AVX-512, no fused multiply-adds, -fno-math-errno
 // so that square roots are instructions); its template lives in an anonymous namespace and calls
-// nothing of the standard library, so that each file keeps its own.
+// nothing of the standard library, so that each file keeps its own. (It does not call
+// spring_force itself: an inline function of double compiled here for AVX-512 could stand in
+// for the scalar code's copy at link time.)
 #pragma once
 
 #include <cstddef>

@@ -15,16 +15,11 @@ namespace tsg {
 // Hooke spring felt by node i from node j: k (|d| - rest) d/|d|, d = x_j - x_i.
 // Coincident ends have no direction and give no force. Written without a branch, so that R may
 // also be a SIMD lane type (backends/cpu_lanes_avx512.cpp: sixteen nodes at once).
-// spring_factor is the factor of d, for |d| = len > 0.
-template <class R>
-TSG_HD R spring_factor(R len, R rest, R k) {
-  return k * (len - rest) / len;
-}
 template <class R>
 TSG_HD Vec3<R> spring_force(Vec3<R> xi, Vec3<R> xj, R rest, R k) {
   const Vec3<R> d = xj - xi;
   const R len = norm(d);
-  return choose(len == R(0), Vec3<R>{}, d * spring_factor(len, rest, k));
+  return choose(len == R(0), Vec3<R>{}, d * (k * (len - rest) / len));
 }
 
 // Repulsive Lennard-Jones (the attractive part removed, WCA form), scaled so that it acts only

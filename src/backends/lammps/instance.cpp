@@ -207,20 +207,21 @@ RunResult Instance::run(const RunRequest& r) {
   return result;
 }
 
-std::vector<Vec3d> Instance::gather(const char* name, bool everywhere) const {
+NodeState Instance::state(bool everywhere) const {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(comm_, &rank);
   MPI_Comm_size(comm_, &ranks);
   const LAMMPS_NS::Atom* atom = lmp_->atom;
-  double** values = std::string(name) == "x" ? atom->x : atom->v;
-  // Each rank's atoms as (node, 3 values), to rank 0.
+  // Each rank's atoms as (node, position, velocity), to rank 0; counted in atoms (7 doubles)
+  // and nodes (3), as MPI counts are ints.
+  constexpr int per_atom = 7;
   std::vector<double> mine;
-  mine.reserve(4 * std::size_t(atom->nlocal));
+  mine.reserve(per_atom * std::size_t(atom->nlocal));
   for (int i = 0; i < atom->nlocal; ++i)
-    mine.insert(mine.end(), {double(atom->tag[i] - 1), values[i][0], values[i][1], values[i][2]});
-  // Counted in atoms (4 doubles) and nodes (3), as MPI counts are ints.
+    mine.insert(mine.end(), {double(atom->tag[i] - 1), atom->x[i][0], atom->x[i][1], atom->x[i][2],
+                             atom->v[i][0], atom->v[i][1], atom->v[i][2]});
   MPI_Datatype atom_values, node_values;
-  MPI_Type_contiguous(4, MPI_DOUBLE, &atom_values);
+  MPI_Type_contiguous(per_atom, MPI_DOUBLE, &atom_values);
   MPI_Type_contiguous(3, MPI_DOUBLE, &node_values);
   MPI_Type_commit(&atom_values);
   MPI_Type_commit(&node_values);
@@ -229,14 +230,20 @@ std::vector<Vec3d> Instance::gather(const char* name, bool everywhere) const {
   std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
   MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
   for (std::size_t r = 1; r < counts.size(); ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-  std::vector<double> all(rank == 0 ? 4 * std::size_t(offsets.back() + counts.back()) : 0);
+  std::vector<double> all(rank == 0 ? per_atom * std::size_t(offsets.back() + counts.back()) : 0);
   MPI_Gatherv(mine.data(), count, atom_values, all.data(), counts.data(), offsets.data(),
               atom_values, 0, comm_);
-  std::vector<Vec3d> out(rank == 0 || everywhere ? nodes_ : 0);
-  for (std::size_t k = 0; k < all.size(); k += 4)
-    out[std::size_t(all[k])] = {all[k + 1], all[k + 2], all[k + 3]};
+  const std::size_t size = rank == 0 || everywhere ? nodes_ : 0;
+  NodeState out{std::vector<Vec3d>(size), std::vector<Vec3d>(size)};
+  for (std::size_t k = 0; k < all.size(); k += per_atom) {
+    const auto node = std::size_t(all[k]);
+    out.position[node] = {all[k + 1], all[k + 2], all[k + 3]};
+    out.velocity[node] = {all[k + 4], all[k + 5], all[k + 6]};
+  }
   static_assert(sizeof(Vec3d) == 3 * sizeof(double));
-  if (everywhere && ranks > 1) MPI_Bcast(out.data(), int(out.size()), node_values, 0, comm_);
+  if (everywhere && ranks > 1)
+    for (std::vector<Vec3d>* v : {&out.position, &out.velocity})
+      MPI_Bcast(v->data(), int(v->size()), node_values, 0, comm_);
   MPI_Type_free(&atom_values);
   MPI_Type_free(&node_values);
   return out;

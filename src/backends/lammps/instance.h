@@ -40,8 +40,8 @@ class Instance {
   // step is loaded) every spring for it.
   void update_springs(const SpringTypesUpdate& u);
   RunResult run(const RunRequest& r);
-  // Positions ("x") or velocities ("v") by node, on rank 0 (elsewhere empty) or on every rank.
-  std::vector<Vec3d> gather(const char* name, bool everywhere) const;
+  // Positions and velocities by node, on rank 0 (elsewhere empty) or on every rank.
+  NodeState state(bool everywhere) const;
   // This rank's time in LAMMPS's timer categories over the runs since load (contacts, springs,
   // neighbour lists, communication, our fixes); the communication's bytes per step are its
   // ghost atoms' positions (24 bytes each) at the last run's end (`newton off`: nothing else

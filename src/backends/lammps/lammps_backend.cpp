@@ -164,7 +164,7 @@ class LammpsBackend final : public Backend {
   NodeState state() const override {
     tell(Call::state);
     // Rank 0 alone needs the state where it drives the other ranks (they only serve).
-    return {instance_.gather("x", !drive_), instance_.gather("v", !drive_)};
+    return instance_.state(!drive_);
   }
 
   void move_fixed(const std::vector<KinematicMove>& moves) override {

@@ -80,10 +80,7 @@ int serve() {
         instances.at(h.instance)->run(r);
         break;
       }
-      case Call::state:
-        instances.at(h.instance)->gather("x", false);
-        instances.at(h.instance)->gather("v", false);
-        break;
+      case Call::state: instances.at(h.instance)->state(false); break;
       case Call::destroy: instances.erase(h.instance); break;
       case Call::quit: return 0;
     }
