@@ -4,7 +4,10 @@
 // result does not depend on its neighbours (nor on W). Included by block_factor.cpp (for any
 // x86-64) and block_factor_avx512.cpp (AVX-512, without fused multiply-adds); its templates
 // live in an anonymous namespace and call nothing of the standard library, so that each file
-// keeps its own and no AVX-512 code can stand in for another file's.
+// keeps its own and no AVX-512 code can stand in for another file's. The 3x3 kernels take
+// restrict pointers (their blocks never overlap: a target lies in a later column than its
+// operands) and unroll their loops, so that each operand is loaded once: without that GCC
+// reloaded them after every store and the step took 1.7 times as long (docs/performance.md).
 #pragma once
 
 #include <cstddef>
@@ -34,8 +37,11 @@ namespace lanes {
 
 // m <- m - a b (3x3, row major), lane by lane.
 template <int W>
-inline void subtract_product(double* m, const double* a, const double* b) {
+inline void subtract_product(double* __restrict m, const double* __restrict a,
+                             const double* __restrict b) {
+#pragma GCC unroll 3
   for (int r = 0; r < 3; ++r)
+#pragma GCC unroll 3
     for (int c = 0; c < 3; ++c)
       for (int l = 0; l < W; ++l)
         m[(3 * r + c) * W + l] -= a[(3 * r) * W + l] * b[c * W + l] +
@@ -45,8 +51,11 @@ inline void subtract_product(double* m, const double* a, const double* b) {
 
 // m <- m - a b^T.
 template <int W>
-inline void subtract_product_transposed(double* m, const double* a, const double* b) {
+inline void subtract_product_transposed(double* __restrict m, const double* __restrict a,
+                                        const double* __restrict b) {
+#pragma GCC unroll 3
   for (int r = 0; r < 3; ++r)
+#pragma GCC unroll 3
     for (int c = 0; c < 3; ++c)
       for (int l = 0; l < W; ++l)
         m[(3 * r + c) * W + l] -= a[(3 * r) * W + l] * b[(3 * c) * W + l] +
@@ -56,8 +65,11 @@ inline void subtract_product_transposed(double* m, const double* a, const double
 
 // out <- a b.
 template <int W>
-inline void product(double* out, const double* a, const double* b) {
+inline void product(double* __restrict out, const double* __restrict a,
+                    const double* __restrict b) {
+#pragma GCC unroll 3
   for (int r = 0; r < 3; ++r)
+#pragma GCC unroll 3
     for (int c = 0; c < 3; ++c)
       for (int l = 0; l < W; ++l)
         out[(3 * r + c) * W + l] = a[(3 * r) * W + l] * b[c * W + l] +
@@ -124,14 +136,18 @@ void factorize(const FactorShape& s, double* v, double* scratch, std::uint8_t* f
 
 // y <- y - m x (3-vectors, lane by lane); transposed: y <- y - m^T x.
 template <int W>
-inline void subtract_apply(double* y, const double* m, const double* x) {
+inline void subtract_apply(double* __restrict y, const double* __restrict m,
+                           const double* __restrict x) {
+#pragma GCC unroll 3
   for (int r = 0; r < 3; ++r)
     for (int l = 0; l < W; ++l)
       y[r * W + l] -= m[(3 * r) * W + l] * x[l] + m[(3 * r + 1) * W + l] * x[W + l] +
                       m[(3 * r + 2) * W + l] * x[2 * W + l];
 }
 template <int W>
-inline void subtract_apply_transposed(double* y, const double* m, const double* x) {
+inline void subtract_apply_transposed(double* __restrict y, const double* __restrict m,
+                                      const double* __restrict x) {
+#pragma GCC unroll 3
   for (int r = 0; r < 3; ++r)
     for (int l = 0; l < W; ++l)
       y[r * W + l] -= m[r * W + l] * x[l] + m[(3 + r) * W + l] * x[W + l] +

@@ -78,8 +78,9 @@ __attribute__((noinline)) void spring_lanes(const double (&dl)[3][W], const Link
 // unstable. Its coefficient on an end's rows is c (row factor x implicitness x that end's
 // constant) on the end's diagonal block and -c on its block with the other end.
 template <int W>
-void add_springs(const LinkPlace* places, std::size_t links, const LinkLanes& in, const double* x,
-                 bool symmetric, double* values, double* b) {
+void add_springs(const LinkPlace* places, std::size_t links, const LinkLanes& in,
+                 const double* __restrict x, bool symmetric, double* __restrict values,
+                 double* __restrict b) {
   constexpr std::size_t B = 9 * W, N = 3 * W;
   for (std::size_t n = 0; n < links; ++n) {
     const LinkPlace& p = places[n];
@@ -92,13 +93,15 @@ void add_springs(const LinkPlace* places, std::size_t links, const LinkLanes& in
     }
     spring_lanes<W>(dl, in, at, m, fa, fb);
     const auto add = [&](std::uint32_t block, const double* c, double sign) {
-      double* v = values + B * block;
+      double* __restrict v = values + B * block;
+#pragma GCC unroll 9
       for (int q = 0; q < 9; ++q)
 #pragma omp simd
         for (int l = 0; l < W; ++l) v[q * W + l] += (sign * c[at + l]) * m[q][l];
     };
     const auto add_force = [&](std::uint32_t row, const double(&f)[3][W]) {
-      double* y = b + N * row;
+      double* __restrict y = b + N * row;
+#pragma GCC unroll 3
       for (int r = 0; r < 3; ++r)
 #pragma omp simd
         for (int l = 0; l < W; ++l) y[r * W + l] += f[r][l];
