@@ -34,6 +34,14 @@ constexpr bool avx512 = false;
 // a particle's, tried first, slowed the real microtubule's bending 36-fold (docs/model.md).
 constexpr double anchor_regularisation = 1e-9;
 
+// A network's step starts from the factorisation its last step's Newton iteration made where
+// that iteration corrected the step by at most this fraction (in norm): the network turned
+// little since. Measured on the free filament of 12 x 5 particles at dt = tau_free (the step
+// advice's limit is half of it): Lp / (EI / kT) 0.999 as without reuse at 0.2, 0.43 at 0.3 (the
+// iteration from a stale start no longer converges); the swarm of examples/ at 0.3 ms reuses
+// in 73 % of its steps (docs/performance.md).
+constexpr double calm_correction = 0.2;
+
 // Three independent standard normal numbers from a node's words in a cycle (Box-Muller on the
 // exact (0, 1) floats of philox.h; tails cut at 5.8 sigma by their 24 bits).
 Vec3d gaussian3(const Philox4& w) {
@@ -75,7 +83,15 @@ struct Batch {
   std::vector<std::uint32_t> members;
   BlockFactor factor;
   std::vector<double> b;
+  std::vector<double> forces;  // the step's explicit and thermal forces (lanes' layout, unscaled)
   std::vector<double> b0, dx;  // Newton's iterations: the first right-hand side, the step
+  // Whether the factor holds the factorisation of the last step's Newton iteration, and the
+  // constants it was made with; per lane, whether that iteration's correction was small
+  // (calm), so that its member's next step may start from it (OverdampedStep::Impl::step).
+  bool factored = false;
+  double factored_time_step = 0, factored_viscosity = 0;
+  std::vector<std::uint8_t> calm, reuse;
+  std::vector<double> kept;  // the step from the kept factorisation, where lanes differ
   // Per link of the shape: where its blocks lie (ab: the stored one of (a, b), (b, a) where
   // symmetric); per link and lane, what the springs' kernel reads (overdamped_lanes.h).
   std::vector<LinkPlace> places;
@@ -267,6 +283,7 @@ struct OverdampedStep::Impl {
   // The springs' ends, constants and block coefficients of every lane (after a prepare); a lane
   // without a network takes the first one's ends and nothing else (it adds zeros).
   void refresh(Batch& batch) const {
+    batch.factored = false;
     const std::uint32_t W = batch.factor.lanes();
     const std::size_t links = batch.places.size();
     for (auto* v : {&batch.node_a, &batch.node_b}) v->assign(links * W, 0);
@@ -288,33 +305,51 @@ struct OverdampedStep::Impl {
     }
   }
 
-  // The members' matrices and right-hand sides into their lanes of the batch's, a node or a
-  // link of all lanes at a time (the blocks of one place lie together: block_factor.h).
-  void assemble(Batch& batch, const OverdampedConstants& k, std::uint64_t cycle,
-                const std::vector<Vec3d>& x, const std::vector<Vec3d>& f) const {
-    BlockFactor& factor = batch.factor;
-    const std::uint32_t W = factor.lanes();
-    const auto members = std::uint32_t(batch.members.size());
-    double* v = factor.values();
-    double* b = batch.b.data();
-    const Component& shape = components[batch.members[0]];  // the blocks' places
-    const auto nodes = std::uint32_t(shape.nodes.size());
+  // The members' explicit and thermal forces into the batch's `forces`, a node of all lanes at
+  // a time: what a step's right-hand side holds whatever the springs do.
+  void explicit_forces(Batch& batch, const OverdampedConstants& k, std::uint64_t cycle,
+                       const std::vector<Vec3d>& f) const {
+    const std::uint32_t W = batch.factor.lanes();
+    batch.forces.assign(batch.b.size(), 0.0);
+    const auto nodes = std::uint32_t(components[batch.members[0]].nodes.size());
     for (std::uint32_t l = 0; l < nodes; ++l) {
-      double* d = v + 9 * std::size_t(W) * factor.block(l, l);
-      double* bl = b + 3 * std::size_t(W) * l;
-      for (std::uint32_t lane = 0; lane < members; ++lane) {
+      double* bl = batch.forces.data() + 3 * std::size_t(W) * l;
+      for (std::uint32_t lane = 0; lane < batch.members.size(); ++lane) {
         const Component& c = components[batch.members[lane]];
         const std::uint32_t i = c.nodes[l];
         const double gamma = k.viscosity * c.gamma[l];
-        for (int a = 0; a < 3; ++a) d[4 * a * W + lane] = c.scale[l] * diagonal_of(c, l, k);
         Vec3d force = f[i];
         if (gamma > 0 && k.kT > 0)
           force += gaussian3(random_words(k.seed, i, cycle, 1)) *
                    std::sqrt(2 * k.kT * gamma / k.time_step);
         bl[lane] = force.x, bl[W + lane] = force.y, bl[2 * W + lane] = force.z;
       }
-      for (std::uint32_t lane = members; lane < W; ++lane)  // the identity
-        for (int a = 0; a < 3; ++a) d[4 * a * W + lane] = 1;
+    }
+  }
+
+  // The right-hand side at x into b: the step's forces and the springs' at x, rows scaled; with
+  // `matrix`, the members' matrices at x too (the diagonals and the springs linearised there)
+  // into their lanes of the factor, else the factor is left as it is.
+  void assemble(Batch& batch, const OverdampedConstants& k, const std::vector<Vec3d>& x,
+                bool matrix) const {
+    BlockFactor& factor = batch.factor;
+    const std::uint32_t W = factor.lanes();
+    const auto members = std::uint32_t(batch.members.size());
+    double* v = matrix ? factor.values() : nullptr;
+    double* b = batch.b.data();
+    std::copy(batch.forces.begin(), batch.forces.end(), batch.b.begin());
+    const auto nodes = std::uint32_t(components[batch.members[0]].nodes.size());
+    if (matrix) {
+      factor.zero();
+      for (std::uint32_t l = 0; l < nodes; ++l) {
+        double* d = v + 9 * std::size_t(W) * factor.block(l, l);
+        for (std::uint32_t lane = 0; lane < members; ++lane) {
+          const Component& c = components[batch.members[lane]];
+          for (int a = 0; a < 3; ++a) d[4 * a * W + lane] = c.scale[l] * diagonal_of(c, l, k);
+        }
+        for (std::uint32_t lane = members; lane < W; ++lane)  // the identity
+          for (int a = 0; a < 3; ++a) d[4 * a * W + lane] = 1;
+      }
     }
     const LinkLanes in{batch.node_a.data(), batch.node_b.data(), batch.rest.data(),
                        batch.k_a.data(),    batch.k_b.data(),    batch.c_a.data(),
@@ -337,19 +372,53 @@ struct OverdampedStep::Impl {
 
   // One batch's step; returns the first node of a member whose solve failed or left it
   // non-finite (no_node if none). A member whose factorisation failed does not move.
+  //
+  // With Newton's iterations, a member whose last step's iteration was calm solves its first,
+  // linearised, system with the factorisation that iteration left: of its matrix at the last
+  // step's first estimate of where it would end, a correction away from this step's x. The
+  // iteration then linearises at this step's estimate as before. One factorisation a step
+  // instead of two where every member of the batch reuses; where some do, the batch solves
+  // with both and each member takes its own, so that a member's step does not depend on the
+  // others in its batch.
   std::uint32_t step(Batch& batch, const OverdampedConstants& k, std::uint64_t cycle,
                      std::vector<Vec3d>& x, const std::vector<Vec3d>& f, std::vector<Vec3d>& dx) {
     BlockFactor& factor = batch.factor;
     const std::uint32_t W = factor.lanes();
-    factor.zero();
-    std::fill(batch.b.begin(), batch.b.end(), 0.0);
-    assemble(batch, k, cycle, x, f);
-    if (k.newton_iterations > 0) batch.b0 = batch.b;
-    factor.factorize();
-    factor.solve(batch.b);
-    for (std::uint32_t n = 0; n < k.newton_iterations; ++n) iterate(batch, k, cycle, x, f);
+    const auto members = std::uint32_t(batch.members.size());
+    explicit_forces(batch, k, cycle, f);
+    const bool kept = k.newton_iterations > 0 && batch.factored &&
+                      batch.factored_time_step == k.time_step &&
+                      batch.factored_viscosity == k.viscosity;
+    std::uint32_t reusing = 0;
+    batch.reuse.assign(members, 0);
+    for (std::uint32_t lane = 0; kept && lane < members; ++lane)
+      reusing += batch.reuse[lane] = batch.calm[lane];
+    if (reusing > 0) {
+      assemble(batch, k, x, false);
+      batch.b0 = batch.b;
+      if (reusing < members) {
+        batch.kept = batch.b;
+        factor.solve(batch.kept);
+      }
+    }
+    if (reusing < members) {
+      assemble(batch, k, x, true);
+      if (k.newton_iterations > 0) batch.b0 = batch.b;
+      factor.factorize();
+    }
+    if (reusing == 0 || reusing == members) {
+      factor.solve(batch.b);
+    } else {
+      factor.solve(batch.b);
+      for (std::uint32_t lane = 0; lane < members; ++lane)
+        if (batch.reuse[lane])
+          for (std::size_t q = lane; q < batch.b.size(); q += W) batch.b[q] = batch.kept[q];
+    }
+    for (std::uint32_t n = 0; n < k.newton_iterations; ++n) iterate(batch, k, x);
+    batch.factored = k.newton_iterations > 0;
+    batch.factored_time_step = k.time_step, batch.factored_viscosity = k.viscosity;
     std::uint32_t bad = no_node;
-    for (std::uint32_t lane = 0; lane < batch.members.size(); ++lane) {
+    for (std::uint32_t lane = 0; lane < members; ++lane) {
       const Component& c = components[batch.members[lane]];
       if (factor.failed(lane) || !advance(c, batch.b, W, lane, x, dx))
         bad = std::min(bad, c.nodes[0]);
@@ -361,9 +430,8 @@ struct OverdampedStep::Impl {
   // equation G(dx) = D dx - (1 - theta) F_s(x) - theta F_s(x + dx) - F_explicit - xi = 0 (D the
   // diagonal of drag / dt or an anchor's regularisation, theta 1 on an anchor's rows, all rows
   // scaled) linearised again at x + dx, J(x + dx) delta = -G(dx), and b <- dx + delta. The
-  // explicit and thermal forces stay those of the step's start (the same words of Philox).
-  void iterate(Batch& batch, const OverdampedConstants& k, std::uint64_t cycle,
-               std::vector<Vec3d>& x, const std::vector<Vec3d>& f) {
+  // explicit and thermal forces stay those of the step's start.
+  void iterate(Batch& batch, const OverdampedConstants& k, std::vector<Vec3d>& x) {
     BlockFactor& factor = batch.factor;
     const std::uint32_t W = factor.lanes();
     const auto members = std::uint32_t(batch.members.size());
@@ -381,9 +449,7 @@ struct OverdampedStep::Impl {
       }
     };
     shift(1);
-    factor.zero();
-    std::fill(batch.b.begin(), batch.b.end(), 0.0);
-    assemble(batch, k, cycle, x, f);
+    assemble(batch, k, x, true);
     shift(-1);
     for (std::uint32_t lane = 0; lane < members; ++lane) {
       const Component& c = components[batch.members[lane]];
@@ -397,6 +463,15 @@ struct OverdampedStep::Impl {
     }
     factor.factorize();
     factor.solve(batch.b);
+    batch.calm.assign(W, 0);
+    for (std::uint32_t lane = 0; lane < members; ++lane) {
+      double correction = 0, step = 0;
+      for (std::size_t q = lane; q < batch.b.size(); q += W) {
+        correction += batch.b[q] * batch.b[q];
+        step += batch.dx[q] * batch.dx[q];
+      }
+      batch.calm[lane] = correction <= calm_correction * calm_correction * step;
+    }
     for (std::size_t q = 0; q < batch.b.size(); ++q) batch.b[q] += batch.dx[q];
   }
 
@@ -459,6 +534,10 @@ void OverdampedStep::update_springs(const std::vector<Spring>& springs) {
     impl_->springs[s].k_b = springs[s].k_b;
   }
   for (Component& c : impl_->components) c.changed = true;
+}
+
+void OverdampedStep::forget() {
+  for (Batch& batch : impl_->batches) batch.factored = false;
 }
 
 std::uint32_t OverdampedStep::step(const OverdampedConstants& c, std::uint64_t cycle,

@@ -10,7 +10,9 @@
 // double; contacts, traps, hands and constant forces arrive as F_explicit from the backend's
 // cycle. Components are independent and solved in parallel, each by a block factorisation
 // (backends/block_factor.h) whose pattern is analysed once: LDL^T where row factors make the
-// matrix symmetric (the forces have an energy after scaling), LU otherwise.
+// matrix symmetric (the forces have an energy after scaling), LU otherwise. With Newton's
+// iterations a network that turned little solves its first system with the factorisation of
+// its last step's iteration (overdamped.cpp: calm_correction).
 #pragma once
 
 #include <cstddef>
@@ -47,6 +49,12 @@ class OverdampedStep {
   std::uint32_t step(const OverdampedConstants& c, std::uint64_t cycle, std::vector<Vec3d>& x,
                      const std::vector<Vec3d>& f, std::vector<Vec3d>& dx, int threads = 1,
                      const std::vector<std::uint8_t>* solve = nullptr);
+
+  // The next step starts every network from its own matrix, none from a factorisation of an
+  // earlier step (with Newton's iterations, a calm network's step starts from its last one's):
+  // where networks move between processes (the lammps backend's ranks), so that the result
+  // does not depend on which one solves them.
+  void forget();
 
   // The components (found now if not yet; throws as load says): each node's (no_component for
   // a fixed node) and each component's number of free nodes.

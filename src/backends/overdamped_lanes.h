@@ -31,18 +31,18 @@ struct LinkLanes {
   const double *rest, *k_a, *k_b, *c_a, *c_b;
 };
 
-// x: positions as 3 doubles per node (Vec3d).
+// x: positions as 3 doubles per node (Vec3d); values null: the forces alone.
 void add_springs_8_avx512(const LinkPlace* places, std::size_t links, const LinkLanes& lanes,
                           const double* x, bool symmetric, double* values, double* b);
 
 namespace {
 namespace lanes {
 
-// A link's springs lane by lane, as one vector of lanes: its block of unit constant m and its
-// forces on its ends fa, fb from d (one end to the other); coincident ends (len = 0) have no
-// direction, no force and no block. (Not inlined: inlined into the link loop, GCC 12 no longer
-// vectorises it.)
-template <int W>
+// A link's springs lane by lane, as one vector of lanes: its forces on its ends fa, fb from d
+// (one end to the other) and, with Matrix, its block of unit constant m; coincident ends (len =
+// 0) have no direction, no force and no block. (Not inlined: inlined into the link loop, GCC 12
+// no longer vectorises it.)
+template <int W, bool Matrix>
 __attribute__((noinline)) void spring_lanes(const double (&dl)[3][W], const LinkLanes& in,
                                             std::size_t at, double (&m)[9][W], double (&fa)[3][W],
                                             double (&fb)[3][W]) {
@@ -52,16 +52,18 @@ __attribute__((noinline)) void spring_lanes(const double (&dl)[3][W], const Link
     const double len = __builtin_sqrt(d0 * d0 + d1 * d1 + d2 * d2);
     const bool some = len != 0;
     const double safe = some ? len : 1, rest = in.rest[at + l];
-    const double e0 = d0 / safe, e1 = d1 / safe, e2 = d2 / safe;
-    const double stretch = 1 - rest / safe, t = stretch > 0 ? stretch : 0, u = 1 - t;
-    // Written out, every value computed and then chosen (the vectoriser takes no loops and
-    // no branches inside this one).
-    const double q0 = u * e0 * e0 + t, q1 = u * e0 * e1 + 0.0, q2 = u * e0 * e2 + 0.0,
-                 q3 = u * e1 * e0 + 0.0, q4 = u * e1 * e1 + t, q5 = u * e1 * e2 + 0.0,
-                 q6 = u * e2 * e0 + 0.0, q7 = u * e2 * e1 + 0.0, q8 = u * e2 * e2 + t;
-    m[0][l] = some ? q0 : 0, m[1][l] = some ? q1 : 0, m[2][l] = some ? q2 : 0;
-    m[3][l] = some ? q3 : 0, m[4][l] = some ? q4 : 0, m[5][l] = some ? q5 : 0;
-    m[6][l] = some ? q6 : 0, m[7][l] = some ? q7 : 0, m[8][l] = some ? q8 : 0;
+    if constexpr (Matrix) {
+      const double e0 = d0 / safe, e1 = d1 / safe, e2 = d2 / safe;
+      const double stretch = 1 - rest / safe, t = stretch > 0 ? stretch : 0, u = 1 - t;
+      // Written out, every value computed and then chosen (the vectoriser takes no loops and
+      // no branches inside this one).
+      const double q0 = u * e0 * e0 + t, q1 = u * e0 * e1 + 0.0, q2 = u * e0 * e2 + 0.0,
+                   q3 = u * e1 * e0 + 0.0, q4 = u * e1 * e1 + t, q5 = u * e1 * e2 + 0.0,
+                   q6 = u * e2 * e0 + 0.0, q7 = u * e2 * e1 + 0.0, q8 = u * e2 * e2 + t;
+      m[0][l] = some ? q0 : 0, m[1][l] = some ? q1 : 0, m[2][l] = some ? q2 : 0;
+      m[3][l] = some ? q3 : 0, m[4][l] = some ? q4 : 0, m[5][l] = some ? q5 : 0;
+      m[6][l] = some ? q6 : 0, m[7][l] = some ? q7 : 0, m[8][l] = some ? q8 : 0;
+    }
     const double sa = in.k_a[at + l] * (len - rest) / safe;
     const double sb = in.k_b[at + l] * (len - rest) / safe;
     const double a0 = d0 * sa, a1 = d1 * sa, a2 = d2 * sa;
@@ -76,11 +78,12 @@ __attribute__((noinline)) void spring_lanes(const double (&dl)[3][W], const Link
 // projector on the spring. The transverse term of a compressed spring (negative) is left out,
 // so that the matrix stays well posed: an anchor set's free spin would otherwise become
 // unstable. Its coefficient on an end's rows is c (row factor x implicitness x that end's
-// constant) on the end's diagonal block and -c on its block with the other end.
-template <int W>
-void add_springs(const LinkPlace* places, std::size_t links, const LinkLanes& in,
-                 const double* __restrict x, bool symmetric, double* __restrict values,
-                 double* __restrict b) {
+// constant) on the end's diagonal block and -c on its block with the other end. Matrix false:
+// the forces alone (values not touched).
+template <int W, bool Matrix>
+void add_springs_with(const LinkPlace* places, std::size_t links, const LinkLanes& in,
+                      const double* __restrict x, bool symmetric, double* __restrict values,
+                      double* __restrict b) {
   constexpr std::size_t B = 9 * W, N = 3 * W;
   for (std::size_t n = 0; n < links; ++n) {
     const LinkPlace& p = places[n];
@@ -91,7 +94,7 @@ void add_springs(const LinkPlace* places, std::size_t links, const LinkLanes& in
       const double* xb = x + 3 * std::size_t(in.node_b[at + l]);
       for (int r = 0; r < 3; ++r) dl[r][l] = xb[r] - xa[r];
     }
-    spring_lanes<W>(dl, in, at, m, fa, fb);
+    spring_lanes<W, Matrix>(dl, in, at, m, fa, fb);
     const auto add = [&](std::uint32_t block, const double* c, double sign) {
       double* __restrict v = values + B * block;
 #pragma GCC unroll 9
@@ -106,18 +109,26 @@ void add_springs(const LinkPlace* places, std::size_t links, const LinkLanes& in
 #pragma omp simd
         for (int l = 0; l < W; ++l) y[r * W + l] += f[r][l];
     };
-    if (p.a != LinkPlace::no_end) {
-      add_force(p.a, fa);
-      add(p.diagonal_a, in.c_a, 1);
+    if (p.a != LinkPlace::no_end) add_force(p.a, fa);
+    if (p.b != LinkPlace::no_end) add_force(p.b, fb);
+    if constexpr (Matrix) {
+      if (p.a != LinkPlace::no_end) add(p.diagonal_a, in.c_a, 1);
+      if (p.b != LinkPlace::no_end) add(p.diagonal_b, in.c_b, 1);
+      if (p.a == LinkPlace::no_end || p.b == LinkPlace::no_end) continue;
+      add(p.ab, in.c_a, -1);
+      if (!symmetric) add(p.ba, in.c_b, -1);
     }
-    if (p.b != LinkPlace::no_end) {
-      add_force(p.b, fb);
-      add(p.diagonal_b, in.c_b, 1);
-    }
-    if (p.a == LinkPlace::no_end || p.b == LinkPlace::no_end) continue;
-    add(p.ab, in.c_a, -1);
-    if (!symmetric) add(p.ba, in.c_b, -1);
   }
+}
+
+// The springs' forces into b and, where values is not null, their blocks into values.
+template <int W>
+void add_springs(const LinkPlace* places, std::size_t links, const LinkLanes& in, const double* x,
+                 bool symmetric, double* values, double* b) {
+  if (values)
+    add_springs_with<W, true>(places, links, in, x, symmetric, values, b);
+  else
+    add_springs_with<W, false>(places, links, in, x, symmetric, values, b);
 }
 
 }  // namespace lanes

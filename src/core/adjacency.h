@@ -62,4 +62,28 @@ struct SpringAdjacency {
   }
 };
 
+// The springs whose ends are both particles (the pairs a neighbour list may hold) as a CSR of
+// (offset, other) over all nodes: what the list's exclusion of bonded pairs scans, the two or so
+// neighbours of a filament's particle where its springs to anchors are ten or more.
+struct ParticleBonds {
+  std::vector<std::uint32_t> offset;  // node count + 1
+  std::vector<std::uint32_t> other;
+
+  static ParticleBonds build(std::span<const Spring> springs,
+                             std::span<const std::uint8_t> is_particle) {
+    ParticleBonds b;
+    const std::size_t node_count = is_particle.size();
+    b.offset.assign(node_count + 1, 0);
+    const auto between = [&](const Spring& s) { return is_particle[s.a] && is_particle[s.b]; };
+    for (const Spring& s : springs)
+      if (between(s)) ++b.offset[s.a + 1], ++b.offset[s.b + 1];
+    for (std::size_t n = 0; n < node_count; ++n) b.offset[n + 1] += b.offset[n];
+    b.other.resize(b.offset[node_count]);
+    std::vector<std::uint32_t> fill(b.offset.begin(), b.offset.end() - 1);
+    for (const Spring& s : springs)
+      if (between(s)) b.other[fill[s.a]++] = s.b, b.other[fill[s.b]++] = s.a;
+    return b;
+  }
+};
+
 }  // namespace tsg

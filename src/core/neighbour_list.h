@@ -112,9 +112,9 @@ struct SkinTuner {
 // not when both are fixed (neither would move), not when bonded if bonded pairs are excluded.
 TSG_HD bool listed_pair(std::uint32_t k, std::uint32_t s, std::uint32_t i, std::uint32_t j,
                         const std::uint8_t* fixed, bool exclude_bonded,
-                        const std::uint32_t* spring_offset, const std::uint32_t* spring_other) {
+                        const std::uint32_t* bond_offset, const std::uint32_t* bond_other) {
   if (s == k || (fixed[i] && fixed[j])) return false;
-  return !(exclude_bonded && joined(spring_offset, spring_other, i, j));
+  return !(exclude_bonded && joined(bond_offset, bond_other, i, j));
 }
 
 // The arrays a list build reads.
@@ -125,14 +125,14 @@ struct ListSource {
   const SortedParticle<R>* sorted;
   const std::uint32_t* sorted_node;
   const std::uint8_t* fixed;
-  const std::uint32_t* spring_offset;
-  const std::uint32_t* spring_other;
+  const std::uint32_t* bond_offset;  // the springs between particles (core/adjacency.h)
+  const std::uint32_t* bond_other;
   R skin;
   bool exclude_bonded;
 
   TSG_HD bool listed(std::uint32_t k, std::uint32_t s) const {
-    return listed_pair(k, s, sorted_node[k], sorted_node[s], fixed, exclude_bonded, spring_offset,
-                       spring_other);
+    return listed_pair(k, s, sorted_node[k], sorted_node[s], fixed, exclude_bonded, bond_offset,
+                       bond_other);
   }
 };
 

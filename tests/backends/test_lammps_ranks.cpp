@@ -67,28 +67,37 @@ TEST(LammpsRanks, TwoRanksAgreeWithOne) {
 }
 
 // The overdamped dynamics on two ranks (the solve on rank 0, each rank's atoms sent there and
-// their displacements back) against one: the same bound, for the same reason.
+// their displacements back) against one: the same bound, for the same reason. With Newton's
+// iteration too, over 1200 cycles: the networks are assigned to the ranks again after 1000
+// (every rank count then starts them afresh, overdamped.h: forget), and a calm network's step
+// starts from its last factorisation.
 TEST(LammpsRanks, TwoRanksAgreeWithOneInTheOverdampedDynamics) {
   if (lammps_rank_count() < 2)
     GTEST_SKIP() << "needs 2 MPI ranks: ctest runs it as lammps_2_ranks (mpirun -np 2)";
-  const OverdampedScene scene = overdamped_scene();
-  Simulation one = start(scene, make_lammps_backend_on_this_rank(lammps_skin));
-  Simulation two = start(scene, make_lammps_backend(lammps_skin));
-  EXPECT_NE(two.backend().device().find("2 MPI ranks"), std::string::npos);
-  const RunReport r1 = one.run(200), r2 = two.run(200);
-  ASSERT_GT(r1.contacts, 0u);
-  EXPECT_EQ(r1.contacts, r2.contacts);
-  const NodeState a = one.state(), b = two.state();
-  double dx = 0;
-  for (std::size_t i = 0; i < a.position.size(); ++i)
-    dx = std::max(dx, norm(a.position[i] - b.position[i]));
-  EXPECT_LT(dx, 1e-9);
-  const std::vector<Vec3d> f1 = one.fixed_reactions(), f2 = two.fixed_reactions();
-  ASSERT_EQ(f1.size(), f2.size());
-  double df = 0;
-  for (std::size_t i = 0; i < f1.size(); ++i) df = std::max(df, norm(f1[i] - f2[i]));
-  EXPECT_LT(df, 200 * 0.2 * 1e-9);
-  std::printf("[ lammps 1 vs 2 ranks, overdamped ] position %.3g, reaction %.3g\n", dx, df);
+  for (std::uint32_t newton : {0u, 1u}) {
+    OverdampedScene scene = overdamped_scene();
+    scene.environment.newton_iterations = newton;
+    Simulation one = start(scene, make_lammps_backend_on_this_rank(lammps_skin));
+    Simulation two = start(scene, make_lammps_backend(lammps_skin));
+    EXPECT_NE(two.backend().device().find("2 MPI ranks"), std::string::npos);
+    const int runs = newton ? 6 : 1;
+    RunReport r1, r2;
+    for (int run = 0; run < runs; ++run) r1 = one.run(200), r2 = two.run(200);
+    ASSERT_GT(r1.contacts, 0u);
+    EXPECT_EQ(r1.contacts, r2.contacts);
+    const NodeState a = one.state(), b = two.state();
+    double dx = 0;
+    for (std::size_t i = 0; i < a.position.size(); ++i)
+      dx = std::max(dx, norm(a.position[i] - b.position[i]));
+    EXPECT_LT(dx, 1e-9) << newton << " Newton iterations";
+    const std::vector<Vec3d> f1 = one.fixed_reactions(), f2 = two.fixed_reactions();
+    ASSERT_EQ(f1.size(), f2.size());
+    double df = 0;
+    for (std::size_t i = 0; i < f1.size(); ++i) df = std::max(df, norm(f1[i] - f2[i]));
+    EXPECT_LT(df, 200 * 0.2 * 1e-9) << newton << " Newton iterations";
+    std::printf("[ lammps 1 vs 2 ranks, overdamped, %u Newton ] position %.3g, reaction %.3g\n",
+                newton, dx, df);
+  }
 }
 
 // Live changes of rest lengths and constants where springs share bond types (spring_types.h):

@@ -318,6 +318,13 @@ TEST(OverdampedStep, CopiesSolvedTogetherGiveWhatEachGivesAlone) {
   std::vector<Vec3d> f(s.nodes.size());
   for (std::size_t i = 0; i < f.size(); ++i) f[i] = {0.01 * std::sin(double(i)), 0.02, 0};
   expect_alone_as_whole(s, k, f, 0, 3);
+  // With Newton's iteration a calm network starts its step from the last one's factorisation,
+  // each as it would alone: 12 steps, from the second on most copies reuse, at a step long
+  // enough (6 times the scene's) that some are not calm.
+  OverdampedConstants newton = k;
+  newton.newton_iterations = 1;
+  newton.time_step *= 6;
+  expect_alone_as_whole(s, newton, f, 0, 12);
 }
 
 // The cuda backend says where the overdamped dynamics runs instead.

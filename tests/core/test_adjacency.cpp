@@ -27,5 +27,22 @@ TEST(SpringAdjacency, EachEndFeelsItsOwnConstant) {
   EXPECT_FALSE(a.joined(3, 0));
 }
 
+// The neighbour list's exclusion scans only the springs between particles: node 0 an anchor.
+TEST(ParticleBonds, HoldOnlyTheSpringsBetweenParticles) {
+  const std::vector<Spring> springs{
+      {0, 2, 1.5, 0.3, 0.05, SpringRole::anchor_particle, SpringRole::particle_anchor},
+      {1, 2, 1.0, 0.2, 0.2, SpringRole::particle_particle, SpringRole::particle_particle},
+      {3, 1, 1.0, 0.2, 0.2, SpringRole::particle_particle, SpringRole::particle_particle},
+  };
+  const std::vector<std::uint8_t> is_particle{0, 1, 1, 1};
+  const ParticleBonds b = ParticleBonds::build(springs, is_particle);
+  EXPECT_EQ(b.offset, (std::vector<std::uint32_t>{0, 0, 2, 3, 4}));
+  EXPECT_EQ(b.other, (std::vector<std::uint32_t>{2, 3, 1, 1}));  // in spring order
+  EXPECT_TRUE(joined(b.offset.data(), b.other.data(), 2, 1));
+  EXPECT_TRUE(joined(b.offset.data(), b.other.data(), 1, 3));
+  EXPECT_FALSE(joined(b.offset.data(), b.other.data(), 2, 0)) << "a spring to an anchor";
+  EXPECT_FALSE(joined(b.offset.data(), b.other.data(), 2, 3));
+}
+
 }  // namespace
 }  // namespace tsg

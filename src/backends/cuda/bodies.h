@@ -169,8 +169,8 @@ struct GatherSorted : BuildingBody<R> {
 template <class R>
 TSG_HD ListSource<R> list_source(const CycleData<R>& d) {
   const BuildState<R>& b = *d.build;
-  return {b.grid,          d.cell_start,   d.sorted, d.sorted_node,         d.fixed,
-          d.spring_offset, d.spring_other, b.skin,   b.excludes_bonded != 0};
+  return {b.grid,        d.cell_start, d.sorted, d.sorted_node,         d.fixed,
+          d.bond_offset, d.bond_other, b.skin,   b.excludes_bonded != 0};
 }
 
 // Row k of the neighbour list: its first row_capacity entries and its full length; a build's

@@ -67,6 +67,8 @@ struct CycleData {
   const std::uint32_t* spring_other = nullptr;
   const R* spring_rest = nullptr;
   const R* spring_k = nullptr;
+  const std::uint32_t* bond_offset = nullptr;  // the springs between particles (adjacency.h)
+  const std::uint32_t* bond_other = nullptr;
   const std::uint32_t* trap_start = nullptr;  // group g: traps [trap_start[g], trap_start[g+1])
   const std::uint32_t* trap_node = nullptr;   // group -> node
   const Vec3<R>* trap_target = nullptr;

@@ -98,6 +98,9 @@ class ResidentBackend final : public Backend {
     dev_.upload(spring_other_, springs.other);
     dev_.upload(spring_rest_, springs.rest);
     dev_.upload(spring_k_, springs.k);
+    const ParticleBonds bonds = ParticleBonds::build(system.springs, is_particle);
+    dev_.upload(bond_offset_, bonds.offset);
+    dev_.upload(bond_other_, bonds.other);
     spring_entries_ = std::uint32_t(springs.other.size());
     dev_.prepare(count, springs);
     dev_.zero(cell_start_, std::size_t(cell_capacity_) + 1);
@@ -326,6 +329,8 @@ class ResidentBackend final : public Backend {
     d.spring_other = spring_other_.data();
     d.spring_rest = spring_rest_.data();
     d.spring_k = spring_k_.data();
+    d.bond_offset = bond_offset_.data();
+    d.bond_other = bond_other_.data();
     d.trap_start = trap_start_.data();
     d.trap_node = trap_node_.data();
     d.trap_target = trap_target_.data();
@@ -363,9 +368,9 @@ class ResidentBackend final : public Backend {
   Buffer<Move<R>> moves_;
   Buffer<R> radius_, scale_, spring_rest_, spring_k_, trap_k_, row_touch_;
   Buffer<std::uint8_t> fixed_, is_particle_;
-  Buffer<std::uint32_t> particles_, fixed_slot_, spring_offset_, spring_other_, trap_start_,
-      trap_node_, cell_start_, cell_fill_, member_cell_, sorted_member_, sorted_node_, row_count_,
-      row_node_, scan_partial_;
+  Buffer<std::uint32_t> particles_, fixed_slot_, spring_offset_, spring_other_, bond_offset_,
+      bond_other_, trap_start_, trap_node_, cell_start_, cell_fill_, member_cell_, sorted_member_,
+      sorted_node_, row_count_, row_node_, scan_partial_;
   Buffer<SortedParticle<R>> sorted_;
   Buffer<RunCounters> run_;
   Buffer<BuildState<R>> build_;

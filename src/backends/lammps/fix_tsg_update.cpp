@@ -103,6 +103,7 @@ void FixTsgUpdate::start(const CycleConstants<double>& constants, std::uint64_t 
   // result does not depend on which rank solves). Throws for a network without drag.
   if (step && (owner_.empty() || first_cycle >= assigned_at_ + reassign_every)) {
     assign_components();
+    step_->forget();  // on every rank count alike: no factorisation follows a network around
     assigned_at_ = first_cycle;
   }
   constants_ = constants;
