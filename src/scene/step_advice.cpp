@@ -31,16 +31,17 @@ std::string time_step_advice(const Scene& scene) {
       clamped = clamped || std::any_of(set.begin(), set.end(), fixed);
     if (clamped) continue;
     const double tau = free_filament(o.params, env, scene.units).tau_free_s;
-    const FreeModeLimit limit = free_mode_limit(env.newton_iterations);
+    const FreeModeLimit limit = free_mode_limit(env.newton_iterations, env.implicitness);
     if (env.time_step <= tau / limit.steps) continue;
     return "time_step = " + number(env.time_step) + " s is " + two_digits(env.time_step / tau) +
            " first-mode times of the free filament '" + o.name + "' (" + two_digits(tau) +
            " s): its thermal bending is biased at such steps (docs/model.md, free filaments "
            "need shorter steps); " +
            two_digits(tau / limit.steps) + " s or less keeps its Lp within " + limit.within +
-           (env.newton_iterations == 0 ? " (or newton_iterations = 1 up to " +
-                                             two_digits(tau / free_mode_limit(1).steps) + " s)"
-                                       : std::string());
+           (env.newton_iterations == 0
+                ? " (or newton_iterations = 1 up to " +
+                      two_digits(tau / free_mode_limit(1, env.implicitness).steps) + " s)"
+                : std::string());
   }
   return "";
 }

@@ -342,6 +342,13 @@ TEST(Scene, AnOverdampedStepTooLongForAFreeFilamentIsSaid) {
   };
   EXPECT_EQ(time_step_advice(parse_scene(with_newton(tau / 3), "e.toml")), "");
   EXPECT_NE(time_step_advice(parse_scene(with_newton(tau / 1.5), "f.toml")), "");
+  // At implicitness 0.55 with an iteration, up to one first-mode time.
+  const auto at_055 = [&](double time_step) {
+    std::string text = with_newton(time_step);
+    return text.insert(text.find("[[object]]"), "implicitness = 0.55\n");
+  };
+  EXPECT_EQ(time_step_advice(parse_scene(at_055(tau / 1.1), "g.toml")), "");
+  EXPECT_NE(time_step_advice(parse_scene(at_055(tau * 1.1), "h.toml")), "");
 }
 
 }  // namespace
