@@ -90,7 +90,7 @@ struct Batch {
   // (calm), so that its member's next step may start from it (OverdampedStep::Impl::step).
   bool factored = false;
   double factored_time_step = 0, factored_viscosity = 0;
-  std::vector<std::uint8_t> calm, reuse;
+  std::vector<std::uint8_t> calm;
   std::vector<double> kept;  // the step from the kept factorisation, where lanes differ
   // Per link of the shape: where its blocks lie (ab: the stored one of (a, b), (b, a) where
   // symmetric); per link and lane, what the springs' kernel reads (overdamped_lanes.h).
@@ -389,31 +389,25 @@ struct OverdampedStep::Impl {
     const bool kept = k.newton_iterations > 0 && batch.factored &&
                       batch.factored_time_step == k.time_step &&
                       batch.factored_viscosity == k.viscosity;
-    std::uint32_t reusing = 0;
-    batch.reuse.assign(members, 0);
-    for (std::uint32_t lane = 0; kept && lane < members; ++lane)
-      reusing += batch.reuse[lane] = batch.calm[lane];
-    if (reusing > 0) {
+    std::uint32_t reusing = 0;  // the calm members, where the factor is kept
+    for (std::uint32_t lane = 0; kept && lane < members; ++lane) reusing += batch.calm[lane];
+    const bool mixed = reusing > 0 && reusing < members;
+    if (reusing > 0) {  // the kept factorisation's solve, before a new matrix takes its place
       assemble(batch, k, x, false);
-      batch.b0 = batch.b;
-      if (reusing < members) {
+      if (mixed) {
         batch.kept = batch.b;
         factor.solve(batch.kept);
       }
     }
     if (reusing < members) {
       assemble(batch, k, x, true);
-      if (k.newton_iterations > 0) batch.b0 = batch.b;
       factor.factorize();
     }
-    if (reusing == 0 || reusing == members) {
-      factor.solve(batch.b);
-    } else {
-      factor.solve(batch.b);
-      for (std::uint32_t lane = 0; lane < members; ++lane)
-        if (batch.reuse[lane])
-          for (std::size_t q = lane; q < batch.b.size(); q += W) batch.b[q] = batch.kept[q];
-    }
+    if (k.newton_iterations > 0) batch.b0 = batch.b;
+    factor.solve(batch.b);
+    for (std::uint32_t lane = 0; mixed && lane < members; ++lane)
+      if (batch.calm[lane])
+        for (std::size_t q = lane; q < batch.b.size(); q += W) batch.b[q] = batch.kept[q];
     for (std::uint32_t n = 0; n < k.newton_iterations; ++n) iterate(batch, k, x);
     batch.factored = k.newton_iterations > 0;
     batch.factored_time_step = k.time_step, batch.factored_viscosity = k.viscosity;
