@@ -56,10 +56,6 @@ struct SpringAdjacency {
     }
     return a;
   }
-
-  bool joined(std::uint32_t n, std::uint32_t m) const {
-    return tsg::joined(offset.data(), other.data(), n, m);
-  }
 };
 
 // The springs whose ends are both particles (the pairs a neighbour list may hold) as a CSR of

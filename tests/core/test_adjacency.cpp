@@ -21,10 +21,10 @@ TEST(SpringAdjacency, EachEndFeelsItsOwnConstant) {
   EXPECT_EQ(a.role[2], SpringRole::particle_anchor);
   EXPECT_FLOAT_EQ(a.rest[2], 1.5f);
   EXPECT_EQ(a.other[3], 1u);
-  EXPECT_TRUE(a.joined(2, 1));
-  EXPECT_TRUE(a.joined(1, 2));
-  EXPECT_FALSE(a.joined(0, 1));
-  EXPECT_FALSE(a.joined(3, 0));
+  EXPECT_TRUE(joined(a.offset.data(), a.other.data(), 2, 1));
+  EXPECT_TRUE(joined(a.offset.data(), a.other.data(), 1, 2));
+  EXPECT_FALSE(joined(a.offset.data(), a.other.data(), 0, 1));
+  EXPECT_FALSE(joined(a.offset.data(), a.other.data(), 3, 0));
 }
 
 // The neighbour list's exclusion scans only the springs between particles: node 0 an anchor.
