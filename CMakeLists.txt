@@ -5,6 +5,12 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Unity builds: each target's sources compiled in batches of 8, so that the heavy headers
+# (CLI11, nlohmann/json, Eigen, gemmi, gtest) are parsed and their inline code emitted once a
+# batch instead of once a file (measured: the release build 569 s -> about 305 s on 2 cores).
+# -DTSG_UNITY_BUILD=OFF compiles file by file (a change then recompiles one file, not its batch).
+option(TSG_UNITY_BUILD "Compile each target's sources in batches (faster whole builds)" ON)
+set(CMAKE_UNITY_BUILD ${TSG_UNITY_BUILD})
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()

@@ -117,6 +117,9 @@ add_library(tsg_scene
   scene/toml_table.cpp)
 target_link_libraries(tsg_scene PUBLIC tsg_model tsg_core tsg_interact tsg_io PRIVATE tsg_measure tsg_molecule
                       tomlplusplus::tomlplusplus)
+# ParsedScene::Parts holds types of scene.cpp's anonymous namespace: compiled as an included
+# file in a unity batch, GCC would warn (-Wsubobject-linkage), so it is compiled alone.
+set_source_files_properties(scene/scene.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 add_library(tsg_measure
   measure/baseline.cpp

@@ -15,7 +15,7 @@ namespace tsg {
 namespace {
 
 std::atomic<bool> stop_serving{false};
-void on_interrupt(int) { stop_serving = true; }
+void stop_on_signal(int) { stop_serving = true; }
 
 // 128 random bits as hex, for a server reachable from other machines.
 std::string random_token() {
@@ -95,8 +95,8 @@ void add_serve_command(CLI::App& app) {
     }
     const Scene scene = load_scene(o->scene, terminal_progress());
     stop_serving = false;
-    auto* previous_int = std::signal(SIGINT, on_interrupt);
-    auto* previous_term = std::signal(SIGTERM, on_interrupt);
+    auto* previous_int = std::signal(SIGINT, stop_on_signal);
+    auto* previous_term = std::signal(SIGTERM, stop_on_signal);
     const ServeReport r = serve(
         scene, o->serve,
         [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }, stop_serving,
