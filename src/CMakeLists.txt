@@ -61,7 +61,6 @@ if(TSG_HAVE_LAMMPS)
   add_library(tsg_lammps STATIC
     backends/lammps/bond_tsg_spring.cpp
     backends/lammps/collective.cpp
-    backends/lammps/fix_tsg_springs.cpp
     backends/lammps/fix_tsg_update.cpp
     backends/lammps/instance.cpp
     backends/lammps/lammps_backend.cpp

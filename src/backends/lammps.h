@@ -1,8 +1,8 @@
 // The lammps backend: the same System run by LAMMPS (its library interface, one instance per
 // backend on an MPI communicator), which decomposes space over MPI ranks and machines
-// (docs/mpi.md). Particles and anchors are atom types, springs bonds (bond style tsg/spring and
-// fix tsg/springs), contacts pair style tsg/contact, the update fix tsg/update
-// (backends/lammps/). Built when CMake finds LAMMPS and MPI (TSG_HAVE_LAMMPS).
+// (docs/mpi.md). Particles and anchors are atom types, springs bonds (bond style tsg/spring,
+// each end pulled with its own constant), contacts pair style tsg/contact, the update fix
+// tsg/update (backends/lammps/). Built when CMake finds LAMMPS and MPI (TSG_HAVE_LAMMPS).
 #pragma once
 
 #include <memory>

@@ -22,6 +22,21 @@ TSG_HD Vec3<R> spring_force(Vec3<R> xi, Vec3<R> xj, R rest, R k) {
   return choose(len == R(0), Vec3<R>{}, d * (k * (len - rest) / len));
 }
 
+// Both ends of one spring at once, whose end a pulls with k_a and end b with k_b (the thesis's
+// k_ap != k_pa): `on_a` is spring_force(xa, xb, rest, k_a) and `on_b` spring_force(xb, xa, rest,
+// k_b), bit for bit (xa - xb is -(xb - xa) exactly, and its length the same), with one length.
+template <class R>
+struct SpringEnds {
+  Vec3<R> on_a, on_b;
+};
+template <class R>
+TSG_HD SpringEnds<R> spring_forces(Vec3<R> xa, Vec3<R> xb, R rest, R k_a, R k_b) {
+  const Vec3<R> d = xb - xa;
+  const R len = norm(d);
+  if (len == R(0)) return {};
+  return {d * (k_a * (len - rest) / len), -(d * (k_b * (len - rest) / len))};
+}
+
 // Repulsive Lennard-Jones (the attractive part removed, WCA form), scaled so that it acts only
 // while the particles overlap (r < R = r_i + r_j) and its stiffness at first touch is
 // `strength`:  F(r) = strength R^2 / (6 r) * q (q - 1),  q = (R/r)^6.

@@ -70,6 +70,19 @@ TEST(SpringForce, HookeAlongTheLine) {
   EXPECT_EQ(spring_force(Vec3d{1, 1, 1}, Vec3d{1, 1, 1}, 1.0, 0.5), Vec3d{});
 }
 
+// One spring's two ends at once are each end's spring_force, bit for bit, at k_a != k_b.
+TEST(SpringForce, BothEndsAtOnceAreEachEndsForce) {
+  const Vec3d xa{0.3, -1.7, 2.25}, xb{1.9, 0.4, -0.6};
+  for (double rest : {0.0, 1.0, 3.7, 9.0}) {
+    const SpringEnds<double> f = spring_forces(xa, xb, rest, 0.37, 1.9);
+    EXPECT_EQ(f.on_a, spring_force(xa, xb, rest, 0.37)) << rest;
+    EXPECT_EQ(f.on_b, spring_force(xb, xa, rest, 1.9)) << rest;
+  }
+  const SpringEnds<double> none = spring_forces(xa, xa, 1.0, 0.5, 2.0);
+  EXPECT_EQ(none.on_a, Vec3d{});
+  EXPECT_EQ(none.on_b, Vec3d{});
+}
+
 // The kick variance makes the damped recursion V = a^2 (V + s^2) stationary at V = kT.
 TEST(Brownian, HalfWidthGivesStationaryVarianceKT) {
   for (double drag : {0.01, 0.05, 0.3, 0.9}) {

@@ -1,8 +1,8 @@
-// Bond style tsg/spring: the symmetric part of every spring, a harmonic (Hooke) bond of constant
-// (k_a + k_b) / 2 (core/physics.h's spring_force, equal and opposite on the two ends). Bond type
-// t is a kind of spring (spring_types.h), whose rest length and constants change in place.
-// fix tsg/springs adds the non-reciprocal rest. Needs `newton off` (each rank adds the force on
-// its own atoms).
+// Bond style tsg/spring: every spring as a bond of its kind's type t (spring_types.h), whose
+// rest length and constants change in place. A spring pulls its end of lower node id with k_low
+// and the other with k_high (the thesis's k_ap != k_pa: the two ends' forces are not equal and
+// opposite), both from one length (core/physics.h's spring_forces). Needs `newton off` (each
+// rank adds the force on its own atoms; a bond with a ghost end is listed on both ranks).
 #pragma once
 
 #include <vector>
@@ -26,10 +26,11 @@ class BondTsgSpring final : public LAMMPS_NS::Bond {
   double equilibrium_distance(int type) override;
   void write_restart(FILE*) override {}
   void read_restart(FILE*) override {}
+  // LAMMPS's per-bond queries (compute bond/local): a reciprocal spring of the mean constant.
   double single(int type, double rsq, int i, int j, double& fforce) override;
 
  private:
-  std::vector<double> rest_, k_;  // per bond type - 1
+  std::vector<double> rest_, k_low_, k_high_;  // per bond type - 1
   bool enabled_ = true;
 };
 

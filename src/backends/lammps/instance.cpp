@@ -9,7 +9,6 @@
 
 #include "atom.h"
 #include "backends/lammps/bond_tsg_spring.h"
-#include "backends/lammps/fix_tsg_springs.h"
 #include "backends/lammps/fix_tsg_update.h"
 #include "backends/lammps/screen.h"
 #include "force.h"
@@ -33,7 +32,6 @@ LAMMPS_NS::Pair* make_contact_pair(LAMMPS* lmp) { return new PairTsgContact(lmp)
 LAMMPS_NS::Bond* make_spring_bond(LAMMPS* lmp) { return new BondTsgSpring(lmp); }
 
 void register_styles(LAMMPS* lmp) {
-  (*lmp->modify->fix_map)["tsg/springs"] = &make_fix<FixTsgSprings>;
   (*lmp->modify->fix_map)["tsg/update"] = &make_fix<FixTsgUpdate>;
   (*lmp->force->pair_map)["tsg/contact"] = &make_contact_pair;
   (*lmp->force->bond_map)["tsg/spring"] = &make_spring_bond;
@@ -92,12 +90,8 @@ void Instance::load(const LoadData& d) {
     bond_->set_classes(d.spring_classes);
     command("bond_coeff *");
   }
-  command("fix tsg_springs all tsg/springs");
   command("fix tsg_update all tsg/update");
-  springs_fix_ = static_cast<FixTsgSprings*>(
-      lmp_->modify->fix[lmp_->modify->find_fix("tsg_springs")]);
   update_fix_ = static_cast<FixTsgUpdate*>(lmp_->modify->fix[lmp_->modify->find_fix("tsg_update")]);
-  springs_fix_->set_classes(d.spring_classes);
   update_fix_->set_fixed(d.classes, d.fixed_nodes);
   command("thermo_style custom step");
   command("thermo 0");
@@ -105,7 +99,7 @@ void Instance::load(const LoadData& d) {
             {"springs (bond tsg/spring)"},
             {"neighbour lists"},
             {"communication"},
-            {"update and non-reciprocal springs (fixes)"}};
+            {"update (fix tsg/update)"}};
 }
 
 void Instance::load_step(const StepData& d) { update_fix_->load_step(d.springs, d.drag_length); }
@@ -128,7 +122,6 @@ void Instance::move_fixed(const std::vector<KinematicMove>& moves) {
 }
 
 void Instance::update_springs(const SpringTypesUpdate& u) {
-  springs_fix_->set_classes(u.classes);
   if (bond_) bond_->set_classes(u.classes);
   if (!u.step_springs.empty()) update_fix_->update_springs(u.step_springs);
   retype(u.retypes);
@@ -174,7 +167,6 @@ RunResult Instance::run(const RunRequest& r) {
   ran_ = true;
   pair_->set_environment(r.collision_strength, r.contact_force_cap);
   // The overdamped step sums the springs itself: their styles are off then.
-  springs_fix_->set_enabled(!r.overdamped);
   if (bond_) bond_->set_enabled(!r.overdamped);
   update_fix_->start(r.constants, r.first_cycle, r.overdamped ? &r.step : nullptr);
   const LAMMPS_NS::bigint first_step = lmp_->update->ntimestep;

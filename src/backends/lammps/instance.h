@@ -17,7 +17,6 @@ class LAMMPS;
 namespace tsg::lammps {
 
 class BondTsgSpring;
-class FixTsgSprings;
 class FixTsgUpdate;
 
 struct RunResult {
@@ -57,7 +56,6 @@ class Instance {
   LAMMPS_NS::LAMMPS* lmp_ = nullptr;
   PairTsgContact* pair_ = nullptr;
   BondTsgSpring* bond_ = nullptr;
-  FixTsgSprings* springs_fix_ = nullptr;
   FixTsgUpdate* update_fix_ = nullptr;
   std::uint64_t nodes_ = 0;
   bool exclude_bonded_ = true;
