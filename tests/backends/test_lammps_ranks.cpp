@@ -4,7 +4,10 @@
 // reference, reactions). Alone it skips.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 
 #include "backends/overdamped_scene.h"
 #include "backends/random_scene.h"
@@ -135,6 +138,37 @@ TEST(LammpsSprings, LiveChangesOfSharedKindsActAsOnTheReference) {
     dx = std::max(dx, norm(a.position[i] - b.position[i]));
   EXPECT_LT(dx, 1e-9);
   std::printf("[ lammps live spring changes ] position %.3g against the reference\n", dx);
+}
+
+// The process's resident bytes (Linux: /proc/self/statm).
+double resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  unsigned long size = 0, resident = 0;
+  const bool read = f && std::fscanf(f, "%lu %lu", &size, &resident) == 2;
+  if (f) std::fclose(f);
+  return read ? double(resident) * double(sysconf(_SC_PAGESIZE)) : 0;
+}
+
+// A sparse system keeps about one of LAMMPS's sorting bins a node: two chains of 10 particles
+// 300 diameters apart span a box of 3.0e7 cubic diameters (the ghost cut-off of 2.45 around
+// them), which LAMMPS's default sorting bins (half the lists' bins: 0.9 diameters) would cut
+// into 4.2e7 bins, an int each: 167 MB, written at the first run's sort. Its neighbour bins
+// (1.8 diameters: 5.2e6 bins, 21 MB), MPI and the instance itself stay under the bound of
+// 100 MB (measured: 36.5 MB; with the default sorting bins, 196 MB).
+TEST(LammpsMemory, ASparseSystemKeepsAboutOneSortingBinANode) {
+  System s;
+  for (double corner : {0.0, 300.0})
+    for (int i = 0; i < 10; ++i) {
+      s.nodes.add(NodeKind::particle, {corner + 1.1 * i, corner, corner}, 0.5);
+      if (i > 0) s.add_spring(s.nodes.size() - 2, s.nodes.size() - 1, 0.1);
+    }
+  const double before = resident_bytes();
+  ASSERT_GT(before, 0) << "no /proc/self/statm";
+  Simulation sim(s, make_lammps_backend(lammps_skin), Environment{});
+  sim.run(10);
+  const double grown = resident_bytes() - before;
+  EXPECT_LT(grown, 100e6) << "LAMMPS's sorting bins of the whole box?";
+  std::printf("[ lammps sparse system ] resident memory grew by %.1f MB\n", grown / 1e6);
 }
 #endif
 

@@ -45,6 +45,7 @@ struct LoadData {
   std::vector<std::uint32_t> fixed_nodes;   // increasing: a fixed node's reaction slot
   double ghost_cutoff = 0;
   double list_bin = 0;  // the neighbour lists' bins: the largest contact's list cut-off
+  double sort_bin = 0;  // the bins LAMMPS sorts the atoms by every 1000 steps
   std::uint64_t nodes = 0;
 };
 

@@ -66,8 +66,8 @@ void Instance::load(const LoadData& d) {
   ran_ = false;
   command("units lj");
   command("atom_style bond");
-  // Atoms sorted by space every 1000 steps, in bins of half the lists' (LAMMPS's default).
-  command("atom_modify map yes sort 1000 " + number17(0.5 * d.list_bin));
+  // Atoms sorted by space every 1000 steps (lammps_backend.cpp: sort_bin).
+  command("atom_modify map yes sort 1000 " + number17(d.sort_bin));
   command("boundary m m m");
   command("newton off");  // every style adds forces to the atoms its rank owns
   command("comm_modify cutoff " + number17(d.ghost_cutoff));

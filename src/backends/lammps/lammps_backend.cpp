@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -54,20 +55,40 @@ double ghost_cutoff(const System& s, double skin) {
   return 1.5 * longest + skin;
 }
 
+// The box around the nodes.
+struct Bounds {
+  Vec3d lo{-1, -1, -1}, hi{1, 1, 1};
+};
+
+Bounds bounds(const Nodes& n) {
+  Bounds b;
+  if (n.size() > 0) b.lo = b.hi = n.position[0];
+  for (const Vec3d& x : n.position) {
+    b.lo = {std::min(b.lo.x, x.x), std::min(b.lo.y, x.y), std::min(b.lo.z, x.z)};
+    b.hi = {std::max(b.hi.x, x.x), std::max(b.hi.y, x.y), std::max(b.hi.z, x.z)};
+  }
+  return b;
+}
+
+// The bins LAMMPS sorts its atoms by (for the memory order of its loops): half the lists' bins
+// (its default) where the nodes are dense, else about one node a bin. LAMMPS keeps an int per
+// sorting bin of its subdomain: at the default, the 10^6-node swarm (a node per 189 cubic
+// diameters) took 1.5 GB of them, about 690 bins a node.
+double sort_bin(const Nodes& n, const Bounds& box, double margin, double list_bin) {
+  const Vec3d edge = box.hi - box.lo + Vec3d{2 * margin, 2 * margin, 2 * margin};
+  const double per_node = edge.x * edge.y * edge.z / double(std::max<std::size_t>(n.size(), 1));
+  return std::max(0.5 * list_bin, std::cbrt(per_node));
+}
+
 // The system as a LAMMPS data file (atom_style bond): atom id = node + 1, bond id = spring + 1,
 // bond type its kind's (the constants are set in the styles). Positions and velocities in
 // %.17g, which reads back exactly.
 void write_data(const std::string& path, const System& s, const AtomTypes& types,
-                const lammps::SpringTypes& springs, double margin) {
+                const lammps::SpringTypes& springs, const Bounds& box, double margin) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("lammps backend: cannot write " + path);
   const Nodes& n = s.nodes;
-  Vec3d lo{-1, -1, -1}, hi{1, 1, 1};
-  if (n.size() > 0) lo = hi = n.position[0];
-  for (const Vec3d& x : n.position) {
-    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
-    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
-  }
+  const Vec3d lo = box.lo, hi = box.hi;
   std::fprintf(f, "tsg system\n\n%zu atoms\n%zu bonds\n%zu atom types\n%zu bond types\n\n",
                n.size(), s.springs.size(), types.classes.size(), springs.classes().size());
   std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nMasses\n\n",
@@ -141,9 +162,11 @@ class LammpsBackend final : public Backend {
     double largest = 0;
     for (const lammps::AtomClass& c : types.classes) largest = std::max(largest, c.radius);
     d.list_bin = std::max(2 * largest + skin_, 1.0);
+    const Bounds box = bounds(system.nodes);
+    d.sort_bin = sort_bin(system.nodes, box, d.ghost_cutoff, d.list_bin);
     if (rank_ == 0) {
       d.data_file = temporary_data_file();
-      write_data(d.data_file, system, types, *spring_types_, d.ghost_cutoff);
+      write_data(d.data_file, system, types, *spring_types_, box, d.ghost_cutoff);
     }
     tell(Call::load);
     lammps::share(d, comm_);
