@@ -70,6 +70,29 @@ TEST(SpringTypes, SpringsThatChangeApartFromTheirKindMoveToATypeOfTheirOwn) {
   EXPECT_TRUE(t.update(springs).retypes.empty());
 }
 
+// The springs made again from their ends and types (the overdamped step's, on lammps) are the
+// springs given, at load and after a change that moves some to new types, those seen from their
+// higher end included.
+TEST(SpringTypes, GiveBackTheSpringsTheyHold) {
+  const auto same = [](const std::vector<Spring>& a, const std::vector<Spring>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t s = 0; s < a.size(); ++s)
+      if (a[s].a != b[s].a || a[s].b != b[s].b || a[s].rest != b[s].rest || a[s].k_a != b[s].k_a ||
+          a[s].k_b != b[s].k_b)
+        return false;
+    return true;
+  };
+  std::vector<Spring> springs = two_kinds();
+  springs.push_back({31, 30, 1.0, 0.1, 0.5});
+  SpringTypes t(springs);
+  EXPECT_TRUE(same(t.springs(), springs));
+  springs[1].rest = 1.5;
+  springs[5].k_a = 0.9;  // seen from its higher end (21 -> 11)
+  for (std::size_t s = 0; s < 3; ++s) springs[s].k_b = 0.2;
+  t.update(springs);
+  EXPECT_TRUE(same(t.springs(), springs));
+}
+
 TEST(SpringTypes, MoreKindsThanDeclaredAreRefusedAndChangeNothing) {
   std::vector<Spring> springs;
   for (std::uint32_t i = 0; i < 5000; ++i) springs.push_back({i, i + 1, 1.0, 0.2, 0.2});

@@ -1,7 +1,7 @@
 // The lammps backend (backends/lammps.h): rank 0 writes the System as a LAMMPS data file, and
 // every rank's Instance reads its share of it and runs it; the calls go to the other ranks as
-// backends/lammps/collective.h says. Rank 0 keeps each spring's bond type (spring_types.h) and,
-// for the overdamped step's first run, the springs and drag lengths.
+// backends/lammps/collective.h says. Rank 0 keeps each spring's ends and bond type
+// (spring_types.h) and each node's drag length: the overdamped step's data, made at its first run.
 #include <mpi.h>
 #include <unistd.h>
 
@@ -173,7 +173,7 @@ class LammpsBackend final : public Backend {
     instance_.load(d);
     units_ = system.units;
     reactions_.assign(d.fixed_nodes.size(), {});
-    step_ = {system.springs, system.nodes.drag_length};
+    drag_length_ = system.nodes.drag_length;
     step_loaded_ = false;
   }
 
@@ -201,7 +201,6 @@ class LammpsBackend final : public Backend {
 
   void update_springs(const std::vector<Spring>& springs) override {
     lammps::SpringTypesUpdate u = spring_types_->update(springs);
-    step_.springs = springs;
     if (step_loaded_) u.step_springs = springs;
     tell(Call::update_springs);
     lammps::share(u, comm_);
@@ -215,9 +214,10 @@ class LammpsBackend final : public Backend {
     r.overdamped = env.overdamped();
     if (r.overdamped) r.step = overdamped_constants(env, units_);
     if (r.overdamped && !step_loaded_) {
+      lammps::StepData step{spring_types_->springs(), drag_length_};
       tell(Call::load_step);
-      lammps::share(step_, comm_);
-      instance_.load_step(step_);
+      lammps::share(step, comm_);
+      instance_.load_step(step);
       step_loaded_ = true;
     }
     r.collision_strength = env.collision_strength;
@@ -250,7 +250,7 @@ class LammpsBackend final : public Backend {
   std::vector<Vec3d> reactions_;
   Units units_;  // of the loaded system: the overdamped dynamics' constants
   std::unique_ptr<lammps::SpringTypes> spring_types_;
-  lammps::StepData step_;  // sent to the ranks before the first overdamped run
+  std::vector<double> drag_length_;  // with the springs, sent before the first overdamped run
   bool step_loaded_ = false;
 };
 

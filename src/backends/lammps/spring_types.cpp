@@ -23,7 +23,9 @@ SpringClass spring_class(const Spring& s) {
 SpringTypes::SpringTypes(const std::vector<Spring>& springs) {
   std::map<Key, std::int32_t> by_key;
   type_.reserve(springs.size());
+  ends_.reserve(2 * springs.size());
   for (const Spring& s : springs) {
+    ends_.insert(ends_.end(), {s.a, s.b});
     const SpringClass c = spring_class(s);
     const auto [it, added] = by_key.try_emplace(key(c), std::int32_t(classes_.size()) + 1);
     if (added) classes_.push_back(c);
@@ -32,6 +34,17 @@ SpringTypes::SpringTypes(const std::vector<Spring>& springs) {
   used_ = classes_.size();
   const std::size_t capacity = std::min(springs.size(), used_ + std::max<std::size_t>(used_, 4096));
   classes_.resize(std::max(capacity, used_));
+}
+
+std::vector<Spring> SpringTypes::springs() const {
+  std::vector<Spring> out(type_.size());
+  for (std::size_t s = 0; s < out.size(); ++s) {
+    const SpringClass& c = classes_[std::size_t(type_[s] - 1)];
+    const std::uint32_t a = ends_[2 * s], b = ends_[2 * s + 1];
+    out[s] = a < b ? Spring{a, b, c.rest, c.k_low, c.k_high}
+                   : Spring{a, b, c.rest, c.k_high, c.k_low};
+  }
+  return out;
 }
 
 SpringTypesUpdate SpringTypes::update(const std::vector<Spring>& springs) {

@@ -40,6 +40,9 @@ class SpringTypes {
 
   const std::vector<SpringClass>& classes() const { return classes_; }  // `capacity` entries
   std::int32_t type_of(std::size_t spring) const { return type_[spring]; }
+  // Every spring again, from its ends and its type (roles generic): what the overdamped step
+  // needs, kept in 12 bytes a spring instead of a copy of the springs.
+  std::vector<Spring> springs() const;
 
   // The same springs with new rest lengths or constants; throws ParameterError (and changes
   // nothing) where they need more types than were declared at load.
@@ -47,8 +50,9 @@ class SpringTypes {
 
  private:
   std::vector<SpringClass> classes_;
-  std::vector<std::int32_t> type_;  // per spring, 1-based
-  std::size_t used_ = 0;            // types 1 .. used_ hold springs
+  std::vector<std::int32_t> type_;   // per spring, 1-based
+  std::vector<std::uint32_t> ends_;  // per spring: a, b
+  std::size_t used_ = 0;             // types 1 .. used_ hold springs
 };
 
 }  // namespace tsg::lammps
