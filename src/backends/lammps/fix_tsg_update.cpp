@@ -48,17 +48,23 @@ void FixTsgUpdate::load_step(const std::vector<Spring>& springs,
   for (std::uint32_t node : fixed_nodes_) fixed[node] = 1;
   step_ = std::make_unique<OverdampedStep>();
   step_->load(springs, fixed, drag_length);
-  springs_ = springs;
+  keep_fixed_springs(springs);
   owner_.clear();  // assigned at the first overdamped run
   all_x_.assign(fixed.size(), {});
   all_f_.assign(fixed.size(), {});
   all_dx_.assign(fixed.size(), {});
 }
 
+void FixTsgUpdate::keep_fixed_springs(const std::vector<Spring>& springs) {
+  fixed_springs_.clear();
+  for (const Spring& sp : springs)
+    if (slot(sp.a) != not_fixed || slot(sp.b) != not_fixed) fixed_springs_.push_back(sp);
+}
+
 void FixTsgUpdate::update_springs(const std::vector<Spring>& springs) {
   if (!step_) return;
   step_->update_springs(springs);
-  springs_ = springs;
+  keep_fixed_springs(springs);
   if (!owner_.empty()) assign_components();
 }
 
@@ -86,9 +92,8 @@ void FixTsgUpdate::assign_components() {
   // A spring with a fixed end: summed by the rank of its free end's component, or by rank 0
   // when both ends are fixed.
   reaction_springs_.clear();
-  for (const Spring& sp : springs_) {
+  for (const Spring& sp : fixed_springs_) {
     const bool fa = slot(sp.a) != not_fixed, fb = slot(sp.b) != not_fixed;
-    if (!fa && !fb) continue;
     const int by = fa && fb ? 0 : owner_[component[fa ? sp.b : sp.a]];
     if (by == rank) reaction_springs_.push_back(sp);
   }

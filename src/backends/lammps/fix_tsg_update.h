@@ -55,6 +55,7 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   // overdamped runs as start() says and after a change of springs); and the springs whose
   // forces on fixed nodes this rank sums.
   void assign_components();
+  void keep_fixed_springs(const std::vector<Spring>& springs);  // into fixed_springs_
   // One overdamped step of this rank's atoms; returns its first bad node.
   std::uint32_t overdamped_step(std::uint64_t cycle);
 
@@ -77,9 +78,9 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   bool overdamped_ = false;
   OverdampedConstants step_constants_;
   std::unique_ptr<OverdampedStep> step_;
-  std::vector<Spring> springs_;
+  std::vector<Spring> fixed_springs_;  // those with a fixed end (the step holds them all)
   // At a 0.1 ms step, a thousand cycles let a 2.4 um microtubule in 0.1 Pa s diffuse about 70
-  // nm (3 diameters): little beside a rank's subdomain, and reassigning scans every spring.
+  // nm (3 diameters): little beside a rank's subdomain, and reassigning scans every node.
   static constexpr std::uint64_t reassign_every = 1000;
   std::uint64_t assigned_at_ = 0;  // the first cycle of the run that last assigned them
   std::vector<int> owner_;
