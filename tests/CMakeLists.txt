@@ -38,6 +38,7 @@ tsg_test(tsg_core_tests
   core/test_cell_grid.cpp
   core/test_philox.cpp
   core/test_physics.cpp
+  core/test_simulation.cpp
   core/test_skin_tuner.cpp
   core/test_validation.cpp)
 

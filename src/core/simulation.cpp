@@ -8,12 +8,27 @@
 namespace tsg {
 
 Simulation::Simulation(System system, std::unique_ptr<Backend> backend, Environment env)
-    : system_(std::move(system)), backend_(std::move(backend)), env_(env) {
-  validate(system_);
+    : Simulation(std::cref(system), std::move(backend), env) {
+  owned_ = std::make_unique<System>(std::move(system));
+  system_ = owned_.get();
+}
+
+Simulation::Simulation(std::reference_wrapper<const System> system,
+                       std::unique_ptr<Backend> backend, Environment env)
+    : system_(&system.get()), backend_(std::move(backend)), env_(env) {
+  validate(*system_);
   validate(env_);
-  backend_->load(system_);
-  for (std::uint32_t i = 0; i < system_.nodes.size(); ++i)
-    if (system_.nodes.fixed[i]) fixed_nodes_.push_back(i);
+  backend_->load(*system_);
+  for (std::uint32_t i = 0; i < system_->nodes.size(); ++i)
+    if (system_->nodes.fixed[i]) fixed_nodes_.push_back(i);
+}
+
+System& Simulation::own_system() {
+  if (!owned_) {
+    owned_ = std::make_unique<System>(*system_);
+    system_ = owned_.get();
+  }
+  return *owned_;
 }
 
 void Simulation::set_environment(const Environment& env) {
@@ -22,16 +37,16 @@ void Simulation::set_environment(const Environment& env) {
 }
 
 void Simulation::check_node(std::uint32_t node) const {
-  if (node >= system_.nodes.size())
+  if (node >= system_->nodes.size())
     throw ParameterError("node " + std::to_string(node) + " does not exist (" +
-                         std::to_string(system_.nodes.size()) + " nodes)");
+                         std::to_string(system_->nodes.size()) + " nodes)");
 }
 
 void Simulation::set_force(std::uint32_t node, Vec3d force) {
   check_node(node);
   if (!is_finite(force))
     throw ParameterError("force on node " + std::to_string(node) + " must be finite");
-  if (external_.force.empty()) external_.force.assign(system_.nodes.size(), {});
+  if (external_.force.empty()) external_.force.assign(system_->nodes.size(), {});
   external_.force[node] = force;
   external_dirty_ = true;
 }
@@ -81,16 +96,17 @@ void Simulation::remove_trap(std::size_t trap) {
 }
 
 void Simulation::set_rest_lengths(std::size_t first, const std::vector<double>& rest) {
-  if (first > system_.springs.size() || rest.size() > system_.springs.size() - first)
+  if (first > system_->springs.size() || rest.size() > system_->springs.size() - first)
     throw ParameterError("rest lengths for springs " + std::to_string(first) + " to " +
                          std::to_string(first + rest.size()) + ": only " +
-                         std::to_string(system_.springs.size()) + " springs");
+                         std::to_string(system_->springs.size()) + " springs");
   for (std::size_t i = 0; i < rest.size(); ++i)
     if (!std::isfinite(rest[i]) || rest[i] < 0)
       throw ParameterError("rest length of spring " + std::to_string(first + i) +
                            " must be finite and >= 0, got " + number(rest[i]));
-  for (std::size_t i = 0; i < rest.size(); ++i) system_.springs[first + i].rest = rest[i];
-  backend_->update_springs(system_.springs);
+  std::vector<Spring>& springs = own_system().springs;
+  for (std::size_t i = 0; i < rest.size(); ++i) springs[first + i].rest = rest[i];
+  backend_->update_springs(springs);
 }
 
 std::size_t Simulation::set_spring_constants(std::uint32_t object, SpringRole role, double k) {
@@ -109,24 +125,28 @@ std::size_t Simulation::set_spring_constants(const std::vector<std::uint32_t>& o
     chosen_object[o] = 1;
   }
   for (SpringRole r : roles) chosen_role[std::size_t(r)] = 1;
-  const std::vector<std::uint32_t>& owner = system_.nodes.object;
+  const std::vector<std::uint32_t>& owner = system_->nodes.object;
   const auto takes = [&](std::uint32_t node, SpringRole role) {
     return chosen_role[std::size_t(role)] && owner[node] < chosen_object.size() &&
            chosen_object[owner[node]];
   };
   std::size_t changed = 0;
-  for (Spring& s : system_.springs) {
-    if (takes(s.a, s.role_a)) s.k_a = k, ++changed;
-    if (takes(s.b, s.role_b)) s.k_b = k, ++changed;
+  for (std::size_t i = 0; i < system_->springs.size(); ++i) {
+    const Spring& s = system_->springs[i];
+    const bool a = takes(s.a, s.role_a), b = takes(s.b, s.role_b);
+    if (!a && !b) continue;
+    Spring& changing = own_system().springs[i];
+    if (a) changing.k_a = k, ++changed;
+    if (b) changing.k_b = k, ++changed;
   }
-  if (changed) backend_->update_springs(system_.springs);
+  if (changed) backend_->update_springs(system_->springs);
   return changed;
 }
 
 void Simulation::move_fixed(const std::vector<KinematicMove>& moves) {
   for (const KinematicMove& m : moves) {
     check_node(m.node);
-    if (!system_.nodes.fixed[m.node])
+    if (!system_->nodes.fixed[m.node])
       throw ParameterError("node " + std::to_string(m.node) +
                            " is not fixed: only fixed (kinematic) nodes can be moved");
     if (!is_finite(m.position) || !is_finite(m.velocity))

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -22,8 +23,14 @@ class Simulation {
  public:
   // Validates the system and the environment (ParameterError) and loads the backend.
   Simulation(System system, std::unique_ptr<Backend> backend, Environment env = {});
+  // The same with a system that outlives the simulation (a scene's): read where it is, not
+  // copied, until a spring changes (set_rest_lengths, set_spring_constants take a copy then).
+  // A 10^8-node scene's system is 36 GB: its run holds one copy, not two.
+  Simulation(std::reference_wrapper<const System> system, std::unique_ptr<Backend> backend,
+             Environment env = {});
 
-  const System& system() const { return system_; }
+  // As loaded, with the springs' changes since (the nodes' state is the backend's: state()).
+  const System& system() const { return *system_; }
   const Backend& backend() const { return *backend_; }
   const Environment& environment() const { return env_; }
   void set_environment(const Environment& env);  // validated; takes effect at the next cycle
@@ -76,8 +83,10 @@ class Simulation {
 
  private:
   void check_node(std::uint32_t node) const;
+  System& own_system();  // the system to change: a copy of a borrowed one, taken once
 
-  System system_;
+  std::unique_ptr<System> owned_;  // empty while the system is borrowed
+  const System* system_;
   std::unique_ptr<Backend> backend_;
   Environment env_;
   ExternalForces external_;

@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 
 namespace tsg {
 
 SceneRun::SceneRun(const Scene& scene, std::unique_ptr<Backend> backend, std::uint64_t first_cycle)
-    : scene_(scene), sim_(scene.system, std::move(backend), scene.environment) {
+    : scene_(scene), sim_(std::cref(scene.system), std::move(backend), scene.environment) {
   sim_.start_at(first_cycle);
   for (const ShapeTrigger& t : scene.triggers)  // in cycle order: the last one before wins
     if (t.cycle < first_cycle) tsg::set_shape(sim_, scene_, t.object, t.shape);
