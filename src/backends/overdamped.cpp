@@ -108,35 +108,61 @@ std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t i) {
 
 }  // namespace
 
+std::vector<std::uint32_t> spring_networks(
+    const std::vector<std::uint8_t>& fixed, const std::vector<double>& drag_length,
+    std::size_t springs,
+    const std::function<std::pair<std::uint32_t, std::uint32_t>(std::size_t)>& ends) {
+  const std::size_t n = fixed.size();
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  for (std::size_t s = 0; s < springs; ++s) {
+    const auto [a, b] = ends(s);
+    if (!fixed[a] && !fixed[b]) parent[find(parent, a)] = find(parent, b);
+  }
+  std::vector<std::uint32_t> of(n, no_component), index_of_root(n, no_component);
+  std::vector<std::uint8_t> dragged;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (fixed[i]) continue;
+    std::uint32_t& index = index_of_root[find(parent, i)];
+    if (index == no_component) {
+      index = std::uint32_t(dragged.size());
+      dragged.push_back(0);
+    }
+    of[i] = index;
+    dragged[index] = dragged[index] || drag_length[i] > 0;
+  }
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (of[i] != no_component && !dragged[of[i]])
+      throw ParameterError("overdamped dynamics: node " + std::to_string(i) +
+                           " and the nodes joined to it have no drag (drag length 0): "
+                           "nothing holds them in a liquid");
+  return of;
+}
+
 struct OverdampedStep::Impl {
   std::vector<Spring> springs;
   std::vector<double> drag_length;
   std::vector<std::uint8_t> fixed;
+  std::vector<std::uint32_t> ids;  // per node, its id in the whole system (empty: its index)
   std::vector<Component> components;
-  std::vector<std::uint32_t> component_of;  // per node; no_node for a fixed one
   bool analysed = false;
   std::vector<Batch> batches;
   bool grouped = false;
-  std::vector<std::uint8_t> grouped_for;  // the components solved when they were grouped
+
+  std::uint32_t id(std::uint32_t node) const { return ids.empty() ? node : ids[node]; }
 
   void analyse() {
+    const std::vector<std::uint32_t> component_of = spring_networks(
+        fixed, drag_length, springs.size(), [&](std::size_t s) {
+          return std::pair{springs[s].a, springs[s].b};
+        });
     const std::size_t n = fixed.size();
-    std::vector<std::uint32_t> parent(n);
-    std::iota(parent.begin(), parent.end(), 0u);
-    for (const Spring& s : springs)
-      if (!fixed[s.a] && !fixed[s.b]) parent[find(parent, s.a)] = find(parent, s.b);
-    std::vector<std::uint32_t> index_of_root(n, no_node), local(n, no_node);
-    component_of.assign(n, no_node);
+    std::vector<std::uint32_t> local(n, no_node);
     components.clear();
     for (std::uint32_t i = 0; i < n; ++i) {
       if (fixed[i]) continue;
-      const std::uint32_t r = find(parent, i);
-      if (index_of_root[r] == no_node) {
-        index_of_root[r] = std::uint32_t(components.size());
-        components.emplace_back();
-      }
-      Component& c = components[index_of_root[r]];
-      component_of[i] = index_of_root[r];
+      if (component_of[i] >= components.size()) components.resize(component_of[i] + 1);
+      Component& c = components[component_of[i]];
       local[i] = std::uint32_t(c.nodes.size());
       c.nodes.push_back(i);
     }
@@ -149,15 +175,7 @@ struct OverdampedStep::Impl {
       components[component_of[fixed[sp.a] ? sp.b : sp.a]].links.push_back(l);
     }
     for (Component& c : components) {
-      bool any = false;
-      for (std::uint32_t i : c.nodes) {
-        c.gamma.push_back(drag_length[i]);
-        any = any || drag_length[i] > 0;
-      }
-      if (!any)
-        throw ParameterError("overdamped dynamics: node " + std::to_string(c.nodes[0]) +
-                             " and the nodes joined to it have no drag (drag length 0): "
-                             "nothing holds them in a liquid");
+      for (std::uint32_t i : c.nodes) c.gamma.push_back(drag_length[i]);
       spanning_tree(c);
     }
     // The shapes: components of the same nodes' count and links (local ends) share a pattern.
@@ -243,13 +261,13 @@ struct OverdampedStep::Impl {
     c.changed = false;
   }
 
-  // The components to solve in batches of one shape and symmetry, in increasing order of
+  // The components in batches of one shape and symmetry, in increasing order of
   // component within each (so that a step does not depend on the threads); each batch's
   // pattern analysed, where its links' blocks lie found, and its lanes' springs read.
-  void group(const std::vector<std::uint8_t>* solve) {
+  void group() {
     std::map<std::pair<std::uint32_t, bool>, std::vector<std::uint32_t>> kinds;
     for (std::uint32_t p = 0; p < components.size(); ++p)
-      if (!solve || (*solve)[p]) kinds[{components[p].shape, components[p].symmetric}].push_back(p);
+      kinds[{components[p].shape, components[p].symmetric}].push_back(p);
     batches.clear();
     for (const auto& [kind, members] : kinds)
       for (std::size_t first = 0; first < members.size(); first += batch_lanes) {
@@ -276,7 +294,6 @@ struct OverdampedStep::Impl {
         }
         refresh(batch);
       }
-    grouped_for = solve ? *solve : std::vector<std::uint8_t>{};
     grouped = true;
   }
 
@@ -320,7 +337,7 @@ struct OverdampedStep::Impl {
         const double gamma = k.viscosity * c.gamma[l];
         Vec3d force = f[i];
         if (gamma > 0 && k.kT > 0)
-          force += gaussian3(random_words(k.seed, i, cycle, 1)) *
+          force += gaussian3(random_words(k.seed, id(i), cycle, 1)) *
                    std::sqrt(2 * k.kT * gamma / k.time_step);
         bl[lane] = force.x, bl[W + lane] = force.y, bl[2 * W + lane] = force.z;
       }
@@ -415,7 +432,7 @@ struct OverdampedStep::Impl {
     for (std::uint32_t lane = 0; lane < members; ++lane) {
       const Component& c = components[batch.members[lane]];
       if (factor.failed(lane) || !advance(c, batch.b, W, lane, x, dx))
-        bad = std::min(bad, c.nodes[0]);
+        bad = std::min(bad, id(c.nodes[0]));
     }
     return bad;
   }
@@ -501,24 +518,13 @@ void OverdampedStep::load(const System& system) {
 
 void OverdampedStep::load(const std::vector<Spring>& springs,
                           const std::vector<std::uint8_t>& fixed,
-                          const std::vector<double>& drag_length) {
+                          const std::vector<double>& drag_length, std::vector<std::uint32_t> ids) {
   impl_->springs = springs;
   impl_->drag_length = drag_length;
   impl_->fixed = fixed;
+  impl_->ids = std::move(ids);
   impl_->components.clear();
   impl_->analysed = false;
-}
-
-const std::vector<std::uint32_t>& OverdampedStep::component_of() {
-  if (!impl_->analysed) impl_->analyse();
-  return impl_->component_of;
-}
-
-std::vector<std::size_t> OverdampedStep::component_sizes() {
-  if (!impl_->analysed) impl_->analyse();
-  std::vector<std::size_t> sizes;
-  for (const Component& c : impl_->components) sizes.push_back(c.nodes.size());
-  return sizes;
 }
 
 void OverdampedStep::update_springs(const std::vector<Spring>& springs) {
@@ -530,14 +536,9 @@ void OverdampedStep::update_springs(const std::vector<Spring>& springs) {
   for (Component& c : impl_->components) c.changed = true;
 }
 
-void OverdampedStep::forget() {
-  for (Batch& batch : impl_->batches) batch.factored = false;
-}
-
 std::uint32_t OverdampedStep::step(const OverdampedConstants& c, std::uint64_t cycle,
                                    std::vector<Vec3d>& x, const std::vector<Vec3d>& f,
-                                   std::vector<Vec3d>& dx, int threads,
-                                   const std::vector<std::uint8_t>* solve) {
+                                   std::vector<Vec3d>& dx, int threads) {
   Impl& m = *impl_;
   if (!m.analysed) m.analyse();
   bool prepared = false;
@@ -546,8 +547,8 @@ std::uint32_t OverdampedStep::step(const OverdampedConstants& c, std::uint64_t c
       m.prepare(part, c.implicitness);
       prepared = true;
     }
-  if (!m.grouped || (solve ? *solve : std::vector<std::uint8_t>{}) != m.grouped_for)
-    m.group(solve);
+  if (!m.grouped)
+    m.group();
   else if (prepared)
     for (Batch& batch : m.batches) m.refresh(batch);
   std::vector<Batch>& batches = m.batches;

@@ -17,13 +17,24 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "core/cycle_constants.h"
 #include "core/system.h"
 
 namespace tsg {
+
+// Each node's spring network (a component: free nodes joined by springs, fixed nodes belong to
+// none), numbered in order of their lowest node; `ends(s)` gives spring s's two nodes. Throws
+// ParameterError for a network with no drag at all (nothing would hold it).
+constexpr std::uint32_t no_component = UINT32_MAX;
+std::vector<std::uint32_t> spring_networks(
+    const std::vector<std::uint8_t>& fixed, const std::vector<double>& drag_length,
+    std::size_t springs,
+    const std::function<std::pair<std::uint32_t, std::uint32_t>(std::size_t)>& ends);
 
 class OverdampedStep {
  public:
@@ -32,35 +43,24 @@ class OverdampedStep {
   OverdampedStep(OverdampedStep&&) noexcept;
   OverdampedStep& operator=(OverdampedStep&&) noexcept;
 
-  // The springs, nodes and drag of the system; throws ParameterError for a component with no
-  // drag at all (nothing would hold it). Components are found and analysed at the first step.
+  // The springs, nodes and drag of the system; throws ParameterError for a network with no drag
+  // (spring_networks). Networks are found and analysed at the first step. `ids`: each node's
+  // id in the whole system, for its thermal forces and in messages, where these nodes are a
+  // part of it (the lammps backend's ranks each hold the networks they solve); empty: its
+  // index. A network steps as it would in the whole system, bit for bit, as long as its nodes
+  // and springs keep their order.
   void load(const System& system);
   void load(const std::vector<Spring>& springs, const std::vector<std::uint8_t>& fixed,
-            const std::vector<double>& drag_length);
+            const std::vector<double>& drag_length, std::vector<std::uint32_t> ids = {});
   // New rest lengths and constants (same springs).
   void update_springs(const std::vector<Spring>& springs);
 
   // One step: x holds every node's position (free ones are advanced, fixed ones only read), f
   // the explicit forces on the free nodes; dx receives each free node's displacement. Returns
-  // the first node of a component whose solve failed or left it non-finite, else
-  // RunStatus-style no_node (UINT32_MAX). Components are shared among `threads` threads.
-  // `solve`, when not null, marks the components this step solves (the others are left as they
-  // are: another process solves them).
+  // the id of the first node of a network whose solve failed or left it non-finite, else
+  // RunStatus-style no_node (UINT32_MAX). Networks are shared among `threads` threads.
   std::uint32_t step(const OverdampedConstants& c, std::uint64_t cycle, std::vector<Vec3d>& x,
-                     const std::vector<Vec3d>& f, std::vector<Vec3d>& dx, int threads = 1,
-                     const std::vector<std::uint8_t>* solve = nullptr);
-
-  // The next step starts every network from its own matrix, none from a factorisation of an
-  // earlier step (with Newton's iterations, a calm network's step starts from its last one's):
-  // where networks move between processes (the lammps backend's ranks), so that the result
-  // does not depend on which one solves them.
-  void forget();
-
-  // The components (found now if not yet; throws as load says): each node's (no_component for
-  // a fixed node) and each component's number of free nodes.
-  static constexpr std::uint32_t no_component = UINT32_MAX;
-  const std::vector<std::uint32_t>& component_of();
-  std::vector<std::size_t> component_sizes();
+                     const std::vector<Vec3d>& f, std::vector<Vec3d>& dx, int threads = 1);
 
  private:
   struct Impl;

@@ -140,6 +140,52 @@ TEST(LammpsSprings, LiveChangesOfSharedKindsActAsOnTheReference) {
   std::printf("[ lammps live spring changes ] position %.3g against the reference\n", dx);
 }
 
+// Live changes in the overdamped dynamics, where each rank holds its networks' springs by id
+// and type (fix tsg/update): the overdamped scene with a third of its springs made 5 % longer
+// (new kinds: a retype), then its filament's anchor-particle constants halved, then those
+// springs back to their rest lengths (their kinds again), with reactions at the clamp. On one
+// rank in ctest's run of the suite and on two under lammps_2_ranks, against the reference:
+// Overdamped.StepsAsTheReferenceDoes's bound (1e-9 diameters; a spring left as it was would be
+// off by the change itself).
+TEST(LammpsSprings, LiveChangesActOnTheOverdampedStepAsOnTheReference) {
+  const OverdampedScene scene = overdamped_scene();
+  Simulation ref = start(scene, make_reference_backend());
+  Simulation lmp = start(scene, make_lammps_backend(lammps_skin));
+  const std::size_t third = scene.system.springs.size() / 3;
+  std::vector<double> longer, rest;
+  for (std::size_t s = 0; s < third; ++s) {
+    rest.push_back(scene.system.springs[s].rest);
+    longer.push_back(1.05 * rest.back());
+  }
+  for (int chunk = 0; chunk < 4; ++chunk) {
+    for (Simulation* sim : {&ref, &lmp}) {
+      sim->run(50);
+      if (chunk == 0) sim->set_rest_lengths(0, longer);
+      if (chunk == 1) {
+        ASSERT_GT(sim->set_spring_constants(0, SpringRole::anchor_particle, 25), 0u);
+      }
+      if (chunk == 2) sim->set_rest_lengths(0, rest);
+    }
+  }
+  const NodeState a = ref.state(), b = lmp.state();
+  double dx = 0, moved = 0;
+  for (std::size_t i = 0; i < a.position.size(); ++i) {
+    dx = std::max(dx, norm(a.position[i] - b.position[i]));
+    moved = std::max(moved, norm(a.position[i] - scene.system.nodes.position[i]));
+  }
+  EXPECT_GT(moved, 0.05) << "the scene must move";
+  EXPECT_LT(dx, 1e-9);
+  const std::vector<Vec3d> f = ref.fixed_reactions(), g = lmp.fixed_reactions();
+  ASSERT_EQ(f.size(), g.size());
+  double df = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) df = std::max(df, norm(f[i] - g[i]));
+  EXPECT_LT(df, 50 * 0.2 * 1e-9);
+  std::printf(
+      "[ lammps live spring changes, overdamped ] position %.3g, reaction %.3g against "
+      "the reference\n",
+      dx, df);
+}
+
 // The process's resident bytes (Linux: /proc/self/statm).
 double resident_bytes() {
   std::FILE* f = std::fopen("/proc/self/statm", "r");

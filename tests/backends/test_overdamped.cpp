@@ -222,41 +222,82 @@ INSTANTIATE_TEST_SUITE_P(Backends, Overdamped, testing::ValuesIn(all_backends())
 
 namespace {
 
-// The positions after steps of cycles first, first + 1, ... (`cycles` of them) of the components
-// `only` marks (all: null), and the last step's displacements.
+// The networks of a system.
+std::vector<std::uint32_t> networks_of(const System& s) {
+  return spring_networks(s.nodes.fixed, s.nodes.drag_length, s.springs.size(), [&](std::size_t k) {
+    return std::pair{s.springs[k].a, s.springs[k].b};
+  });
+}
+
+std::uint32_t network_count(const std::vector<std::uint32_t>& of) {
+  std::uint32_t n = 0;
+  for (std::uint32_t p : of)
+    if (p != no_component) n = std::max(n, p + 1);
+  return n;
+}
+
+// The positions after steps of cycles first, first + 1, ... (`cycles` of them), and the last
+// step's displacements: of the whole system, or (`only`) of the part one network makes up as a
+// lammps rank holds it: the network's nodes and the fixed nodes its springs reach, numbered in
+// increasing order, its springs in order, each node's id its index in the whole.
 struct Stepped {
   std::vector<Vec3d> x, dx;
 };
 Stepped stepped(const System& s, const OverdampedConstants& k, const std::vector<Vec3d>& f,
-                std::uint64_t first, std::uint64_t cycles,
-                const std::vector<std::uint8_t>* only = nullptr) {
-  OverdampedStep step;
-  step.load(s);
+                std::uint64_t first, std::uint64_t cycles, std::uint32_t only = no_component) {
   Stepped r{s.nodes.position, std::vector<Vec3d>(s.nodes.size())};
+  OverdampedStep step;
+  if (only == no_component) {
+    step.load(s);
+    for (std::uint64_t c = first; c < first + cycles; ++c)
+      EXPECT_EQ(step.step(k, c, r.x, f, r.dx), RunStatus::no_node);
+    return r;
+  }
+  const std::vector<std::uint32_t> of = networks_of(s);
+  std::vector<std::uint8_t> held(s.nodes.size(), 0);
+  std::vector<Spring> springs;
+  for (const Spring& sp : s.springs)
+    if (of[sp.a] == only || of[sp.b] == only) {
+      springs.push_back(sp);
+      held[sp.a] = held[sp.b] = 1;
+    }
+  for (std::size_t i = 0; i < s.nodes.size(); ++i) held[i] = held[i] || of[i] == only;
+  std::vector<std::uint32_t> ids, local(s.nodes.size(), no_component);
+  std::vector<std::uint8_t> fixed;
+  std::vector<double> drag;
+  std::vector<Vec3d> x, part_f;
+  for (std::uint32_t i = 0; i < s.nodes.size(); ++i) {
+    if (!held[i]) continue;
+    local[i] = std::uint32_t(ids.size());
+    ids.push_back(i);
+    fixed.push_back(s.nodes.fixed[i]);
+    drag.push_back(s.nodes.drag_length[i]);
+    x.push_back(s.nodes.position[i]);
+    part_f.push_back(f[i]);
+  }
+  for (Spring& sp : springs) sp.a = local[sp.a], sp.b = local[sp.b];
+  step.load(springs, fixed, drag, ids);
+  std::vector<Vec3d> dx(ids.size());
   for (std::uint64_t c = first; c < first + cycles; ++c)
-    EXPECT_EQ(step.step(k, c, r.x, f, r.dx, 1, only), RunStatus::no_node);
+    EXPECT_EQ(step.step(k, c, x, part_f, dx), RunStatus::no_node);
+  for (std::size_t l = 0; l < ids.size(); ++l) r.x[ids[l]] = x[l], r.dx[ids[l]] = dx[l];
   return r;
 }
 
-// Each component alone (a step told to solve it only) against the whole step: bit for bit.
-void expect_alone_as_whole(const System& s, const OverdampedConstants& k,
-                           const std::vector<Vec3d>& f, std::uint64_t first, std::uint64_t cycles) {
-  OverdampedStep whole;
-  whole.load(s);
-  const std::vector<std::uint32_t> of = whole.component_of();
-  const std::size_t components = whole.component_sizes().size();
+// Each network stepped as a part (`stepped`) against the whole step: bit for bit.
+void expect_part_as_whole(const System& s, const OverdampedConstants& k,
+                          const std::vector<Vec3d>& f, std::uint64_t first, std::uint64_t cycles) {
+  const std::vector<std::uint32_t> of = networks_of(s);
+  const std::uint32_t networks = network_count(of);
   const Stepped all = stepped(s, k, f, first, cycles);
-  for (std::size_t p = 0; p < components; ++p) {
-    std::vector<std::uint8_t> only(components, 0);
-    only[p] = 1;
-    const Stepped one = stepped(s, k, f, first, cycles, &only);
+  for (std::uint32_t p = 0; p < networks; ++p) {
+    const Stepped one = stepped(s, k, f, first, cycles, p);
     for (std::size_t i = 0; i < s.nodes.size(); ++i) {
       if (of[i] == p) {
-        ASSERT_EQ(one.dx[i], all.dx[i]) << "node " << i << " of component " << p;
-        ASSERT_EQ(one.x[i], all.x[i]) << "node " << i << " of component " << p;
+        ASSERT_EQ(one.dx[i], all.dx[i]) << "node " << i << " of network " << p;
+        ASSERT_EQ(one.x[i], all.x[i]) << "node " << i << " of network " << p;
       } else {
-        ASSERT_EQ(one.x[i], s.nodes.position[i])
-            << "node " << i << " is not component " << p << "'s";
+        ASSERT_EQ(one.x[i], s.nodes.position[i]) << "node " << i << " is not network " << p << "'s";
       }
     }
   }
@@ -264,28 +305,26 @@ void expect_alone_as_whole(const System& s, const OverdampedConstants& k,
 
 }  // namespace
 
-// The step names its components (what the lammps backend shares among its ranks) and solves
-// a subset of them as it solves them all: the filament and beads of overdamped_scene.h, each
-// network solved alone equal to its part of the whole step, bit for bit (the same arithmetic).
-TEST(OverdampedStep, SolvesTheComponentsItIsGivenAsTheWholeStepDoes) {
+// The step's networks (what the lammps backend shares among its ranks), and a part of the
+// system that one network makes up, renumbered, stepping as the whole system's step does: the
+// filament and beads of overdamped_scene.h, each network alone equal to its part of the whole
+// step, bit for bit (the same arithmetic, the thermal forces keyed by the nodes' ids).
+TEST(OverdampedStep, StepsAPartOfTheSystemAsTheWholeStepDoes) {
   const OverdampedScene scene = overdamped_scene();
   const System& s = scene.system;
-  OverdampedStep step;
-  step.load(s);
-  const std::vector<std::uint32_t>& of = step.component_of();
-  const std::vector<std::size_t> sizes = step.component_sizes();
-  ASSERT_EQ(sizes.size(), 4u) << "the filament and three beads";
-  std::size_t free_nodes = 0;
+  const std::vector<std::uint32_t> of = networks_of(s);
+  std::vector<std::size_t> sizes;
   for (std::size_t i = 0; i < s.nodes.size(); ++i) {
-    EXPECT_EQ(of[i] == OverdampedStep::no_component, s.nodes.fixed[i] != 0) << "node " << i;
-    free_nodes += of[i] != OverdampedStep::no_component;
+    EXPECT_EQ(of[i] == no_component, s.nodes.fixed[i] != 0) << "node " << i;
+    if (of[i] == no_component) continue;
+    if (of[i] >= sizes.size()) sizes.resize(of[i] + 1, 0);
+    ++sizes[of[i]];
   }
-  std::size_t total = 0;
-  for (std::size_t n : sizes) total += n;
-  EXPECT_EQ(total, free_nodes);
+  ASSERT_EQ(sizes.size(), 4u) << "the filament and three beads";
   EXPECT_EQ(sizes[of[scene.bead]], 1u);
+  for (std::size_t n : sizes) EXPECT_GT(n, 0u) << "numbered without gaps";
   const OverdampedConstants k = overdamped_constants(scene.environment, s.units);
-  expect_alone_as_whole(s, k, std::vector<Vec3d>(s.nodes.size(), Vec3d{0.01, 0, 0}), 7, 1);
+  expect_part_as_whole(s, k, std::vector<Vec3d>(s.nodes.size(), Vec3d{0.01, 0, 0}), 7, 1);
 }
 
 // Copies of one network are solved eight at a time, one lane each (block_factor.h,
@@ -311,20 +350,18 @@ TEST(OverdampedStep, CopiesSolvedTogetherGiveWhatEachGivesAlone) {
       s.springs.push_back(sp);
     }
   }
-  OverdampedStep whole;
-  whole.load(s);
-  ASSERT_EQ(whole.component_sizes().size(), 36u) << "nine filaments and 27 beads";
+  ASSERT_EQ(network_count(networks_of(s)), 36u) << "nine filaments and 27 beads";
   const OverdampedConstants k = overdamped_constants(overdamped_scene().environment, s.units);
   std::vector<Vec3d> f(s.nodes.size());
   for (std::size_t i = 0; i < f.size(); ++i) f[i] = {0.01 * std::sin(double(i)), 0.02, 0};
-  expect_alone_as_whole(s, k, f, 0, 3);
+  expect_part_as_whole(s, k, f, 0, 3);
   // With Newton's iteration a calm network starts its step from the last one's factorisation,
   // each as it would alone: 12 steps, from the second on most copies reuse, at a step long
   // enough (6 times the scene's) that some are not calm.
   OverdampedConstants newton = k;
   newton.newton_iterations = 1;
   newton.time_step *= 6;
-  expect_alone_as_whole(s, newton, f, 0, 12);
+  expect_part_as_whole(s, newton, f, 0, 12);
 }
 
 // The cuda backend says where the overdamped dynamics runs instead.

@@ -9,7 +9,10 @@
 namespace tsg::test {
 namespace {
 
+using lammps::Retype;
+using lammps::spring_of;
 using lammps::SpringTypes;
+using lammps::SpringTypesUpdate;
 
 // Six springs of two kinds, one of them named from its higher end (b < a).
 std::vector<Spring> two_kinds() {
@@ -70,27 +73,33 @@ TEST(SpringTypes, SpringsThatChangeApartFromTheirKindMoveToATypeOfTheirOwn) {
   EXPECT_TRUE(t.update(springs).retypes.empty());
 }
 
-// The springs made again from their ends and types (the overdamped step's, on lammps) are the
-// springs given, at load and after a change that moves some to new types, those seen from their
-// higher end included.
+// The springs made again from their ends and types (the overdamped step's, on lammps: what
+// rank 0 deals out and the ranks' retypes keep) are the springs given, at load and after a
+// change that moves some to new types, those seen from their higher end included.
 TEST(SpringTypes, GiveBackTheSpringsTheyHold) {
-  const auto same = [](const std::vector<Spring>& a, const std::vector<Spring>& b) {
-    if (a.size() != b.size()) return false;
-    for (std::size_t s = 0; s < a.size(); ++s)
-      if (a[s].a != b[s].a || a[s].b != b[s].b || a[s].rest != b[s].rest || a[s].k_a != b[s].k_a ||
-          a[s].k_b != b[s].k_b)
+  const auto same = [](const SpringTypes& t, const std::vector<Spring>& b) {
+    if (t.size() != b.size()) return false;
+    for (std::size_t s = 0; s < b.size(); ++s) {
+      const auto [ea, eb] = t.ends(s);
+      const Spring a = spring_of(ea, eb, t.classes()[std::size_t(t.type_of(s) - 1)]);
+      if (a.a != b[s].a || a.b != b[s].b || a.rest != b[s].rest || a.k_a != b[s].k_a ||
+          a.k_b != b[s].k_b)
         return false;
+    }
     return true;
   };
   std::vector<Spring> springs = two_kinds();
   springs.push_back({31, 30, 1.0, 0.1, 0.5});
   SpringTypes t(springs);
-  EXPECT_TRUE(same(t.springs(), springs));
+  EXPECT_TRUE(same(t, springs));
   springs[1].rest = 1.5;
   springs[5].k_a = 0.9;  // seen from its higher end (21 -> 11)
   for (std::size_t s = 0; s < 3; ++s) springs[s].k_b = 0.2;
-  t.update(springs);
-  EXPECT_TRUE(same(t.springs(), springs));
+  const SpringTypesUpdate u = t.update(springs);
+  EXPECT_TRUE(same(t, springs));
+  ASSERT_FALSE(u.retypes.empty());
+  for (const Retype& r : u.retypes)
+    EXPECT_EQ(t.type_of(r.spring), r.to) << "a retype names its spring";
 }
 
 TEST(SpringTypes, MoreKindsThanDeclaredAreRefusedAndChangeNothing) {

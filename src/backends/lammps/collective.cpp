@@ -25,6 +25,30 @@ void share_bytes(std::vector<T>& values, MPI_Comm comm) {
     MPI_Bcast(bytes + at, int(std::min(piece, total - at)), MPI_BYTE, 0, comm);
 }
 
+// A vector of plain values from one rank to another, in pieces of at most 1 GiB.
+template <class T>
+void send_bytes(const std::vector<T>& values, int to, MPI_Comm comm) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  const std::uint64_t size = values.size();
+  MPI_Send(&size, 1, MPI_UINT64_T, to, 0, comm);
+  const auto* bytes = reinterpret_cast<const char*>(values.data());
+  const std::uint64_t total = size * sizeof(T), piece = std::uint64_t(1) << 30;
+  for (std::uint64_t at = 0; at < total; at += piece)
+    MPI_Send(bytes + at, int(std::min(piece, total - at)), MPI_BYTE, to, 0, comm);
+}
+
+template <class T>
+void receive_bytes(std::vector<T>& values, int from, MPI_Comm comm) {
+  std::uint64_t size = 0;
+  MPI_Recv(&size, 1, MPI_UINT64_T, from, 0, comm, MPI_STATUS_IGNORE);
+  values.resize(size);
+  auto* bytes = reinterpret_cast<char*>(values.data());
+  const std::uint64_t total = size * sizeof(T), piece = std::uint64_t(1) << 30;
+  for (std::uint64_t at = 0; at < total; at += piece)
+    MPI_Recv(bytes + at, int(std::min(piece, total - at)), MPI_BYTE, from, 0, comm,
+             MPI_STATUS_IGNORE);
+}
+
 }  // namespace
 
 void share(Header& h, MPI_Comm comm) { share_bytes(h, comm); }
@@ -42,15 +66,31 @@ void share(LoadData& d, MPI_Comm comm) {
   share_bytes(d.nodes, comm);
 }
 
-void share(StepData& d, MPI_Comm comm) {
-  share_bytes(d.springs, comm);
-  share_bytes(d.drag_length, comm);
+void share(StepData& d, MPI_Comm comm) { share_bytes(d.network, comm); }
+
+StepShare deal(std::vector<StepShare>& shares, MPI_Comm comm) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  StepShare mine;
+  if (rank == 0) {
+    for (int r = 1; r < ranks; ++r) {
+      send_bytes(shares[std::size_t(r)].springs, r, comm);
+      send_bytes(shares[std::size_t(r)].drag_length, r, comm);
+      shares[std::size_t(r)] = {};
+    }
+    mine = std::move(shares[0]);
+  } else {
+    receive_bytes(mine.springs, 0, comm);
+    receive_bytes(mine.drag_length, 0, comm);
+  }
+  return mine;
 }
 
 void share(SpringTypesUpdate& u, MPI_Comm comm) {
   share_bytes(u.classes, comm);
   share_bytes(u.retypes, comm);
-  share_bytes(u.step_springs, comm);
+  share_bytes(u.ghost_cutoff, comm);
 }
 
 void share(RunRequest& r, MPI_Comm comm) { share_bytes(r, comm); }

@@ -49,10 +49,23 @@ struct LoadData {
   std::uint64_t nodes = 0;
 };
 
-// What the overdamped step needs beyond that, sent before its first run: every spring and
-// every node's drag length (it solves whole spring networks, docs/mpi.md).
+// What the overdamped step needs beyond that, sent before its first run: each node's spring
+// network (overdamped.h: spring_networks, found by rank 0), by which every rank knows where
+// to send its atoms.
 struct StepData {
-  std::vector<Spring> springs;
+  std::vector<std::uint32_t> network;
+};
+
+// A rank's share of the overdamped step's springs and drag, dealt out by rank 0 at every
+// assignment of the networks to the ranks (fix tsg/update): the springs of the networks it
+// solves and of the reactions it sums (in spring order), and those networks' free nodes' drag
+// lengths (in node order).
+struct StepSpring {
+  std::uint32_t id = 0, a = 0, b = 0;
+  std::int32_t type = 0;  // bond type (1-based)
+};
+struct StepShare {
+  std::vector<StepSpring> springs;
   std::vector<double> drag_length;
 };
 
@@ -68,6 +81,9 @@ struct RunRequest {
 void share(Header& h, MPI_Comm comm);
 void share(LoadData& d, MPI_Comm comm);
 void share(StepData& d, MPI_Comm comm);
+// Every rank's share from rank 0's `shares` (one per rank, there; empty elsewhere): each rank
+// gets its own.
+StepShare deal(std::vector<StepShare>& shares, MPI_Comm comm);
 void share(SpringTypesUpdate& u, MPI_Comm comm);
 void share(RunRequest& r, MPI_Comm comm);
 void share(ExternalForces& e, MPI_Comm comm);

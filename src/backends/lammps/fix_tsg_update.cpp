@@ -42,73 +42,131 @@ void FixTsgUpdate::set_external(const ExternalForces& external) {
   });
 }
 
-void FixTsgUpdate::load_step(const std::vector<Spring>& springs,
-                             const std::vector<double>& drag_length) {
-  std::vector<std::uint8_t> fixed(drag_length.size(), 0);
-  for (std::uint32_t node : fixed_nodes_) fixed[node] = 1;
-  step_ = std::make_unique<OverdampedStep>();
-  step_->load(springs, fixed, drag_length);
-  keep_fixed_springs(springs);
+void FixTsgUpdate::load_step(const StepData& d) {
+  network_ = d.network;
   owner_.clear();  // assigned at the first overdamped run
-  all_x_.assign(fixed.size(), {});
-  all_f_.assign(fixed.size(), {});
-  all_dx_.assign(fixed.size(), {});
 }
 
-void FixTsgUpdate::keep_fixed_springs(const std::vector<Spring>& springs) {
-  fixed_springs_.clear();
-  for (const Spring& sp : springs)
-    if (slot(sp.a) != not_fixed || slot(sp.b) != not_fixed) fixed_springs_.push_back(sp);
+std::uint32_t FixTsgUpdate::held(std::uint32_t node) const {
+  const auto it = std::lower_bound(nodes_.begin(), nodes_.end(), node);
+  return it != nodes_.end() && *it == node ? std::uint32_t(it - nodes_.begin()) : not_fixed;
 }
 
-void FixTsgUpdate::update_springs(const std::vector<Spring>& springs) {
-  if (!step_) return;
-  step_->update_springs(springs);
-  keep_fixed_springs(springs);
-  if (!owner_.empty()) assign_components();
+void FixTsgUpdate::retype(const std::vector<Retype>& retypes) {
+  if (held_springs_.empty()) return;
+  for (const Retype& r : retypes) {
+    const auto it = std::lower_bound(
+        held_springs_.begin(), held_springs_.end(), r.spring,
+        [](const StepSpring& sp, std::uint32_t id) { return sp.id < id; });
+    if (it != held_springs_.end() && it->id == r.spring) it->type = r.to;
+  }
+  take_constants();
+  step_->update_springs(springs_);
 }
 
-void FixTsgUpdate::assign_components() {
-  int ranks = 1, rank = 0;
-  MPI_Comm_size(world, &ranks);
+void FixTsgUpdate::take_constants() {
+  for (std::size_t k = 0; k < held_springs_.size(); ++k) {
+    const StepSpring& sp = held_springs_[k];
+    const Spring c = spring_of(sp.a, sp.b, classes_[std::size_t(sp.type - 1)]);
+    springs_[k].rest = c.rest, springs_[k].k_a = c.k_a, springs_[k].k_b = c.k_b;
+  }
+}
+
+void FixTsgUpdate::assign_networks(const StepSource* source) {
+  int rank = 0;
   MPI_Comm_rank(world, &rank);
-  const std::vector<std::size_t> sizes = step_->component_sizes();
-  const std::vector<std::uint32_t>& component = step_->component_of();
-  // Each component to the rank that holds most of its atoms now (the lowest of a tie), so that
+  std::size_t networks = 0;
+  for (std::uint32_t p : network_)
+    if (p != no_component) networks = std::max<std::size_t>(networks, p + 1);
+  // Each network to the rank that holds most of its atoms now (the lowest of a tie), so that
   // most atoms stay where LAMMPS keeps them: the load then follows its spatial decomposition.
   struct Held {
     int atoms, rank;
   };
-  std::vector<Held> mine(sizes.size(), Held{0, rank}), most(sizes.size());
+  std::vector<Held> mine(networks, Held{0, rank}), most(networks);
   for (int i = 0; i < atom->nlocal; ++i) {
-    const std::uint32_t p = component[std::size_t(atom->tag[i] - 1)];
-    if (p != OverdampedStep::no_component) ++mine[p].atoms;
+    const std::uint32_t p = network_[std::size_t(atom->tag[i] - 1)];
+    if (p != no_component) ++mine[p].atoms;
   }
   MPI_Allreduce(mine.data(), most.data(), int(mine.size()), MPI_2INT, MPI_MAXLOC, world);
-  owner_.assign(sizes.size(), 0);
-  for (std::size_t p = 0; p < sizes.size(); ++p) owner_[p] = most[p].rank;
-  mine_.assign(sizes.size(), 0);
-  for (std::size_t p = 0; p < sizes.size(); ++p) mine_[p] = owner_[p] == rank;
-  // A spring with a fixed end: summed by the rank of its free end's component, or by rank 0
-  // when both ends are fixed.
-  reaction_springs_.clear();
-  for (const Spring& sp : fixed_springs_) {
-    const bool fa = slot(sp.a) != not_fixed, fb = slot(sp.b) != not_fixed;
-    const int by = fa && fb ? 0 : owner_[component[fa ? sp.b : sp.a]];
-    if (by == rank) reaction_springs_.push_back(sp);
+  owner_.assign(networks, 0);
+  for (std::size_t p = 0; p < networks; ++p) owner_[p] = most[p].rank;
+  std::vector<StepShare> all;
+  if (rank == 0) all = shares(*source);
+  hold(deal(all, world));
+}
+
+// A spring goes to the rank of its free end's network, or to rank 0 when both ends are fixed
+// (for their reactions); a free node's drag to the rank of its network.
+std::vector<StepShare> FixTsgUpdate::shares(const StepSource& source) const {
+  int ranks = 1;
+  MPI_Comm_size(world, &ranks);
+  std::vector<StepShare> out(std::size_t(ranks), StepShare{});
+  for (std::size_t s = 0; s < source.springs.size(); ++s) {
+    const auto [a, b] = source.springs.ends(s);
+    const std::uint32_t p = network_[a] != no_component ? network_[a] : network_[b];
+    const auto to = std::size_t(p == no_component ? 0 : owner_[p]);
+    out[to].springs.push_back({std::uint32_t(s), a, b, source.springs.type_of(s)});
   }
+  for (std::size_t i = 0; i < network_.size(); ++i)
+    if (network_[i] != no_component)
+      out[std::size_t(owner_[network_[i]])].drag_length.push_back(source.drag_length[i]);
+  return out;
+}
+
+// This rank's networks' nodes (from the networks' owners, in increasing id) and the fixed
+// nodes its springs reach, renumbered in increasing id: the step then solves each network as
+// the whole system's step would (overdamped.h), its thermal forces keyed by the nodes' ids.
+void FixTsgUpdate::hold(StepShare share) {
+  int rank = 0;
+  MPI_Comm_rank(world, &rank);
+  nodes_.clear();
+  for (std::size_t i = 0; i < network_.size(); ++i)
+    if (network_[i] != no_component && owner_[network_[i]] == rank)
+      nodes_.push_back(std::uint32_t(i));
+  std::vector<double> drag_length = std::move(share.drag_length);
+  for (const StepSpring& sp : share.springs)
+    for (std::uint32_t end : {sp.a, sp.b})
+      if (slot(end) != not_fixed) nodes_.push_back(end);
+  std::vector<std::uint32_t> order(nodes_.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t p, std::uint32_t q) { return nodes_[p] < nodes_[q]; });
+  std::vector<std::uint32_t> sorted;
+  std::vector<double> drag;
+  for (std::uint32_t k : order) {
+    if (!sorted.empty() && sorted.back() == nodes_[k]) continue;  // a fixed node twice
+    sorted.push_back(nodes_[k]);
+    drag.push_back(k < drag_length.size() ? drag_length[k] : 0.0);
+  }
+  nodes_ = std::move(sorted);
+  std::vector<std::uint8_t> fixed(nodes_.size(), 0);
+  for (std::size_t l = 0; l < nodes_.size(); ++l) fixed[l] = slot(nodes_[l]) != not_fixed;
+  held_springs_ = std::move(share.springs);
+  springs_.assign(held_springs_.size(), Spring{});
+  reaction_springs_.clear();
+  for (std::size_t k = 0; k < held_springs_.size(); ++k) {
+    const StepSpring& sp = held_springs_[k];
+    springs_[k].a = held(sp.a), springs_[k].b = held(sp.b);
+    if (fixed[springs_[k].a] || fixed[springs_[k].b]) reaction_springs_.push_back(std::uint32_t(k));
+  }
+  take_constants();
+  step_ = std::make_unique<OverdampedStep>();
+  step_->load(springs_, fixed, drag, nodes_);
+  x_.assign(nodes_.size(), {});
+  f_.assign(nodes_.size(), {});
+  dx_.assign(nodes_.size(), {});
 }
 
 void FixTsgUpdate::start(const CycleConstants<double>& constants, std::uint64_t first_cycle,
-                         const OverdampedConstants* step) {
+                         const OverdampedConstants* step, const StepSource* source) {
   overdamped_ = step != nullptr;
   if (step) step_constants_ = *step;
   // Each network to the rank that holds most of its atoms now: at the first run, and again at
   // a run once `reassign_every` cycles have passed (filaments diffuse across subdomains; the
-  // result does not depend on which rank solves). Throws for a network without drag.
+  // result does not depend on which rank solves: every rank count makes its steps afresh then).
   if (step && (owner_.empty() || first_cycle >= assigned_at_ + reassign_every)) {
-    assign_components();
-    step_->forget();  // on every rank count alike: no factorisation follows a network around
+    assign_networks(source);
     assigned_at_ = first_cycle;
   }
   constants_ = constants;
@@ -152,7 +210,6 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   const int nlocal = atom->nlocal;
   const CycleConstants<double>& c = constants_;
   const bool has_external = !external_.force.empty();
-  const std::vector<std::uint32_t>& component = step_->component_of();
   int ranks = 1;
   MPI_Comm_size(world, &ranks);
   const auto n_ranks = std::size_t(ranks);
@@ -175,7 +232,7 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
     add_outside(
         fi, traps(node, xi), c.gravity, has_external, [&] { return external_.force[node]; }, false,
         [] { return Vec3d{}; });
-    const auto to = std::size_t(owner_[component[node]]);
+    const auto to = std::size_t(owner_[network_[node]]);
     out[to].insert(out[to].end(), {double(node), xi.x, xi.y, xi.z, fi.x, fi.y, fi.z});
     sent[to].push_back(i);
   }
@@ -191,7 +248,8 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   MPI_Allgatherv(fixed_mine.data(), fixed_count, MPI_DOUBLE, fixed_all.data(), counts.data(),
                  offsets.data(), MPI_DOUBLE, world);
   for (std::size_t k = 0; k < fixed_all.size(); k += 4)
-    all_x_[std::size_t(fixed_all[k])] = {fixed_all[k + 1], fixed_all[k + 2], fixed_all[k + 3]};
+    if (const std::uint32_t l = held(std::uint32_t(fixed_all[k])); l != not_fixed)
+      x_[l] = {fixed_all[k + 1], fixed_all[k + 2], fixed_all[k + 3]};
   // The free atoms to their components' ranks.
   std::vector<int>&send_counts = e.send_counts, &send_offsets = e.send_offsets,
   &receive_counts = e.receive_counts, &receive_offsets = e.receive_offsets;
@@ -213,25 +271,26 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   received.resize(std::size_t(receive_offsets.back() + receive_counts.back()));
   MPI_Alltoallv(send.data(), send_counts.data(), send_offsets.data(), MPI_DOUBLE, received.data(),
                 receive_counts.data(), receive_offsets.data(), MPI_DOUBLE, world);
+  std::vector<std::uint32_t>& local = e.local;
+  local.clear();
   for (std::size_t k = 0; k < received.size(); k += 7) {
-    const auto node = std::size_t(received[k]);
-    all_x_[node] = {received[k + 1], received[k + 2], received[k + 3]};
-    all_f_[node] = {received[k + 4], received[k + 5], received[k + 6]};
+    const std::uint32_t l = local.emplace_back(held(std::uint32_t(received[k])));
+    x_[l] = {received[k + 1], received[k + 2], received[k + 3]};
+    f_[l] = {received[k + 4], received[k + 5], received[k + 6]};
   }
-  for (const Spring& sp : reaction_springs_) {  // at the cycle's start, as the reference
-    if (const std::uint32_t a = slot(sp.a); a != not_fixed)
-      reactions_[a] += spring_force(all_x_[sp.a], all_x_[sp.b], sp.rest, sp.k_a);
-    if (const std::uint32_t b = slot(sp.b); b != not_fixed)
-      reactions_[b] += spring_force(all_x_[sp.b], all_x_[sp.a], sp.rest, sp.k_b);
+  for (std::uint32_t k : reaction_springs_) {  // at the cycle's start, as the reference
+    const Spring& sp = springs_[k];
+    const StepSpring& ids = held_springs_[k];
+    if (const std::uint32_t a = slot(ids.a); a != not_fixed)
+      reactions_[a] += spring_force(x_[sp.a], x_[sp.b], sp.rest, sp.k_a);
+    if (const std::uint32_t b = slot(ids.b); b != not_fixed)
+      reactions_[b] += spring_force(x_[sp.b], x_[sp.a], sp.rest, sp.k_b);
   }
-  std::uint32_t bad = step_->step(step_constants_, cycle, all_x_, all_f_, all_dx_, 1, &mine_);
+  std::uint32_t bad = step_->step(step_constants_, cycle, x_, f_, dx_, 1);
   // The displacements back, 3 numbers for each 7 received, in the order received.
   std::vector<double>& back = e.back;
   back.clear();
-  for (std::size_t k = 0; k < received.size(); k += 7) {
-    const Vec3d d = all_dx_[std::size_t(received[k])];
-    back.insert(back.end(), {d.x, d.y, d.z});
-  }
+  for (std::uint32_t l : local) back.insert(back.end(), {dx_[l].x, dx_[l].y, dx_[l].z});
   for (std::size_t r = 0; r < n_ranks; ++r) {
     send_counts[r] = send_counts[r] / 7 * 3, send_offsets[r] = send_offsets[r] / 7 * 3;
     receive_counts[r] = receive_counts[r] / 7 * 3;

@@ -5,25 +5,35 @@
 // nodes' kinematic move and their reactions. Or the overdamped dynamics' step: LAMMPS sums the
 // contacts only (the springs' styles are off); each spring network (component) is solved by
 // one rank (backends/overdamped.h, as the host backends solve it), the rank that held most of
-// its atoms when it was last assigned (start()); each cycle every rank sends its free atoms'
-// positions and explicit forces to the ranks that solve their components, its fixed atoms'
-// positions to every rank, and gets back its atoms' displacements (docs/mpi.md). After a cycle that
-// leaves a node non-finite, or farther than `runaway` from the origin (LAMMPS bins space: a domain
-// of ~1e9 diameters it cannot bin, and one node far out makes it allocate bins all the way), it
-// stops the run (LAMMPS's timeout, as fix halt does).
+// its atoms when it was last assigned (start()), which then gets that network's springs and
+// drag from rank 0 (the rank holds only its networks' springs); each cycle every rank sends its
+// free atoms' positions and explicit forces to the ranks that solve their networks, its fixed
+// atoms' positions to every rank, and gets back its atoms' displacements (docs/mpi.md). After a
+// cycle that leaves a node non-finite, or farther than `runaway` from the origin (LAMMPS bins
+// space: a domain of ~1e9 diameters it cannot bin, and one node far out makes it allocate bins all
+// the way), it stops the run (LAMMPS's timeout, as fix halt does).
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "backends/lammps/collective.h"
 #include "backends/lammps/pair_tsg_contact.h"
+#include "backends/lammps/spring_types.h"
 #include "backends/overdamped.h"
 #include "core/backend.h"
 #include "core/cycle_constants.h"
 #include "fix.h"
 
 namespace tsg::lammps {
+
+// What rank 0 keeps of the whole system for the overdamped step (the backend's): each rank's
+// share of it goes out at every assignment of the networks.
+struct StepSource {
+  const SpringTypes& springs;
+  const std::vector<double>& drag_length;  // per node
+};
 
 class FixTsgUpdate final : public LAMMPS_NS::Fix {
  public:
@@ -36,14 +46,16 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   // The atom types (which are fixed) and the fixed nodes' ids, increasing.
   void set_fixed(const std::vector<AtomClass>& types, const std::vector<std::uint32_t>& fixed);
   void set_external(const ExternalForces& external);
-  // What the overdamped step solves (every spring and node's drag length; set_fixed first), and
-  // the springs' new rest lengths and constants.
-  void load_step(const std::vector<Spring>& springs, const std::vector<double>& drag_length);
-  void update_springs(const std::vector<Spring>& springs);
+  // The bond types' constants (at load and after a live change), and the springs that change
+  // type.
+  void set_spring_classes(const std::vector<SpringClass>& classes) { classes_ = classes; }
+  void retype(const std::vector<Retype>& retypes);
+  // Each node's spring network, before the first overdamped run (set_fixed first).
+  void load_step(const StepData& d);
   // Before a run of cycles first_cycle, first_cycle + 1, ...: clears the reactions. `step`:
-  // the overdamped dynamics' constants, null for the thesis's update.
+  // the overdamped dynamics' constants, null for the thesis's update; `source`: rank 0's.
   void start(const CycleConstants<double>& constants, std::uint64_t first_cycle,
-             const OverdampedConstants* step = nullptr);
+             const OverdampedConstants* step = nullptr, const StepSource* source = nullptr);
   // After it: the reactions summed over the ranks (in increasing node index), and the first
   // node left non-finite (RunStatus::no_node if none).
   std::vector<Vec3d> reactions() const;
@@ -51,11 +63,16 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
 
  private:
   Vec3d traps(std::uint32_t node, Vec3d x) const;
-  // Each component to the rank that holds most of its atoms (every rank computes the same, at
-  // overdamped runs as start() says and after a change of springs); and the springs whose
-  // forces on fixed nodes this rank sums.
-  void assign_components();
-  void keep_fixed_springs(const std::vector<Spring>& springs);  // into fixed_springs_
+  // Each network to the rank that holds most of its atoms (every rank computes the same, at
+  // overdamped runs as start() says), and each rank's share of rank 0's source to it: the step
+  // of its networks, made afresh.
+  void assign_networks(const StepSource* source);
+  std::vector<StepShare> shares(const StepSource& source) const;  // on rank 0
+  void hold(StepShare share);
+  // The held springs' rest lengths and constants, from their types.
+  void take_constants();
+  // A node's index among the held nodes (one that is not held: none).
+  std::uint32_t held(std::uint32_t node) const;
   // One overdamped step of this rank's atoms; returns its first bad node.
   std::uint32_t overdamped_step(std::uint64_t cycle);
 
@@ -71,26 +88,30 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   std::uint64_t first_cycle_ = 0;
   LAMMPS_NS::bigint first_step_ = 0;
   std::uint32_t bad_node_ = RunStatus::no_node;
-  // The overdamped dynamics: its constants and step, each component's rank and which are this
-  // rank's, the springs whose forces on their fixed ends this rank sums into the reactions, and
-  // per node the position, force and displacement (those of this rank's components and of the
-  // fixed nodes are current).
+  // The overdamped dynamics: its constants, each node's network and each network's rank; and
+  // what this rank solves: its networks' nodes and the fixed nodes their springs reach (by id,
+  // increasing), those springs (and the ones whose reactions it sums) by id, in the step's
+  // numbering, and per held node the position, force and displacement.
   bool overdamped_ = false;
   OverdampedConstants step_constants_;
-  std::unique_ptr<OverdampedStep> step_;
-  std::vector<Spring> fixed_springs_;  // those with a fixed end (the step holds them all)
+  std::vector<SpringClass> classes_;  // per bond type - 1
+  std::vector<std::uint32_t> network_;
+  std::vector<int> owner_;
   // At a 0.1 ms step, a thousand cycles let a 2.4 um microtubule in 0.1 Pa s diffuse about 70
   // nm (3 diameters): little beside a rank's subdomain, and reassigning scans every node.
   static constexpr std::uint64_t reassign_every = 1000;
   std::uint64_t assigned_at_ = 0;  // the first cycle of the run that last assigned them
-  std::vector<int> owner_;
-  std::vector<std::uint8_t> mine_;
-  std::vector<Spring> reaction_springs_;
-  std::vector<Vec3d> all_x_, all_f_, all_dx_;
+  std::vector<std::uint32_t> nodes_;
+  std::vector<StepSpring> held_springs_;
+  std::vector<Spring> springs_;
+  std::unique_ptr<OverdampedStep> step_;
+  std::vector<std::uint32_t> reaction_springs_;  // of springs_, those with a fixed end
+  std::vector<Vec3d> x_, f_, dx_;
   // A cycle's exchange (overdamped_step), kept from cycle to cycle so that a cycle allocates
   // nothing once the sizes have settled.
   struct Exchange {
     std::vector<double> fixed_mine, fixed_all, send, received, back, displacement;
+    std::vector<std::uint32_t> local;  // each received atom's index among the held nodes
     std::vector<std::vector<double>> out;
     std::vector<std::vector<int>> sent;
     std::vector<int> counts, offsets, send_counts, send_offsets, receive_counts, receive_offsets;

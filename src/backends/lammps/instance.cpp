@@ -93,6 +93,7 @@ void Instance::load(const LoadData& d) {
   command("fix tsg_update all tsg/update");
   update_fix_ = static_cast<FixTsgUpdate*>(lmp_->modify->fix[lmp_->modify->find_fix("tsg_update")]);
   update_fix_->set_fixed(d.classes, d.fixed_nodes);
+  update_fix_->set_spring_classes(d.spring_classes);
   command("thermo_style custom step");
   command("thermo 0");
   times_ = {{"contacts (pair tsg/contact)"},
@@ -102,7 +103,7 @@ void Instance::load(const LoadData& d) {
             {"update (fix tsg/update)"}};
 }
 
-void Instance::load_step(const StepData& d) { update_fix_->load_step(d.springs, d.drag_length); }
+void Instance::load_step(const StepData& d) { update_fix_->load_step(d); }
 
 void Instance::set_external(const ExternalForces& external) { update_fix_->set_external(external); }
 
@@ -122,8 +123,13 @@ void Instance::move_fixed(const std::vector<KinematicMove>& moves) {
 }
 
 void Instance::update_springs(const SpringTypesUpdate& u) {
+  if (u.ghost_cutoff > 0) {  // taken at the next run's setup
+    command("comm_modify cutoff " + number17(u.ghost_cutoff));
+    cutoff_changed_ = true;
+  }
   if (bond_) bond_->set_classes(u.classes);
-  if (!u.step_springs.empty()) update_fix_->update_springs(u.step_springs);
+  update_fix_->set_spring_classes(u.classes);
+  update_fix_->retype(u.retypes);
   retype(u.retypes);
 }
 
@@ -151,14 +157,16 @@ void Instance::retype(const std::vector<Retype>& retypes) {
   if (ran_) lmp_->neighbor->build_topology();  // before the first run its setup builds it
 }
 
-RunResult Instance::run(const RunRequest& r) {
+RunResult Instance::run(const RunRequest& r, const StepSource* source) {
   RunResult result;
   RunStatus& status = result.status;
   // LAMMPS's setup (re-initialised styles, atoms exchanged, ghosts and lists built anew, forces
-  // computed once) is needed by the first run and after a change of the special bonds; later
-  // runs go on as one run would (`pre no`: a moved kinematic node is a displacement its
-  // neighbour-list check sees; our styles' tables need no re-initialisation).
-  bool setup = !ran_;
+  // computed once) is needed by the first run, after a change of the special bonds and after
+  // one of the ghost cut-off (springs made longer); later runs go on as one run would (`pre
+  // no`: a moved kinematic node is a displacement its neighbour-list check sees; our styles'
+  // tables need no re-initialisation).
+  bool setup = !ran_ || cutoff_changed_;
+  cutoff_changed_ = false;
   if (r.exclude_bonded_contacts != exclude_bonded_) {
     exclude_bonded_ = r.exclude_bonded_contacts;
     command(std::string("special_bonds lj/coul ") + (exclude_bonded_ ? "0.0" : "1.0") + " 1.0 1.0");
@@ -168,7 +176,7 @@ RunResult Instance::run(const RunRequest& r) {
   pair_->set_environment(r.collision_strength, r.contact_force_cap);
   // The overdamped step sums the springs itself: their styles are off then.
   if (bond_) bond_->set_enabled(!r.overdamped);
-  update_fix_->start(r.constants, r.first_cycle, r.overdamped ? &r.step : nullptr);
+  update_fix_->start(r.constants, r.first_cycle, r.overdamped ? &r.step : nullptr, source);
   const LAMMPS_NS::bigint first_step = lmp_->update->ntimestep;
   for (std::uint64_t left = r.cycles; left > 0 && status.bad_node == RunStatus::no_node;) {
     const std::uint64_t n = std::min<std::uint64_t>(left, INT_MAX / 2);  // LAMMPS's int steps

@@ -18,6 +18,7 @@ namespace tsg::lammps {
 
 class BondTsgSpring;
 class FixTsgUpdate;
+struct StepSource;
 
 struct RunResult {
   RunStatus status;
@@ -35,10 +36,10 @@ class Instance {
   void load_step(const StepData& d);  // before the first overdamped run
   void set_external(const ExternalForces& external);
   void move_fixed(const std::vector<KinematicMove>& moves);
-  // New constants of the bond types, the springs that change type, and (once the overdamped
-  // step is loaded) every spring for it.
+  // New constants of the bond types and the springs that change type.
   void update_springs(const SpringTypesUpdate& u);
-  RunResult run(const RunRequest& r);
+  // `source`: rank 0's whole springs and drag, for the overdamped step (null elsewhere).
+  RunResult run(const RunRequest& r, const StepSource* source = nullptr);
   // Positions and velocities by node, on rank 0 (elsewhere empty) or on every rank.
   NodeState state(bool everywhere) const;
   // This rank's time in LAMMPS's timer categories over the runs since load (contacts, springs,
@@ -59,7 +60,8 @@ class Instance {
   FixTsgUpdate* update_fix_ = nullptr;
   std::uint64_t nodes_ = 0;
   bool exclude_bonded_ = true;
-  bool ran_ = false;  // since load
+  bool ran_ = false;             // since load
+  bool cutoff_changed_ = false;  // since the last run
   std::vector<StepTime> times_;
 };
 

@@ -1,7 +1,8 @@
 // The lammps backend (backends/lammps.h): rank 0 writes the System as a LAMMPS data file, and
 // every rank's Instance reads its share of it and runs it; the calls go to the other ranks as
 // backends/lammps/collective.h says. Rank 0 keeps each spring's ends and bond type
-// (spring_types.h) and each node's drag length: the overdamped step's data, made at its first run.
+// (spring_types.h) and each node's drag length and fixed flag: the overdamped step's data,
+// dealt out to the ranks by the networks they solve.
 #include <mpi.h>
 #include <unistd.h>
 
@@ -16,8 +17,10 @@
 
 #include "backends/lammps.h"
 #include "backends/lammps/collective.h"
+#include "backends/lammps/fix_tsg_update.h"
 #include "backends/lammps/instance.h"
 #include "backends/lammps/ranks.h"
+#include "backends/overdamped.h"
 #include "core/error.h"
 
 namespace tsg {
@@ -48,11 +51,13 @@ AtomTypes atom_types(const Nodes& n) {
 // How far beyond its subdomain a rank holds ghost atoms: every bond partner of an atom it owns
 // must be among them, so the longest spring (now or at rest) with half of it again for its
 // stretching, plus the skin the atoms may move between rebuilds.
+double ghost_cutoff(double longest, double skin) { return 1.5 * std::max(longest, 1.0) + skin; }
+
 double ghost_cutoff(const System& s, double skin) {
-  double longest = 1;
+  double longest = 0;
   for (const Spring& sp : s.springs)
     longest = std::max({longest, sp.rest, norm(s.nodes.position[sp.b] - s.nodes.position[sp.a])});
-  return 1.5 * longest + skin;
+  return ghost_cutoff(longest, skin);
 }
 
 // The box around the nodes.
@@ -172,8 +177,10 @@ class LammpsBackend final : public Backend {
     lammps::share(d, comm_);
     instance_.load(d);
     units_ = system.units;
+    ghost_cutoff_ = d.ghost_cutoff;
     reactions_.assign(d.fixed_nodes.size(), {});
     drag_length_ = system.nodes.drag_length;
+    fixed_ = system.nodes.fixed;
     step_loaded_ = false;
   }
 
@@ -201,7 +208,10 @@ class LammpsBackend final : public Backend {
 
   void update_springs(const std::vector<Spring>& springs) override {
     lammps::SpringTypesUpdate u = spring_types_->update(springs);
-    if (step_loaded_) u.step_springs = springs;
+    double longest = 0;  // springs made longer than the ghost cut-off was made for: a longer one
+    for (const Spring& sp : springs) longest = std::max(longest, sp.rest);
+    if (ghost_cutoff(longest, skin_) > ghost_cutoff_)
+      u.ghost_cutoff = ghost_cutoff_ = ghost_cutoff(longest, skin_);
     tell(Call::update_springs);
     lammps::share(u, comm_);
     instance_.update_springs(u);
@@ -214,7 +224,10 @@ class LammpsBackend final : public Backend {
     r.overdamped = env.overdamped();
     if (r.overdamped) r.step = overdamped_constants(env, units_);
     if (r.overdamped && !step_loaded_) {
-      lammps::StepData step{spring_types_->springs(), drag_length_};
+      // Refused here, before the other ranks are told, for a network without drag.
+      const lammps::SpringTypes& t = *spring_types_;
+      lammps::StepData step{spring_networks(fixed_, drag_length_, t.size(),
+                                            [&](std::size_t s) { return t.ends(s); })};
       tell(Call::load_step);
       lammps::share(step, comm_);
       instance_.load_step(step);
@@ -227,7 +240,8 @@ class LammpsBackend final : public Backend {
     r.cycles = cycles;
     tell(Call::run);
     lammps::share(r, comm_);
-    lammps::RunResult result = instance_.run(r);
+    const lammps::StepSource source{*spring_types_, drag_length_};
+    lammps::RunResult result = instance_.run(r, &source);
     reactions_ = std::move(result.reactions);
     return result.status;
   }
@@ -249,8 +263,10 @@ class LammpsBackend final : public Backend {
   lammps::Instance instance_;
   std::vector<Vec3d> reactions_;
   Units units_;  // of the loaded system: the overdamped dynamics' constants
+  double ghost_cutoff_ = 0;
   std::unique_ptr<lammps::SpringTypes> spring_types_;
-  std::vector<double> drag_length_;  // with the springs, sent before the first overdamped run
+  std::vector<double> drag_length_;  // per node, with the springs: the overdamped step's
+  std::vector<std::uint8_t> fixed_;
   bool step_loaded_ = false;
 };
 

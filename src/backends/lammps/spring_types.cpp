@@ -20,6 +20,10 @@ SpringClass spring_class(const Spring& s) {
   return s.a < s.b ? SpringClass{s.rest, s.k_a, s.k_b} : SpringClass{s.rest, s.k_b, s.k_a};
 }
 
+Spring spring_of(std::uint32_t a, std::uint32_t b, const SpringClass& c) {
+  return a < b ? Spring{a, b, c.rest, c.k_low, c.k_high} : Spring{a, b, c.rest, c.k_high, c.k_low};
+}
+
 SpringTypes::SpringTypes(const std::vector<Spring>& springs) {
   std::map<Key, std::int32_t> by_key;
   type_.reserve(springs.size());
@@ -34,17 +38,6 @@ SpringTypes::SpringTypes(const std::vector<Spring>& springs) {
   used_ = classes_.size();
   const std::size_t capacity = std::min(springs.size(), used_ + std::max<std::size_t>(used_, 4096));
   classes_.resize(std::max(capacity, used_));
-}
-
-std::vector<Spring> SpringTypes::springs() const {
-  std::vector<Spring> out(type_.size());
-  for (std::size_t s = 0; s < out.size(); ++s) {
-    const SpringClass& c = classes_[std::size_t(type_[s] - 1)];
-    const std::uint32_t a = ends_[2 * s], b = ends_[2 * s + 1];
-    out[s] = a < b ? Spring{a, b, c.rest, c.k_low, c.k_high}
-                   : Spring{a, b, c.rest, c.k_high, c.k_low};
-  }
-  return out;
 }
 
 SpringTypesUpdate SpringTypes::update(const std::vector<Spring>& springs) {
@@ -83,7 +76,8 @@ SpringTypesUpdate SpringTypes::update(const std::vector<Spring>& springs) {
       it = by_key.emplace(key(c), std::int32_t(++used)).first;
     }
     const Spring& sp = springs[s];
-    u.retypes.push_back({std::min(sp.a, sp.b), std::max(sp.a, sp.b), type[s], it->second});
+    u.retypes.push_back(
+        {std::uint32_t(s), std::min(sp.a, sp.b), std::max(sp.a, sp.b), type[s], it->second});
     type[s] = it->second;
   }
   classes_ = classes;

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/system.h"
@@ -19,17 +20,19 @@ struct SpringClass {
 };
 
 SpringClass spring_class(const Spring& s);
+// The spring between nodes a and b of a class (its inverse; roles generic).
+Spring spring_of(std::uint32_t a, std::uint32_t b, const SpringClass& c);
 
-// A spring whose bond type changes: its ends' node ids (low < high) and its types.
+// A spring whose bond type changes: its index, its ends' node ids (low < high) and its types.
 struct Retype {
-  std::uint32_t low = 0, high = 0;
+  std::uint32_t spring = 0, low = 0, high = 0;
   std::int32_t from = 0, to = 0;  // bond types (1-based)
 };
 
 struct SpringTypesUpdate {
   std::vector<SpringClass> classes;  // the whole table, per bond type - 1
   std::vector<Retype> retypes;       // in spring order
-  std::vector<Spring> step_springs;  // every spring, where the overdamped step needs them
+  double ghost_cutoff = 0;           // a longer one that longer springs need (0: it stays)
 };
 
 class SpringTypes {
@@ -39,10 +42,13 @@ class SpringTypes {
   explicit SpringTypes(const std::vector<Spring>& springs);
 
   const std::vector<SpringClass>& classes() const { return classes_; }  // `capacity` entries
+  std::size_t size() const { return type_.size(); }
   std::int32_t type_of(std::size_t spring) const { return type_[spring]; }
-  // Every spring again, from its ends and its type (roles generic): what the overdamped step
-  // needs, kept in 12 bytes a spring instead of a copy of the springs.
-  std::vector<Spring> springs() const;
+  // A spring's ends, as given: what the overdamped step needs beside its type (12 bytes a
+  // spring instead of a copy of the springs).
+  std::pair<std::uint32_t, std::uint32_t> ends(std::size_t spring) const {
+    return {ends_[2 * spring], ends_[2 * spring + 1]};
+  }
 
   // The same springs with new rest lengths or constants; throws ParameterError (and changes
   // nothing) where they need more types than were declared at load.
