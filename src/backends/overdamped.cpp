@@ -516,12 +516,11 @@ void OverdampedStep::load(const System& system) {
   load(system.springs, system.nodes.fixed, system.nodes.drag_length);
 }
 
-void OverdampedStep::load(const std::vector<Spring>& springs,
-                          const std::vector<std::uint8_t>& fixed,
-                          const std::vector<double>& drag_length, std::vector<std::uint32_t> ids) {
-  impl_->springs = springs;
-  impl_->drag_length = drag_length;
-  impl_->fixed = fixed;
+void OverdampedStep::load(std::vector<Spring> springs, std::vector<std::uint8_t> fixed,
+                          std::vector<double> drag_length, std::vector<std::uint32_t> ids) {
+  impl_->springs = std::move(springs);
+  impl_->drag_length = std::move(drag_length);
+  impl_->fixed = std::move(fixed);
   impl_->ids = std::move(ids);
   impl_->components.clear();
   impl_->analysed = false;

@@ -50,8 +50,8 @@ class OverdampedStep {
   // index. A network steps as it would in the whole system, bit for bit, as long as its nodes
   // and springs keep their order.
   void load(const System& system);
-  void load(const std::vector<Spring>& springs, const std::vector<std::uint8_t>& fixed,
-            const std::vector<double>& drag_length, std::vector<std::uint32_t> ids = {});
+  void load(std::vector<Spring> springs, std::vector<std::uint8_t> fixed,
+            std::vector<double> drag_length, std::vector<std::uint32_t> ids = {});
   // New rest lengths and constants (same springs).
   void update_springs(const std::vector<Spring>& springs);
 

@@ -69,11 +69,11 @@ TEST(LammpsRanks, TwoRanksAgreeWithOne) {
   std::printf("[ lammps 1 vs 2 ranks ] position %.3g, velocity %.3g, reaction %.3g\n", dx, dv, df);
 }
 
-// The overdamped dynamics on two ranks (the solve on rank 0, each rank's atoms sent there and
-// their displacements back) against one: the same bound, for the same reason. With Newton's
-// iteration too, over 1200 cycles: the networks are assigned to the ranks again after 1000
-// (every rank count then starts them afresh, overdamped.h: forget), and a calm network's step
-// starts from its last factorisation.
+// The overdamped dynamics on two ranks (each network solved by the rank holding most of its
+// atoms, with the springs rank 0 dealt it; the atoms sent there and their displacements back)
+// against one: the same bound, for the same reason. With Newton's iteration too, over 1200
+// cycles: the networks are assigned to the ranks again after 1000 (every rank count then makes
+// its steps afresh), and a calm network's step starts from its last factorisation.
 TEST(LammpsRanks, TwoRanksAgreeWithOneInTheOverdampedDynamics) {
   if (lammps_rank_count() < 2)
     GTEST_SKIP() << "needs 2 MPI ranks: ctest runs it as lammps_2_ranks (mpirun -np 2)";

@@ -53,23 +53,28 @@ std::uint32_t FixTsgUpdate::held(std::uint32_t node) const {
 }
 
 void FixTsgUpdate::retype(const std::vector<Retype>& retypes) {
-  if (held_springs_.empty()) return;
+  if (!step_) return;
   for (const Retype& r : retypes) {
     const auto it = std::lower_bound(
         held_springs_.begin(), held_springs_.end(), r.spring,
         [](const StepSpring& sp, std::uint32_t id) { return sp.id < id; });
     if (it != held_springs_.end() && it->id == r.spring) it->type = r.to;
   }
-  take_constants();
-  step_->update_springs(springs_);
+  step_->update_springs(held_springs());
+  for (Reaction& r : reaction_springs_) r.spring = held_spring(held_springs_[r.held]);
 }
 
-void FixTsgUpdate::take_constants() {
-  for (std::size_t k = 0; k < held_springs_.size(); ++k) {
-    const StepSpring& sp = held_springs_[k];
-    const Spring c = spring_of(sp.a, sp.b, classes_[std::size_t(sp.type - 1)]);
-    springs_[k].rest = c.rest, springs_[k].k_a = c.k_a, springs_[k].k_b = c.k_b;
-  }
+Spring FixTsgUpdate::held_spring(const StepSpring& sp) const {
+  Spring s = spring_of(sp.a, sp.b, classes_[std::size_t(sp.type - 1)]);
+  s.a = held(sp.a), s.b = held(sp.b);
+  return s;
+}
+
+std::vector<Spring> FixTsgUpdate::held_springs() const {
+  std::vector<Spring> springs;
+  springs.reserve(held_springs_.size());
+  for (const StepSpring& sp : held_springs_) springs.push_back(held_spring(sp));
+  return springs;
 }
 
 void FixTsgUpdate::assign_networks(const StepSource* source) {
@@ -143,16 +148,13 @@ void FixTsgUpdate::hold(StepShare share) {
   std::vector<std::uint8_t> fixed(nodes_.size(), 0);
   for (std::size_t l = 0; l < nodes_.size(); ++l) fixed[l] = slot(nodes_[l]) != not_fixed;
   held_springs_ = std::move(share.springs);
-  springs_.assign(held_springs_.size(), Spring{});
+  std::vector<Spring> springs = held_springs();
   reaction_springs_.clear();
-  for (std::size_t k = 0; k < held_springs_.size(); ++k) {
-    const StepSpring& sp = held_springs_[k];
-    springs_[k].a = held(sp.a), springs_[k].b = held(sp.b);
-    if (fixed[springs_[k].a] || fixed[springs_[k].b]) reaction_springs_.push_back(std::uint32_t(k));
-  }
-  take_constants();
+  for (std::size_t k = 0; k < springs.size(); ++k)
+    if (fixed[springs[k].a] || fixed[springs[k].b])
+      reaction_springs_.push_back({std::uint32_t(k), springs[k]});
   step_ = std::make_unique<OverdampedStep>();
-  step_->load(springs_, fixed, drag, nodes_);
+  step_->load(std::move(springs), std::move(fixed), std::move(drag), nodes_);
   x_.assign(nodes_.size(), {});
   f_.assign(nodes_.size(), {});
   dx_.assign(nodes_.size(), {});
@@ -278,9 +280,9 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
     x_[l] = {received[k + 1], received[k + 2], received[k + 3]};
     f_[l] = {received[k + 4], received[k + 5], received[k + 6]};
   }
-  for (std::uint32_t k : reaction_springs_) {  // at the cycle's start, as the reference
-    const Spring& sp = springs_[k];
-    const StepSpring& ids = held_springs_[k];
+  for (const Reaction& r : reaction_springs_) {  // at the cycle's start, as the reference
+    const Spring& sp = r.spring;
+    const StepSpring& ids = held_springs_[r.held];
     if (const std::uint32_t a = slot(ids.a); a != not_fixed)
       reactions_[a] += spring_force(x_[sp.a], x_[sp.b], sp.rest, sp.k_a);
     if (const std::uint32_t b = slot(ids.b); b != not_fixed)

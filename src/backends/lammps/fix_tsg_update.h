@@ -69,8 +69,10 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   void assign_networks(const StepSource* source);
   std::vector<StepShare> shares(const StepSource& source) const;  // on rank 0
   void hold(StepShare share);
-  // The held springs' rest lengths and constants, from their types.
-  void take_constants();
+  // A held spring as the step numbers it (its ends among the held nodes), its constants its
+  // type's; and all of them.
+  Spring held_spring(const StepSpring& sp) const;
+  std::vector<Spring> held_springs() const;
   // A node's index among the held nodes (one that is not held: none).
   std::uint32_t held(std::uint32_t node) const;
   // One overdamped step of this rank's atoms; returns its first bad node.
@@ -102,10 +104,13 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   static constexpr std::uint64_t reassign_every = 1000;
   std::uint64_t assigned_at_ = 0;  // the first cycle of the run that last assigned them
   std::vector<std::uint32_t> nodes_;
-  std::vector<StepSpring> held_springs_;
-  std::vector<Spring> springs_;
+  std::vector<StepSpring> held_springs_;  // 16 bytes each: the step keeps its own copy
   std::unique_ptr<OverdampedStep> step_;
-  std::vector<std::uint32_t> reaction_springs_;  // of springs_, those with a fixed end
+  struct Reaction {
+    std::uint32_t held;  // of held_springs_
+    Spring spring;       // held_spring
+  };
+  std::vector<Reaction> reaction_springs_;  // the held springs with a fixed end
   std::vector<Vec3d> x_, f_, dx_;
   // A cycle's exchange (overdamped_step), kept from cycle to cycle so that a cycle allocates
   // nothing once the sizes have settled.
