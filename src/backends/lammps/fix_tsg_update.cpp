@@ -47,11 +47,6 @@ void FixTsgUpdate::load_step(const StepData& d) {
   owner_.clear();  // assigned at the first overdamped run
 }
 
-std::uint32_t FixTsgUpdate::held(std::uint32_t node) const {
-  const auto it = std::lower_bound(nodes_.begin(), nodes_.end(), node);
-  return it != nodes_.end() && *it == node ? std::uint32_t(it - nodes_.begin()) : not_fixed;
-}
-
 void FixTsgUpdate::retype(const std::vector<Retype>& retypes) {
   if (!step_) return;
   for (const Retype& r : retypes) {
@@ -145,6 +140,8 @@ void FixTsgUpdate::hold(StepShare share) {
     drag.push_back(k < drag_length.size() ? drag_length[k] : 0.0);
   }
   nodes_ = std::move(sorted);
+  index_of_.assign(network_.size(), not_fixed);
+  for (std::size_t l = 0; l < nodes_.size(); ++l) index_of_[nodes_[l]] = std::uint32_t(l);
   std::vector<std::uint8_t> fixed(nodes_.size(), 0);
   for (std::size_t l = 0; l < nodes_.size(); ++l) fixed[l] = slot(nodes_[l]) != not_fixed;
   held_springs_ = std::move(share.springs);

@@ -73,8 +73,8 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   // type's; and all of them.
   Spring held_spring(const StepSpring& sp) const;
   std::vector<Spring> held_springs() const;
-  // A node's index among the held nodes (one that is not held: none).
-  std::uint32_t held(std::uint32_t node) const;
+  // A node's index among the held nodes (one that is not held: not_fixed).
+  std::uint32_t held(std::uint32_t node) const { return index_of_[node]; }
   // One overdamped step of this rank's atoms; returns its first bad node.
   std::uint32_t overdamped_step(std::uint64_t cycle);
 
@@ -104,6 +104,7 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   static constexpr std::uint64_t reassign_every = 1000;
   std::uint64_t assigned_at_ = 0;  // the first cycle of the run that last assigned them
   std::vector<std::uint32_t> nodes_;
+  std::vector<std::uint32_t> index_of_;   // per node of the whole system: held()
   std::vector<StepSpring> held_springs_;  // 16 bytes each: the step keeps its own copy
   std::unique_ptr<OverdampedStep> step_;
   struct Reaction {
