@@ -674,7 +674,7 @@ class Server {
     for (std::size_t k = 0; k < session_.scene().objects.size(); ++k) {
       const SceneObject& o = session_.scene().objects[k];
       msgpack::Array shapes;
-      for (const auto& [shape, rest] : o.shapes) shapes.push_back(shape);
+      for (const std::string& shape : o.shape_names()) shapes.push_back(shape);
       msgpack::Map entry{
           {"index", std::int64_t(k)}, {"name", o.name}, {"type", o.type}, {"shapes", shapes}};
       if (o.type == "tensegrity" && k < session_.params.size()) {

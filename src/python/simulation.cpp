@@ -253,12 +253,7 @@ void bind_simulation(py::module_& m) {
                                   o.nodes.first_spring + o.nodes.spring_count);
           },
           "Its springs: the range [first, end) of the system's springs.")
-      .def_property_readonly("shapes",
-                             [](const SceneObject& o) {
-                               std::vector<std::string> names;
-                               for (const auto& [name, rest] : o.shapes) names.push_back(name);
-                               return names;
-                             })
+      .def_property_readonly("shapes", &SceneObject::shape_names)
       .def_readonly("params", &SceneObject::params,
                     "Tensegrity objects: the parameters it was built from (EI calibrated).")
       .def_readonly("b_factor", &SceneObject::b_factor)

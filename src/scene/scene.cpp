@@ -50,6 +50,8 @@ std::vector<double> rest_lengths(const System& s, const ObjectNodes& obj) {
   return out;
 }
 
+constexpr const char* built_shape = "initial";
+
 std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;
@@ -61,6 +63,21 @@ std::vector<std::string> common_object_keys() {
 }
 
 }  // namespace
+
+std::vector<std::string> SceneObject::shape_names() const {
+  std::vector<std::string> names{built_shape};
+  for (const auto& [name, rest] : shapes) names.push_back(name);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::optional<std::vector<double>> Scene::shape(const SceneObject& o,
+                                                const std::string& name) const {
+  if (name == built_shape) return rest_lengths(system, o.nodes);
+  const auto it = o.shapes.find(name);
+  if (it == o.shapes.end()) return std::nullopt;
+  return it->second;
+}
 
 struct ParsedScene::Parts {
   std::string file;
@@ -178,7 +195,7 @@ ObjectEntry read_object(const Table& t, const ParsedScene::Parts& p, const Scene
       t.fail_key("shape", "shapes are for one tensegrity filament placed explicitly");
     for (const Table& st : t.array_of_tables("shape")) {
       Entry<ShapeSpec> shape = read_entry<ShapeSpec>(st);
-      if (shape.spec.name.empty() || shape.spec.name == "initial")
+      if (shape.spec.name.empty() || shape.spec.name == built_shape)
         st.fail_here("needs a 'name' of its own (not 'initial')");
       for (const auto& [other, spec] : e.shapes)
         if (spec.name == shape.spec.name) st.fail_key("name", "is used by another shape");
@@ -319,7 +336,6 @@ void build_object(ObjectEntry& e, Scene& s, const SceneProgress& progress) {
     }
     SceneObject so{e.common.name, e.common.type, obj, shapes, b.tensegrity()};
     so.b_factor = e.common.b_factor;
-    so.shapes["initial"] = rest_lengths(s.system, obj);
     s.objects.push_back(std::move(so));
   }
   if (!s.loads.empty()) s.loads.resize(s.system.nodes.size());
@@ -359,9 +375,9 @@ void build_trap(const Entry<TrapSpec>& e, Scene& s) {
 void build_trigger(const Entry<TriggerSpec>& e, Scene& s) {
   const TriggerSpec& spec = e.spec;
   const SceneObject& o = find_object(s, e.t, "object", spec.object);
-  if (!o.shapes.count(spec.shape)) {
+  if (!s.shape(o, spec.shape)) {
     std::string names;
-    for (const auto& [n, v] : o.shapes) names += " " + n;
+    for (const std::string& n : o.shape_names()) names += " " + n;
     e.t.fail_key("shape", "object '" + o.name + "' has no shape '" + spec.shape +
                               "' (it has:" + names + ")");
   }

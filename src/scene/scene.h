@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,11 @@ struct SceneObject {
   std::string name;  // copies of a placement share it
   std::string type;  // "tensegrity" or "spring_compound"
   ObjectNodes nodes;
-  // Rest lengths of the object's springs for each named shape; "initial" is the built one.
+  // Rest lengths of the object's springs for each shape the scene names ([[object.shape]]).
+  // The shape "initial", the built one, is not kept here: it is the scene's system's
+  // (Scene::shape), so that the copies of a placement keep nothing of their own.
   std::map<std::string, std::vector<double>> shapes;
+  std::vector<std::string> shape_names() const;  // sorted, "initial" among them
   TensegrityParams params;  // tensegrity objects: what they were built from (ei calibrated)
   double b_factor = 0;  // objects without atoms: the B-factor a haptic finger feels (Angstrom^2)
 };
@@ -91,6 +95,9 @@ struct Scene {
                                     : units.time_s(double(cycle));
   }
   bool physical_time() const { return environment.overdamped() || units.real_time; }
+  // The rest lengths of an object's shape (an object of this scene); none where it has no such
+  // shape.
+  std::optional<std::vector<double>> shape(const SceneObject& o, const std::string& name) const;
 };
 
 // Told what heavy step of building a scene runs (calibration, k-means), for a terminal.

@@ -22,10 +22,9 @@ void set_shape(Simulation& sim, const Scene& scene, const std::string& object,
   bool found = false;
   for (const SceneObject& o : scene.objects) {
     if (o.name != object) continue;
-    const auto it = o.shapes.find(shape);
-    if (it == o.shapes.end())
-      throw ParameterError("object '" + object + "' has no shape '" + shape + "'");
-    sim.set_rest_lengths(o.nodes.first_spring, it->second);
+    const std::optional<std::vector<double>> rest = scene.shape(o, shape);
+    if (!rest) throw ParameterError("object '" + object + "' has no shape '" + shape + "'");
+    sim.set_rest_lengths(o.nodes.first_spring, *rest);
     found = true;
   }
   if (!found) throw ParameterError("no object is named '" + object + "'");

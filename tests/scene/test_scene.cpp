@@ -254,7 +254,7 @@ TEST(Scene, MicrotubuleUnitsGiveTheThesisRigidity) {
 // Root mean square of (spring length - rest length) over the object's springs for a shape.
 double rms_strain(const Scene& scene, const SceneObject& obj, const NodeState& st,
                   const std::string& shape) {
-  const std::vector<double>& rest = obj.shapes.at(shape);
+  const std::vector<double> rest = scene.shape(obj, shape).value();
   double sum = 0;
   for (std::size_t i = 0; i < rest.size(); ++i) {
     const Spring& sp = scene.system.springs[obj.nodes.first_spring + i];
@@ -262,6 +262,39 @@ double rms_strain(const Scene& scene, const SceneObject& obj, const NodeState& s
     sum += e * e;
   }
   return std::sqrt(sum / double(rest.size()));
+}
+
+// The built shape ("initial") is read from the scene's system, not kept by each object (8
+// bytes a spring of every copy of a placement otherwise); named shapes are the object's.
+TEST(Scene, TheBuiltShapeIsTheSystemsOwn) {
+  const Scene swarm = parse_scene(R"(
+[[object]]
+name = "bar"
+type = "tensegrity"
+n_sections = 2
+section_length = 5
+placement = "random"
+count = 3
+box_min = [0, 0, 0]
+box_max = [60, 60, 60]
+placement_seed = 3
+)",
+                                  "copies.toml");
+  const Scene fold = load_scene(examples / "fold_l.toml");
+  for (const Scene* s : {&swarm, &fold})
+    for (const SceneObject& o : s->objects) {
+      const std::vector<double> built = s->shape(o, "initial").value();
+      ASSERT_EQ(built.size(), o.nodes.spring_count);
+      for (std::size_t i = 0; i < built.size(); ++i)
+        ASSERT_EQ(built[i], s->system.springs[o.nodes.first_spring + i].rest);
+      EXPECT_FALSE(s->shape(o, "M"));
+    }
+  EXPECT_EQ(swarm.objects.size(), 3u);
+  EXPECT_TRUE(swarm.objects[0].shapes.empty());
+  EXPECT_EQ(swarm.objects[0].shape_names(), std::vector<std::string>{"initial"});
+  const SceneObject& bar = fold.objects.at(0);
+  EXPECT_EQ(bar.shape_names(), (std::vector<std::string>{"L", "initial"}));
+  EXPECT_EQ(fold.shape(bar, "L").value(), bar.shapes.at("L"));
 }
 
 TEST(Scene, ShapeTransformationFoldsIntoTheLAndBack) {
