@@ -195,15 +195,14 @@ double resident_bytes() {
   return read ? double(resident) * double(sysconf(_SC_PAGESIZE)) : 0;
 }
 
-// A sparse system keeps about one of LAMMPS's sorting bins a node: two chains of 10 particles
-// 300 diameters apart span a box of 3.0e7 cubic diameters (the ghost cut-off of 2.45 around
-// them), which LAMMPS's default sorting bins (half the lists' bins: 0.9 diameters) would cut
-// into 4.2e7 bins, an int each: 167 MB, written at the first run's sort. Its neighbour bins
-// (1.8 diameters: 5.2e6 bins, 21 MB), MPI and the instance itself stay under the bound of
-// 100 MB (measured: 36.5 MB; with the default sorting bins, 196 MB).
-TEST(LammpsMemory, ASparseSystemKeepsAboutOneSortingBinANode) {
+// A sparse system keeps a few of LAMMPS's bins a node (lammps_backend.cpp: bins): two chains
+// of 10 particles 600 diameters apart span a box of 2.3e8 cubic diameters (the ghost cut-off of
+// 2.45 around them), which LAMMPS's default sorting bins (half the lists' bins: 0.9 diameters)
+// would cut into 3.1e8 bins and the list cut-off's neighbour bins (1.8) into 3.9e7, an int
+// each: 1.3 GB and 157 MB. MPI and the instance itself stay under the bound of 100 MB.
+TEST(LammpsMemory, ASparseSystemKeepsAFewBinsANode) {
   System s;
-  for (double corner : {0.0, 300.0})
+  for (double corner : {0.0, 600.0})
     for (int i = 0; i < 10; ++i) {
       s.nodes.add(NodeKind::particle, {corner + 1.1 * i, corner, corner}, 0.5);
       if (i > 0) s.add_spring(s.nodes.size() - 2, s.nodes.size() - 1, 0.1);
@@ -213,7 +212,7 @@ TEST(LammpsMemory, ASparseSystemKeepsAboutOneSortingBinANode) {
   Simulation sim(s, make_lammps_backend(lammps_skin), Environment{});
   sim.run(10);
   const double grown = resident_bytes() - before;
-  EXPECT_LT(grown, 100e6) << "LAMMPS's sorting bins of the whole box?";
+  EXPECT_LT(grown, 100e6) << "LAMMPS's sorting or neighbour bins of the whole box?";
   std::printf("[ lammps sparse system ] resident memory grew by %.1f MB\n", grown / 1e6);
 }
 #endif

@@ -61,7 +61,7 @@ void share(LoadData& d, MPI_Comm comm) {
   share_bytes(d.spring_classes, comm);
   share_bytes(d.fixed_nodes, comm);
   share_bytes(d.ghost_cutoff, comm);
-  share_bytes(d.list_bin, comm);
+  share_bytes(d.neighbour_bin, comm);
   share_bytes(d.sort_bin, comm);
   share_bytes(d.nodes, comm);
 }

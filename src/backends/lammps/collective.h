@@ -44,8 +44,8 @@ struct LoadData {
   std::vector<SpringClass> spring_classes;  // bond type - 1 (spring_types.h)
   std::vector<std::uint32_t> fixed_nodes;   // increasing: a fixed node's reaction slot
   double ghost_cutoff = 0;
-  double list_bin = 0;  // the neighbour lists' bins: the largest contact's list cut-off
-  double sort_bin = 0;  // the bins LAMMPS sorts the atoms by every 1000 steps
+  double neighbour_bin = 0;  // the neighbour lists' bins (lammps_backend.cpp: bins)
+  double sort_bin = 0;       // the bins LAMMPS sorts the atoms by every 1000 steps
   std::uint64_t nodes = 0;
 };
 

@@ -72,10 +72,10 @@ void Instance::load(const LoadData& d) {
   command("newton off");  // every style adds forces to the atoms its rank owns
   command("comm_modify cutoff " + number17(d.ghost_cutoff));
   command("neighbor " + number17(skin_) + " bin");
-  // Bins of the whole list cut-off (LAMMPS's default is half): the cells of the cpu backend.
-  // Measured on chains_1e6 (docs/performance.md): half-size bins, 8 times as many and nearly
-  // all empty at these densities, took 85-92 ms per step for the builds against 64.
-  command("neigh_modify delay 0 every 1 check yes binsize " + number17(d.list_bin));
+  // Bins of at least the whole list cut-off (LAMMPS's default is half; lammps_backend.cpp:
+  // bins). Measured on chains_1e6 (docs/performance.md): half-size bins, 8 times as many and
+  // nearly all empty at these densities, took 85-92 ms per step for the builds against 64.
+  command("neigh_modify delay 0 every 1 check yes binsize " + number17(d.neighbour_bin));
   const bool springs = !d.spring_classes.empty();
   if (springs) command("bond_style tsg/spring");
   command("special_bonds lj/coul 0.0 1.0 1.0");

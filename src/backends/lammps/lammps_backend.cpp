@@ -75,14 +75,29 @@ Bounds bounds(const Nodes& n) {
   return b;
 }
 
-// The bins LAMMPS sorts its atoms by (for the memory order of its loops): half the lists' bins
-// (its default) where the nodes are dense, else about one node a bin. LAMMPS keeps an int per
-// sorting bin of its subdomain: at the default, the 10^6-node swarm (a node per 189 cubic
-// diameters) took 1.5 GB of them, about 690 bins a node.
-double sort_bin(const Nodes& n, const Bounds& box, double margin, double list_bin) {
+// The edge of the cube of the domain (the box with its margin) that a node has: how sparse the
+// nodes are.
+double edge_per_node(const Nodes& n, const Bounds& box, double margin) {
   const Vec3d edge = box.hi - box.lo + Vec3d{2 * margin, 2 * margin, 2 * margin};
-  const double per_node = edge.x * edge.y * edge.z / double(std::max<std::size_t>(n.size(), 1));
-  return std::max(0.5 * list_bin, std::cbrt(per_node));
+  return std::cbrt(edge.x * edge.y * edge.z / double(std::max<std::size_t>(n.size(), 1)));
+}
+
+// LAMMPS's bins, of which it keeps an int each over a rank's whole subdomain. Those it sorts
+// its atoms by (for the memory order of its loops): half the lists' bins (its default) where
+// the nodes are dense, else about one node a bin (at the default, the 10^6-node swarm, a node
+// per 189 cubic diameters, took 1.5 GB of them, about 690 bins a node). Those of the neighbour
+// lists: the list cut-off where the nodes are dense (the cpu backend's cells), else about eight
+// bins a node: LAMMPS also clears every bin at each list build, and in the overdamped swarm of
+// examples/ (a node per 3,900 cubic diameters, lists rebuilt nearly every step) the list
+// cut-off's bins (1.8 diameters: 2.7 kB a node) made it 1.6 times as slow on 2 ranks as bins of
+// 8.2 (docs/mpi.md); the thesis's denser swarms ran as fast with either.
+struct Bins {
+  double sort = 0, neighbour = 0;
+};
+
+Bins bins(const Nodes& n, const Bounds& box, double margin, double list_bin) {
+  const double edge = edge_per_node(n, box, margin);
+  return {std::max(0.5 * list_bin, edge), std::max(list_bin, 0.5 * edge)};
 }
 
 // The system as a LAMMPS data file (atom_style bond): atom id = node + 1, bond id = spring + 1,
@@ -166,9 +181,11 @@ class LammpsBackend final : public Backend {
     d.ghost_cutoff = ghost_cutoff(system, skin_);
     double largest = 0;
     for (const lammps::AtomClass& c : types.classes) largest = std::max(largest, c.radius);
-    d.list_bin = std::max(2 * largest + skin_, 1.0);
+    const double list_bin = std::max(2 * largest + skin_, 1.0);  // the largest list cut-off
     const Bounds box = bounds(system.nodes);
-    d.sort_bin = sort_bin(system.nodes, box, d.ghost_cutoff, d.list_bin);
+    const Bins b = bins(system.nodes, box, d.ghost_cutoff, list_bin);
+    d.sort_bin = b.sort;
+    d.neighbour_bin = b.neighbour;
     if (rank_ == 0) {
       d.data_file = temporary_data_file();
       write_data(d.data_file, system, types, *spring_types_, box, d.ghost_cutoff);
