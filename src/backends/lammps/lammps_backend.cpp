@@ -227,8 +227,8 @@ class LammpsBackend final : public Backend {
     lammps::SpringTypesUpdate u = spring_types_->update(springs);
     double longest = 0;  // springs made longer than the ghost cut-off was made for: a longer one
     for (const Spring& sp : springs) longest = std::max(longest, sp.rest);
-    if (ghost_cutoff(longest, skin_) > ghost_cutoff_)
-      u.ghost_cutoff = ghost_cutoff_ = ghost_cutoff(longest, skin_);
+    if (const double needed = ghost_cutoff(longest, skin_); needed > ghost_cutoff_)
+      u.ghost_cutoff = ghost_cutoff_ = needed;
     tell(Call::update_springs);
     lammps::share(u, comm_);
     instance_.update_springs(u);
