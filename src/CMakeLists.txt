@@ -59,6 +59,7 @@ if(TSG_HAVE_LAMMPS)
   # LAMMPS's headers include fmt/format.h, which Debian does not ship for them:
   # backends/lammps/compat declares the little they name (its first include folder).
   add_library(tsg_lammps STATIC
+    backends/lammps/atoms.cpp
     backends/lammps/bond_tsg_spring.cpp
     backends/lammps/collective.cpp
     backends/lammps/fix_tsg_update.cpp

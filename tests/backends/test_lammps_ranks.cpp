@@ -103,6 +103,42 @@ TEST(LammpsRanks, TwoRanksAgreeWithOneInTheOverdampedDynamics) {
   }
 }
 
+// Rank 0 hands each rank the nodes its subdomain holds (atoms.h): here a cube of 5 x 5 x 5
+// particles centred on the origin, so that a fifth of them lie on the plane x = 0 (and y = 0,
+// z = 0), exactly where two ranks' subdomains meet (the middle of the box, which is the nodes'
+// bounds and the ghost cut-off around them). Each node must become one atom, with its position
+// and velocity bit for bit, and its springs (along x, across that plane) bonds to the right
+// atoms: after 50 cycles against the reference, the parity suite's double bound of 1e-9
+// diameters (test_parity.cpp). On one rank in ctest's run of the suite, on two under
+// lammps_2_ranks.
+TEST(LammpsRanks, NodesOnTheSubdomainsFacesBecomeOneAtomEach) {
+  System s;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 5; ++k) {
+        const std::uint32_t n = s.nodes.add(NodeKind::particle,
+                                            {1.1 * (i - 2), 1.1 * (j - 2), 1.1 * (k - 2)}, 0.5);
+        s.nodes.velocity[n] = {0.01 * (j - 2), 0.01 * (k - 2), 0.002 * n};
+        if (i > 0) s.add_spring(n - 25, n, 0.1);
+      }
+  Simulation two(s, make_lammps_backend(lammps_skin), Environment{});
+  Simulation reference(s, make_reference_backend(), Environment{});
+  const NodeState loaded = two.state();
+  ASSERT_EQ(loaded.position.size(), s.nodes.size());
+  for (std::size_t n = 0; n < s.nodes.size(); ++n) {
+    EXPECT_EQ(loaded.position[n], s.nodes.position[n]) << "node " << n;
+    EXPECT_EQ(loaded.velocity[n], s.nodes.velocity[n]) << "node " << n;
+  }
+  two.run(50);
+  reference.run(50);
+  const NodeState a = two.state(), b = reference.state();
+  double dx = 0;
+  for (std::size_t n = 0; n < a.position.size(); ++n)
+    dx = std::max(dx, norm(a.position[n] - b.position[n]));
+  EXPECT_LT(dx, 1e-9);
+  EXPECT_GT(norm(a.position[0] - s.nodes.position[0]), 0.01) << "the nodes must move";
+}
+
 // Live changes of rest lengths and constants where springs share bond types (spring_types.h):
 // the random scene with its springs of four kinds, then a change of some springs' rest lengths
 // (they leave their kinds for new ones), of every constant (each kind rewritten in place) and of

@@ -54,16 +54,16 @@ void receive_bytes(std::vector<T>& values, int from, MPI_Comm comm) {
 void share(Header& h, MPI_Comm comm) { share_bytes(h, comm); }
 
 void share(LoadData& d, MPI_Comm comm) {
-  std::vector<char> path(d.data_file.begin(), d.data_file.end());
-  share_bytes(path, comm);
-  d.data_file.assign(path.begin(), path.end());
   share_bytes(d.classes, comm);
   share_bytes(d.spring_classes, comm);
   share_bytes(d.fixed_nodes, comm);
   share_bytes(d.ghost_cutoff, comm);
   share_bytes(d.neighbour_bin, comm);
   share_bytes(d.sort_bin, comm);
+  share_bytes(d.lo, comm);
+  share_bytes(d.hi, comm);
   share_bytes(d.nodes, comm);
+  share_bytes(d.springs, comm);
 }
 
 void share(StepData& d, MPI_Comm comm) { share_bytes(d.network, comm); }
@@ -85,6 +85,20 @@ StepShare deal(std::vector<StepShare>& shares, MPI_Comm comm) {
     receive_bytes(mine.drag_length, 0, comm);
   }
   return mine;
+}
+
+void send(const AtomPiece& p, int to, MPI_Comm comm) {
+  for (const auto* v : {&p.id, &p.type, &p.molecule, &p.bonds}) send_bytes(*v, to, comm);
+  send_bytes(p.x, to, comm);
+  send_bytes(p.v, to, comm);
+  send_bytes(p.bond, to, comm);
+}
+
+void receive(AtomPiece& p, int from, MPI_Comm comm) {
+  for (auto* v : {&p.id, &p.type, &p.molecule, &p.bonds}) receive_bytes(*v, from, comm);
+  receive_bytes(p.x, from, comm);
+  receive_bytes(p.v, from, comm);
+  receive_bytes(p.bond, from, comm);
 }
 
 void share(SpringTypesUpdate& u, MPI_Comm comm) {

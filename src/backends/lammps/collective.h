@@ -36,17 +36,29 @@ struct Header {
   double skin = 0;            // Call::make
 };
 
-// What an instance needs to load a system that rank 0 has written as a LAMMPS data file: no
+// What every rank needs to load a system beside the atoms that rank 0 hands it (atoms.h): no
 // more than tables of its kinds of atom and spring and its fixed nodes' ids.
 struct LoadData {
-  std::string data_file;                    // on rank 0
   std::vector<AtomClass> classes;           // atom type - 1
   std::vector<SpringClass> spring_classes;  // bond type - 1 (spring_types.h)
   std::vector<std::uint32_t> fixed_nodes;   // increasing: a fixed node's reaction slot
   double ghost_cutoff = 0;
   double neighbour_bin = 0;  // the neighbour lists' bins (lammps_backend.cpp: bins)
   double sort_bin = 0;       // the bins LAMMPS sorts the atoms by every 1000 steps
-  std::uint64_t nodes = 0;
+  Vec3d lo, hi;              // the box: the nodes' and the ghost cut-off around them
+  std::uint64_t nodes = 0, springs = 0;
+};
+
+// A piece of the atoms that rank 0 hands a rank at load (atoms.cpp): per atom its id, type,
+// molecule id, position and velocity (3 values each) and bond count; then its bonds, atom by
+// atom, each its type and the other end's atom id.
+struct AtomBond {
+  std::int32_t type = 0, partner = 0;
+};
+struct AtomPiece {
+  std::vector<std::int32_t> id, type, molecule, bonds;
+  std::vector<double> x, v;
+  std::vector<AtomBond> bond;
 };
 
 // What the overdamped step needs beyond that, sent before its first run: each node's spring
@@ -84,6 +96,8 @@ void share(StepData& d, MPI_Comm comm);
 // Every rank's share from rank 0's `shares` (one per rank, there; empty elsewhere): each rank
 // gets its own.
 StepShare deal(std::vector<StepShare>& shares, MPI_Comm comm);
+void send(const AtomPiece& p, int to, MPI_Comm comm);
+void receive(AtomPiece& p, int from, MPI_Comm comm);
 void share(SpringTypesUpdate& u, MPI_Comm comm);
 void share(RunRequest& r, MPI_Comm comm);
 void share(ExternalForces& e, MPI_Comm comm);

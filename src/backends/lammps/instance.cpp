@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <climits>
 #include <cstdio>
-#include <filesystem>
 #include <set>
 #include <utility>
 
 #include "atom.h"
+#include "backends/lammps/atoms.h"
 #include "backends/lammps/bond_tsg_spring.h"
 #include "backends/lammps/fix_tsg_update.h"
 #include "backends/lammps/screen.h"
@@ -37,13 +37,13 @@ void register_styles(LAMMPS* lmp) {
   (*lmp->force->bond_map)["tsg/spring"] = &make_spring_bond;
 }
 
+}  // namespace
+
 std::string number17(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
-
-}  // namespace
 
 Instance::Instance(MPI_Comm comm, double skin) : comm_(comm), skin_(skin) {}
 
@@ -51,7 +51,7 @@ Instance::~Instance() { delete lmp_; }
 
 void Instance::command(const std::string& c) { lammps_command(lmp_, c.c_str()); }
 
-void Instance::load(const LoadData& d) {
+void Instance::load(const LoadData& d, const AtomSource* source) {
   delete lmp_;
   lmp_ = nullptr;
   bond_ = nullptr;
@@ -78,9 +78,11 @@ void Instance::load(const LoadData& d) {
   command("neigh_modify delay 0 every 1 check yes binsize " + number17(d.neighbour_bin));
   const bool springs = !d.spring_classes.empty();
   if (springs) command("bond_style tsg/spring");
+  create_atoms(lmp_, comm_, d, source);
+  // Contacts between bonded pairs off (their 1-2 weight 0; the 1-3 and 1-4 at 1 keep every
+  // other pair's): LAMMPS builds its list of each atom's bonded partners here, where the 1-3
+  // and 1-4 weights change from their defaults of 0.
   command("special_bonds lj/coul 0.0 1.0 1.0");
-  command("read_data " + d.data_file);
-  if (rank == 0) std::filesystem::remove(d.data_file);
   command("pair_style tsg/contact");
   pair_ = static_cast<PairTsgContact*>(lmp_->force->pair);
   pair_->set_classes(d.classes);

@@ -1,11 +1,13 @@
 // One LAMMPS on one communicator with the styles of backends/lammps/ (our fixes, bond and pair
 // styles registered in its style maps, as its own factory does: Debian's LAMMPS loads no
 // plugins). Every rank of the communicator makes the same calls in the same order; rank 0 alone
-// reads the data file. The lammps backend (lammps_backend.cpp) drives it.
+// has the system, whose atoms it hands out (atoms.h). The lammps backend (lammps_backend.cpp)
+// drives it.
 #pragma once
 
 #include <mpi.h>
 
+#include <string>
 #include <vector>
 
 #include "backends/lammps/collective.h"
@@ -16,9 +18,13 @@ class LAMMPS;
 
 namespace tsg::lammps {
 
+struct AtomSource;
 class BondTsgSpring;
 class FixTsgUpdate;
 struct StepSource;
+
+// A number in a LAMMPS command (%.17g: read back exactly).
+std::string number17(double v);
 
 struct RunResult {
   RunStatus status;
@@ -32,7 +38,8 @@ class Instance {
   Instance(const Instance&) = delete;
   Instance& operator=(const Instance&) = delete;
 
-  void load(const LoadData& d);
+  // `source`: rank 0's nodes and springs (null elsewhere).
+  void load(const LoadData& d, const AtomSource* source = nullptr);
   void load_step(const StepData& d);  // before the first overdamped run
   void set_external(const ExternalForces& external);
   void move_fixed(const std::vector<KinematicMove>& moves);

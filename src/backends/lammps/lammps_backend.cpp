@@ -1,21 +1,19 @@
-// The lammps backend (backends/lammps.h): rank 0 writes the System as a LAMMPS data file, and
-// every rank's Instance reads its share of it and runs it; the calls go to the other ranks as
+// The lammps backend (backends/lammps.h): rank 0 hands every rank's Instance its share of the
+// System's atoms (atoms.h), and each runs it; the calls go to the other ranks as
 // backends/lammps/collective.h says. Rank 0 keeps each spring's ends and bond type
 // (spring_types.h) and each node's drag length and fixed flag: the overdamped step's data,
 // dealt out to the ranks by the networks they solve.
 #include <mpi.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <climits>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <tuple>
 
 #include "backends/lammps.h"
+#include "backends/lammps/atoms.h"
 #include "backends/lammps/collective.h"
 #include "backends/lammps/fix_tsg_update.h"
 #include "backends/lammps/instance.h"
@@ -100,45 +98,6 @@ Bins bins(const Nodes& n, const Bounds& box, double margin, double list_bin) {
   return {std::max(0.5 * list_bin, edge), std::max(list_bin, 0.5 * edge)};
 }
 
-// The system as a LAMMPS data file (atom_style bond): atom id = node + 1, bond id = spring + 1,
-// bond type its kind's (the constants are set in the styles). Positions and velocities in
-// %.17g, which reads back exactly.
-void write_data(const std::string& path, const System& s, const AtomTypes& types,
-                const lammps::SpringTypes& springs, const Bounds& box, double margin) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error("lammps backend: cannot write " + path);
-  const Nodes& n = s.nodes;
-  const Vec3d lo = box.lo, hi = box.hi;
-  std::fprintf(f, "tsg system\n\n%zu atoms\n%zu bonds\n%zu atom types\n%zu bond types\n\n",
-               n.size(), s.springs.size(), types.classes.size(), springs.classes().size());
-  std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nMasses\n\n",
-               lo.x - margin, hi.x + margin, lo.y - margin, hi.y + margin, lo.z - margin,
-               hi.z + margin);
-  for (std::size_t t = 1; t <= types.classes.size(); ++t) std::fprintf(f, "%zu 1\n", t);
-  std::fprintf(f, "\nAtoms # bond\n\n");
-  for (std::size_t i = 0; i < n.size(); ++i)
-    std::fprintf(f, "%zu %u %d %.17g %.17g %.17g\n", i + 1, n.object[i] + 1, types.of_node[i],
-                 n.position[i].x, n.position[i].y, n.position[i].z);
-  std::fprintf(f, "\nVelocities\n\n");
-  for (std::size_t i = 0; i < n.size(); ++i)
-    std::fprintf(f, "%zu %.17g %.17g %.17g\n", i + 1, n.velocity[i].x, n.velocity[i].y,
-                 n.velocity[i].z);
-  if (!s.springs.empty()) {
-    std::fprintf(f, "\nBonds\n\n");
-    for (std::size_t b = 0; b < s.springs.size(); ++b)
-      std::fprintf(f, "%zu %d %u %u\n", b + 1, springs.type_of(b), s.springs[b].a + 1,
-                   s.springs[b].b + 1);
-  }
-  if (std::fclose(f) != 0) throw std::runtime_error("lammps backend: cannot write " + path);
-}
-
-std::string temporary_data_file() {
-  static int serial = 0;
-  return (std::filesystem::temp_directory_path() /
-          ("tsg_lammps_" + std::to_string(::getpid()) + "_" + std::to_string(serial++) + ".data"))
-      .string();
-}
-
 double checked_skin(double skin) {
   if (skin == 0) return lammps_skin;
   require_positive("lammps backend: neighbour-list skin (0: lammps_skin)", skin);
@@ -186,13 +145,14 @@ class LammpsBackend final : public Backend {
     const Bins b = bins(system.nodes, box, d.ghost_cutoff, list_bin);
     d.sort_bin = b.sort;
     d.neighbour_bin = b.neighbour;
-    if (rank_ == 0) {
-      d.data_file = temporary_data_file();
-      write_data(d.data_file, system, types, *spring_types_, box, d.ghost_cutoff);
-    }
+    const Vec3d margin{d.ghost_cutoff, d.ghost_cutoff, d.ghost_cutoff};
+    d.lo = box.lo - margin;
+    d.hi = box.hi + margin;
+    d.springs = system.springs.size();
     tell(Call::load);
     lammps::share(d, comm_);
-    instance_.load(d);
+    const lammps::AtomSource source{system.nodes, types.of_node, *spring_types_};
+    instance_.load(d, &source);
     units_ = system.units;
     ghost_cutoff_ = d.ghost_cutoff;
     reactions_.assign(d.fixed_nodes.size(), {});
