@@ -1,6 +1,8 @@
 #include "backends/reference.h"
 
 #include <algorithm>
+#include <optional>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -32,7 +34,12 @@ class ReferenceBackend final : public Backend {
     std::sort(bonded_.begin(), bonded_.end());
     fixed_count_ = std::size_t(std::count(system.nodes.fixed.begin(), system.nodes.fixed.end(), 1));
     reactions_.assign(fixed_count_, {});
-    overdamped_.load(system);
+    overdamped_.reset();
+  }
+
+  void load_step(const System& system) override {
+    overdamped_.emplace();
+    overdamped_->load(system);
   }
 
   void set_external(const ExternalForces& external) override { external_ = external; }
@@ -55,7 +62,7 @@ class ReferenceBackend final : public Backend {
 
   void update_springs(const std::vector<Spring>& springs) override {
     system_.springs = springs;
-    overdamped_.update_springs(springs);
+    if (overdamped_) overdamped_->update_springs(springs);
   }
 
   RunStatus run(const Environment& env, std::uint64_t first_cycle, std::uint64_t cycles) override {
@@ -138,8 +145,8 @@ class ReferenceBackend final : public Backend {
         add_outside(
             force_[i], trap_[i], c.gravity, !external_.force.empty(),
             [&] { return external_.force[i]; }, false, [] { return Vec3d{}; });
-    const std::uint32_t bad = overdamped_.step(overdamped_constants(env, system_.units), cycle,
-                                               n.position, force_, step_);
+    const std::uint32_t bad = step().step(overdamped_constants(env, system_.units), cycle,
+                                          n.position, force_, step_);
     std::size_t fixed_slot = 0;
     for (std::uint32_t i = 0; i < n.size(); ++i) {
       if (n.fixed[i])
@@ -151,9 +158,15 @@ class ReferenceBackend final : public Backend {
     status.bad_node = std::min(status.bad_node, bad);
   }
 
+  OverdampedStep& step() {
+    if (!overdamped_)
+      throw std::logic_error("reference backend: an overdamped run before load_step");
+    return *overdamped_;
+  }
+
   System system_;
-  OverdampedStep overdamped_;
-  std::vector<Vec3d> step_;  // per node: the overdamped step's displacement
+  std::optional<OverdampedStep> overdamped_;  // from load_step
+  std::vector<Vec3d> step_;                   // per node: the overdamped step's displacement
   ExternalForces external_;
   std::vector<Vec3d> force_, trap_;  // per node: other nodes' forces; traps
   std::vector<NodePair> bonded_;

@@ -78,6 +78,13 @@ class Backend {
   // velocities are kept.
   virtual void update_springs(const std::vector<Spring>& springs) = 0;
 
+  // Before the first run of the overdamped dynamics since load: the system as it is then (its
+  // springs those of the last update_springs). The backends that run that dynamics take what its
+  // step needs (a copy of the springs and the drag) here rather than at load, so that a run of
+  // the thesis's dynamics does not keep it (280 bytes a node in the swarms); throws
+  // ParameterError for a spring network without drag. Others ignore it (their run says why).
+  virtual void load_step(const System& system) { (void)system; }
+
   // Runs cycles first_cycle, first_cycle + 1, ... (the cycle number keys the Brownian forces),
   // stopping early after a cycle that leaves a node non-finite.
   virtual RunStatus run(const Environment& env, std::uint64_t first_cycle,

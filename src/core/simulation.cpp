@@ -164,6 +164,10 @@ RunReport Simulation::run(std::uint64_t cycles) {
     backend_->set_external(external_);
     external_dirty_ = false;
   }
+  if (env_.overdamped() && !step_loaded_) {
+    backend_->load_step(*system_);
+    step_loaded_ = true;
+  }
   const RunStatus s = backend_->run(env_, cycle_, cycles);
   cycle_ += s.cycles_done;
   if (s.bad_node != RunStatus::no_node) {

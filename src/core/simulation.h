@@ -93,6 +93,7 @@ class Simulation {
   std::vector<std::optional<Trap>> traps_;  // by handle; removed traps leave an empty slot
   std::vector<std::uint32_t> fixed_nodes_;
   bool external_dirty_ = false;
+  bool step_loaded_ = false;  // Backend::load_step, at the first overdamped run
   std::uint64_t cycle_ = 0;
 };
 

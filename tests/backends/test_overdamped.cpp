@@ -71,6 +71,31 @@ TEST_P(Overdamped, ACantileverSettlesAtTheStaticSolve) {
   }
 }
 
+// The overdamped step takes its springs at the first overdamped run (Backend::load_step), not
+// at load: a rest length changed before it, after a cycle of the thesis's dynamics, is the one
+// the beads relax to. Two beads 1.5 diameters apart on a spring of rest 1.5, changed to 2.0;
+// fully implicit (theta = 1) with steps of a second, thousands of relaxation times, each step
+// is a Newton step of the force balance, so 20 steps leave the distance at rounding: 16 ulps
+// of the positions (2 diameters; float positions where the backend keeps floats). With the
+// springs taken at load the beads would stay 1.5 apart.
+TEST_P(Overdamped, TheSpringsAtTheFirstOverdampedRunAreTheOnesItSteps) {
+  System s;
+  s.units = microtubule_units();
+  s.nodes.add(NodeKind::particle, {0, 0, 0}, 0.5);
+  s.nodes.add(NodeKind::particle, {1.5, 0, 0}, 0.5);
+  s.add_spring(0, 1, 0.1);
+  Simulation sim = simulate(s, Environment{});
+  sim.run(1);
+  sim.set_rest_lengths(0, {2.0});
+  Environment env = liquid(1e-3, 0, 1.0);
+  env.time_step = 1.0;
+  sim.set_environment(env);
+  sim.run(20);
+  const NodeState st = sim.state();
+  const double eps = sim.backend().epsilon();
+  EXPECT_NEAR(norm(st.position[1] - st.position[0]), 2.0, 16 * eps * 2.0);
+}
+
 // Equipartition for a linear network of forces with an energy (one k_pa for every set): the end
 // of a clamped filament fluctuates with <y^2> = kT x its compliance = L^3 kT / (3 EI) in each
 // transverse direction. kT is set so that the end's rms deflection is 0.5 % of L (the linear

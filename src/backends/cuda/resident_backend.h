@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -125,7 +127,7 @@ class ResidentBackend final : public Backend {
     trap_layout_.clear();
     parity_ = 0;
     built_ = false;
-    overdamped_.load(system);
+    overdamped_.reset();
     units_ = system.units;
     solved_.clear();
   }
@@ -219,7 +221,14 @@ class ResidentBackend final : public Backend {
     dev_.upload(spring_rest_, a.rest);
     dev_.upload(spring_k_, a.k);
     dev_.prepare(nodes_, a);
-    overdamped_.update_springs(springs);
+    if (overdamped_) overdamped_->update_springs(springs);
+  }
+
+  void load_step(const System& system) override {
+    if constexpr (host_step) {
+      overdamped_.emplace();
+      overdamped_->load(system);
+    }
   }
 
   RunStatus run(const Environment& env, std::uint64_t first_cycle, std::uint64_t cycles) override {
@@ -261,7 +270,9 @@ class ResidentBackend final : public Backend {
   // (its positions in double, kept between runs while nothing else moves the free nodes), the
   // positions back. Host devices only: the step's sparse solves have no device version yet.
   void run_overdamped(const Environment& env, std::uint64_t cycles) {
-    if constexpr (requires(Device & dv, const CycleData<R>& d) { dv.explicit_forces(d, 0); }) {
+    if constexpr (host_step) {
+      if (!overdamped_)
+        throw std::logic_error(name_ + " backend: an overdamped run before load_step");
       if (explicit_.size() != nodes_) dev_.zero(explicit_, nodes_);
       if (solved_.empty()) {
         solved_.resize(nodes_);
@@ -279,8 +290,8 @@ class ResidentBackend final : public Backend {
           force_[i] = convert<double>(explicit_[i]);
           if (fixed_[i]) solved_[i] = convert<double>(x_[parity][i]);
         }
-        const std::uint32_t bad = overdamped_.step(k, run.cycle, solved_, force_, step_,
-                                                   dev_.host_threads());
+        const std::uint32_t bad = overdamped_->step(k, run.cycle, solved_, force_, step_,
+                                                    dev_.host_threads());
         dev_.apply(nodes_, Displace<R>{{d}, parity, solved_.data(), step_.data()});
         run.bad_node = std::min(run.bad_node, bad);
         dev_.apply(1, EndCycle<R>{{d}});
@@ -375,7 +386,12 @@ class ResidentBackend final : public Backend {
   Buffer<RunCounters> run_;
   Buffer<BuildState<R>> build_;
   Buffer<CycleConstants<R>> params_;
-  OverdampedStep overdamped_;
+  // The overdamped step runs where the device's memory is the host's (explicit_forces); its
+  // springs and drag are taken at load_step.
+  static constexpr bool host_step = requires(Device & dv, const CycleData<R>& d) {
+    dv.explicit_forces(d, 0);
+  };
+  std::optional<OverdampedStep> overdamped_;
   Units units_;
   std::vector<Vec3d> solved_, force_, step_;  // the overdamped step's positions, forces, steps
 };

@@ -1,8 +1,8 @@
 // The lammps backend (backends/lammps.h): rank 0 hands every rank's Instance its share of the
 // System's atoms (atoms.h), and each runs it; the calls go to the other ranks as
 // backends/lammps/collective.h says. Rank 0 keeps each spring's ends and bond type
-// (spring_types.h) and each node's drag length and fixed flag: the overdamped step's data,
-// dealt out to the ranks by the networks they solve.
+// (spring_types.h) and, from the first overdamped run, each node's drag length: the overdamped
+// step's data, dealt out to the ranks by the networks they solve.
 #include <mpi.h>
 
 #include <algorithm>
@@ -10,7 +10,9 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <tuple>
+#include <utility>
 
 #include "backends/lammps.h"
 #include "backends/lammps/atoms.h"
@@ -156,8 +158,7 @@ class LammpsBackend final : public Backend {
     units_ = system.units;
     ghost_cutoff_ = d.ghost_cutoff;
     reactions_.assign(d.fixed_nodes.size(), {});
-    drag_length_ = system.nodes.drag_length;
-    fixed_ = system.nodes.fixed;
+    drag_length_.clear();
     step_loaded_ = false;
   }
 
@@ -194,22 +195,29 @@ class LammpsBackend final : public Backend {
     instance_.update_springs(u);
   }
 
+  // Each node's network, found on rank 0 (refused there, before the other ranks are told, for
+  // a network without drag) and sent to every rank; rank 0 keeps the drag for the shares it
+  // deals out.
+  void load_step(const System& system) override {
+    lammps::StepData step{spring_networks(
+        system.nodes.fixed, system.nodes.drag_length, system.springs.size(), [&](std::size_t s) {
+          return std::pair{system.springs[s].a, system.springs[s].b};
+        })};
+    tell(Call::load_step);
+    lammps::share(step, comm_);
+    instance_.load_step(step);
+    drag_length_ = system.nodes.drag_length;
+    step_loaded_ = true;
+  }
+
   RunStatus run(const Environment& env, std::uint64_t first_cycle, std::uint64_t cycles) override {
     if (cycles == 0) return {};
     lammps::RunRequest r;
     r.constants = cycle_constants<double>(env);
     r.overdamped = env.overdamped();
     if (r.overdamped) r.step = overdamped_constants(env, units_);
-    if (r.overdamped && !step_loaded_) {
-      // Refused here, before the other ranks are told, for a network without drag.
-      const lammps::SpringTypes& t = *spring_types_;
-      lammps::StepData step{spring_networks(fixed_, drag_length_, t.size(),
-                                            [&](std::size_t s) { return t.ends(s); })};
-      tell(Call::load_step);
-      lammps::share(step, comm_);
-      instance_.load_step(step);
-      step_loaded_ = true;
-    }
+    if (r.overdamped && !step_loaded_)
+      throw std::logic_error("lammps backend: an overdamped run before load_step");
     r.collision_strength = env.collision_strength;
     r.contact_force_cap = env.contact_force_cap;
     r.exclude_bonded_contacts = env.exclude_bonded_contacts;
@@ -242,8 +250,7 @@ class LammpsBackend final : public Backend {
   Units units_;  // of the loaded system: the overdamped dynamics' constants
   double ghost_cutoff_ = 0;
   std::unique_ptr<lammps::SpringTypes> spring_types_;
-  std::vector<double> drag_length_;  // per node, with the springs: the overdamped step's
-  std::vector<std::uint8_t> fixed_;
+  std::vector<double> drag_length_;  // per node, from load_step: the overdamped step's
   bool step_loaded_ = false;
 };
 
