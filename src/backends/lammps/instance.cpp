@@ -209,45 +209,56 @@ RunResult Instance::run(const RunRequest& r, const StepSource* source) {
   return result;
 }
 
+// Each rank's atoms as (node, position, velocity) to rank 0, one rank at a time in pieces of
+// 2^20 atoms (7 doubles each: 59 MB), placed there by node: rank 0 holds the state and one
+// piece beside it, not every rank's atoms again (and the sender one piece of its own).
 NodeState Instance::state(bool everywhere) const {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(comm_, &rank);
   MPI_Comm_size(comm_, &ranks);
   const LAMMPS_NS::Atom* atom = lmp_->atom;
-  // Each rank's atoms as (node, position, velocity), to rank 0; counted in atoms (7 doubles)
-  // and nodes (3), as MPI counts are ints.
-  constexpr int per_atom = 7;
-  std::vector<double> mine;
-  mine.reserve(per_atom * std::size_t(atom->nlocal));
-  for (int i = 0; i < atom->nlocal; ++i)
-    mine.insert(mine.end(), {double(atom->tag[i] - 1), atom->x[i][0], atom->x[i][1], atom->x[i][2],
-                             atom->v[i][0], atom->v[i][1], atom->v[i][2]});
-  MPI_Datatype atom_values, node_values;
-  MPI_Type_contiguous(per_atom, MPI_DOUBLE, &atom_values);
-  MPI_Type_contiguous(3, MPI_DOUBLE, &node_values);
-  MPI_Type_commit(&atom_values);
-  MPI_Type_commit(&node_values);
-  const int count = atom->nlocal;
-  const auto n_ranks = static_cast<std::size_t>(ranks);
-  std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
-  for (std::size_t r = 1; r < counts.size(); ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-  std::vector<double> all(rank == 0 ? per_atom * std::size_t(offsets.back() + counts.back()) : 0);
-  MPI_Gatherv(mine.data(), count, atom_values, all.data(), counts.data(), offsets.data(),
-              atom_values, 0, comm_);
+  constexpr std::size_t per_atom = 7, piece = std::size_t(1) << 20;
   const std::size_t size = rank == 0 || everywhere ? nodes_ : 0;
   NodeState out{std::vector<Vec3d>(size), std::vector<Vec3d>(size)};
-  for (std::size_t k = 0; k < all.size(); k += per_atom) {
-    const auto node = std::size_t(all[k]);
-    out.position[node] = {all[k + 1], all[k + 2], all[k + 3]};
-    out.velocity[node] = {all[k + 4], all[k + 5], all[k + 6]};
+  std::vector<double> atoms;
+  const auto place = [&](const std::vector<double>& values) {
+    for (std::size_t k = 0; k < values.size(); k += per_atom) {
+      const auto node = std::size_t(values[k]);
+      out.position[node] = {values[k + 1], values[k + 2], values[k + 3]};
+      out.velocity[node] = {values[k + 4], values[k + 5], values[k + 6]};
+    }
+  };
+  const int count = atom->nlocal;
+  std::vector<int> counts(rank == 0 ? std::size_t(ranks) : 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
+  for (int r = 0; r < ranks; ++r) {
+    if (rank != 0 && rank != r) continue;
+    const std::size_t n = rank == 0 ? std::size_t(counts[std::size_t(r)]) : std::size_t(count);
+    for (std::size_t first = 0; first < n; first += piece) {
+      const std::size_t last = std::min(first + piece, n);
+      if (rank == r) {
+        atoms.clear();
+        atoms.reserve(per_atom * (last - first));
+        for (std::size_t i = first; i < last; ++i)
+          atoms.insert(atoms.end(), {double(atom->tag[i] - 1), atom->x[i][0], atom->x[i][1],
+                                     atom->x[i][2], atom->v[i][0], atom->v[i][1], atom->v[i][2]});
+        if (r != 0) MPI_Send(atoms.data(), int(atoms.size()), MPI_DOUBLE, 0, 1, comm_);
+      } else {
+        atoms.resize(per_atom * (last - first));
+        MPI_Recv(atoms.data(), int(atoms.size()), MPI_DOUBLE, r, 1, comm_, MPI_STATUS_IGNORE);
+      }
+      if (rank == 0) place(atoms);
+    }
   }
   static_assert(sizeof(Vec3d) == 3 * sizeof(double));
-  if (everywhere && ranks > 1)
+  if (everywhere && ranks > 1) {
+    MPI_Datatype node_values;
+    MPI_Type_contiguous(3, MPI_DOUBLE, &node_values);
+    MPI_Type_commit(&node_values);
     for (std::vector<Vec3d>* v : {&out.position, &out.velocity})
       MPI_Bcast(v->data(), int(v->size()), node_values, 0, comm_);
-  MPI_Type_free(&atom_values);
-  MPI_Type_free(&node_values);
+    MPI_Type_free(&node_values);
+  }
   return out;
 }
 
