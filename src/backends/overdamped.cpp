@@ -108,10 +108,8 @@ std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t i) {
 
 }  // namespace
 
-std::vector<std::uint32_t> spring_networks(
-    const std::vector<std::uint8_t>& fixed, const std::vector<double>& drag_length,
-    std::size_t springs,
-    const std::function<std::pair<std::uint32_t, std::uint32_t>(std::size_t)>& ends) {
+std::vector<std::uint32_t> spring_networks(const std::vector<std::uint8_t>& fixed,
+                                           std::size_t springs, const EndsOf& ends) {
   const std::size_t n = fixed.size();
   std::vector<std::uint32_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0u);
@@ -120,18 +118,27 @@ std::vector<std::uint32_t> spring_networks(
     if (!fixed[a] && !fixed[b]) parent[find(parent, a)] = find(parent, b);
   }
   std::vector<std::uint32_t> of(n, no_component), index_of_root(n, no_component);
-  std::vector<std::uint8_t> dragged;
+  std::uint32_t networks = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     if (fixed[i]) continue;
     std::uint32_t& index = index_of_root[find(parent, i)];
-    if (index == no_component) {
-      index = std::uint32_t(dragged.size());
-      dragged.push_back(0);
-    }
+    if (index == no_component) index = networks++;
     of[i] = index;
-    dragged[index] = dragged[index] || drag_length[i] > 0;
   }
-  for (std::uint32_t i = 0; i < n; ++i)
+  return of;
+}
+
+std::vector<std::uint32_t> spring_networks(const std::vector<std::uint8_t>& fixed,
+                                           const std::vector<double>& drag_length,
+                                           std::size_t springs, const EndsOf& ends) {
+  std::vector<std::uint32_t> of = spring_networks(fixed, springs, ends);
+  std::vector<std::uint8_t> dragged;
+  for (std::size_t i = 0; i < of.size(); ++i)
+    if (of[i] != no_component) {
+      if (of[i] >= dragged.size()) dragged.resize(of[i] + 1, 0);
+      dragged[of[i]] = dragged[of[i]] || drag_length[i] > 0;
+    }
+  for (std::uint32_t i = 0; i < of.size(); ++i)
     if (of[i] != no_component && !dragged[of[i]])
       throw ParameterError("overdamped dynamics: node " + std::to_string(i) +
                            " and the nodes joined to it have no drag (drag length 0): "

@@ -28,13 +28,15 @@
 namespace tsg {
 
 // Each node's spring network (a component: free nodes joined by springs, fixed nodes belong to
-// none), numbered in order of their lowest node; `ends(s)` gives spring s's two nodes. Throws
-// ParameterError for a network with no drag at all (nothing would hold it).
+// none), numbered in order of their lowest node; `ends(s)` gives spring s's two nodes. With
+// the drag: throws ParameterError for a network with no drag at all (nothing would hold it).
 constexpr std::uint32_t no_component = UINT32_MAX;
-std::vector<std::uint32_t> spring_networks(
-    const std::vector<std::uint8_t>& fixed, const std::vector<double>& drag_length,
-    std::size_t springs,
-    const std::function<std::pair<std::uint32_t, std::uint32_t>(std::size_t)>& ends);
+using EndsOf = std::function<std::pair<std::uint32_t, std::uint32_t>(std::size_t)>;
+std::vector<std::uint32_t> spring_networks(const std::vector<std::uint8_t>& fixed,
+                                           std::size_t springs, const EndsOf& ends);
+std::vector<std::uint32_t> spring_networks(const std::vector<std::uint8_t>& fixed,
+                                           const std::vector<double>& drag_length,
+                                           std::size_t springs, const EndsOf& ends);
 
 class OverdampedStep {
  public:

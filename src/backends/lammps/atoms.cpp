@@ -9,6 +9,7 @@
 
 #include "atom.h"
 #include "backends/lammps/instance.h"
+#include "backends/overdamped.h"
 #include "comm.h"
 #include "domain.h"
 #include "lammps.h"
@@ -102,7 +103,7 @@ AtomPiece piece(const AtomSource& s, const NodeSprings& c, std::span<const std::
     const Vec3d x = s.nodes.position[n], v = s.nodes.velocity[n];
     p.id.push_back(std::int32_t(n) + 1);
     p.type.push_back(s.atom_type[n]);
-    p.molecule.push_back(std::int32_t(s.nodes.object[n]) + 1);
+    p.molecule.push_back(s.network[n] == no_component ? 0 : std::int32_t(s.network[n]) + 1);
     p.x.insert(p.x.end(), {x.x, x.y, x.z});
     p.v.insert(p.v.end(), {v.x, v.y, v.z});
     p.bonds.push_back(std::int32_t(c.degree(n)));

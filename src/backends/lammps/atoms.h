@@ -16,11 +16,14 @@ class LAMMPS;
 
 namespace tsg::lammps {
 
-// Rank 0's nodes as atoms: atom id = node + 1, molecule id = object + 1, atom type (1-based)
-// per node; its springs as bonds (bond type per spring, `newton off`: held by both ends).
+// Rank 0's nodes as atoms: atom id = node + 1, atom type (1-based) per node, molecule id its
+// spring network + 1 (overdamped.h: spring_networks; 0 for a fixed node), which travels with
+// the atom from rank to rank (the overdamped step sends an atom to its network's rank); its
+// springs as bonds (bond type per spring, `newton off`: held by both ends).
 struct AtomSource {
   const Nodes& nodes;
   const std::vector<int>& atom_type;
+  const std::vector<std::uint32_t>& network;
   const SpringTypes& springs;
 };
 

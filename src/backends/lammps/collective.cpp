@@ -66,7 +66,7 @@ void share(LoadData& d, MPI_Comm comm) {
   share_bytes(d.springs, comm);
 }
 
-void share(StepData& d, MPI_Comm comm) { share_bytes(d.network, comm); }
+void share(StepData& d, MPI_Comm comm) { share_bytes(d.networks, comm); }
 
 StepShare deal(std::vector<StepShare>& shares, MPI_Comm comm) {
   int rank = 0, ranks = 1;
@@ -76,12 +76,14 @@ StepShare deal(std::vector<StepShare>& shares, MPI_Comm comm) {
   if (rank == 0) {
     for (int r = 1; r < ranks; ++r) {
       send_bytes(shares[std::size_t(r)].springs, r, comm);
+      send_bytes(shares[std::size_t(r)].nodes, r, comm);
       send_bytes(shares[std::size_t(r)].drag_length, r, comm);
       shares[std::size_t(r)] = {};
     }
     mine = std::move(shares[0]);
   } else {
     receive_bytes(mine.springs, 0, comm);
+    receive_bytes(mine.nodes, 0, comm);
     receive_bytes(mine.drag_length, 0, comm);
   }
   return mine;

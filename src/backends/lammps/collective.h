@@ -61,24 +61,25 @@ struct AtomPiece {
   std::vector<AtomBond> bond;
 };
 
-// What the overdamped step needs beyond that, sent before its first run: each node's spring
-// network (overdamped.h: spring_networks, found by rank 0), by which every rank knows where
-// to send its atoms.
+// What the overdamped step needs beyond that, sent before its first run: how many spring
+// networks there are (overdamped.h: spring_networks, found by rank 0). Each atom carries its
+// own as its molecule id (atoms.h), by which its rank knows where to send it.
 struct StepData {
-  std::vector<std::uint32_t> network;
+  std::uint64_t networks = 0;
 };
 
-// A rank's share of the overdamped step's springs and drag, dealt out by rank 0 at every
+// A rank's share of the overdamped step's springs and nodes, dealt out by rank 0 at every
 // assignment of the networks to the ranks (fix tsg/update): the springs of the networks it
-// solves and of the reactions it sums (in spring order), and those networks' free nodes' drag
-// lengths (in node order).
+// solves and of the reactions it sums (in spring order), and those networks' free nodes with
+// their drag lengths (in node order).
 struct StepSpring {
   std::uint32_t id = 0, a = 0, b = 0;
   std::int32_t type = 0;  // bond type (1-based)
 };
 struct StepShare {
   std::vector<StepSpring> springs;
-  std::vector<double> drag_length;
+  std::vector<std::uint32_t> nodes;
+  std::vector<double> drag_length;  // per node of `nodes`
 };
 
 struct RunRequest {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include "atom.h"
 #include "core/physics.h"
@@ -12,6 +13,33 @@
 #include "update.h"
 
 namespace tsg::lammps {
+namespace {
+
+// The values in out[r] to rank r, from every rank to every rank: `send` gets them in rank
+// order, `a` the counts and offsets both ways, `received` what the ranks sent this one.
+template <class T>
+void all_to_all(const std::vector<std::vector<T>>& out, std::vector<T>& send,
+                std::vector<T>& received, AllToAll& a, MPI_Datatype type, MPI_Comm comm) {
+  const std::size_t n_ranks = out.size();
+  a.send_counts.assign(n_ranks, 0);
+  a.send_offsets.assign(n_ranks, 0);
+  a.receive_counts.assign(n_ranks, 0);
+  a.receive_offsets.assign(n_ranks, 0);
+  send.clear();
+  for (std::size_t r = 0; r < n_ranks; ++r) {
+    a.send_counts[r] = int(out[r].size());
+    if (r > 0) a.send_offsets[r] = a.send_offsets[r - 1] + a.send_counts[r - 1];
+    send.insert(send.end(), out[r].begin(), out[r].end());
+  }
+  MPI_Alltoall(a.send_counts.data(), 1, MPI_INT, a.receive_counts.data(), 1, MPI_INT, comm);
+  for (std::size_t r = 1; r < n_ranks; ++r)
+    a.receive_offsets[r] = a.receive_offsets[r - 1] + a.receive_counts[r - 1];
+  received.resize(std::size_t(a.receive_offsets.back() + a.receive_counts.back()));
+  MPI_Alltoallv(send.data(), a.send_counts.data(), a.send_offsets.data(), type, received.data(),
+                a.receive_counts.data(), a.receive_offsets.data(), type, comm);
+}
+
+}  // namespace
 
 FixTsgUpdate::FixTsgUpdate(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
   time_integrate = 1;
@@ -43,8 +71,18 @@ void FixTsgUpdate::set_external(const ExternalForces& external) {
 }
 
 void FixTsgUpdate::load_step(const StepData& d) {
-  network_ = d.network;
+  networks_ = d.networks;
   owner_.clear();  // assigned at the first overdamped run
+}
+
+std::uint32_t FixTsgUpdate::held(std::uint32_t node) const {
+  const auto it = std::lower_bound(nodes_.begin(), nodes_.end(), node);
+  return it != nodes_.end() && *it == node ? std::uint32_t(it - nodes_.begin()) : not_fixed;
+}
+
+std::uint32_t FixTsgUpdate::network_of(int i) const {
+  const LAMMPS_NS::tagint m = atom->molecule[i];
+  return m > 0 ? std::uint32_t(m - 1) : no_component;
 }
 
 void FixTsgUpdate::retype(const std::vector<Retype>& retypes) {
@@ -75,42 +113,71 @@ std::vector<Spring> FixTsgUpdate::held_springs() const {
 void FixTsgUpdate::assign_networks(const StepSource* source) {
   int rank = 0;
   MPI_Comm_rank(world, &rank);
-  std::size_t networks = 0;
-  for (std::uint32_t p : network_)
-    if (p != no_component) networks = std::max<std::size_t>(networks, p + 1);
+  const auto networks = std::size_t(networks_);
   // Each network to the rank that holds most of its atoms now (the lowest of a tie), so that
   // most atoms stay where LAMMPS keeps them: the load then follows its spatial decomposition.
   struct Held {
     int atoms, rank;
   };
   std::vector<Held> mine(networks, Held{0, rank}), most(networks);
-  for (int i = 0; i < atom->nlocal; ++i) {
-    const std::uint32_t p = network_[std::size_t(atom->tag[i] - 1)];
-    if (p != no_component) ++mine[p].atoms;
-  }
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (const std::uint32_t p = network_of(i); p != no_component) ++mine[p].atoms;
   MPI_Allreduce(mine.data(), most.data(), int(mine.size()), MPI_2INT, MPI_MAXLOC, world);
   owner_.assign(networks, 0);
   for (std::size_t p = 0; p < networks; ++p) owner_[p] = most[p].rank;
   std::vector<StepShare> all;
   if (rank == 0) all = shares(*source);
   hold(deal(all, world));
+  mark_held();
+}
+
+// Each rank asks the solving ranks of its free atoms for their indices there (by node id, a
+// binary search among the held nodes, once per assignment) and keeps them with the atoms.
+void FixTsgUpdate::mark_held() {
+  int ranks = 1, flag = 0, cols = 0;
+  MPI_Comm_size(world, &ranks);
+  const int slot = atom->find_custom(held_property, flag, cols);
+  if (slot < 0) throw std::logic_error("fix tsg/update: no per-atom i_tsg_held");
+  const auto n_ranks = std::size_t(ranks);
+  std::vector<std::vector<int>> ask(n_ranks), sent(n_ranks);
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (const std::uint32_t p = network_of(i); p != no_component) {
+      const auto to = std::size_t(owner_[p]);
+      ask[to].push_back(int(atom->tag[i] - 1));
+      sent[to].push_back(i);
+    }
+  std::vector<int> send, asked;
+  AllToAll a;
+  all_to_all(ask, send, asked, a, MPI_INT, world);
+  for (int& node : asked) node = int(held(std::uint32_t(node)));
+  std::vector<int> answer(send.size());
+  MPI_Alltoallv(asked.data(), a.receive_counts.data(), a.receive_offsets.data(), MPI_INT,
+                answer.data(), a.send_counts.data(), a.send_offsets.data(), MPI_INT, world);
+  int* held_index = atom->ivector[slot];
+  for (std::size_t r = 0; r < n_ranks; ++r)
+    for (std::size_t k = 0; k < sent[r].size(); ++k)
+      held_index[sent[r][k]] = answer[std::size_t(a.send_offsets[r]) + k];
 }
 
 // A spring goes to the rank of its free end's network, or to rank 0 when both ends are fixed
-// (for their reactions); a free node's drag to the rank of its network.
+// (for their reactions); a free node and its drag to the rank of its network.
 std::vector<StepShare> FixTsgUpdate::shares(const StepSource& source) const {
   int ranks = 1;
   MPI_Comm_size(world, &ranks);
   std::vector<StepShare> out(std::size_t(ranks), StepShare{});
+  const std::vector<std::uint32_t>& network = source.network;
   for (std::size_t s = 0; s < source.springs.size(); ++s) {
     const auto [a, b] = source.springs.ends(s);
-    const std::uint32_t p = network_[a] != no_component ? network_[a] : network_[b];
+    const std::uint32_t p = network[a] != no_component ? network[a] : network[b];
     const auto to = std::size_t(p == no_component ? 0 : owner_[p]);
     out[to].springs.push_back({std::uint32_t(s), a, b, source.springs.type_of(s)});
   }
-  for (std::size_t i = 0; i < network_.size(); ++i)
-    if (network_[i] != no_component)
-      out[std::size_t(owner_[network_[i]])].drag_length.push_back(source.drag_length[i]);
+  for (std::size_t i = 0; i < network.size(); ++i)
+    if (network[i] != no_component) {
+      StepShare& share = out[std::size_t(owner_[network[i]])];
+      share.nodes.push_back(std::uint32_t(i));
+      share.drag_length.push_back(source.drag_length[i]);
+    }
   return out;
 }
 
@@ -118,12 +185,7 @@ std::vector<StepShare> FixTsgUpdate::shares(const StepSource& source) const {
 // nodes its springs reach, renumbered in increasing id: the step then solves each network as
 // the whole system's step would (overdamped.h), its thermal forces keyed by the nodes' ids.
 void FixTsgUpdate::hold(StepShare share) {
-  int rank = 0;
-  MPI_Comm_rank(world, &rank);
-  nodes_.clear();
-  for (std::size_t i = 0; i < network_.size(); ++i)
-    if (network_[i] != no_component && owner_[network_[i]] == rank)
-      nodes_.push_back(std::uint32_t(i));
+  nodes_ = std::move(share.nodes);
   std::vector<double> drag_length = std::move(share.drag_length);
   for (const StepSpring& sp : share.springs)
     for (std::uint32_t end : {sp.a, sp.b})
@@ -140,8 +202,6 @@ void FixTsgUpdate::hold(StepShare share) {
     drag.push_back(k < drag_length.size() ? drag_length[k] : 0.0);
   }
   nodes_ = std::move(sorted);
-  index_of_.assign(network_.size(), not_fixed);
-  for (std::size_t l = 0; l < nodes_.size(); ++l) index_of_[nodes_[l]] = std::uint32_t(l);
   std::vector<std::uint8_t> fixed(nodes_.size(), 0);
   for (std::size_t l = 0; l < nodes_.size(); ++l) fixed[l] = slot(nodes_[l]) != not_fixed;
   held_springs_ = std::move(share.springs);
@@ -209,8 +269,9 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   const int nlocal = atom->nlocal;
   const CycleConstants<double>& c = constants_;
   const bool has_external = !external_.force.empty();
-  int ranks = 1;
+  int ranks = 1, flag = 0, cols = 0;
   MPI_Comm_size(world, &ranks);
+  const int* held_index = atom->ivector[atom->find_custom(held_property, flag, cols)];
   const auto n_ranks = std::size_t(ranks);
   Exchange& e = exchange_;  // this cycle's buffers (kept from cycle to cycle)
   std::vector<double>& fixed_mine = e.fixed_mine;
@@ -231,8 +292,8 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
     add_outside(
         fi, traps(node, xi), c.gravity, has_external, [&] { return external_.force[node]; }, false,
         [] { return Vec3d{}; });
-    const auto to = std::size_t(owner_[network_[node]]);
-    out[to].insert(out[to].end(), {double(node), xi.x, xi.y, xi.z, fi.x, fi.y, fi.z});
+    const auto to = std::size_t(owner_[network_of(i)]);
+    out[to].insert(out[to].end(), {double(held_index[i]), xi.x, xi.y, xi.z, fi.x, fi.y, fi.z});
     sent[to].push_back(i);
   }
   // The fixed nodes' positions, on every rank.
@@ -250,30 +311,14 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
     if (const std::uint32_t l = held(std::uint32_t(fixed_all[k])); l != not_fixed)
       x_[l] = {fixed_all[k + 1], fixed_all[k + 2], fixed_all[k + 3]};
   // The free atoms to their components' ranks.
-  std::vector<int>&send_counts = e.send_counts, &send_offsets = e.send_offsets,
-  &receive_counts = e.receive_counts, &receive_offsets = e.receive_offsets;
-  send_counts.assign(n_ranks, 0);
-  send_offsets.assign(n_ranks, 0);
-  receive_counts.assign(n_ranks, 0);
-  receive_offsets.assign(n_ranks, 0);
-  std::vector<double>& send = e.send;
-  send.clear();
-  for (std::size_t r = 0; r < n_ranks; ++r) {
-    send_counts[r] = int(out[r].size());
-    if (r > 0) send_offsets[r] = send_offsets[r - 1] + send_counts[r - 1];
-    send.insert(send.end(), out[r].begin(), out[r].end());
-  }
-  MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT, world);
-  for (std::size_t r = 1; r < n_ranks; ++r)
-    receive_offsets[r] = receive_offsets[r - 1] + receive_counts[r - 1];
-  std::vector<double>& received = e.received;
-  received.resize(std::size_t(receive_offsets.back() + receive_counts.back()));
-  MPI_Alltoallv(send.data(), send_counts.data(), send_offsets.data(), MPI_DOUBLE, received.data(),
-                receive_counts.data(), receive_offsets.data(), MPI_DOUBLE, world);
+  std::vector<double>&send = e.send, &received = e.received;
+  all_to_all(out, send, received, e.plan, MPI_DOUBLE, world);
+  std::vector<int>&send_counts = e.plan.send_counts, &send_offsets = e.plan.send_offsets,
+  &receive_counts = e.plan.receive_counts, &receive_offsets = e.plan.receive_offsets;
   std::vector<std::uint32_t>& local = e.local;
   local.clear();
   for (std::size_t k = 0; k < received.size(); k += 7) {
-    const std::uint32_t l = local.emplace_back(held(std::uint32_t(received[k])));
+    const std::uint32_t l = local.emplace_back(std::uint32_t(received[k]));
     x_[l] = {received[k + 1], received[k + 2], received[k + 3]};
     f_[l] = {received[k + 4], received[k + 5], received[k + 6]};
   }

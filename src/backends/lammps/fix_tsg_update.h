@@ -32,12 +32,20 @@ namespace tsg::lammps {
 // share of it goes out at every assignment of the networks.
 struct StepSource {
   const SpringTypes& springs;
-  const std::vector<double>& drag_length;  // per node
+  const std::vector<std::uint32_t>& network;  // per node
+  const std::vector<double>& drag_length;     // per node
+};
+
+// The counts and offsets of an all-to-all exchange (fix_tsg_update.cpp: all_to_all).
+struct AllToAll {
+  std::vector<int> send_counts, send_offsets, receive_counts, receive_offsets;
 };
 
 class FixTsgUpdate final : public LAMMPS_NS::Fix {
  public:
   static constexpr double runaway = 1e6;  // diameters, in any coordinate
+  // The per-atom integer (fix property/atom i_tsg_held) that mark_held() fills.
+  static constexpr const char* held_property = "tsg_held";
 
   FixTsgUpdate(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg);
   int setmask() override;
@@ -69,12 +77,19 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   void assign_networks(const StepSource* source);
   std::vector<StepShare> shares(const StepSource& source) const;  // on rank 0
   void hold(StepShare share);
+  // Each free atom's index among its network's rank's held nodes, in the per-atom integer
+  // `held_property` (LAMMPS's fix property/atom, made by the instance: it travels with the
+  // atom), after each assignment: each cycle sends an atom with it, so that the solving rank
+  // places it without a search.
+  void mark_held();
   // A held spring as the step numbers it (its ends among the held nodes), its constants its
   // type's; and all of them.
   Spring held_spring(const StepSpring& sp) const;
   std::vector<Spring> held_springs() const;
   // A node's index among the held nodes (one that is not held: not_fixed).
-  std::uint32_t held(std::uint32_t node) const { return index_of_[node]; }
+  std::uint32_t held(std::uint32_t node) const;
+  // A local atom's spring network (its molecule id - 1; no_component for a fixed atom).
+  std::uint32_t network_of(int atom) const;
   // One overdamped step of this rank's atoms; returns its first bad node.
   std::uint32_t overdamped_step(std::uint64_t cycle);
 
@@ -90,21 +105,21 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   std::uint64_t first_cycle_ = 0;
   LAMMPS_NS::bigint first_step_ = 0;
   std::uint32_t bad_node_ = RunStatus::no_node;
-  // The overdamped dynamics: its constants, each node's network and each network's rank; and
-  // what this rank solves: its networks' nodes and the fixed nodes their springs reach (by id,
-  // increasing), those springs (and the ones whose reactions it sums) by id, in the step's
-  // numbering, and per held node the position, force and displacement.
+  // The overdamped dynamics: its constants and each network's rank; and what this rank solves:
+  // its networks' nodes and the fixed nodes their springs reach (by id, increasing), those
+  // springs (and the ones whose reactions it sums) by id, in the step's numbering, and per held
+  // node the position, force and displacement. No array over the whole system's nodes: a rank
+  // keeps what it holds and solves.
   bool overdamped_ = false;
   OverdampedConstants step_constants_;
   std::vector<SpringClass> classes_;  // per bond type - 1
-  std::vector<std::uint32_t> network_;
+  std::uint64_t networks_ = 0;
   std::vector<int> owner_;
   // At a 0.1 ms step, a thousand cycles let a 2.4 um microtubule in 0.1 Pa s diffuse about 70
   // nm (3 diameters): little beside a rank's subdomain, and reassigning scans every node.
   static constexpr std::uint64_t reassign_every = 1000;
-  std::uint64_t assigned_at_ = 0;  // the first cycle of the run that last assigned them
-  std::vector<std::uint32_t> nodes_;
-  std::vector<std::uint32_t> index_of_;   // per node of the whole system: held()
+  std::uint64_t assigned_at_ = 0;         // the first cycle of the run that last assigned them
+  std::vector<std::uint32_t> nodes_;      // increasing: held() searches it
   std::vector<StepSpring> held_springs_;  // 16 bytes each: the step keeps its own copy
   std::unique_ptr<OverdampedStep> step_;
   struct Reaction {
@@ -120,7 +135,8 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
     std::vector<std::uint32_t> local;  // each received atom's index among the held nodes
     std::vector<std::vector<double>> out;
     std::vector<std::vector<int>> sent;
-    std::vector<int> counts, offsets, send_counts, send_offsets, receive_counts, receive_offsets;
+    std::vector<int> counts, offsets;
+    AllToAll plan;
   } exchange_;
 };
 

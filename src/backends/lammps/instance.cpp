@@ -92,6 +92,9 @@ void Instance::load(const LoadData& d, const AtomSource* source) {
     bond_->set_classes(d.spring_classes);
     command("bond_coeff *");
   }
+  // Per atom, its index in its network's solving rank's step (fix tsg/update: mark_held).
+  command(std::string("fix tsg_held all property/atom i_") + FixTsgUpdate::held_property +
+          " ghost no");
   command("fix tsg_update all tsg/update");
   update_fix_ = static_cast<FixTsgUpdate*>(lmp_->modify->fix[lmp_->modify->find_fix("tsg_update")]);
   update_fix_->set_fixed(d.classes, d.fixed_nodes);

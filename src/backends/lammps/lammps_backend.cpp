@@ -106,6 +106,15 @@ double checked_skin(double skin) {
   return skin;
 }
 
+EndsOf ends(const System& s) {
+  return [&s](std::size_t k) { return std::pair{s.springs[k].a, s.springs[k].b}; };
+}
+
+// Each node's spring network, which its atom carries as its molecule id (atoms.h).
+std::vector<std::uint32_t> networks(const System& s) {
+  return spring_networks(s.nodes.fixed, s.springs.size(), ends(s));
+}
+
 class LammpsBackend final : public Backend {
  public:
   LammpsBackend(double skin, MPI_Comm comm, bool drive)
@@ -153,12 +162,14 @@ class LammpsBackend final : public Backend {
     d.springs = system.springs.size();
     tell(Call::load);
     lammps::share(d, comm_);
-    const lammps::AtomSource source{system.nodes, types.of_node, *spring_types_};
+    const std::vector<std::uint32_t> network = networks(system);
+    const lammps::AtomSource source{system.nodes, types.of_node, network, *spring_types_};
     instance_.load(d, &source);
     units_ = system.units;
     ghost_cutoff_ = d.ghost_cutoff;
     reactions_.assign(d.fixed_nodes.size(), {});
     drag_length_.clear();
+    network_.clear();
     step_loaded_ = false;
   }
 
@@ -195,14 +206,15 @@ class LammpsBackend final : public Backend {
     instance_.update_springs(u);
   }
 
-  // Each node's network, found on rank 0 (refused there, before the other ranks are told, for
-  // a network without drag) and sent to every rank; rank 0 keeps the drag for the shares it
-  // deals out.
+  // The networks again, on rank 0 (refused there, before the other ranks are told, for a
+  // network without drag), and their count to every rank; rank 0 keeps each node's network and
+  // drag for the shares it deals out.
   void load_step(const System& system) override {
-    lammps::StepData step{spring_networks(
-        system.nodes.fixed, system.nodes.drag_length, system.springs.size(), [&](std::size_t s) {
-          return std::pair{system.springs[s].a, system.springs[s].b};
-        })};
+    network_ = spring_networks(system.nodes.fixed, system.nodes.drag_length, system.springs.size(),
+                               ends(system));
+    lammps::StepData step;
+    for (const std::uint32_t p : network_)
+      if (p != no_component) step.networks = std::max<std::uint64_t>(step.networks, p + 1);
     tell(Call::load_step);
     lammps::share(step, comm_);
     instance_.load_step(step);
@@ -225,7 +237,7 @@ class LammpsBackend final : public Backend {
     r.cycles = cycles;
     tell(Call::run);
     lammps::share(r, comm_);
-    const lammps::StepSource source{*spring_types_, drag_length_};
+    const lammps::StepSource source{*spring_types_, network_, drag_length_};
     lammps::RunResult result = instance_.run(r, &source);
     reactions_ = std::move(result.reactions);
     return result.status;
@@ -250,7 +262,9 @@ class LammpsBackend final : public Backend {
   Units units_;  // of the loaded system: the overdamped dynamics' constants
   double ghost_cutoff_ = 0;
   std::unique_ptr<lammps::SpringTypes> spring_types_;
-  std::vector<double> drag_length_;  // per node, from load_step: the overdamped step's
+  // Per node, from load_step: the overdamped step's.
+  std::vector<std::uint32_t> network_;
+  std::vector<double> drag_length_;
   bool step_loaded_ = false;
 };
 
