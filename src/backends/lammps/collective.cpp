@@ -111,8 +111,16 @@ void share(SpringTypesUpdate& u, MPI_Comm comm) {
 
 void share(RunRequest& r, MPI_Comm comm) { share_bytes(r, comm); }
 
-void share(ExternalForces& e, MPI_Comm comm) {
-  share_bytes(e.force, comm);
+OutsideForces outside_forces(const ExternalForces& e) {
+  OutsideForces out;
+  for (std::size_t i = 0; i < e.force.size(); ++i)
+    if (!(e.force[i] == Vec3d{})) out.forces.push_back({std::uint32_t(i), e.force[i]});
+  out.traps = e.traps;
+  return out;
+}
+
+void share(OutsideForces& e, MPI_Comm comm) {
+  share_bytes(e.forces, comm);
   share_bytes(e.traps, comm);
 }
 

@@ -82,6 +82,19 @@ struct StepShare {
   std::vector<double> drag_length;  // per node of `nodes`
 };
 
+// The forces from outside as every rank keeps them: a constant force for each node that has
+// one (increasing node), not one for every node (24 bytes a node on every rank, as it was
+// until 2026-12-25), and the traps.
+struct NodeForce {
+  std::uint32_t node = 0;
+  Vec3d force;
+};
+struct OutsideForces {
+  std::vector<NodeForce> forces;
+  std::vector<Trap> traps;  // applied in this order
+};
+OutsideForces outside_forces(const ExternalForces& e);
+
 struct RunRequest {
   CycleConstants<double> constants;
   std::uint8_t overdamped = 0;  // the overdamped dynamics, with these constants:
@@ -101,7 +114,7 @@ void send(const AtomPiece& p, int to, MPI_Comm comm);
 void receive(AtomPiece& p, int from, MPI_Comm comm);
 void share(SpringTypesUpdate& u, MPI_Comm comm);
 void share(RunRequest& r, MPI_Comm comm);
-void share(ExternalForces& e, MPI_Comm comm);
+void share(OutsideForces& e, MPI_Comm comm);
 void share(std::vector<KinematicMove>& moves, MPI_Comm comm);
 
 }  // namespace tsg::lammps

@@ -61,12 +61,12 @@ std::uint32_t FixTsgUpdate::slot(std::uint32_t node) const {
                                                  : not_fixed;
 }
 
-void FixTsgUpdate::set_external(const ExternalForces& external) {
-  external_ = external;
-  trap_order_.resize(external_.traps.size());
+void FixTsgUpdate::set_external(const OutsideForces& outside) {
+  outside_ = outside;
+  trap_order_.resize(outside_.traps.size());
   std::iota(trap_order_.begin(), trap_order_.end(), 0u);
   std::stable_sort(trap_order_.begin(), trap_order_.end(), [&](std::uint32_t p, std::uint32_t q) {
-    return external_.traps[p].node < external_.traps[q].node;
+    return outside_.traps[p].node < outside_.traps[q].node;
   });
 }
 
@@ -242,14 +242,20 @@ std::vector<Vec3d> FixTsgUpdate::reactions() const {
   return sum;
 }
 
+Vec3d FixTsgUpdate::constant_force(std::uint32_t node) const {
+  const auto it = std::lower_bound(outside_.forces.begin(), outside_.forces.end(), node,
+                                   [](const NodeForce& f, std::uint32_t n) { return f.node < n; });
+  return it != outside_.forces.end() && it->node == node ? it->force : Vec3d{};
+}
+
 // The traps on `node`, summed in the order they were given (as the reference sums them).
 Vec3d FixTsgUpdate::traps(std::uint32_t node, Vec3d x) const {
   Vec3d sum{};
   auto t = std::lower_bound(
       trap_order_.begin(), trap_order_.end(), node,
-      [&](std::uint32_t p, std::uint32_t n) { return external_.traps[p].node < n; });
-  for (; t != trap_order_.end() && external_.traps[*t].node == node; ++t)
-    sum += trap_force(x, external_.traps[*t].target, external_.traps[*t].stiffness);
+      [&](std::uint32_t p, std::uint32_t n) { return outside_.traps[p].node < n; });
+  for (; t != trap_order_.end() && outside_.traps[*t].node == node; ++t)
+    sum += trap_force(x, outside_.traps[*t].target, outside_.traps[*t].stiffness);
   return sum;
 }
 
@@ -268,7 +274,7 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   const int* type = atom->type;
   const int nlocal = atom->nlocal;
   const CycleConstants<double>& c = constants_;
-  const bool has_external = !external_.force.empty();
+  const bool has_external = !outside_.forces.empty();
   int ranks = 1, flag = 0, cols = 0;
   MPI_Comm_size(world, &ranks);
   const int* held_index = atom->ivector[atom->find_custom(held_property, flag, cols)];
@@ -290,7 +296,7 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
     }
     Vec3d fi{f[i][0], f[i][1], f[i][2]};
     add_outside(
-        fi, traps(node, xi), c.gravity, has_external, [&] { return external_.force[node]; }, false,
+        fi, traps(node, xi), c.gravity, has_external, [&] { return constant_force(node); }, false,
         [] { return Vec3d{}; });
     const auto to = std::size_t(owner_[network_of(i)]);
     out[to].insert(out[to].end(), {double(held_index[i]), xi.x, xi.y, xi.z, fi.x, fi.y, fi.z});
@@ -381,7 +387,7 @@ void FixTsgUpdate::final_integrate() {
   const LAMMPS_NS::tagint* tag = atom->tag;
   const int* type = atom->type;
   const CycleConstants<double>& c = constants_;
-  const bool has_external = !external_.force.empty();
+  const bool has_external = !outside_.forces.empty();
   std::uint32_t bad = RunStatus::no_node;
   for (int i = 0; i < atom->nlocal; ++i) {
     const std::uint32_t node = std::uint32_t(tag[i] - 1);
@@ -391,7 +397,7 @@ void FixTsgUpdate::final_integrate() {
               c.keep, [&](Vec3d& fi) {
                 add_outside(
                     fi, traps(node, xi), c.gravity, has_external,
-                    [&] { return external_.force[node]; }, c.kick > 0,
+                    [&] { return constant_force(node); }, c.kick > 0,
                     [&] { return brownian_kick(c.seed, node, cycle, c.kick); });
               });
     x[i][0] = xi.x, x[i][1] = xi.y, x[i][2] = xi.z;

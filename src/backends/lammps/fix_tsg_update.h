@@ -53,7 +53,7 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
 
   // The atom types (which are fixed) and the fixed nodes' ids, increasing.
   void set_fixed(const std::vector<AtomClass>& types, const std::vector<std::uint32_t>& fixed);
-  void set_external(const ExternalForces& external);
+  void set_external(const OutsideForces& outside);
   // The bond types' constants (at load and after a live change), and the springs that change
   // type.
   void set_spring_classes(const std::vector<SpringClass>& classes) { classes_ = classes; }
@@ -71,6 +71,7 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
 
  private:
   Vec3d traps(std::uint32_t node, Vec3d x) const;
+  Vec3d constant_force(std::uint32_t node) const;  // zero for a node without one
   // Each network to the rank that holds most of its atoms (every rank computes the same, at
   // overdamped runs as start() says), and each rank's share of rank 0's source to it: the step
   // of its networks, made afresh.
@@ -99,7 +100,7 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   std::vector<std::uint8_t> fixed_type_;    // per atom type - 1
   std::vector<std::uint32_t> fixed_nodes_;  // increasing
   std::vector<Vec3d> reactions_;            // this rank's share, per fixed node
-  ExternalForces external_;
+  OutsideForces outside_;
   std::vector<std::uint32_t> trap_order_;  // trap indices by node (stable)
   CycleConstants<double> constants_;
   std::uint64_t first_cycle_ = 0;

@@ -110,7 +110,7 @@ void Instance::load(const LoadData& d, const AtomSource* source) {
 
 void Instance::load_step(const StepData& d) { update_fix_->load_step(d); }
 
-void Instance::set_external(const ExternalForces& external) { update_fix_->set_external(external); }
+void Instance::set_external(const OutsideForces& outside) { update_fix_->set_external(outside); }
 
 void Instance::move_fixed(const std::vector<KinematicMove>& moves) {
   if (moves.empty()) return;

@@ -41,7 +41,7 @@ class Instance {
   // `source`: rank 0's nodes and springs (null elsewhere).
   void load(const LoadData& d, const AtomSource* source = nullptr);
   void load_step(const StepData& d);  // before the first overdamped run
-  void set_external(const ExternalForces& external);
+  void set_external(const OutsideForces& outside);
   void move_fixed(const std::vector<KinematicMove>& moves);
   // New constants of the bond types and the springs that change type.
   void update_springs(const SpringTypesUpdate& u);

@@ -174,7 +174,7 @@ class LammpsBackend final : public Backend {
   }
 
   void set_external(const ExternalForces& external) override {
-    ExternalForces e = external;
+    lammps::OutsideForces e = lammps::outside_forces(external);
     tell(Call::set_external);
     lammps::share(e, comm_);
     instance_.set_external(e);

@@ -57,7 +57,7 @@ int serve() {
         break;
       }
       case Call::set_external: {
-        ExternalForces e;
+        OutsideForces e;
         share(e, MPI_COMM_WORLD);
         instances.at(h.instance)->set_external(e);
         break;
