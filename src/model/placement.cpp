@@ -28,31 +28,14 @@ void append(System& system, const System& part, ObjectNodes& obj) {
   n.contact_scale.insert(n.contact_scale.end(), m.contact_scale.begin(), m.contact_scale.end());
   n.drag_length.insert(n.drag_length.end(), m.drag_length.begin(), m.drag_length.end());
   obj.first_spring += system.springs.size();
-  const std::size_t first = system.springs.size();
-  system.springs.insert(system.springs.end(), part.springs.begin(), part.springs.end());
-  for (std::size_t s = first; s < system.springs.size(); ++s) {
-    system.springs[s].a += offset;
-    system.springs[s].b += offset;
+  for (Spring sp : part.springs) {
+    sp.a += offset;
+    sp.b += offset;
+    system.springs.push_back(sp);
   }
   for (std::uint32_t& i : obj.particles) i += offset;
   for (auto& set : obj.anchor_sets)
     for (std::uint32_t& i : set) i += offset;
-}
-
-// Room for `count` more copies of `part`: the arrays grow once, not by doubling (each doubling
-// copies what is there: at 10^6 nodes a tenth of a swarm's build).
-void reserve(System& system, const System& part, std::uint32_t count) {
-  Nodes& n = system.nodes;
-  const std::size_t nodes = n.size() + std::size_t(count) * part.nodes.size();
-  n.position.reserve(nodes);
-  n.velocity.reserve(nodes);
-  n.radius.reserve(nodes);
-  n.kind.reserve(nodes);
-  n.fixed.reserve(nodes);
-  n.object.reserve(nodes);
-  n.contact_scale.reserve(nodes);
-  n.drag_length.reserve(nodes);
-  system.springs.reserve(system.springs.size() + std::size_t(count) * part.springs.size());
 }
 
 }  // namespace
@@ -119,7 +102,6 @@ std::vector<ObjectNodes> place_random(System& system, const RandomPlacement& p,
                  x.x <= p.box_max.x && x.y <= p.box_max.y && x.z <= p.box_max.z;
       }
       if (!inside || occupied.overlaps(trial, obj)) continue;
-      if (copy == 0) reserve(system, trial, p.count);
       occupied.add(trial, obj);
       append(system, trial, obj);
       out.push_back(obj);
