@@ -15,6 +15,13 @@
 namespace tsg::lammps {
 namespace {
 
+// Where `value` is in an increasing vector, or RunStatus::no_node where it is not.
+std::uint32_t index_in(const std::vector<std::uint32_t>& increasing, std::uint32_t value) {
+  const auto it = std::lower_bound(increasing.begin(), increasing.end(), value);
+  return it != increasing.end() && *it == value ? std::uint32_t(it - increasing.begin())
+                                                : RunStatus::no_node;
+}
+
 // The values in out[r] to rank r, from every rank to every rank: `send` gets them in rank
 // order, `a` the counts and offsets both ways, `received` what the ranks sent this one.
 template <class T>
@@ -55,11 +62,7 @@ void FixTsgUpdate::set_fixed(const std::vector<AtomClass>& types,
   reactions_.assign(fixed.size(), {});
 }
 
-std::uint32_t FixTsgUpdate::slot(std::uint32_t node) const {
-  const auto it = std::lower_bound(fixed_nodes_.begin(), fixed_nodes_.end(), node);
-  return it != fixed_nodes_.end() && *it == node ? std::uint32_t(it - fixed_nodes_.begin())
-                                                 : not_fixed;
-}
+std::uint32_t FixTsgUpdate::slot(std::uint32_t node) const { return index_in(fixed_nodes_, node); }
 
 void FixTsgUpdate::set_external(const OutsideForces& outside) {
   outside_ = outside;
@@ -75,10 +78,7 @@ void FixTsgUpdate::load_step(const StepData& d) {
   owner_.clear();  // assigned at the first overdamped run
 }
 
-std::uint32_t FixTsgUpdate::held(std::uint32_t node) const {
-  const auto it = std::lower_bound(nodes_.begin(), nodes_.end(), node);
-  return it != nodes_.end() && *it == node ? std::uint32_t(it - nodes_.begin()) : not_fixed;
-}
+std::uint32_t FixTsgUpdate::held(std::uint32_t node) const { return index_in(nodes_, node); }
 
 std::uint32_t FixTsgUpdate::network_of(int i) const {
   const LAMMPS_NS::tagint m = atom->molecule[i];
@@ -136,8 +136,8 @@ void FixTsgUpdate::assign_networks(const StepSource* source) {
 void FixTsgUpdate::mark_held() {
   int ranks = 1, flag = 0, cols = 0;
   MPI_Comm_size(world, &ranks);
-  const int slot = atom->find_custom(held_property, flag, cols);
-  if (slot < 0) throw std::logic_error("fix tsg/update: no per-atom i_tsg_held");
+  held_slot_ = atom->find_custom(held_property, flag, cols);
+  if (held_slot_ < 0) throw std::logic_error("fix tsg/update: no per-atom i_tsg_held");
   const auto n_ranks = std::size_t(ranks);
   std::vector<std::vector<int>> ask(n_ranks), sent(n_ranks);
   for (int i = 0; i < atom->nlocal; ++i)
@@ -153,7 +153,7 @@ void FixTsgUpdate::mark_held() {
   std::vector<int> answer(send.size());
   MPI_Alltoallv(asked.data(), a.receive_counts.data(), a.receive_offsets.data(), MPI_INT,
                 answer.data(), a.send_counts.data(), a.send_offsets.data(), MPI_INT, world);
-  int* held_index = atom->ivector[slot];
+  int* held_index = atom->ivector[held_slot_];
   for (std::size_t r = 0; r < n_ranks; ++r)
     for (std::size_t k = 0; k < sent[r].size(); ++k)
       held_index[sent[r][k]] = answer[std::size_t(a.send_offsets[r]) + k];
@@ -275,9 +275,9 @@ std::uint32_t FixTsgUpdate::overdamped_step(std::uint64_t cycle) {
   const int nlocal = atom->nlocal;
   const CycleConstants<double>& c = constants_;
   const bool has_external = !outside_.forces.empty();
-  int ranks = 1, flag = 0, cols = 0;
+  int ranks = 1;
   MPI_Comm_size(world, &ranks);
-  const int* held_index = atom->ivector[atom->find_custom(held_property, flag, cols)];
+  const int* held_index = atom->ivector[held_slot_];  // set by the assignment before any step
   const auto n_ranks = std::size_t(ranks);
   Exchange& e = exchange_;  // this cycle's buffers (kept from cycle to cycle)
   std::vector<double>& fixed_mine = e.fixed_mine;

@@ -121,6 +121,7 @@ class FixTsgUpdate final : public LAMMPS_NS::Fix {
   static constexpr std::uint64_t reassign_every = 1000;
   std::uint64_t assigned_at_ = 0;         // the first cycle of the run that last assigned them
   std::vector<std::uint32_t> nodes_;      // increasing: held() searches it
+  int held_slot_ = -1;                    // of held_property among LAMMPS's per-atom integers
   std::vector<StepSpring> held_springs_;  // 16 bytes each: the step keeps its own copy
   std::unique_ptr<OverdampedStep> step_;
   struct Reaction {
